@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(silo_dem VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the simulator is useless at -O0.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+# No -march=native and no -ffast-math: results must be bit-identical on every x86-64 machine
+# that runs the same binary, and the tests compare bits.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(box2d REQUIRED)      # used by box2d_backend/ (its own issue)
+find_package(Eigen3 REQUIRED)     # fits (Levenberg-Marquardt) in the analysis issue
+find_package(CLI11 REQUIRED)
+find_package(doctest REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# Program version: project version plus the git commit, so results name what produced them.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SILO_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT SILO_GIT_DESCRIBE)
+  set(SILO_GIT_DESCRIBE "unknown")
+endif()
+configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
+
+set(SILO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# contact/: the force laws, header-only, shared by every backend.
+add_library(silo_contact INTERFACE)
+target_include_directories(silo_contact INTERFACE ${CMAKE_SOURCE_DIR})
+
+add_library(silo_core STATIC
+  src/scenario.cpp
+  src/silo_geometry.cpp
+  src/filling.cpp
+  src/scene_events.cpp
+  src/outlet_profile.cpp
+  src/ensemble.cpp
+  src/results.cpp
+  src/backend.cpp
+  native_backend/native_backend.cpp
+  native_backend/cell_list.cpp
+)
+target_include_directories(silo_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(silo_core PRIVATE ${SILO_WARNINGS})
+
+add_executable(silo src/main.cpp)
+target_link_libraries(silo PRIVATE silo_core CLI11::CLI11)
+target_compile_options(silo PRIVATE ${SILO_WARNINGS})
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,83 @@
+#pragma once
+// The paper's contact law (Bhateja & Jain 2021, Sec. II, Eqs. 1-4): a linear normal spring with a
+// normal dashpot, and a tangential dashpot capped by Coulomb friction; no tangential spring.
+// Units: everything nondimensional in the mean diameter d, the density rho and gravity g.
+//
+// The law is a pure function of the pair state. Both backends and the walls call it unchanged:
+// a wall is a partner of infinite mass (effective mass m_e = m_i) that does not move or spin.
+#include <cmath>
+#include <numbers>
+
+#include "contact/vec2.h"
+
+namespace silo {
+
+struct ContactParams {
+  double stiffness = 1e6;               // k_n
+  double restitution = 0.9;             // e_n, in (0, 1]
+  double friction = 0.4;                // mu_p
+  double tangential_damping_ratio = 1;  // gamma_t / gamma_n (the paper: 1)
+};
+
+// Eq. (4): gamma_n = 2 sqrt(k_n m_e (ln e_n)^2 / (pi^2 + (ln e_n)^2)).
+inline double normal_damping(double stiffness, double effective_mass, double restitution) {
+  const double l = std::log(restitution);
+  return 2.0 * std::sqrt(stiffness * effective_mass * l * l / (std::numbers::pi * std::numbers::pi + l * l));
+}
+
+// Eq. (4) factored so that a force loop pays one sqrt(m_e) per pair: gamma_n = c * sqrt(m_e).
+inline double normal_damping_per_sqrt_mass(double stiffness, double restitution) {
+  return normal_damping(stiffness, 1.0, restitution);
+}
+
+struct ContactForce {
+  Vec2 normal;      // F_n on grain i, Eq. (1)
+  Vec2 tangential;  // F_t on grain i, Eq. (3)
+};
+
+// The law with its mass-independent constants precomputed once per material pair.
+class LinearSpringDashpot {
+ public:
+  explicit LinearSpringDashpot(const ContactParams& p)
+      : stiffness_(p.stiffness),
+        friction_(p.friction),
+        tangential_ratio_(p.tangential_damping_ratio),
+        damping_per_sqrt_mass_(normal_damping_per_sqrt_mass(p.stiffness, p.restitution)) {}
+
+  // overlap: delta = R_i + R_j - |r_ij| >= 0; n: unit vector from i towards j (or the wall point);
+  // u_ij: velocity of i relative to j at the contact, u_i - u_j + (R_i w_i + R_j w_j) z x n;
+  // effective_mass: m_i m_j / (m_i + m_j), or m_i against a wall.
+  ContactForce evaluate(double overlap, Vec2 n, Vec2 u_ij, double effective_mass) const {
+    const double gamma_n = damping_per_sqrt_mass_ * std::sqrt(effective_mass);
+    const double u_nn = dot(u_ij, n);
+    // Eq. (1): F_n = -k_n delta n - gamma_n u_n. As in the paper it is not clipped at zero: at the
+    // end of a contact the dashpot may pull slightly, which is what Eq. (4) assumes for e_n.
+    const double fn = -stiffness_ * overlap - gamma_n * u_nn;
+    const Vec2 u_t = u_ij - u_nn * n;
+    // Eq. (3): F_t = -min(mu |F_n|, gamma_t |u_t|) t_hat, t_hat = u_t / |u_t|.
+    const double gamma_t = tangential_ratio_ * gamma_n;
+    const double cap = friction_ * std::fabs(fn);
+    const double ut2 = dot(u_t, u_t);
+    double scale = gamma_t;  // F_t = -scale * u_t
+    if (gamma_t * gamma_t * ut2 > cap * cap) scale = cap / std::sqrt(ut2);  // Coulomb: ut2 > 0 here
+    return {fn * n, -scale * u_t};
+  }
+
+  double stiffness() const { return stiffness_; }
+  double friction() const { return friction_; }
+
+ private:
+  double stiffness_;
+  double friction_;
+  double tangential_ratio_;
+  double damping_per_sqrt_mass_;
+};
+
+// Contact duration of the damped linear oscillator: t_c = pi / sqrt(k/m_e - (gamma_n / 2 m_e)^2).
+inline double contact_duration(const ContactParams& p, double effective_mass) {
+  const double g = normal_damping(p.stiffness, effective_mass, p.restitution);
+  const double w2 = p.stiffness / effective_mass - (g / (2 * effective_mass)) * (g / (2 * effective_mass));
+  return std::numbers::pi / std::sqrt(w2);
+}
+
+}  // namespace silo

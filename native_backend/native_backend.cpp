@@ -1,0 +1,162 @@
+#include "native_backend/native_backend.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace silo {
+
+NativeBackend::NativeBackend(GrainState initial, const BackendConfig& config, const std::vector<WallSegment>& walls,
+                             SceneEvents* events)
+    : s_(std::move(initial)), cfg_(config), grain_law_(config.contact), wall_law_(config.walls), walls_(walls),
+      events_(events) {
+  refresh_derived();
+  compute_forces();
+}
+
+void NativeBackend::refresh_derived() {
+  const std::size_t n = s_.size();
+  fx_.assign(n, 0);
+  fy_.assign(n, 0);
+  torque_.assign(n, 0);
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  double r_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    inv_mass_[i] = 1 / s_.mass[i];
+    inv_inertia_[i] = 2 / (s_.mass[i] * s_.radius[i] * s_.radius[i]);  // I = m r^2 / 2
+    r_max = std::max(r_max, s_.radius[i]);
+  }
+  cell_size_ = std::max(2 * r_max, 1e-12);
+  // The grid's x range: the walls' extent, or the grains' if there are no walls.
+  x_min_ = 1e300, x_max_ = -1e300;
+  for (const auto& w : walls_) {
+    x_min_ = std::min({x_min_, w.a.x, w.b.x});
+    x_max_ = std::max({x_max_, w.a.x, w.b.x});
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    x_min_ = std::min(x_min_, s_.x[i] - cell_size_);
+    x_max_ = std::max(x_max_, s_.x[i] + cell_size_);
+  }
+  if (x_min_ > x_max_) x_min_ = 0, x_max_ = 1;
+}
+
+void NativeBackend::state_changed() {
+  refresh_derived();
+  compute_forces();
+}
+
+void NativeBackend::set_walls(const std::vector<WallSegment>& walls) {
+  walls_ = walls;
+  refresh_derived();
+  compute_forces();
+}
+
+void NativeBackend::advance(long steps) {
+  const std::size_t n = s_.size();
+  const double dt = cfg_.dt, h = dt / 2, g = cfg_.gravity;
+  for (long step = 0; step < steps; ++step) {
+    double* x = s_.x.data();
+    double* y = s_.y.data();
+    double* vx = s_.vx.data();
+    double* vy = s_.vy.data();
+    double* w = s_.omega.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      vx[i] += h * fx_[i] * inv_mass_[i];
+      vy[i] += h * (fy_[i] * inv_mass_[i] - g);
+      w[i] += h * torque_[i] * inv_inertia_[i];
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+    }
+    if (events_) events_->after_drift(s_);
+    if ((steps_ + 1) % 100 == 0) reorder_by_cell();  // swaps the arrays: take the pointers anew
+    compute_forces();
+    vx = s_.vx.data(), vy = s_.vy.data(), w = s_.omega.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      vx[i] += h * fx_[i] * inv_mass_[i];
+      vy[i] += h * (fy_[i] * inv_mass_[i] - g);
+      w[i] += h * torque_[i] * inv_inertia_[i];
+    }
+    ++steps_;
+  }
+}
+
+void NativeBackend::compute_forces() {
+  const std::size_t n = s_.size();
+  std::fill(fx_.begin(), fx_.end(), 0.0);
+  std::fill(fy_.begin(), fy_.end(), 0.0);
+  std::fill(torque_.begin(), torque_.end(), 0.0);
+  const double* x = s_.x.data();
+  const double* y = s_.y.data();
+  const double* vx = s_.vx.data();
+  const double* vy = s_.vy.data();
+  const double* w = s_.omega.data();
+  const double* r = s_.radius.data();
+  const double* m = s_.mass.data();
+  double* fx = fx_.data();
+  double* fy = fy_.data();
+  double* tq = torque_.data();
+
+  // Grain-grain contacts. n points from i to j; the law returns the force on i.
+  cells_.build(x, y, n, cell_size_, x_min_, x_max_);
+  const LinearSpringDashpot law = grain_law_;
+  cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
+    const double dx = x[j] - x[i], dy = y[j] - y[i];
+    const double reach = r[i] + r[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= reach * reach || d2 == 0) return;
+    const double dist = std::sqrt(d2);
+    const Vec2 nrm{dx / dist, dy / dist};
+    const Vec2 u = Vec2{vx[i] - vx[j], vy[i] - vy[j]} + perp(r[i] * w[i] + r[j] * w[j], nrm);
+    const double m_e = m[i] * m[j] / (m[i] + m[j]);
+    const ContactForce f = law.evaluate(reach - dist, nrm, u, m_e);
+    const Vec2 total = f.normal + f.tangential;
+    fx[i] += total.x, fy[i] += total.y;
+    fx[j] -= total.x, fy[j] -= total.y;
+    // Torque about each centre from the tangential force at the contact point (arm R n).
+    const double t = cross(nrm, f.tangential);
+    tq[i] += r[i] * t;
+    tq[j] += r[j] * t;
+  });
+
+  // Grain-wall contacts: the closest point of each segment (an end point is a corner).
+  for (const WallSegment& wall : walls_) {
+    const Vec2 ab = wall.b - wall.a;
+    const double len2 = dot(ab, ab);
+    const double inv_len2 = len2 > 0 ? 1 / len2 : 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 p{x[i], y[i]};
+      const double t = std::clamp(dot(p - wall.a, ab) * inv_len2, 0.0, 1.0);
+      const Vec2 d = (wall.a + t * ab) - p;
+      const double d2 = dot(d, d);
+      if (d2 >= r[i] * r[i] || d2 == 0) continue;
+      const double dist = std::sqrt(d2);
+      const Vec2 nrm = (1 / dist) * d;
+      const Vec2 u = Vec2{vx[i], vy[i]} + perp(r[i] * w[i], nrm);
+      const ContactForce f = wall_law_.evaluate(r[i] - dist, nrm, u, m[i]);
+      fx[i] += f.normal.x + f.tangential.x;
+      fy[i] += f.normal.y + f.tangential.y;
+      tq[i] += r[i] * cross(nrm, f.tangential);
+    }
+  }
+}
+
+void NativeBackend::reorder_by_cell() {
+  // Uses the cell list of the last force evaluation: positions moved by one step only, and the
+  // order only matters for speed.
+  const std::vector<std::uint32_t>& order = cells_.cell_order();
+  const std::size_t n = s_.size();
+  if (order.size() != n) return;
+  scratch_.resize(n);
+  auto permute = [&](std::vector<double>& v) {
+    for (std::size_t k = 0; k < n; ++k) scratch_[k] = v[order[k]];
+    v.swap(scratch_);
+  };
+  // Forces are not permuted: compute_forces() overwrites them next.
+  permute(s_.x), permute(s_.y), permute(s_.vx), permute(s_.vy), permute(s_.omega);
+  permute(s_.radius), permute(s_.mass), permute(inv_mass_), permute(inv_inertia_);
+  scratch_id_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) scratch_id_[k] = s_.id[order[k]];
+  s_.id.swap(scratch_id_);
+}
+
+}  // namespace silo

@@ -1,0 +1,45 @@
+#pragma once
+// The backend interface: a backend owns the grains and advances the whole system in time.
+// It is coarse on purpose (set up, change the walls, advance N steps, expose the state): no
+// virtual call is made per grain or per pair. Both backends evaluate contacts with the shared
+// law in contact/ and call the shared SceneEvents once per step.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/linear_spring_dashpot.h"
+#include "src/grain_state.h"
+#include "src/scene_events.h"
+#include "src/silo_geometry.h"
+
+namespace silo {
+
+struct BackendConfig {
+  ContactParams contact;  // grain-grain
+  ContactParams walls;    // grain-wall
+  double gravity = 1;     // along -y
+  double dt = 1e-4;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  // Replaces the walls (the outlet opens or closes); forces are re-evaluated at once.
+  virtual void set_walls(const std::vector<WallSegment>& walls) = 0;
+  // Advances `steps` time steps of dt; `events` (may be null) runs after each drift.
+  virtual void advance(long steps) = 0;
+  // The authoritative state. Writes are allowed between advance() calls (tests, setup).
+  virtual GrainState& state() = 0;
+  // Call after writing to state() so the backend refreshes what it derived from it.
+  virtual void state_changed() = 0;
+  virtual long steps_done() const = 0;
+};
+
+// "native" (the reference soft-sphere DEM). Throws ScenarioError naming the choices otherwise.
+std::unique_ptr<Backend> make_backend(const std::string& name, GrainState initial, const BackendConfig& config,
+                                      const std::vector<WallSegment>& walls, SceneEvents* events);
+
+const std::vector<std::string>& backend_names();
+
+}  // namespace silo

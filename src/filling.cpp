@@ -1,0 +1,39 @@
+#include "src/filling.h"
+
+#include <cmath>
+
+namespace silo {
+
+GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
+  const double d = s.grains.diameter, p = s.grains.polydispersity;
+  const double d_max = d * (1 + p);
+  // Lattice spacing a little above the largest diameter; each site is jittered by at most half
+  // the spare gap, so two grains are never closer than d_max: no initial overlap.
+  const double a = 1.02 * d_max;
+  const double jitter = (a - d_max) / 2;
+  const double row_height = a * std::sqrt(3.0) / 2;
+  const double left = -g.width / 2, right = g.width / 2;
+  if (right - left < a) throw ScenarioError("silo.width (" + std::to_string(g.width) + ") is narrower than one grain");
+
+  GrainState st;
+  const auto n = static_cast<std::size_t>(s.grains.count);
+  st.resize(n);
+  std::size_t k = 0;
+  for (int row = 0; k < n; ++row) {
+    const double y = a / 2 + row * row_height;
+    for (double x = left + a / 2 + (row % 2) * a / 2; x <= right - a / 2 && k < n; x += a, ++k) {
+      const double phi = rng.uniform(0, 2 * 3.14159265358979323846), rho = jitter * rng.uniform();
+      st.x[k] = x + rho * std::cos(phi);
+      st.y[k] = y + rho * std::sin(phi);
+      st.radius[k] = d * (1 + p * rng.uniform(-1, 1)) / 2;
+      st.mass[k] = disc_mass(s.grains.density, st.radius[k]);
+      st.vx[k] = 0.1 * rng.uniform(-1, 1);
+      st.vy[k] = 0.1 * rng.uniform(-1, 1);
+      st.omega[k] = 0;
+      st.id[k] = static_cast<std::uint32_t>(k);
+    }
+  }
+  return st;
+}
+
+}  // namespace silo

@@ -1,0 +1,25 @@
+#pragma once
+// The authoritative state of the grains, structure of arrays, double precision.
+// Every backend advances one of these; sampling and the scene events read and write it.
+#include <cstdint>
+#include <vector>
+
+namespace silo {
+
+struct GrainState {
+  std::vector<double> x, y;     // centre
+  std::vector<double> vx, vy;   // velocity
+  std::vector<double> omega;    // angular velocity (counter-clockwise positive)
+  std::vector<double> radius;
+  std::vector<double> mass;     // rho pi r^2
+  std::vector<std::uint32_t> id;  // stable through reordering and reinsertion
+
+  std::size_t size() const { return x.size(); }
+
+  void resize(std::size_t n) {
+    for (auto* v : {&x, &y, &vx, &vy, &omega, &radius, &mass}) v->resize(n);
+    id.resize(n);
+  }
+};
+
+}  // namespace silo

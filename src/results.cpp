@@ -1,0 +1,167 @@
+#include "src/results.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "src/silo_geometry.h"
+#include "version.h"
+
+namespace silo {
+namespace {
+
+// Mean and standard error of the mean of a set of estimates (NaNs, i.e. empty bins, skipped).
+MeanAndError mean_and_error(const std::vector<double>& v) {
+  double sum = 0;
+  int k = 0;
+  for (double x : v)
+    if (std::isfinite(x)) sum += x, ++k;
+  if (k == 0) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  const double mean = sum / k;
+  if (k == 1) return {mean, std::numeric_limits<double>::quiet_NaN()};
+  double ss = 0;
+  for (double x : v)
+    if (std::isfinite(x)) ss += (x - mean) * (x - mean);
+  return {mean, std::sqrt(ss / (k - 1) / k)};
+}
+
+// The groups the error is taken over: members, or the time blocks of a single member.
+std::vector<ProfileSums> error_groups(const EnsembleResult& e) {
+  std::vector<ProfileSums> groups;
+  if (e.members.size() > 1) {
+    for (const auto& m : e.members) groups.push_back(m.total());
+  } else if (!e.members.empty()) {
+    for (const auto& b : e.members.front().blocks)
+      if (b.snapshots > 0) groups.push_back(b);
+  }
+  return groups;
+}
+
+}  // namespace
+
+std::string ErrorMethod::describe() const {
+  if (over_members) return "standard error over " + std::to_string(groups) + " independent members (data sets)";
+  return "one member: standard error over " + std::to_string(groups) +
+         " consecutive time blocks of its sampling window, treated as independent (an underestimate if the "
+         "blocks are shorter than the flow's correlation time); run more members for an honest error bar";
+}
+
+ErrorMethod error_method(const EnsembleResult& e) {
+  return {e.members.size() > 1, static_cast<int>(error_groups(e).size())};
+}
+
+std::vector<ProfileRow> ensemble_profile(const Scenario& s, const EnsembleResult& e) {
+  const SiloGeometry g = SiloGeometry::from(s);
+  const OutletProfile profile(s, g);
+  const auto groups = error_groups(e);
+  std::vector<ProfileRow> rows;
+  for (std::size_t b = 0; b < profile.bins().size(); ++b) {
+    ProfileRow row;
+    row.x = profile.bins()[b].x;
+    row.xhat = 2 * (row.x - s.silo.outlet.center) / s.silo.outlet.width;
+    std::vector<double> vy, phi;
+    for (const auto& grp : groups) {
+      vy.push_back(grp.count[b] > 0 ? grp.sum_vy[b] / grp.count[b] : std::numeric_limits<double>::quiet_NaN());
+      phi.push_back(grp.snapshots > 0 ? grp.sum_phi[b] / static_cast<double>(grp.snapshots)
+                                      : std::numeric_limits<double>::quiet_NaN());
+      row.samples += grp.count[b];
+    }
+    const auto v = mean_and_error(vy), p = mean_and_error(phi);
+    row.vy = v.mean, row.vy_stderr = v.stderr_, row.phi = p.mean, row.phi_stderr = p.stderr_;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+MeanAndError discharge_rate(const EnsembleResult& e) {
+  std::vector<double> rates;
+  for (const auto& grp : error_groups(e)) rates.push_back(grp.duration > 0 ? grp.discharged / grp.duration : NAN);
+  return mean_and_error(rates);
+}
+
+nlohmann::json make_summary(const Scenario& s, const std::string& backend, const EnsembleResult& e, int threads) {
+  using nlohmann::json;
+  long steps = 0, reinserted = 0, lost = 0;
+  double particle_steps = 0, cpu_seconds = 0;
+  json members = json::array();
+  for (const auto& m : e.members) {
+    steps += m.total_steps();
+    reinserted += m.reinserted;
+    lost += m.lost;
+    particle_steps += static_cast<double>(m.total_steps()) * s.grains.count;
+    cpu_seconds += m.wall_seconds;
+    const ProfileSums t = m.total();
+    members.push_back({{"member", m.member},
+                       {"seed", m.seed},
+                       {"settle_steps", m.settle_steps},
+                       {"settle_time", static_cast<double>(m.settle_steps) * s.time.dt},
+                       {"settled_kinetic_energy_per_grain", m.settled_kinetic_energy},
+                       {"transient_steps", m.transient_steps},
+                       {"sampling_steps", m.sampling_steps},
+                       {"snapshots", t.snapshots},
+                       {"discharged", t.discharged},
+                       {"discharge_rate", t.duration > 0 ? t.discharged / t.duration : 0.0},
+                       {"grains_reinserted", m.reinserted},
+                       {"grains_lost", m.lost},
+                       {"wall_seconds", m.wall_seconds}});
+  }
+  const auto rate = discharge_rate(e);
+  auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  const double sampled_time = e.members.empty() ? 0 : static_cast<double>(e.members.front().sampling_steps) * s.time.dt;
+  return {
+      {"program", "silo-dem"},
+      {"version", kVersion},
+      {"git", kGitDescribe},
+      {"backend", backend},
+      {"scenario", s.resolved},
+      {"seeds", {{"ensemble_seed", s.ensemble.seed}, {"member_seed", "splitmix64(splitmix64(ensemble_seed) ^ member)"}}},
+      {"threads", threads},
+      {"machine_threads", std::thread::hardware_concurrency()},
+      {"members", e.members.size()},
+      {"steps", steps},
+      {"simulated_time", static_cast<double>(steps) * s.time.dt},
+      {"sampled_time_per_member", sampled_time},
+      {"wall_seconds", e.wall_seconds},
+      {"particle_steps_per_second", cpu_seconds > 0 ? particle_steps / cpu_seconds : 0.0},
+      {"particle_steps_per_second_note", "per thread: grain count x steps / wall seconds of each member, summed over members"},
+      {"discharge_rate", {{"value", finite_or_null(rate.mean)},
+                          {"stderr", finite_or_null(rate.stderr_)},
+                          {"unit", "grains per unit time sqrt(d/g), net through y = 0"}}},
+      {"error_estimate", error_method(e).describe()},
+      {"grains_reinserted", reinserted},
+      {"grains_lost", lost},
+      {"per_member", members},
+  };
+}
+
+std::string profile_csv(const std::vector<ProfileRow>& rows) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "x,xhat,vy,vy_stderr,phi,phi_stderr,samples\n";
+  auto v = [](double d) { return std::isfinite(d) ? (std::ostringstream() << std::setprecision(10) << d).str() : std::string("nan"); };
+  for (const auto& r : rows)
+    out << v(r.x) << ',' << v(r.xhat) << ',' << v(r.vy) << ',' << v(r.vy_stderr) << ',' << v(r.phi) << ','
+        << v(r.phi_stderr) << ',' << static_cast<long long>(r.samples) << '\n';
+  return out.str();
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  const std::filesystem::path target(path);
+  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot write (" + tmp + ")");
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error(path + ": write failed");
+  }
+  std::filesystem::rename(tmp, target);
+}
+
+}  // namespace silo

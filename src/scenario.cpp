@@ -1,0 +1,401 @@
+#include "src/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+namespace silo {
+namespace {
+
+using nlohmann::json;
+
+enum class Kind { Number, Integer, String, OptionalNumber };
+
+struct Key {
+  std::string path;
+  Kind kind;
+  json default_value;
+  std::string help;
+};
+
+// The schema. Defaults are the paper's values (Bhateja & Jain 2021, Sec. II).
+const std::vector<Key>& schema() {
+  static const std::vector<Key> keys = {
+      {"name", Kind::String, "", "scenario name (defaults to the file name)"},
+      {"description", Kind::String, "", "free text: what the scenario is for, what it trades away"},
+      {"silo.width", Kind::Number, 40.0, "W, distance between the side walls"},
+      {"silo.outlet.width", Kind::Number, 10.0, "D, outlet width"},
+      {"silo.outlet.center", Kind::OptionalNumber, nullptr, "e, outlet centre measured from the base centre (give e or s)"},
+      {"silo.outlet.gap_to_right_wall", Kind::OptionalNumber, nullptr, "s, gap between the outlet's right corner and the right wall (give e or s)"},
+      {"silo.fill_height", Kind::OptionalNumber, nullptr, "H, settled fill height; sets grains.count (give one of the two)"},
+      {"grains.count", Kind::Integer, 13200, "N, number of grains"},
+      {"grains.diameter", Kind::Number, 1.0, "mean diameter d"},
+      {"grains.polydispersity", Kind::Number, 0.1, "diameters uniform in d(1 +- p)"},
+      {"grains.density", Kind::Number, 1.0, "rho; disc mass rho pi r^2"},
+      {"contact.stiffness", Kind::Number, 1e6, "k_n, grain-grain"},
+      {"contact.restitution", Kind::Number, 0.9, "e_n, grain-grain, in (0, 1]"},
+      {"contact.friction", Kind::Number, 0.4, "mu_p, grain-grain"},
+      {"contact.tangential_damping_ratio", Kind::Number, 1.0, "gamma_t / gamma_n, grain-grain"},
+      {"walls.stiffness", Kind::OptionalNumber, nullptr, "k_n against walls (default: contact.stiffness)"},
+      {"walls.restitution", Kind::OptionalNumber, nullptr, "e_n against walls (default: contact.restitution)"},
+      {"walls.friction", Kind::OptionalNumber, nullptr, "mu_p against walls (default: contact.friction)"},
+      {"walls.tangential_damping_ratio", Kind::OptionalNumber, nullptr, "gamma_t / gamma_n against walls (default: contact's)"},
+      {"gravity", Kind::Number, 1.0, "g (the unit of acceleration)"},
+      {"time.dt", Kind::Number, 1e-4, "integration time step"},
+      {"time.transient", Kind::Number, 50.0, "time after the outlet opens before sampling starts"},
+      {"time.duration", Kind::Number, 100.0, "sampling time (paper: 10000 snapshots every 100 steps)"},
+      {"time.sample_every", Kind::Integer, 100, "steps between snapshots"},
+      {"filling.max_settle_time", Kind::Number, 60.0, "longest settling with the outlet closed"},
+      {"filling.settled_kinetic_energy", Kind::Number, 1e-3, "settling ends when mean kinetic energy per grain is below this"},
+      {"reinsertion.below", Kind::Number, 6.0, "h_e: grains below y = -h_e re-enter at the top"},
+      {"sampling.bin_width", Kind::Number, 1.0, "w, width of the Heaviside bins"},
+      {"sampling.profile_height", Kind::Number, 0.0, "y of the outlet profile"},
+      {"ensemble.members", Kind::Integer, 50, "number of independent data sets (initial fillings)"},
+      {"ensemble.seed", Kind::Integer, 1, "master seed; member k uses a seed derived from it"},
+  };
+  return keys;
+}
+
+const Key* find_key(const std::string& path) {
+  for (const auto& k : schema())
+    if (k.path == path) return &k;
+  return nullptr;
+}
+
+bool is_object_prefix(const std::string& path) {
+  for (const auto& k : schema())
+    if (k.path.size() > path.size() && k.path.compare(0, path.size(), path) == 0 && k.path[path.size()] == '.')
+      return true;
+  return false;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string last_segment(const std::string& p) {
+  const auto dot = p.rfind('.');
+  return dot == std::string::npos ? p : p.substr(dot + 1);
+}
+
+// "unknown key 'silo.outlet.widht' (did you mean 'silo.outlet.width'?)"
+std::string unknown_key_message(const std::string& path) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& k : schema()) {
+    // Compare whole paths, and the last segment alone (a right name in the wrong section).
+    const std::size_t d = std::min(edit_distance(path, k.path), edit_distance(last_segment(path), last_segment(k.path)) + 1);
+    if (d < best_d) best_d = d, best = k.path;
+  }
+  std::string msg = "unknown key '" + path + "'";
+  if (best_d <= std::max<std::size_t>(2, path.size() / 4)) msg += " (did you mean '" + best + "'?)";
+  return msg;
+}
+
+std::string type_name(const json& v) { return v.type_name(); }
+
+void check_type(const Key& key, const json& v, const std::string& origin) {
+  auto fail = [&](const std::string& want) {
+    throw ScenarioError(origin + ": key '" + key.path + "' must be " + want + ", got " + type_name(v) + " " + v.dump());
+  };
+  switch (key.kind) {
+    case Kind::String:
+      if (!v.is_string()) fail("a string");
+      break;
+    case Kind::OptionalNumber:
+      if (v.is_null()) break;
+      [[fallthrough]];
+    case Kind::Number:
+      if (!v.is_number()) fail("a number");
+      if (!std::isfinite(v.get<double>())) fail("a finite number");
+      break;
+    case Kind::Integer:
+      if (!v.is_number_integer()) {
+        if (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>() && std::fabs(v.get<double>()) < 9e15) break;
+        fail("an integer");
+      }
+      break;
+  }
+}
+
+// Walks the user's JSON: every leaf must be a known key of the right type.
+void check_tree(const json& node, const std::string& prefix, const std::string& origin) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string path = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (const Key* key = find_key(path)) {
+      check_type(*key, it.value(), origin);
+    } else if (is_object_prefix(path)) {
+      if (!it.value().is_object())
+        throw ScenarioError(origin + ": key '" + path + "' must be an object (a section), got " + type_name(it.value()));
+      check_tree(it.value(), path, origin);
+    } else {
+      throw ScenarioError(origin + ": " + unknown_key_message(path));
+    }
+  }
+}
+
+json::json_pointer pointer_of(const std::string& path) {
+  std::string p = "/" + path;
+  std::replace(p.begin(), p.end(), '.', '/');
+  return json::json_pointer(p);
+}
+
+// Parses JSON, rejecting duplicate keys (nlohmann would silently keep the last one).
+json parse_json_text(const std::string& text, const std::string& origin) {
+  std::vector<std::set<std::string>> keys_at_depth;
+  std::string duplicate;
+  auto cb = [&](int depth, json::parse_event_t event, json& parsed) {
+    const auto d = static_cast<std::size_t>(depth);
+    if (event == json::parse_event_t::object_start) {
+      if (keys_at_depth.size() <= d) keys_at_depth.resize(d + 1);
+      keys_at_depth[d].clear();
+    } else if (event == json::parse_event_t::key && d >= 1 && d - 1 < keys_at_depth.size()) {
+      if (!keys_at_depth[d - 1].insert(parsed.get<std::string>()).second && duplicate.empty())
+        duplicate = parsed.get<std::string>();
+    }
+    return true;
+  };
+  json j;
+  try {
+    j = json::parse(text, cb);
+  } catch (const json::parse_error& e) {
+    // Convert the byte offset into line and column.
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') ++line, col = 1;
+      else ++col;
+    }
+    std::string what = e.what();
+    if (auto pos = what.find("syntax error"); pos != std::string::npos) what = what.substr(pos);
+    throw ScenarioError(origin + ":" + std::to_string(line) + ":" + std::to_string(col) + ": malformed JSON: " + what);
+  }
+  if (!duplicate.empty()) throw ScenarioError(origin + ": key '" + duplicate + "' appears twice in the same section");
+  if (!j.is_object()) throw ScenarioError(origin + ": a scenario must be a JSON object, got " + type_name(j));
+  return j;
+}
+
+void apply_override(json& user, const std::string& assignment) {
+  const std::string origin = "--set " + assignment;
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError(origin + ": expected KEY=VALUE, e.g. --set grains.count=2000");
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  const Key* key = find_key(path);
+  if (!key) {
+    if (is_object_prefix(path)) throw ScenarioError(origin + ": '" + path + "' is a section, not a key");
+    throw ScenarioError(origin + ": " + unknown_key_message(path));
+  }
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::parse_error&) {
+    value = text;  // a bare word is a string
+  }
+  check_type(*key, value, origin);
+  user[pointer_of(path)] = value;
+}
+
+double number_at(const json& j, const std::string& path) { return j.at(pointer_of(path)).get<double>(); }
+
+void require(bool ok, const std::string& origin, const std::string& path, const std::string& why) {
+  if (!ok) throw ScenarioError(origin + ": key '" + path + "' " + why);
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+ContactParams contact_from(const json& j, const std::string& section, const ContactParams* fallback) {
+  auto get = [&](const std::string& name, double ContactParams::*field) {
+    const json& v = j.at(pointer_of(section + "." + name));
+    return v.is_null() ? fallback->*field : v.get<double>();
+  };
+  ContactParams p;
+  p.stiffness = get("stiffness", &ContactParams::stiffness);
+  p.restitution = get("restitution", &ContactParams::restitution);
+  p.friction = get("friction", &ContactParams::friction);
+  p.tangential_damping_ratio = get("tangential_damping_ratio", &ContactParams::tangential_damping_ratio);
+  return p;
+}
+
+void validate_contact(const ContactParams& p, const std::string& section, const std::string& origin) {
+  require(p.stiffness > 0, origin, section + ".stiffness", "must be > 0, got " + num(p.stiffness));
+  require(p.restitution > 0 && p.restitution <= 1, origin, section + ".restitution",
+          "must be in (0, 1], got " + num(p.restitution));
+  require(p.friction >= 0, origin, section + ".friction", "must be >= 0, got " + num(p.friction));
+  require(p.tangential_damping_ratio >= 0, origin, section + ".tangential_damping_ratio",
+          "must be >= 0, got " + num(p.tangential_damping_ratio));
+}
+
+}  // namespace
+
+const std::vector<KeyInfo>& scenario_keys() {
+  static const std::vector<KeyInfo> info = [] {
+    std::vector<KeyInfo> v;
+    for (const auto& k : schema()) v.push_back({k.path, k.default_value, k.help});
+    return v;
+  }();
+  return info;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& origin, const std::vector<std::string>& overrides) {
+  json user = parse_json_text(text, origin);
+  check_tree(user, "", origin);
+  for (const auto& o : overrides) apply_override(user, o);
+
+  // Both ways of giving a quantity at once is a contradiction, not a preference.
+  auto given = [&](const std::string& p) { return user.contains(pointer_of(p)) && !user.at(pointer_of(p)).is_null(); };
+  if (given("silo.outlet.center") && given("silo.outlet.gap_to_right_wall"))
+    throw ScenarioError(origin + ": keys 'silo.outlet.center' (e) and 'silo.outlet.gap_to_right_wall' (s) are both given; "
+                        "give exactly one, they are related by e = (W - D)/2 - s");
+  if (given("silo.fill_height") && given("grains.count"))
+    throw ScenarioError(origin + ": keys 'silo.fill_height' and 'grains.count' are both given; give one, the other follows");
+
+  json r;  // resolved: defaults overlaid by the user's values
+  for (const auto& k : schema()) r[pointer_of(k.path)] = k.default_value;
+  for (const auto& k : schema())
+    if (user.contains(pointer_of(k.path))) r[pointer_of(k.path)] = user.at(pointer_of(k.path));
+
+  Scenario s;
+  s.name = r["name"].get<std::string>();
+  if (s.name.empty()) s.name = std::filesystem::path(origin).stem().string();
+  r["name"] = s.name;
+
+  s.silo.width = number_at(r, "silo.width");
+  require(s.silo.width > 0, origin, "silo.width", "must be > 0, got " + num(s.silo.width));
+  auto& out = s.silo.outlet;
+  out.width = number_at(r, "silo.outlet.width");
+  require(out.width > 0, origin, "silo.outlet.width", "must be > 0, got " + num(out.width));
+  require(out.width <= s.silo.width, origin, "silo.outlet.width",
+          "(" + num(out.width) + ") is wider than the silo (silo.width = " + num(s.silo.width) + ")");
+  const double half_room = (s.silo.width - out.width) / 2;  // largest |e| that keeps the outlet on the base
+  if (given("silo.outlet.gap_to_right_wall")) {
+    out.gap_to_right_wall = number_at(r, "silo.outlet.gap_to_right_wall");
+    require(out.gap_to_right_wall >= 0, origin, "silo.outlet.gap_to_right_wall",
+            "must be >= 0 (s = 0: outlet flush with the right wall), got " + num(out.gap_to_right_wall));
+    out.center = half_room - out.gap_to_right_wall;
+    require(out.center >= -half_room, origin, "silo.outlet.gap_to_right_wall",
+            "= " + num(out.gap_to_right_wall) + " puts the outlet beyond the left wall (largest s is W - D = " +
+                num(2 * half_room) + ")");
+  } else {
+    out.center = given("silo.outlet.center") ? number_at(r, "silo.outlet.center") : 0.0;
+    require(std::fabs(out.center) <= half_room, origin, "silo.outlet.center",
+            "= " + num(out.center) + " puts the outlet outside the base: |e| + D/2 must be <= W/2, so |e| <= " +
+                num(half_room));
+    out.gap_to_right_wall = half_room - out.center;
+  }
+  r["silo"]["outlet"]["center"] = out.center;
+  r["silo"]["outlet"]["gap_to_right_wall"] = out.gap_to_right_wall;
+
+  s.grains.diameter = number_at(r, "grains.diameter");
+  require(s.grains.diameter > 0, origin, "grains.diameter", "must be > 0, got " + num(s.grains.diameter));
+  s.grains.polydispersity = number_at(r, "grains.polydispersity");
+  require(s.grains.polydispersity >= 0 && s.grains.polydispersity < 1, origin, "grains.polydispersity",
+          "must be in [0, 1), got " + num(s.grains.polydispersity));
+  s.grains.density = number_at(r, "grains.density");
+  require(s.grains.density > 0, origin, "grains.density", "must be > 0, got " + num(s.grains.density));
+
+  // <d^2> for diameters uniform in d(1 +- p) is d^2 (1 + p^2/3).
+  const double mean_disc_area =
+      std::numbers::pi / 4 * s.grains.diameter * s.grains.diameter * (1 + s.grains.polydispersity * s.grains.polydispersity / 3);
+  if (given("silo.fill_height")) {
+    s.silo.fill_height = number_at(r, "silo.fill_height");
+    require(s.silo.fill_height > 0, origin, "silo.fill_height", "must be > 0, got " + num(s.silo.fill_height));
+    s.grains.count = static_cast<int>(std::lround(kSettledSolidFraction * s.silo.width * s.silo.fill_height / mean_disc_area));
+    require(s.grains.count >= 1, origin, "silo.fill_height", "is too low to hold a single grain");
+  } else {
+    const double count = number_at(r, "grains.count");
+    require(count >= 1 && count <= 1e9, origin, "grains.count", "must be in [1, 1e9], got " + num(count));
+    s.grains.count = static_cast<int>(count);
+    s.silo.fill_height = s.grains.count * mean_disc_area / (kSettledSolidFraction * s.silo.width);
+  }
+  r["grains"]["count"] = s.grains.count;
+  r["silo"]["fill_height"] = s.silo.fill_height;
+
+  s.contact = contact_from(r, "contact", &s.contact);  // never null: Kind::Number
+  validate_contact(s.contact, "contact", origin);
+  s.walls = contact_from(r, "walls", &s.contact);
+  validate_contact(s.walls, "walls", origin);
+  r["walls"] = {{"stiffness", s.walls.stiffness},
+                {"restitution", s.walls.restitution},
+                {"friction", s.walls.friction},
+                {"tangential_damping_ratio", s.walls.tangential_damping_ratio}};
+
+  s.gravity = number_at(r, "gravity");
+  require(s.gravity >= 0, origin, "gravity", "must be >= 0 (it points down, -y), got " + num(s.gravity));
+
+  s.time.dt = number_at(r, "time.dt");
+  require(s.time.dt > 0, origin, "time.dt", "must be > 0, got " + num(s.time.dt));
+  s.time.transient = number_at(r, "time.transient");
+  require(s.time.transient >= 0, origin, "time.transient", "must be >= 0, got " + num(s.time.transient));
+  s.time.duration = number_at(r, "time.duration");
+  require(s.time.duration >= 0, origin, "time.duration", "must be >= 0, got " + num(s.time.duration));
+  const double sample_every = number_at(r, "time.sample_every");
+  require(sample_every >= 1 && sample_every <= 1e9, origin, "time.sample_every", "must be an integer >= 1, got " + num(sample_every));
+  s.time.sample_every = static_cast<int>(sample_every);
+
+  s.filling.max_settle_time = number_at(r, "filling.max_settle_time");
+  require(s.filling.max_settle_time >= 0, origin, "filling.max_settle_time", "must be >= 0");
+  s.filling.settled_kinetic_energy = number_at(r, "filling.settled_kinetic_energy");
+  require(s.filling.settled_kinetic_energy >= 0, origin, "filling.settled_kinetic_energy", "must be >= 0");
+
+  s.reinsertion.below = number_at(r, "reinsertion.below");
+  require(s.reinsertion.below > 0, origin, "reinsertion.below", "must be > 0 (h_e, a depth below the outlet), got " + num(s.reinsertion.below));
+
+  s.sampling.bin_width = number_at(r, "sampling.bin_width");
+  require(s.sampling.bin_width > 0 && s.sampling.bin_width <= s.silo.width, origin, "sampling.bin_width",
+          "must be in (0, silo.width], got " + num(s.sampling.bin_width));
+  s.sampling.profile_height = number_at(r, "sampling.profile_height");
+  require(s.sampling.profile_height > -s.reinsertion.below, origin, "sampling.profile_height",
+          "must lie above the reinsertion depth -reinsertion.below");
+
+  const double members = number_at(r, "ensemble.members");
+  require(members >= 1 && members <= 1e6, origin, "ensemble.members", "must be an integer >= 1, got " + num(members));
+  s.ensemble.members = static_cast<int>(members);
+  const json& seed = r.at(pointer_of("ensemble.seed"));
+  require(!seed.is_number_integer() || seed.is_number_unsigned() || seed.get<long long>() >= 0, origin, "ensemble.seed", "must be >= 0");
+  s.ensemble.seed = seed.is_number_float() ? static_cast<std::uint64_t>(seed.get<double>()) : seed.get<std::uint64_t>();
+
+  // Stability of velocity-Verlet for the stiffest, lightest contact: omega dt < 2, with
+  // omega^2 = k / m_e for two of the smallest grains (m_e = m_min / 2) or one against a wall.
+  const double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
+  const double m_min = s.grains.density * std::numbers::pi * r_min * r_min;
+  const double omega_pair = std::sqrt(s.contact.stiffness / (m_min / 2));
+  const double omega_wall = std::sqrt(s.walls.stiffness / m_min);
+  const double dt_stable = 2 / std::max(omega_pair, omega_wall);
+  require(s.time.dt < dt_stable, origin, "time.dt",
+          "= " + num(s.time.dt) + " is above the stability bound 2 / sqrt(k_n / m_e) = " + num(dt_stable) +
+              " of the stiffest, lightest contact (velocity-Verlet diverges there)");
+
+  s.resolved = r;
+  return s;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open scenario file");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return parse_scenario(buf.str(), path, overrides);
+}
+
+}  // namespace silo

@@ -1,0 +1,96 @@
+#pragma once
+// A scenario: everything a run needs, read from JSON with the paper's values as defaults.
+//
+// The key names below are a contract with scripts and other tools (see README "Scenario keys").
+// Parsing is strict: unknown keys are errors with a "did you mean" hint, wrong types and
+// out-of-range values are errors naming the key path. Everything is nondimensional in d, rho, g.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "contact/linear_spring_dashpot.h"
+
+namespace silo {
+
+// Thrown for any bad input; the message names the file, the key path and the reason.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Scenario {
+  std::string name;  // file stem unless "name" is given
+
+  struct Outlet {
+    double width = 10;              // D
+    double center = 0;              // e, from the base centre (x = 0) to the outlet centre
+    double gap_to_right_wall = 15;  // s = (W - D)/2 - e
+  };
+  struct Silo {
+    double width = 40;  // W; side walls at x = -W/2 and x = +W/2, base at y = 0
+    Outlet outlet;
+    double fill_height = 305;  // H, estimated from the grain count (or given instead of it)
+  } silo;
+
+  struct Grains {
+    int count = 13200;
+    double diameter = 1;         // mean diameter d
+    double polydispersity = 0.1; // diameters uniform in d (1 +- polydispersity)
+    double density = 1;          // rho; 2D discs: m = rho pi r^2
+  } grains;
+
+  ContactParams contact;  // grain-grain
+  ContactParams walls;    // grain-wall (defaults to contact)
+
+  double gravity = 1;
+
+  struct Time {
+    double dt = 1e-4;
+    double transient = 50;   // after the outlet opens, before sampling
+    double duration = 100;   // sampling window (paper: 10000 snapshots x 100 steps x 1e-4)
+    int sample_every = 100;  // steps between snapshots
+  } time;
+
+  struct Filling {
+    double max_settle_time = 60;           // settling with the outlet closed stops here at the latest
+    double settled_kinetic_energy = 1e-3;  // ... or once the mean kinetic energy per grain drops below this
+  } filling;
+
+  struct Reinsertion {
+    double below = 6;  // h_e: grains below y = -h_e re-enter at the top
+  } reinsertion;
+
+  struct Sampling {
+    double bin_width = 1;       // w, Heaviside bins
+    double profile_height = 0;  // y of the outlet profile
+  } sampling;
+
+  struct Ensemble {
+    int members = 50;
+    std::uint64_t seed = 1;
+  } ensemble;
+
+  nlohmann::json resolved;  // the full scenario with every default filled in, as written to results
+};
+
+// Paper's packing: 13200 grains fill a 40-wide silo to H ~ 305, i.e. solid fraction ~0.85.
+inline constexpr double kSettledSolidFraction = 0.85;
+
+// Reads a scenario file, applies "key=value" overrides (the CLI's --set), validates everything.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+// Same from JSON text (tests, and scenarios built in code); `origin` names it in messages.
+Scenario parse_scenario(const std::string& text, const std::string& origin,
+                        const std::vector<std::string>& overrides = {});
+
+// Every key the parser accepts, with its default and a one-line description (for --help and docs).
+struct KeyInfo {
+  std::string path;
+  nlohmann::json default_value;
+  std::string help;
+};
+const std::vector<KeyInfo>& scenario_keys();
+
+}  // namespace silo
