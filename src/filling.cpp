@@ -17,7 +17,7 @@ GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
 
   GrainState st;
   const auto n = static_cast<std::size_t>(s.grains.count);
-  st.resize(n);
+  st.reset(n);
   std::size_t k = 0;
   for (int row = 0; k < n; ++row) {
     const double y = a / 2 + row * row_height;

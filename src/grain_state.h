@@ -16,9 +16,11 @@ struct GrainState {
 
   std::size_t size() const { return x.size(); }
 
-  void resize(std::size_t n) {
-    for (auto* v : {&x, &y, &vx, &vy, &omega, &radius, &mass}) v->resize(n);
-    id.resize(n);
+  // n grains, all fields zero. (assign, not resize: g++ 12 at -O3 warns falsely,
+  // -Wstringop-overflow, on resize of an empty vector.)
+  void reset(std::size_t n) {
+    for (auto* v : {&x, &y, &vx, &vy, &omega, &radius, &mass}) v->assign(n, 0.0);
+    id.assign(n, 0);
   }
 };
 

@@ -1,1 +1,24 @@
-# placeholder, filled below
+# Each doctest TEST_CASE becomes its own ctest entry (doctest_discover_tests), so ctest -j runs
+# them in parallel and a failure names the fact that failed.
+include(${doctest_DIR}/doctest.cmake)
+
+add_executable(silo_tests
+  main.cpp
+  test_contact_law.cpp
+  test_binary_collision.cpp
+  test_sliding_disc.cpp
+  test_free_fall_and_energy.cpp
+  test_cell_list.cpp
+  test_scenario.cpp
+  test_silo_runs.cpp
+)
+target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
+target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
+target_compile_definitions(silo_tests PRIVATE SILO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+doctest_discover_tests(silo_tests)
+
+# The command line: bad input exits non-zero with a message naming the key.
+add_test(NAME cli_rejects_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects_bad_input.sh $<TARGET_FILE:silo> ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME cli_validates_every_shipped_scenario
+         COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do $<TARGET_FILE:silo> validate $f > /dev/null || exit 1; done")

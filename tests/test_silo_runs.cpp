@@ -1,0 +1,138 @@
+// Whole silo runs, small enough for the test suite: a pile at rest stays at rest, grains are
+// conserved through reinsertion, and a run is a deterministic function of its seed.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <doctest/doctest.h>
+
+#include "src/backend.h"
+#include "src/ensemble.h"
+#include "src/filling.h"
+#include "src/results.h"
+
+using namespace silo;
+
+namespace {
+
+// A 20-wide silo with 600 grains (fill height ~28), D = 6.
+Scenario small_silo(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets = {"silo.width=20", "silo.outlet.width=6", "grains.count=600", "ensemble.members=1"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return parse_scenario("{}", "small.json", sets);
+}
+
+double kinetic_energy(const GrainState& s) {
+  double e = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    e += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) +
+         0.25 * s.mass[i] * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i];
+  return e;
+}
+
+// Kinetic + gravitational (g = 1) + spring energy in a closed box of half width `half_width`.
+double mechanical_energy(const GrainState& s, double stiffness, double half_width) {
+  double e = kinetic_energy(s);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    e += s.mass[i] * s.y[i];
+    for (std::size_t j = i + 1; j < s.size(); ++j) {
+      const double d = s.radius[i] + s.radius[j] - std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]);
+      if (d > 0) e += 0.5 * stiffness * d * d;
+    }
+    for (double d : {s.radius[i] - s.y[i], s.radius[i] - (s.x[i] + half_width), s.radius[i] - (half_width - s.x[i])})
+      if (d > 0) e += 0.5 * stiffness * d * d;
+  }
+  return e;
+}
+
+}  // namespace
+
+// The paper's tangential force is a capped dashpot with no spring: at zero slip it vanishes, so
+// the model has no static friction and a pile under shear stress can only come to rest where
+// normal forces alone balance it. A settled pile therefore keeps compacting, very slowly. What
+// must hold: the mechanical energy (kinetic + gravitational + springs) never increases, the grains
+// stay nearly at rest, and the column sinks by a tiny amount (measured: ~0.001 d per time unit).
+TEST_CASE("settled_pile_never_gains_energy_and_only_compacts_slowly") {
+  const Scenario s = small_silo();
+  const SiloGeometry g = SiloGeometry::from(s);
+  Rng rng(5);
+  SceneEvents events(g, s.reinsertion.below, s.time.dt, 1);
+  auto b = make_backend("native", fill_silo(s, g, rng), {s.contact, s.walls, s.gravity, s.time.dt}, g.walls(true), &events);
+  b->advance(150000);  // 15 time units: the pile settles
+  const GrainState& st = b->state();
+  auto centre_of_mass_height = [&] {
+    double my = 0, m = 0;
+    for (std::size_t i = 0; i < st.size(); ++i) my += st.mass[i] * st.y[i], m += st.mass[i];
+    return my / m;
+  };
+  const double y0 = centre_of_mass_height();
+  double energy = mechanical_energy(st, s.contact.stiffness, s.silo.width / 2);
+  double ke_max = 0;
+  for (int k = 0; k < 20; ++k) {  // 5 more time units
+    b->advance(2500);
+    const double e = mechanical_energy(st, s.contact.stiffness, s.silo.width / 2);
+    CHECK(e <= energy + 1e-12 * std::fabs(energy));  // dissipative: never an energy gain
+    energy = e;
+    ke_max = std::max(ke_max, kinetic_energy(st) / static_cast<double>(st.size()));
+  }
+  const double sink = y0 - centre_of_mass_height();
+  MESSAGE("after settling: largest kinetic energy per grain " << ke_max << ", centre of mass sank " << sink);
+  CHECK(ke_max < 1e-4);   // speeds ~1% of sqrt(g d) at most
+  CHECK(sink >= 0);       // compaction only: the pile never rises
+  CHECK(sink < 0.02);     // < 1/50 of a diameter in 5 time units
+  CHECK(events.lost == 0);
+}
+
+TEST_CASE("grains_are_conserved_through_reinsertion_and_never_leave_through_a_wall") {
+  const Scenario s = small_silo();
+  const SiloGeometry g = SiloGeometry::from(s);
+  Rng rng(9);
+  SceneEvents events(g, s.reinsertion.below, s.time.dt, 2);
+  auto b = make_backend("native", fill_silo(s, g, rng), {s.contact, s.walls, s.gravity, s.time.dt}, g.walls(true), &events);
+  b->advance(50000);
+  b->set_walls(g.walls(false));
+  const GrainState& st = b->state();
+  std::vector<double> masses0 = st.mass;
+  std::sort(masses0.begin(), masses0.end());
+  for (int k = 0; k < 300; ++k) {  // 30 time units of discharge
+    b->advance(1000);
+    REQUIRE(st.size() == 600);
+    std::vector<std::uint32_t> ids = st.id;
+    std::sort(ids.begin(), ids.end());
+    for (std::uint32_t i = 0; i < ids.size(); ++i) REQUIRE(ids[i] == i);  // same grains, none duplicated
+    std::vector<double> masses = st.mass;
+    std::sort(masses.begin(), masses.end());
+    REQUIRE(masses == masses0);  // the same grains, bit for bit
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      REQUIRE(st.y[i] > -s.reinsertion.below - 1);
+      if (st.y[i] > 0) REQUIRE(std::fabs(st.x[i]) < s.silo.width / 2);
+    }
+  }
+  MESSAGE("reinserted " << events.reinserted << ", discharged " << events.discharged);
+  CHECK(events.reinserted > 200);  // it really flowed
+  CHECK(events.lost == 0);
+  // In steady flow what leaves through the outlet comes back on top: the two counts agree up
+  // to the grains in transit between y = 0 and y = -h_e.
+  CHECK(std::abs(events.discharged - events.reinserted) < 40);
+}
+
+TEST_CASE("same_seed_gives_identical_results_for_any_thread_count") {
+  const Scenario s = small_silo({"grains.count=300", "ensemble.members=3", "filling.max_settle_time=2",
+                                 "time.transient=1", "time.duration=1"});
+  const EnsembleResult one = run_ensemble(s, "native", 1, false);
+  const EnsembleResult two = run_ensemble(s, "native", 2, false);
+  const EnsembleResult again = run_ensemble(s, "native", 2, false);
+  const std::string csv = profile_csv(ensemble_profile(s, one));
+  CHECK(csv == profile_csv(ensemble_profile(s, two)));
+  CHECK(csv == profile_csv(ensemble_profile(s, again)));
+  auto strip = [](nlohmann::json j) {  // timings and thread counts legitimately differ
+    for (const char* k : {"wall_seconds", "particle_steps_per_second", "threads"}) j.erase(k);
+    for (auto& m : j["per_member"]) m.erase("wall_seconds");
+    return j;
+  };
+  CHECK(strip(make_summary(s, "native", one, 1)) == strip(make_summary(s, "native", two, 2)));
+
+  const Scenario other_seed = small_silo({"grains.count=300", "ensemble.members=3", "filling.max_settle_time=2",
+                                          "time.transient=1", "time.duration=1", "ensemble.seed=2"});
+  CHECK(csv != profile_csv(ensemble_profile(other_seed, run_ensemble(other_seed, "native", 2, false))));
+}
