@@ -45,18 +45,27 @@ long steps_for(double time, double dt) { return static_cast<long>(std::llround(t
 
 }  // namespace
 
+SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed) {
+  SiloSetup silo;
+  silo.geometry = SiloGeometry::from(s);
+  Rng rng(seed);
+  GrainState grains = fill_silo(s, silo.geometry, rng);
+  silo.events = std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, splitmix64(seed));
+  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt};
+  silo.backend = make_backend(backend, std::move(grains), cfg, silo.geometry.walls(true), silo.events.get());
+  return silo;
+}
+
 MemberResult run_member(const Scenario& s, const std::string& backend_name, int member, Progress* progress) {
   const auto t0 = std::chrono::steady_clock::now();
   MemberResult res;
   res.member = member;
   res.seed = member_seed(s.ensemble.seed, member);
 
-  Rng rng(res.seed);
-  const SiloGeometry geom = SiloGeometry::from(s);
-  GrainState grains = fill_silo(s, geom, rng);
-  SceneEvents events(geom, s.reinsertion.below, s.time.dt, splitmix64(res.seed));
-  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt};
-  auto backend = make_backend(backend_name, std::move(grains), cfg, geom.walls(true), &events);
+  SiloSetup silo = make_silo(s, backend_name, res.seed);
+  const SiloGeometry& geom = silo.geometry;
+  SceneEvents& events = *silo.events;
+  Backend* backend = silo.backend.get();
   const auto n = static_cast<long>(backend->state().size());
   auto advance = [&](long steps) {
     backend->advance(steps);

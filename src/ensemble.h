@@ -11,8 +11,12 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "src/backend.h"
 #include "src/outlet_profile.h"
 #include "src/scenario.h"
+#include "src/scene_events.h"
 
 namespace silo {
 
@@ -36,6 +40,14 @@ struct Progress {
   std::atomic<long> particle_steps{0};
   std::atomic<int> members_done{0};
 };
+
+// A silo filled from `seed`, outlet closed, ready to advance: what every run starts from.
+struct SiloSetup {
+  SiloGeometry geometry;
+  std::unique_ptr<SceneEvents> events;  // the backend holds a pointer to it
+  std::unique_ptr<Backend> backend;
+};
+SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed);
 
 MemberResult run_member(const Scenario& s, const std::string& backend, int member, Progress* progress = nullptr);
 

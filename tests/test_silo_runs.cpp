@@ -54,10 +54,9 @@ double mechanical_energy(const GrainState& s, double stiffness, double half_widt
 // stay nearly at rest, and the column sinks by a tiny amount (measured: ~0.001 d per time unit).
 TEST_CASE("settled_pile_never_gains_energy_and_only_compacts_slowly") {
   const Scenario s = small_silo();
-  const SiloGeometry g = SiloGeometry::from(s);
-  Rng rng(5);
-  SceneEvents events(g, s.reinsertion.below, s.time.dt, 1);
-  auto b = make_backend("native", fill_silo(s, g, rng), {s.contact, s.walls, s.gravity, s.time.dt}, g.walls(true), &events);
+  SiloSetup silo = make_silo(s, "native", 5);
+  Backend* b = silo.backend.get();
+  const SceneEvents& events = *silo.events;
   b->advance(150000);  // 15 time units: the pile settles
   const GrainState& st = b->state();
   auto centre_of_mass_height = [&] {
@@ -85,12 +84,11 @@ TEST_CASE("settled_pile_never_gains_energy_and_only_compacts_slowly") {
 
 TEST_CASE("grains_are_conserved_through_reinsertion_and_never_leave_through_a_wall") {
   const Scenario s = small_silo();
-  const SiloGeometry g = SiloGeometry::from(s);
-  Rng rng(9);
-  SceneEvents events(g, s.reinsertion.below, s.time.dt, 2);
-  auto b = make_backend("native", fill_silo(s, g, rng), {s.contact, s.walls, s.gravity, s.time.dt}, g.walls(true), &events);
+  SiloSetup silo = make_silo(s, "native", 9);
+  Backend* b = silo.backend.get();
+  const SceneEvents& events = *silo.events;
   b->advance(50000);
-  b->set_walls(g.walls(false));
+  b->set_walls(silo.geometry.walls(false));
   const GrainState& st = b->state();
   std::vector<double> masses0 = st.mass;
   std::sort(masses0.begin(), masses0.end());
