@@ -157,8 +157,12 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, int t
       const double elapsed = std::chrono::duration<double>(now - t0).count();
       const double done = static_cast<double>(progress.particle_steps.load());
       const double rate = done / elapsed;
-      std::fprintf(stderr, "[silo] members %d/%d done, %.3g particle-steps/s, %.0f s elapsed, at most %.0f s left\n",
-                   progress.members_done.load(), m, rate, elapsed, rate > 0 ? std::max(0.0, (total - done) / rate) : 0.0);
+      const double simulated = done / s.grains.count * dt;  // summed over members
+      std::fprintf(stderr,
+                   "[silo] members %d/%d done, simulated %.1f of at most %.1f time units, %.3g particle-steps/s, "
+                   "%.0f s elapsed, at most %.0f s left\n",
+                   progress.members_done.load(), m, simulated, steps_per_member * dt * m, rate, elapsed,
+                   rate > 0 ? std::max(0.0, (total - done) / rate) : 0.0);
     }
   }
   for (auto& t : pool) t.join();

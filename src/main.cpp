@@ -55,6 +55,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const std
   std::fprintf(stderr, "[silo] done in %.1f s: %.3g particle-steps/s per thread, discharge rate %s +- %s grains/time, %ld lost\n",
                e.wall_seconds, summary["particle_steps_per_second"].get<double>(), rate["value"].dump().c_str(),
                rate["stderr"].dump().c_str(), summary["grains_lost"].get<long>());
+  std::fprintf(stderr, "[silo] error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
   std::printf("profile: %s/profile.csv\nsummary: %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
   if (summary["grains_lost"].get<long>() != 0) {
     std::fprintf(stderr, "[silo] error: grains went through a wall; the results are not trustworthy (reduce time.dt)\n");

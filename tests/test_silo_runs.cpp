@@ -101,10 +101,15 @@ TEST_CASE("grains_are_conserved_through_reinsertion_and_never_leave_through_a_wa
     std::vector<double> masses = st.mass;
     std::sort(masses.begin(), masses.end());
     REQUIRE(masses == masses0);  // the same grains, bit for bit
+    double worst_overlap = 0;  // reinsertion must not drop a grain into another
     for (std::size_t i = 0; i < st.size(); ++i) {
       REQUIRE(st.y[i] > -s.reinsertion.below - 1);
       if (st.y[i] > 0) REQUIRE(std::fabs(st.x[i]) < s.silo.width / 2);
+      for (std::size_t j = i + 1; j < st.size(); ++j)
+        worst_overlap = std::max(worst_overlap, st.radius[i] + st.radius[j] - std::hypot(st.x[j] - st.x[i], st.y[j] - st.y[i]));
     }
+    // Impacts at the exit speed (~5 sqrt(g d)) overlap by v sqrt(m_e / k) ~ 3e-3 d.
+    REQUIRE(worst_overlap < 0.02);
   }
   MESSAGE("reinserted " << events.reinserted << ", discharged " << events.discharged);
   CHECK(events.reinserted > 200);  // it really flowed
