@@ -1,6 +1,7 @@
 #include "src/filling.h"
 
 #include <cmath>
+#include <numbers>
 
 namespace silo {
 
@@ -22,7 +23,7 @@ GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
   for (int row = 0; k < n; ++row) {
     const double y = a / 2 + row * row_height;
     for (double x = left + a / 2 + (row % 2) * a / 2; x <= right - a / 2 && k < n; x += a, ++k) {
-      const double phi = rng.uniform(0, 2 * 3.14159265358979323846), rho = jitter * rng.uniform();
+      const double phi = rng.uniform(0, 2 * std::numbers::pi), rho = jitter * rng.uniform();
       st.x[k] = x + rho * std::cos(phi);
       st.y[k] = y + rho * std::sin(phi);
       st.radius[k] = d * (1 + p * rng.uniform(-1, 1)) / 2;
