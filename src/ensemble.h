@@ -8,10 +8,9 @@
 // seed, so results do not depend on the thread count.
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
-
-#include <memory>
 
 #include "src/backend.h"
 #include "src/outlet_profile.h"

@@ -2,6 +2,7 @@
 // The authoritative state of the grains, structure of arrays, double precision.
 // Every backend advances one of these; sampling and the scene events read and write it.
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 namespace silo {
@@ -23,5 +24,8 @@ struct GrainState {
     id.assign(n, 0);
   }
 };
+
+// Disc mass, 2D: m = rho pi r^2 (the moment of inertia is m r^2 / 2).
+inline double disc_mass(double density, double radius) { return density * std::numbers::pi * radius * radius; }
 
 }  // namespace silo
