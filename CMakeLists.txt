@@ -42,6 +42,11 @@ add_library(silo_core STATIC
   src/scene_events.cpp
   src/outlet_profile.cpp
   src/ensemble.cpp
+  src/member_run.cpp
+  src/stability_monitor.cpp
+  src/time_step.cpp
+  src/checkpoint.cpp
+  src/atomic_file.cpp
   src/results.cpp
   src/backend.cpp
   native_backend/native_backend.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace silo {
 
@@ -108,7 +109,9 @@ void NativeBackend::compute_forces() {
     const Vec2 nrm{dx / dist, dy / dist};
     const Vec2 u = Vec2{vx[i] - vx[j], vy[i] - vy[j]} + perp(r[i] * w[i] + r[j] * w[j], nrm);
     const double m_e = m[i] * m[j] / (m[i] + m[j]);
-    const ContactForce f = law.evaluate(reach - dist, nrm, u, m_e);
+    const double overlap = reach - dist;
+    if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], static_cast<long>(s_.id[j])};
+    const ContactForce f = law.evaluate(overlap, nrm, u, m_e);
     const Vec2 total = f.normal + f.tangential;
     fx[i] += total.x, fy[i] += total.y;
     fx[j] -= total.x, fy[j] -= total.y;
@@ -132,12 +135,44 @@ void NativeBackend::compute_forces() {
       const double dist = std::sqrt(d2);
       const Vec2 nrm = (1 / dist) * d;
       const Vec2 u = Vec2{vx[i], vy[i]} + perp(r[i] * w[i], nrm);
-      const ContactForce f = wall_law_.evaluate(r[i] - dist, nrm, u, m[i]);
+      const double overlap = r[i] - dist;
+      if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], -1};
+      const ContactForce f = wall_law_.evaluate(overlap, nrm, u, m[i]);
       fx[i] += f.normal.x + f.tangential.x;
       fy[i] += f.normal.y + f.tangential.y;
       tq[i] += r[i] * cross(nrm, f.tangential);
     }
   }
+}
+
+OverlapRecord NativeBackend::take_largest_overlap() {
+  const OverlapRecord r = deepest_;
+  deepest_ = {};
+  return r;
+}
+
+void NativeBackend::save(CheckpointWriter& w) const {
+  w.i64(steps_);
+  for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx_, &fy_, &torque_}) w.doubles(*v);
+  w.u32s(s_.id);
+  // The grid's x range was fixed when the walls were last set; a different range would order
+  // the pairs differently and change the sums in the last bits.
+  w.f64(cell_size_), w.f64(x_min_), w.f64(x_max_);
+}
+
+void NativeBackend::load(CheckpointReader& r) {
+  steps_ = r.i64();
+  for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass}) *v = r.doubles();
+  std::vector<double> fx = r.doubles(), fy = r.doubles(), tq = r.doubles();
+  s_.id = r.u32s();
+  refresh_derived();
+  cell_size_ = r.f64(), x_min_ = r.f64(), x_max_ = r.f64();
+  for (const auto* v : {&s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx, &fy, &tq})
+    if (v->size() != s_.size()) throw std::runtime_error("checkpoint: grain arrays of different lengths");
+  if (s_.id.size() != s_.size()) throw std::runtime_error("checkpoint: grain ids do not match the grain count");
+  fx_ = std::move(fx), fy_ = std::move(fy), torque_ = std::move(tq);
+  // The cell list of the last force evaluation: reorder_by_cell() uses it at the next multiple of 100.
+  cells_.build(s_.x.data(), s_.y.data(), s_.size(), cell_size_, x_min_, x_max_);
 }
 
 void NativeBackend::reorder_by_cell() {

@@ -32,6 +32,9 @@ class NativeBackend final : public Backend {
   GrainState& state() override { return s_; }
   void state_changed() override;
   long steps_done() const override { return steps_; }
+  OverlapRecord take_largest_overlap() override;
+  void save(CheckpointWriter& w) const override;
+  void load(CheckpointReader& r) override;
 
   // Forces of the last evaluation (tests).
   const std::vector<double>& force_x() const { return fx_; }
@@ -57,6 +60,7 @@ class NativeBackend final : public Backend {
   double cell_size_ = 1;
   double x_min_ = 0, x_max_ = 0;
   long steps_ = 0;
+  OverlapRecord deepest_;
 };
 
 }  // namespace silo

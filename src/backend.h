@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contact/linear_spring_dashpot.h"
+#include "src/checkpoint.h"
 #include "src/grain_state.h"
 #include "src/scene_events.h"
 #include "src/silo_geometry.h"
@@ -19,6 +20,13 @@ struct BackendConfig {
   ContactParams walls;    // grain-wall
   double gravity = 1;     // along -y
   double dt = 1e-4;
+};
+
+// The deepest overlap a backend saw since it was last asked (run-time stability checks).
+struct OverlapRecord {
+  double overlap = 0;
+  std::uint32_t grain = 0;
+  long partner = -1;  // id of the other grain, or -1 for a wall
 };
 
 class Backend {
@@ -34,6 +42,12 @@ class Backend {
   // Call after writing to state() so the backend refreshes what it derived from it.
   virtual void state_changed() = 0;
   virtual long steps_done() const = 0;
+  // The largest overlap over every force evaluation since the last call; resets it.
+  virtual OverlapRecord take_largest_overlap() = 0;
+  // Everything the next steps depend on (state, forces of the last evaluation, grid, step count),
+  // so that load() after save() continues bit for bit. The walls are the caller's: set them first.
+  virtual void save(CheckpointWriter& w) const = 0;
+  virtual void load(CheckpointReader& r) = 0;
 };
 
 // "native" (the reference soft-sphere DEM). Throws ScenarioError naming the choices otherwise.

@@ -1,61 +1,42 @@
 #pragma once
-// One run of the silo protocol (a "member", the paper's data set) and an ensemble of them.
+// An ensemble of members (src/member_run.h) run in parallel, one per thread; each member is
+// deterministic in its own seed, so results do not depend on the thread count.
 //
-// Protocol per member: fill (seeded), settle with the outlet closed until the mean kinetic
-// energy per grain drops below filling.settled_kinetic_energy (or filling.max_settle_time),
-// open the outlet, run time.transient, then sample every time.sample_every steps for
-// time.duration. Members run in parallel, one per thread; each is deterministic in its own
-// seed, so results do not depend on the thread count.
+// With a results folder, each finished member is written at once (members/member_NNNN.json,
+// atomically), running members checkpoint (checkpoints/member_NNNN.ckpt), and a rerun into the
+// same folder reuses finished members and continues checkpointed ones: only what is missing is
+// computed, and the result is the one an uninterrupted run gives.
 #include <atomic>
-#include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "src/backend.h"
-#include "src/outlet_profile.h"
+#include "src/member_run.h"
 #include "src/scenario.h"
-#include "src/scene_events.h"
 
 namespace silo {
 
-inline constexpr int kTimeBlocks = 10;  // blocks of the sampling window, for one-member errors
-
-struct MemberResult {
-  int member = 0;
-  std::uint64_t seed = 0;
-  long settle_steps = 0, transient_steps = 0, sampling_steps = 0;
-  double settled_kinetic_energy = 0;  // mean per grain when the outlet opened
-  long reinserted = 0;                // during transient and sampling
-  long lost = 0;                      // over the whole run, settling included
-  double wall_seconds = 0;
-  std::vector<ProfileSums> blocks;    // kTimeBlocks consecutive pieces of the sampling window
-
-  long total_steps() const { return settle_steps + transient_steps + sampling_steps; }
-  ProfileSums total() const;
+struct EnsembleOptions {
+  int threads = 1;
+  bool verbose = false;            // progress on stderr
+  std::string dir;                 // "" : nothing is written (tests)
+  double checkpoint_minutes = 10;  // per running member, wall clock (0: off)
+  long checkpoint_steps = 0;       // per running member, steps (0: off)
+  const std::atomic<bool>* stop = nullptr;  // SIGINT/SIGTERM: checkpoint running members, start no more
 };
-
-struct Progress {
-  std::atomic<long> particle_steps{0};
-  std::atomic<int> members_done{0};
-};
-
-// A silo filled from `seed`, outlet closed, ready to advance: what every run starts from.
-struct SiloSetup {
-  SiloGeometry geometry;
-  std::unique_ptr<SceneEvents> events;  // the backend holds a pointer to it
-  std::unique_ptr<Backend> backend;
-};
-SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed);
-
-MemberResult run_member(const Scenario& s, const std::string& backend, int member, Progress* progress = nullptr);
 
 struct EnsembleResult {
-  std::vector<MemberResult> members;  // in member order
+  std::vector<MemberResult> members;  // finished members, in member order
+  int reused = 0;                     // loaded from a previous run's member files
+  int resumed = 0;                    // continued from a checkpoint
+  bool interrupted = false;           // stopped: not every member finished
   double wall_seconds = 0;
 };
 
-// Runs ensemble.members members on `threads` threads; prints progress on stderr if `verbose`.
-EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, int threads, bool verbose);
+EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const EnsembleOptions& options);
+
+// Paths inside a results folder.
+std::string member_file(const std::string& dir, int member);
+std::string checkpoint_file(const std::string& dir, int member);
+std::string failure_file(const std::string& dir, int member);
 
 }  // namespace silo

@@ -1,17 +1,32 @@
 #include "src/filling.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace silo {
 
+namespace {
+int sites_per_row(double width, double a, int row) {
+  // x from a/2 (+ a/2 on odd rows) while x <= width - a/2.
+  return static_cast<int>(std::floor((width - a - (row % 2) * a / 2) / a + 1e-12)) + 1;
+}
+}  // namespace
+
+double lattice_fill_top(double width, int count, double a) {
+  const double row_height = a * std::sqrt(3.0) / 2;
+  int rows = 0;
+  for (long placed = 0; placed < count; ++rows) placed += std::max(1, sites_per_row(width, a, rows));
+  return a / 2 + (rows - 1) * row_height + a / 2;
+}
+
 GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
   const double d = s.grains.diameter, p = s.grains.polydispersity;
   const double d_max = d * (1 + p);
-  // Lattice spacing a little above the largest diameter; each site is jittered by at most half
-  // the spare gap, so two grains are never closer than d_max: no initial overlap.
-  const double a = 1.02 * d_max;
-  const double jitter = (a - d_max) / 2;
+  // Lattice spacing a little above the largest diameter (by default); each site is jittered by at
+  // most half the spare gap, so two grains are never closer than d_max: no initial overlap.
+  const double a = s.filling.lattice_spacing * d_max;
+  const double jitter = std::max(0.0, (a - d_max) / 2);
   const double row_height = a * std::sqrt(3.0) / 2;
   const double left = -g.width / 2, right = g.width / 2;
   if (right - left < a) throw ScenarioError("silo.width (" + std::to_string(g.width) + ") is narrower than one grain");

@@ -1,66 +1,166 @@
 // silo: command-line entry point. Subcommands: run, validate, keys.
-#include <chrono>
-#include <cmath>
+//
+// Exit codes: 0 done; 1 failed (I/O, internal); 2 bad input (scenario, options, output folder);
+// 3 numerically unstable (the diagnostic names the step, the grain and the cause);
+// 130 / 143 interrupted by SIGINT / SIGTERM after checkpointing (continue with --resume DIR).
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 
-#include "contact/linear_spring_dashpot.h"
+#include "src/atomic_file.h"
 #include "src/backend.h"
 #include "src/ensemble.h"
-#include "src/filling.h"
 #include "src/results.h"
 #include "src/scenario.h"
+#include "src/stability_monitor.h"
+#include "src/time_step.h"
 #include "version.h"
 
 namespace {
 
 using namespace silo;
 
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
+
 void print_derived(const Scenario& s) {
   const double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
-  const double m_min = disc_mass(s.grains.density, r_min);
-  const double tc_pair = contact_duration(s.contact, m_min / 2);
-  const double tc_wall = contact_duration(s.walls, m_min);
+  const TimeStepBounds b = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
   std::printf("grains: %d, fill height ~ %.1f (solid fraction %.2f assumed)\n", s.grains.count, s.silo.fill_height,
               kSettledSolidFraction);
   std::printf("outlet: D = %g, e = %g, s = %g (corners at x = %g and %g)\n", s.silo.outlet.width, s.silo.outlet.center,
               s.silo.outlet.gap_to_right_wall, s.silo.outlet.center - s.silo.outlet.width / 2,
               s.silo.outlet.center + s.silo.outlet.width / 2);
-  std::printf("contact duration of the lightest pair: %.4g (%.1f steps); against a wall: %.4g (%.1f steps)\n", tc_pair,
-              tc_pair / s.time.dt, tc_wall, tc_wall / s.time.dt);
+  std::printf("contact duration of the lightest pair: %.4g (%.1f steps); against a wall: %.4g (%.1f steps)\n",
+              b.contact_duration_pair, b.contact_duration_pair / s.time.dt, b.contact_duration_wall,
+              b.contact_duration_wall / s.time.dt);
+  std::printf("time step: dt = %g; stability bound %.4g (%s); accuracy bound %.4g (%g steps per contact)\n", s.time.dt,
+              b.stability, b.stability_limited_by.c_str(), b.accuracy, kMinStepsPerContact);
   const double steps = (s.time.transient + s.time.duration) / s.time.dt;
   std::printf("per member: up to %.3g settling + %.3g flowing steps; %d members: up to %.3g particle-steps\n",
               s.filling.max_settle_time / s.time.dt, steps, s.ensemble.members,
               (s.filling.max_settle_time / s.time.dt + steps) * s.grains.count * s.ensemble.members);
 }
 
-int run(const std::string& file, const std::vector<std::string>& sets, const std::string& backend,
-        std::string out_dir, int threads, bool quiet) {
-  const Scenario s = load_scenario(file, sets);
-  if (out_dir.empty()) out_dir = "results/" + s.name;
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  make_backend(backend, GrainState{}, BackendConfig{}, {}, nullptr);  // reject an unknown backend before any work
-  if (!quiet)
-    std::fprintf(stderr, "[silo] %s: %d grains, D = %g, e = %g, %d member(s) on %d thread(s), backend %s\n", s.name.c_str(),
-                 s.grains.count, s.silo.outlet.width, s.silo.outlet.center, s.ensemble.members, threads, backend.c_str());
-  const EnsembleResult e = run_ensemble(s, backend, threads, !quiet);
-  const auto summary = make_summary(s, backend, e, threads);
-  write_file_atomically(out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
-  write_file_atomically(out_dir + "/summary.json", summary.dump(2) + "\n");
-  const auto& rate = summary["discharge_rate"];
-  std::fprintf(stderr, "[silo] done in %.1f s: %.3g particle-steps/s per thread, discharge rate %s +- %s grains/time, %ld lost\n",
-               e.wall_seconds, summary["particle_steps_per_second"].get<double>(), rate["value"].dump().c_str(),
-               rate["stderr"].dump().c_str(), summary["grains_lost"].get<long>());
-  std::fprintf(stderr, "[silo] error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
-  std::printf("profile: %s/profile.csv\nsummary: %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
-  if (summary["grains_lost"].get<long>() != 0) {
-    std::fprintf(stderr, "[silo] error: grains went through a wall; the results are not trustworthy (reduce time.dt)\n");
-    return 3;
+void print_warnings(const Scenario& s) {
+  for (const auto& w : s.warnings) std::fprintf(stderr, "silo: warning: %s\n", w.c_str());
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open scenario file");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+// What a results folder was made by: enough to rebuild the run (--resume) or to refuse mixing
+// two different runs in one folder.
+struct RunRecord {
+  std::string scenario_file, scenario_text, backend;
+  std::vector<std::string> overrides;
+
+  nlohmann::json to_json() const {
+    return {{"scenario_file", scenario_file}, {"scenario_text", scenario_text}, {"overrides", overrides},
+            {"backend", backend}, {"program", "silo-dem"}, {"git", kGitDescribe}};
   }
+  static RunRecord read(const std::string& dir) {
+    const std::string path = (std::filesystem::path(dir) / "run.json").string();
+    std::ifstream in(path);
+    if (!in) throw ScenarioError("--resume " + dir + ": no run.json there (not a results folder of silo run)");
+    try {
+      const auto j = nlohmann::json::parse(in);
+      return {j.at("scenario_file"), j.at("scenario_text"), j.at("backend"), j.at("overrides")};
+    } catch (const std::exception& e) {
+      throw ScenarioError(path + ": unreadable (" + std::string(e.what()) + ")");
+    }
+  }
+};
+
+struct RunOptions {
+  std::string file, backend = "native", out_dir, resume_dir;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool quiet = false;
+  double checkpoint_minutes = 10;
+  long checkpoint_steps = 0;
+};
+
+int run(RunOptions o) {
+  RunRecord record;
+  if (!o.resume_dir.empty()) {
+    if (!o.file.empty() || !o.sets.empty())
+      throw ScenarioError("--resume " + o.resume_dir + ": the scenario comes from the folder; give no scenario file or --set");
+    record = RunRecord::read(o.resume_dir);
+    o.out_dir = o.resume_dir;
+  } else {
+    if (o.file.empty()) throw ScenarioError("run: give a scenario file, or --resume DIR");
+    record = {o.file, read_text(o.file), o.backend, o.sets};
+  }
+  const Scenario s = parse_scenario(record.scenario_text, record.scenario_file, record.overrides);
+  print_warnings(s);
+  make_backend(record.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails before any work
+  if (o.out_dir.empty()) o.out_dir = "results/" + s.name;
+  if (o.threads <= 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  try {
+    require_writable_folder(o.out_dir);
+  } catch (const std::exception& e) {
+    throw ScenarioError(std::string("--out: ") + e.what());
+  }
+
+  // One folder, one run: a folder holding another run's results is never mixed or overwritten.
+  const std::string run_json = (std::filesystem::path(o.out_dir) / "run.json").string();
+  if (o.resume_dir.empty() && std::filesystem::exists(run_json)) {
+    const RunRecord old = RunRecord::read(o.out_dir);
+    const Scenario previous = parse_scenario(old.scenario_text, old.scenario_file, old.overrides);
+    if (previous.resolved != s.resolved || old.backend != record.backend)
+      throw ScenarioError("--out " + o.out_dir + " holds the results of a different run (" + old.scenario_file +
+                          ", backend " + old.backend + "); choose another folder or remove that one");
+    if (!o.quiet) std::fprintf(stderr, "[silo] %s already holds this run: finished members are kept, the rest continues\n", o.out_dir.c_str());
+  }
+  write_file_atomically(run_json, record.to_json().dump(2) + "\n");
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (!o.quiet)
+    std::fprintf(stderr, "[silo] %s: %d grains, D = %g, e = %g, %d member(s) on %d thread(s), backend %s\n", s.name.c_str(),
+                 s.grains.count, s.silo.outlet.width, s.silo.outlet.center, s.ensemble.members, o.threads,
+                 record.backend.c_str());
+  EnsembleOptions opt;
+  opt.threads = o.threads;
+  opt.verbose = !o.quiet;
+  opt.dir = o.out_dir;
+  opt.checkpoint_minutes = o.checkpoint_minutes;
+  opt.checkpoint_steps = o.checkpoint_steps;
+  opt.stop = &g_stop;
+  const EnsembleResult e = run_ensemble(s, record.backend, opt);
+  if (e.interrupted) {
+    std::fprintf(stderr, "[silo] interrupted: %zu of %d members finished, the running ones are checkpointed in %s; "
+                 "continue with: silo run --resume %s\n", e.members.size(), s.ensemble.members, o.out_dir.c_str(),
+                 o.out_dir.c_str());
+    return g_signal == SIGTERM ? 143 : 130;
+  }
+  const auto summary = make_summary(s, record.backend, e, o.threads);
+  write_file_atomically(o.out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
+  write_file_atomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");
+  const auto& rate = summary["discharge_rate"];
+  std::fprintf(stderr, "[silo] done in %.1f s: %.3g particle-steps/s per thread, discharge rate %s +- %s grains/time%s\n",
+               e.wall_seconds, summary["particle_steps_per_second"].get<double>(), rate["value"].dump().c_str(),
+               rate["stderr"].dump().c_str(), summary["jammed"].get<bool>() ? ", JAMMED (see summary.json)" : "");
+  std::fprintf(stderr, "[silo] error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
+  std::printf("profile: %s/profile.csv\nsummary: %s/summary.json\n", o.out_dir.c_str(), o.out_dir.c_str());
   return 0;
 }
 
@@ -71,19 +171,23 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");
   app.require_subcommand(1);
 
-  std::string file, backend = "native", out_dir;
-  std::vector<std::string> sets;
-  int threads = 0;
-  bool quiet = false;
-
+  RunOptions o;
   auto* run_cmd = app.add_subcommand("run", "run a scenario and write DIR/profile.csv and DIR/summary.json");
-  run_cmd->add_option("scenario", file, "scenario JSON file")->required();
-  run_cmd->add_option("--backend", backend, "native (the reference soft-sphere DEM)");
-  run_cmd->add_option("--set", sets, "override a scenario key, e.g. --set grains.count=2000 (repeatable)");
-  run_cmd->add_option("--out", out_dir, "results folder (default: results/<scenario name>)");
-  run_cmd->add_option("--threads", threads, "ensemble members run in parallel (default: all cores)");
-  run_cmd->add_flag("--quiet", quiet, "no progress on stderr");
+  run_cmd->add_option("scenario", o.file, "scenario JSON file");
+  run_cmd->add_option("--backend", o.backend, "native (the reference soft-sphere DEM)");
+  run_cmd->add_option("--set", o.sets, "override a scenario key, e.g. --set grains.count=2000 (repeatable)");
+  run_cmd->add_option("--out", o.out_dir, "results folder (default: results/<scenario name>); rerunning into it "
+                                          "keeps finished members and continues checkpointed ones");
+  run_cmd->add_option("--resume", o.resume_dir, "continue the interrupted run in this results folder");
+  run_cmd->add_option("--threads", o.threads, "ensemble members run in parallel (default: all cores)");
+  run_cmd->add_option("--checkpoint-minutes", o.checkpoint_minutes, "checkpoint each running member this often (0: off)")
+      ->default_val(10)->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--checkpoint-steps", o.checkpoint_steps, "also checkpoint every N steps (0: off)")
+      ->default_val(0)->check(CLI::NonNegativeNumber);
+  run_cmd->add_flag("--quiet", o.quiet, "no progress on stderr");
 
+  std::string file;
+  std::vector<std::string> sets;
   auto* validate_cmd = app.add_subcommand("validate", "check a scenario (and overrides) without running it");
   validate_cmd->add_option("scenario", file, "scenario JSON file")->required();
   validate_cmd->add_option("--set", sets, "override a scenario key (repeatable)");
@@ -92,9 +196,10 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run_cmd->parsed()) return run(file, sets, backend, out_dir, threads, quiet);
+    if (run_cmd->parsed()) return run(o);
     if (validate_cmd->parsed()) {
       const silo::Scenario s = silo::load_scenario(file, sets);
+      print_warnings(s);
       std::printf("%s: valid\n", file.c_str());
       print_derived(s);
       std::printf("resolved scenario:\n%s\n", s.resolved.dump(2).c_str());
@@ -108,6 +213,9 @@ int main(int argc, char** argv) {
   } catch (const silo::ScenarioError& e) {
     std::fprintf(stderr, "silo: error: %s\n", e.what());
     return 2;
+  } catch (const silo::InstabilityError& e) {
+    std::fprintf(stderr, "silo: error: numerically unstable: %s\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "silo: error: %s\n", e.what());
     return 1;

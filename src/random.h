@@ -3,6 +3,8 @@
 // but std::uniform_real_distribution is not, so the uniform draw is written out here.
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
 
 namespace silo {
 
@@ -24,6 +26,17 @@ class Rng {
   // Uniform in [0, 1), 53 random bits.
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+  // The engine's full state as text (the standard specifies the format), for checkpoints.
+  std::string state() const {
+    std::ostringstream out;
+    out << engine_;
+    return out.str();
+  }
+  void set_state(const std::string& text) {
+    std::istringstream in(text);
+    in >> engine_;
+  }
 
  private:
   std::mt19937_64 engine_;

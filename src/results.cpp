@@ -87,6 +87,7 @@ MeanAndError discharge_rate(const EnsembleResult& e) {
 nlohmann::json make_summary(const Scenario& s, const std::string& backend, const EnsembleResult& e, int threads) {
   using nlohmann::json;
   long steps = 0, reinserted = 0, lost = 0;
+  int jammed = 0;
   double particle_steps = 0, cpu_seconds = 0;
   json members = json::array();
   for (const auto& m : e.members) {
@@ -98,6 +99,7 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
     const ProfileSums t = m.total();
     members.push_back({{"member", m.member},
                        {"seed", m.seed},
+                       {"relax_steps", m.relax_steps},
                        {"settle_steps", m.settle_steps},
                        {"settle_time", static_cast<double>(m.settle_steps) * s.time.dt},
                        {"settled_kinetic_energy_per_grain", m.settled_kinetic_energy},
@@ -108,7 +110,10 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
                        {"discharge_rate", t.duration > 0 ? t.discharged / t.duration : 0.0},
                        {"grains_reinserted", m.reinserted},
                        {"grains_lost", m.lost},
+                       {"jammed", m.jammed},
+                       {"jam_time", m.jammed ? json(m.jam_time) : json(nullptr)},
                        {"wall_seconds", m.wall_seconds}});
+    if (m.jammed) ++jammed;
   }
   const auto rate = discharge_rate(e);
   auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
@@ -133,6 +138,13 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
                           {"stderr", finite_or_null(rate.stderr_)},
                           {"unit", "grains per unit time sqrt(d/g), net through y = 0"}}},
       {"error_estimate", error_method(e).describe()},
+      {"jammed", jammed > 0},
+      {"jammed_members", jammed},
+      {"jam_rule", "a member is jammed when no grain passes the open outlet for time.jam_after; it then ends, "
+                   "and jam_time is when its last grain passed, after the outlet opened"},
+      {"warnings", s.warnings},
+      {"members_reused", e.reused},
+      {"members_resumed_from_checkpoint", e.resumed},
       {"grains_reinserted", reinserted},
       {"grains_lost", lost},
       {"per_member", members},
@@ -148,20 +160,6 @@ std::string profile_csv(const std::vector<ProfileRow>& rows) {
     out << v(r.x) << ',' << v(r.xhat) << ',' << v(r.vy) << ',' << v(r.vy_stderr) << ',' << v(r.phi) << ','
         << v(r.phi_stderr) << ',' << static_cast<long long>(r.samples) << '\n';
   return out.str();
-}
-
-void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::filesystem::path target(path);
-  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write (" + tmp + ")");
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  std::filesystem::rename(tmp, target);
 }
 
 }  // namespace silo

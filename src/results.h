@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/atomic_file.h"
 #include "src/ensemble.h"
 #include "src/scenario.h"
 
@@ -37,7 +38,6 @@ MeanAndError discharge_rate(const EnsembleResult& e);
 
 nlohmann::json make_summary(const Scenario& s, const std::string& backend, const EnsembleResult& e, int threads);
 
-void write_file_atomically(const std::string& path, const std::string& content);
 std::string profile_csv(const std::vector<ProfileRow>& rows);
 
 }  // namespace silo

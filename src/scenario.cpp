@@ -9,6 +9,11 @@
 #include <set>
 #include <sstream>
 
+#include "src/filling.h"
+#include "src/grain_state.h"
+#include "src/stability_monitor.h"
+#include "src/time_step.h"
+
 namespace silo {
 namespace {
 
@@ -50,8 +55,11 @@ const std::vector<Key>& schema() {
       {"time.transient", Kind::Number, 50.0, "time after the outlet opens before sampling starts"},
       {"time.duration", Kind::Number, 100.0, "sampling time (paper: 10000 snapshots every 100 steps)"},
       {"time.sample_every", Kind::Integer, 100, "steps between snapshots"},
+      {"time.jam_after", Kind::Number, 5.0, "no grain through the open outlet for this long: the member is jammed and ends"},
       {"filling.max_settle_time", Kind::Number, 60.0, "longest settling with the outlet closed"},
       {"filling.settled_kinetic_energy", Kind::Number, 1e-3, "settling ends when mean kinetic energy per grain is below this"},
+      {"filling.lattice_spacing", Kind::Number, 1.02, "initial triangular lattice spacing / largest diameter; < 1 overlaps (relaxed first)"},
+      {"filling.relax_speed", Kind::Number, 1.0, "speed cap while an overlapping filling relaxes"},
       {"reinsertion.below", Kind::Number, 6.0, "h_e: grains below y = -h_e re-enter at the top"},
       {"sampling.bin_width", Kind::Number, 1.0, "w, width of the Heaviside bins"},
       {"sampling.profile_height", Kind::Number, 0.0, "y of the outlet profile"},
@@ -358,6 +366,17 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   s.filling.settled_kinetic_energy = number_at(r, "filling.settled_kinetic_energy");
   require(s.filling.settled_kinetic_energy >= 0, origin, "filling.settled_kinetic_energy", "must be >= 0");
 
+  s.time.jam_after = number_at(r, "time.jam_after");
+  require(s.time.jam_after > 0, origin, "time.jam_after", "must be > 0, got " + num(s.time.jam_after));
+  s.filling.lattice_spacing = number_at(r, "filling.lattice_spacing");
+  require(s.filling.lattice_spacing >= 0.7 && s.filling.lattice_spacing <= 3, origin, "filling.lattice_spacing",
+          "must be in [0.7, 3] (below 1 the discs overlap by up to 1 - spacing of a diameter), got " +
+              num(s.filling.lattice_spacing));
+  s.filling.relax_speed = number_at(r, "filling.relax_speed");
+  require(s.filling.relax_speed > 0, origin, "filling.relax_speed", "must be > 0, got " + num(s.filling.relax_speed));
+  require(s.silo.width >= s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity), origin,
+          "silo.width", "(" + num(s.silo.width) + ") is narrower than one grain of the filling");
+
   s.reinsertion.below = number_at(r, "reinsertion.below");
   require(s.reinsertion.below > 0, origin, "reinsertion.below", "must be > 0 (h_e, a depth below the outlet), got " + num(s.reinsertion.below));
 
@@ -375,16 +394,42 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   require(!seed.is_number_integer() || seed.is_number_unsigned() || seed.get<long long>() >= 0, origin, "ensemble.seed", "must be >= 0");
   s.ensemble.seed = seed.is_number_float() ? static_cast<std::uint64_t>(seed.get<double>()) : seed.get<std::uint64_t>();
 
-  // Stability of velocity-Verlet for the stiffest, lightest contact: omega dt < 2, with
-  // omega^2 = k / m_e for two of the smallest grains (m_e = m_min / 2) or one against a wall.
+  // The time step: refused at or above the stability bound, a warning above the accuracy bound
+  // (src/time_step.h derives both).
   const double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
-  const double m_min = s.grains.density * std::numbers::pi * r_min * r_min;
-  const double omega_pair = std::sqrt(s.contact.stiffness / (m_min / 2));
-  const double omega_wall = std::sqrt(s.walls.stiffness / m_min);
-  const double dt_stable = 2 / std::max(omega_pair, omega_wall);
-  require(s.time.dt < dt_stable, origin, "time.dt",
-          "= " + num(s.time.dt) + " is above the stability bound 2 / sqrt(k_n / m_e) = " + num(dt_stable) +
-              " of the stiffest, lightest contact (velocity-Verlet diverges there)");
+  const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
+  require(s.time.dt < tb.stability, origin, "time.dt",
+          "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
+              tb.stability_limited_by + " (velocity-Verlet diverges there, README 'Time step'); use dt <= " +
+              num(std::min(tb.accuracy, 0.9 * tb.stability)) + " (" + num(kMinStepsPerContact) +
+              " steps per contact, and below the bound)");
+  if (s.time.dt > tb.accuracy)
+    s.warnings.push_back("time.dt = " + num(s.time.dt) + " resolves the shortest contact (t_c = " +
+                         num(tb.shortest_contact()) + ") with " + num(tb.shortest_contact() / s.time.dt) +
+                         " steps, fewer than " + num(kMinStepsPerContact) +
+                         ": the restitution that comes out may be off by more than 1.5% (README 'Time step'); "
+                         "dt <= " + num(tb.accuracy) + " avoids this");
+  else if (s.time.dt > 0.9 * tb.stability)
+    s.warnings.push_back("time.dt = " + num(s.time.dt) + " is within 10% of the stability bound " + num(tb.stability) +
+                         " (" + tb.stability_limited_by + "): a denser local packing than assumed may diverge");
+
+  // The fastest a grain can move in this scene: free fall from the top of the initial filling to
+  // the reinsertion depth. It must move a small fraction of the smallest radius per step (no
+  // tunnelling through the base), and its impact overlap sqrt(m / k) v should stay small.
+  const double a = s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity);
+  const double top = lattice_fill_top(s.silo.width, s.grains.count, a);
+  const double v_max = std::sqrt(2 * s.gravity * (top + s.reinsertion.below));
+  require(v_max * s.time.dt < kMaxStepTravel * r_min, origin, "time.dt",
+          "= " + num(s.time.dt) + " lets a grain falling from the top of the filling (y = " + num(top) +
+              ") at v = " + num(v_max) + " move " + num(v_max * s.time.dt / r_min) +
+              " smallest radii per step; at most " + num(kMaxStepTravel) + " is allowed (it could pass through a wall)");
+  const double impact_overlap = v_max * std::sqrt(disc_mass(s.grains.density, r_min) / s.walls.stiffness);
+  if (impact_overlap > kMaxOverlapFraction / 2 * r_min)
+    s.warnings.push_back("a grain falling from the top of the filling at v = " + num(v_max) +
+                         " would overlap a wall by " + num(impact_overlap / r_min) +
+                         " of its radius on impact (walls.stiffness = " + num(s.walls.stiffness) +
+                         " is soft for this height); the run stops if an overlap exceeds " +
+                         num(kMaxOverlapFraction) + " of a radius");
 
   s.resolved = r;
   return s;

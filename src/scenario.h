@@ -52,11 +52,14 @@ struct Scenario {
     double transient = 50;   // after the outlet opens, before sampling
     double duration = 100;   // sampling window (paper: 10000 snapshots x 100 steps x 1e-4)
     int sample_every = 100;  // steps between snapshots
+    double jam_after = 5;    // no grain through the open outlet for this long: jammed, the member ends
   } time;
 
   struct Filling {
     double max_settle_time = 60;           // settling with the outlet closed stops here at the latest
     double settled_kinetic_energy = 1e-3;  // ... or once the mean kinetic energy per grain drops below this
+    double lattice_spacing = 1.02;         // initial lattice spacing / largest diameter (< 1: overlapping)
+    double relax_speed = 1;                // speed cap while an overlapping filling relaxes
   } filling;
 
   struct Reinsertion {
@@ -73,6 +76,7 @@ struct Scenario {
     std::uint64_t seed = 1;
   } ensemble;
 
+  std::vector<std::string> warnings;  // accepted, but worth saying (printed, and kept in summary.json)
   nlohmann::json resolved;  // the full scenario with every default filled in, as written to results
 };
 

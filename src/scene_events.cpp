@@ -16,11 +16,28 @@ void SceneEvents::after_drift(GrainState& s) {
     if ((y_old >= 0) != (y >= 0)) {
       const double x_cross = x_old + (x - x_old) * (y_old / (y_old - y));
       if (geom_.over_outlet(x_cross)) discharged += (y < 0) ? 1 : -1;
-      else ++lost;  // through the base
+      else record_loss(s, i, "the base");
     }
-    if (y > 0 && ((x_old >= left) != (x >= left) || (x_old <= right) != (x <= right))) ++lost;  // through a side wall
+    if (y > 0 && (x_old >= left) != (x >= left)) record_loss(s, i, "the left wall");
+    if (y > 0 && (x_old <= right) != (x <= right)) record_loss(s, i, "the right wall");
     if (y < -reinsert_below_) reinsert(s, i);
   }
+  if (speed_limit_ > 0) {
+    const double v2max = speed_limit_ * speed_limit_;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
+      if (v2 > v2max) {
+        const double f = speed_limit_ / std::sqrt(v2);
+        s.vx[i] *= f, s.vy[i] *= f;
+      }
+      // Spin is limited the same way, at the rim: |omega| r <= v_max.
+      s.omega[i] = std::clamp(s.omega[i], -speed_limit_ / s.radius[i], speed_limit_ / s.radius[i]);
+    }
+  }
+}
+
+void SceneEvents::record_loss(const GrainState& s, std::size_t i, const char* through) {
+  if (lost++ == 0) first_loss = {s.id[i], s.x[i], s.y[i], through};
 }
 
 void SceneEvents::reinsert(GrainState& s, std::size_t i) {
@@ -32,8 +49,25 @@ void SceneEvents::reinsert(GrainState& s, std::size_t i) {
   double top = 0;
   for (std::size_t j = 0; j < s.size(); ++j)
     if (j != i && std::fabs(s.x[j] - x) < r + s.radius[j]) top = std::max(top, s.y[j] + s.radius[j]);
+  const double y_new = top + r + 1e-3 * r;
+  reinsertion_energy += s.mass[i] * gravity_ * (y_new - s.y[i]);
   s.x[i] = x;
-  s.y[i] = top + r + 1e-3 * r;
+  s.y[i] = y_new;
   ++reinserted;
 }
+
+void SceneEvents::save(CheckpointWriter& w) const {
+  w.i64(reinserted), w.i64(lost), w.i64(discharged);
+  w.f64(reinsertion_energy);
+  w.f64(speed_limit_);
+  w.text(rng_.state());
+}
+
+void SceneEvents::load(CheckpointReader& r) {
+  reinserted = r.i64(), lost = r.i64(), discharged = r.i64();
+  reinsertion_energy = r.f64();
+  speed_limit_ = r.f64();
+  rng_.set_state(r.text());
+}
+
 }  // namespace silo

@@ -4,33 +4,53 @@
 //    (paper Sec. II), just above the highest grain of its column, so it overlaps nothing;
 //  - discharge counting: net number of grains crossing y = 0 downwards over the outlet;
 //  - loss detection: a grain whose centre crosses a side wall, or the base outside the outlet,
-//    went through a wall: a numerical failure, counted in grains_lost (must stay 0).
+//    went through a wall: a numerical failure; the first one is recorded for the diagnostic;
+//  - an optional speed limit (relaxing an overlapping filling, like LAMMPS' fix nve/limit).
 // The backend calls after_drift() once per step, after positions are updated and before forces.
 #include <cstdint>
+#include <string>
 
+#include "src/checkpoint.h"
 #include "src/grain_state.h"
 #include "src/random.h"
 #include "src/silo_geometry.h"
 
 namespace silo {
 
+struct GrainLoss {
+  std::uint32_t grain = 0;
+  double x = 0, y = 0;
+  std::string through;  // "the base", "the left wall", "the right wall"
+};
+
 class SceneEvents {
  public:
-  SceneEvents(const SiloGeometry& g, double reinsert_below, double dt, std::uint64_t seed)
-      : geom_(g), reinsert_below_(reinsert_below), dt_(dt), rng_(seed) {}
+  SceneEvents(const SiloGeometry& g, double reinsert_below, double dt, double gravity, std::uint64_t seed)
+      : geom_(g), reinsert_below_(reinsert_below), dt_(dt), gravity_(gravity), rng_(seed) {}
 
   void after_drift(GrainState& s);
 
+  // Speeds (of the half-step velocities) are clipped to this after each drift; 0: no limit.
+  void set_speed_limit(double v) { speed_limit_ = v; }
+
   long reinserted = 0;
   long lost = 0;
-  long discharged = 0;  // net downward crossings of y = 0 over the outlet
+  long discharged = 0;             // net downward crossings of y = 0 over the outlet
+  double reinsertion_energy = 0;   // potential energy m g dy added by reinsertion
+  GrainLoss first_loss;            // valid when lost > 0
+
+  void save(CheckpointWriter& w) const;
+  void load(CheckpointReader& r);
 
  private:
   void reinsert(GrainState& s, std::size_t i);
+  void record_loss(const GrainState& s, std::size_t i, const char* through);
 
   SiloGeometry geom_;
   double reinsert_below_;
   double dt_;
+  double gravity_;
+  double speed_limit_ = 0;
   Rng rng_;
 };
 

@@ -45,6 +45,12 @@ double mechanical_energy(const GrainState& s, double stiffness, double half_widt
   return e;
 }
 
+EnsembleOptions threads(int n) {
+  EnsembleOptions o;
+  o.threads = n;
+  return o;
+}
+
 }  // namespace
 
 // The paper's tangential force is a capped dashpot with no spring: at zero slip it vanishes, so
@@ -122,9 +128,9 @@ TEST_CASE("grains_are_conserved_through_reinsertion_and_never_leave_through_a_wa
 TEST_CASE("same_seed_gives_identical_results_for_any_thread_count") {
   const Scenario s = small_silo({"grains.count=300", "ensemble.members=3", "filling.max_settle_time=2",
                                  "time.transient=1", "time.duration=1"});
-  const EnsembleResult one = run_ensemble(s, "native", 1, false);
-  const EnsembleResult two = run_ensemble(s, "native", 2, false);
-  const EnsembleResult again = run_ensemble(s, "native", 2, false);
+  const EnsembleResult one = run_ensemble(s, "native", threads(1));
+  const EnsembleResult two = run_ensemble(s, "native", threads(2));
+  const EnsembleResult again = run_ensemble(s, "native", threads(2));
   const std::string csv = profile_csv(ensemble_profile(s, one));
   CHECK(csv == profile_csv(ensemble_profile(s, two)));
   CHECK(csv == profile_csv(ensemble_profile(s, again)));
@@ -137,5 +143,5 @@ TEST_CASE("same_seed_gives_identical_results_for_any_thread_count") {
 
   const Scenario other_seed = small_silo({"grains.count=300", "ensemble.members=3", "filling.max_settle_time=2",
                                           "time.transient=1", "time.duration=1", "ensemble.seed=2"});
-  CHECK(csv != profile_csv(ensemble_profile(other_seed, run_ensemble(other_seed, "native", 2, false))));
+  CHECK(csv != profile_csv(ensemble_profile(other_seed, run_ensemble(other_seed, "native", threads(2)))));
 }

@@ -1,0 +1,284 @@
+#include "src/member_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "src/atomic_file.h"
+#include "src/filling.h"
+#include "src/random.h"
+#include "version.h"
+
+namespace silo {
+namespace {
+
+constexpr long kChunk = 1000;              // steps between checks outside sampling
+constexpr double kRelaxedOverlap = 0.02;   // of the smallest radius: relaxation is over
+
+double mean_kinetic_energy(const GrainState& s) {
+  double e = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double inertia = 0.5 * s.mass[i] * s.radius[i] * s.radius[i];
+    e += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.5 * inertia * s.omega[i] * s.omega[i];
+  }
+  return s.size() ? e / static_cast<double>(s.size()) : 0;
+}
+
+long steps_for(double time, double dt) { return static_cast<long>(std::llround(time / dt)); }
+
+double smallest_radius(const Scenario& s) { return s.grains.diameter * (1 - s.grains.polydispersity) / 2; }
+
+nlohmann::json sums_to_json(const ProfileSums& b) {
+  return {{"sum_vy", b.sum_vy}, {"count", b.count}, {"sum_phi", b.sum_phi}, {"snapshots", b.snapshots},
+          {"discharged", b.discharged}, {"duration", b.duration}};
+}
+
+ProfileSums sums_from_json(const nlohmann::json& j) {
+  ProfileSums b;
+  b.sum_vy = j.at("sum_vy").get<std::vector<double>>();
+  b.count = j.at("count").get<std::vector<double>>();
+  b.sum_phi = j.at("sum_phi").get<std::vector<double>>();
+  b.snapshots = j.at("snapshots").get<long>();
+  b.discharged = j.at("discharged").get<double>();
+  b.duration = j.at("duration").get<double>();
+  return b;
+}
+
+}  // namespace
+
+ProfileSums MemberResult::total() const {
+  ProfileSums t;
+  for (const auto& b : blocks) t.add(b);
+  return t;
+}
+
+// Doubles go through nlohmann's shortest round-trip representation: exact on reading back.
+nlohmann::json to_json(const MemberResult& m) {
+  nlohmann::json blocks = nlohmann::json::array();
+  for (const auto& b : m.blocks) blocks.push_back(sums_to_json(b));
+  return {{"member", m.member}, {"seed", m.seed}, {"relax_steps", m.relax_steps}, {"settle_steps", m.settle_steps},
+          {"transient_steps", m.transient_steps}, {"sampling_steps", m.sampling_steps},
+          {"settled_kinetic_energy", m.settled_kinetic_energy}, {"reinserted", m.reinserted}, {"lost", m.lost},
+          {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"wall_seconds", m.wall_seconds}, {"blocks", blocks}};
+}
+
+MemberResult member_result_from_json(const nlohmann::json& j) {
+  MemberResult m;
+  m.member = j.at("member").get<int>();
+  m.seed = j.at("seed").get<std::uint64_t>();
+  m.relax_steps = j.at("relax_steps").get<long>();
+  m.settle_steps = j.at("settle_steps").get<long>();
+  m.transient_steps = j.at("transient_steps").get<long>();
+  m.sampling_steps = j.at("sampling_steps").get<long>();
+  m.settled_kinetic_energy = j.at("settled_kinetic_energy").get<double>();
+  m.reinserted = j.at("reinserted").get<long>();
+  m.lost = j.at("lost").get<long>();
+  m.jammed = j.at("jammed").get<bool>();
+  m.jam_time = j.at("jam_time").get<double>();
+  m.wall_seconds = j.at("wall_seconds").get<double>();
+  for (const auto& b : j.at("blocks")) m.blocks.push_back(sums_from_json(b));
+  return m;
+}
+
+SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed) {
+  SiloSetup silo;
+  silo.geometry = SiloGeometry::from(s);
+  Rng rng(seed);
+  GrainState grains = fill_silo(s, silo.geometry, rng);
+  silo.events =
+      std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed));
+  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt};
+  silo.backend = make_backend(backend, std::move(grains), cfg, silo.geometry.walls(true), silo.events.get());
+  return silo;
+}
+
+MemberRun::MemberRun(const Scenario& s, const std::string& backend, int member)
+    : s_(s),
+      backend_name_(backend),
+      silo_(make_silo(s, backend, member_seed(s.ensemble.seed, member))),
+      profile_(s, silo_.geometry),
+      monitor_(smallest_radius(s), s.gravity) {
+  res_.member = member;
+  res_.seed = member_seed(s.ensemble.seed, member);
+  res_.blocks.resize(kTimeBlocks);
+  for (auto& b : res_.blocks) b.resize(profile_.bins().size());
+  snapshots_total_ = std::max(0L, steps_for(s.time.duration, s.time.dt * s.time.sample_every));
+  // A filling that overlaps is relaxed first; the monitor would (rightly) call it unstable.
+  const OverlapRecord deepest = silo_.backend->take_largest_overlap();
+  if (deepest.overlap > kRelaxedOverlap * smallest_radius(s)) {
+    phase_ = Phase::Relaxing;
+    silo_.events->set_speed_limit(s.filling.relax_speed);
+    monitor_.set_relaxing(true);
+  }
+}
+
+std::string member_fingerprint(const Scenario& s, const std::string& backend, int member) {
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(s.resolved.dump())));
+  return std::string("scenario ") + hash + ", backend " + backend + ", member " + std::to_string(member) +
+         ", silo-dem " + kGitDescribe;
+}
+
+void MemberRun::save_checkpoint(const std::string& path) const {
+  CheckpointWriter w;
+  w.i64(static_cast<int>(phase_));
+  w.text(to_json(res_).dump());
+  w.i64(snapshots_), w.i64(outlet_open_step_), w.i64(last_discharge_step_), w.i64(discharged_seen_);
+  w.i64(steps_since_check_);
+  silo_.events->save(w);
+  silo_.backend->save(w);
+  w.write_file(path, fingerprint());
+}
+
+void MemberRun::load_checkpoint(const std::string& path) {
+  CheckpointReader r(path, fingerprint());
+  phase_ = static_cast<Phase>(r.i64());
+  res_ = member_result_from_json(nlohmann::json::parse(r.text()));
+  snapshots_ = r.i64(), outlet_open_step_ = r.i64(), last_discharge_step_ = r.i64(), discharged_seen_ = r.i64();
+  steps_since_check_ = r.i64();
+  silo_.events->load(r);
+  const bool open = phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Done;
+  silo_.backend->set_walls(silo_.geometry.walls(!open));  // before load(): it re-derives the forces
+  silo_.backend->load(r);
+  r.expect_end();
+  monitor_.set_relaxing(phase_ == Phase::Relaxing);
+}
+
+void MemberRun::open_outlet() {
+  res_.settled_kinetic_energy = mean_kinetic_energy(silo_.backend->state());
+  silo_.backend->set_walls(silo_.geometry.walls(false));
+  silo_.events->reinserted = 0;
+  outlet_open_step_ = last_discharge_step_ = silo_.backend->steps_done();
+  discharged_seen_ = silo_.events->discharged;
+  phase_ = s_.time.transient > 0 ? Phase::Transient : Phase::Sampling;
+}
+
+void MemberRun::finish() {
+  res_.reinserted = silo_.events->reinserted;
+  res_.lost = silo_.events->lost;
+  phase_ = Phase::Done;
+}
+
+// One chunk of the current phase; returns the steps taken. Phase changes happen here.
+long MemberRun::advance_chunk() {
+  Backend& b = *silo_.backend;
+  const double dt = s_.time.dt;
+  switch (phase_) {
+    case Phase::Relaxing: {
+      const long k = 100;
+      b.advance(k);
+      res_.relax_steps += k;
+      if (monitor_.last_deepest_overlap() < kRelaxedOverlap * smallest_radius(s_) && res_.relax_steps > k) {
+        silo_.events->set_speed_limit(0);
+        monitor_.set_relaxing(false);
+        phase_ = Phase::Settling;
+      } else if (res_.relax_steps >= steps_for(s_.filling.max_settle_time, dt)) {
+        throw InstabilityError(b.steps_done(), "the overlapping filling did not relax within filling.max_settle_time = " +
+                                                   std::to_string(s_.filling.max_settle_time) +
+                                                   " (raise it or filling.relax_speed)");
+      }
+      return k;
+    }
+    case Phase::Settling: {
+      const long settle_max = steps_for(s_.filling.max_settle_time, dt);
+      const long k = std::min(kChunk, settle_max - res_.settle_steps);
+      if (k > 0) b.advance(k);
+      res_.settle_steps += std::max(k, 0L);
+      if (res_.settle_steps >= settle_max || mean_kinetic_energy(b.state()) < s_.filling.settled_kinetic_energy)
+        open_outlet();
+      return std::max(k, 0L);
+    }
+    case Phase::Transient: {
+      const long total = steps_for(s_.time.transient, dt);
+      const long k = std::min(kChunk, total - res_.transient_steps);
+      b.advance(k);
+      res_.transient_steps += k;
+      if (res_.transient_steps >= total) phase_ = Phase::Sampling;
+      return k;
+    }
+    case Phase::Sampling: {
+      if (snapshots_ >= snapshots_total_) {
+        finish();
+        return 0;
+      }
+      ProfileSums& block = res_.blocks[static_cast<std::size_t>(snapshots_ * kTimeBlocks / snapshots_total_)];
+      const long discharged_before = silo_.events->discharged;
+      b.advance(s_.time.sample_every);
+      profile_.sample(b.state(), block);
+      block.discharged += static_cast<double>(silo_.events->discharged - discharged_before);
+      block.duration += s_.time.sample_every * dt;
+      res_.sampling_steps += s_.time.sample_every;
+      if (++snapshots_ >= snapshots_total_) finish();
+      return s_.time.sample_every;
+    }
+    case Phase::Done:
+      return 0;
+  }
+  return 0;
+}
+
+bool MemberRun::run(const RunControl& control) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  auto last_checkpoint = t0;
+  long steps_since_checkpoint = 0;
+  const double wall_before = res_.wall_seconds;
+  const auto n = static_cast<long>(silo_.backend->state().size());
+  Backend& b = *silo_.backend;
+  auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
+
+  while (phase_ != Phase::Done) {
+    const long k = advance_chunk();
+    if (control.particle_steps) *control.particle_steps += k * n;
+    steps_since_check_ += k, steps_since_checkpoint += k;
+
+    // Jam: the outlet is open and nothing has come through it for time.jam_after.
+    const bool open = phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Done;
+    if (open && k > 0) {
+      if (silo_.events->discharged > discharged_seen_) {
+        discharged_seen_ = silo_.events->discharged;
+        last_discharge_step_ = b.steps_done();
+      } else if (static_cast<double>(b.steps_done() - last_discharge_step_) * s_.time.dt >= s_.time.jam_after &&
+                 phase_ != Phase::Done) {
+        res_.jammed = true;
+        res_.jam_time = static_cast<double>(last_discharge_step_ - outlet_open_step_) * s_.time.dt;
+        finish();
+      }
+    }
+
+    if (steps_since_check_ >= kChunk || phase_ == Phase::Done || phase_ == Phase::Relaxing) {
+      steps_since_check_ = 0;
+      try {
+        monitor_.check(b, *silo_.events, b.steps_done());
+      } catch (const InstabilityError& e) {
+        if (!control.failure_path.empty()) {
+          write_file_atomically(control.failure_path,
+                                "# last state that passed the stability checks, step " +
+                                    std::to_string(monitor_.last_good_step()) + "; failure: " + e.what() + "\n" +
+                                    grains_csv(monitor_.last_good_state()));
+          throw InstabilityError(e.step, std::string(e.what()) + "; the last good state (step " +
+                                             std::to_string(monitor_.last_good_step()) + ") is in " +
+                                             control.failure_path);
+        }
+        throw;
+      }
+    }
+    if (phase_ == Phase::Done) break;
+
+    const bool stop = control.stop && control.stop->load();
+    const bool due = (control.checkpoint_steps > 0 && steps_since_checkpoint >= control.checkpoint_steps) ||
+                     (control.checkpoint_minutes > 0 &&
+                      std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= 60 * control.checkpoint_minutes);
+    if (!control.checkpoint_path.empty() && (stop || due)) {
+      res_.wall_seconds = wall_before + elapsed();
+      save_checkpoint(control.checkpoint_path);
+      last_checkpoint = clock::now();
+      steps_since_checkpoint = 0;
+    }
+    if (stop) return false;
+  }
+  res_.wall_seconds = wall_before + elapsed();
+  return true;
+}
+
+}  // namespace silo

@@ -1,0 +1,109 @@
+#pragma once
+// One member of an ensemble (the paper's "data set"), as a resumable state machine.
+//
+// Phases: [relaxing] -> settling -> transient -> sampling -> done.
+//  - relaxing, only when the filling overlaps (filling.lattice_spacing < 1): speeds are capped at
+//    filling.relax_speed until the deepest overlap is below 2% of the smallest radius;
+//  - settling with the outlet closed until the mean kinetic energy per grain drops below
+//    filling.settled_kinetic_energy (or filling.max_settle_time);
+//  - the outlet opens: time.transient, then sampling every time.sample_every steps for
+//    time.duration, into kTimeBlocks blocks;
+//  - jam: once the outlet is open, no grain through it for time.jam_after ends the member,
+//    recorded as jammed with the time of the last discharge.
+// Steps are taken in fixed chunks counted from the start of each phase. The stability monitor
+// runs between chunks, and checkpoints are taken there, so a member stopped and resumed at any
+// chunk boundary takes exactly the steps an uninterrupted one takes: same result, bit for bit.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/backend.h"
+#include "src/outlet_profile.h"
+#include "src/scenario.h"
+#include "src/scene_events.h"
+#include "src/stability_monitor.h"
+
+namespace silo {
+
+inline constexpr int kTimeBlocks = 10;  // blocks of the sampling window, for one-member errors
+
+struct MemberResult {
+  int member = 0;
+  std::uint64_t seed = 0;
+  long relax_steps = 0, settle_steps = 0, transient_steps = 0, sampling_steps = 0;
+  double settled_kinetic_energy = 0;  // mean per grain when the outlet opened
+  long reinserted = 0;                // during transient and sampling
+  long lost = 0;                      // over the whole run (a run with a loss stops: 0 or 1)
+  bool jammed = false;
+  double jam_time = 0;                // when jammed: time after the outlet opened of the last discharge
+  double wall_seconds = 0;            // summed over the pieces of a resumed run
+  std::vector<ProfileSums> blocks;    // kTimeBlocks consecutive pieces of the sampling window
+
+  long total_steps() const { return relax_steps + settle_steps + transient_steps + sampling_steps; }
+  ProfileSums total() const;
+};
+
+nlohmann::json to_json(const MemberResult& m);
+MemberResult member_result_from_json(const nlohmann::json& j);
+
+// A silo filled from `seed`, outlet closed, ready to advance: what every run starts from.
+struct SiloSetup {
+  SiloGeometry geometry;
+  std::unique_ptr<SceneEvents> events;  // the backend holds a pointer to it
+  std::unique_ptr<Backend> backend;
+};
+SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed);
+
+// What a checkpoint or a finished member's file must match: scenario, backend, member, program.
+std::string member_fingerprint(const Scenario& s, const std::string& backend, int member);
+
+// How a member is driven: where it writes, when it checkpoints, when it must stop.
+struct RunControl {
+  std::string checkpoint_path;           // "" : no checkpoints
+  std::string failure_path;              // "" : the last good state is not written on failure
+  double checkpoint_minutes = 10;        // wall-clock cadence (0: off)
+  long checkpoint_steps = 0;             // step cadence (0: off)
+  const std::atomic<bool>* stop = nullptr;  // when set: checkpoint and return at the next chunk
+  std::atomic<long>* particle_steps = nullptr;  // progress counter
+};
+
+class MemberRun {
+ public:
+  enum class Phase : int { Relaxing = 0, Settling, Transient, Sampling, Done };
+
+  MemberRun(const Scenario& s, const std::string& backend, int member);
+
+  // Continues from a checkpoint written by save_checkpoint() for the same scenario and member.
+  void load_checkpoint(const std::string& path);
+  void save_checkpoint(const std::string& path) const;
+
+  // Runs to the end (true) or until control.stop is set (false, after a checkpoint).
+  // Throws InstabilityError after writing the last good state to control.failure_path.
+  bool run(const RunControl& control);
+
+  Phase phase() const { return phase_; }
+  const MemberResult& result() const { return res_; }
+  Backend& backend() { return *silo_.backend; }
+
+  std::string fingerprint() const { return member_fingerprint(s_, backend_name_, res_.member); }
+
+ private:
+  long advance_chunk();
+  void open_outlet();
+  void finish();
+
+  const Scenario& s_;
+  std::string backend_name_;
+  SiloSetup silo_;
+  OutletProfile profile_;
+  StabilityMonitor monitor_;
+  MemberResult res_;
+  Phase phase_ = Phase::Settling;
+  long snapshots_ = 0, snapshots_total_ = 0;
+  long outlet_open_step_ = 0, last_discharge_step_ = 0, discharged_seen_ = 0;
+  long steps_since_check_ = 0;
+};
+
+}  // namespace silo

@@ -1,0 +1,67 @@
+#pragma once
+// Run-time checks that the integration is still trustworthy. Called between chunks of steps;
+// a failure throws InstabilityError naming the step, the grain and the cause. The monitor keeps
+// a copy of the state at the last check that passed, so the run can save it for inspection.
+//
+// The checks:
+//  - every position, velocity and spin is finite;
+//  - no overlap deeper than kMaxOverlapFraction of the smallest radius (the backend reports the
+//    deepest since the last check, so a spike between checks is caught);
+//  - no grain crossed a wall (SceneEvents saw its centre pass through one);
+//  - the mechanical energy (kinetic + gravitational) did not grow by more than the energy that
+//    reinsertion put in plus a tolerance: contacts only dissipate. The elastic energy of the
+//    overlaps is left out of the sum; the tolerance (kEnergyGrowthPerGrain m g d per grain)
+//    covers what it can give back many times over (~1e-4 m g d per grain at k_n = 1e6).
+#include <stdexcept>
+#include <string>
+
+#include "src/backend.h"
+#include "src/grain_state.h"
+#include "src/scene_events.h"
+
+namespace silo {
+
+inline constexpr double kMaxOverlapFraction = 0.25;   // of the smallest radius: the run stops
+inline constexpr double kMaxStepTravel = 0.1;         // of the smallest radius per step (scenario check)
+inline constexpr double kEnergyGrowthPerGrain = 0.05; // x m_mean g d, tolerance between checks
+
+class InstabilityError : public std::runtime_error {
+ public:
+  InstabilityError(long at_step, const std::string& what) : std::runtime_error(what), step(at_step) {}
+  long step;
+};
+
+class StabilityMonitor {
+ public:
+  // `smallest_radius` sets the overlap limit; `gravity` the energy check.
+  StabilityMonitor(double smallest_radius, double gravity);
+
+  // Checks the backend's state after `step` steps; on success remembers it as the last good one.
+  void check(Backend& backend, const SceneEvents& events, long step);
+
+  // Overlap and energy checks off (relaxing an overlapping filling); the rest stays on.
+  void set_relaxing(bool relaxing) { relaxing_ = relaxing; }
+
+  // The deepest overlap reported at the last check.
+  double last_deepest_overlap() const { return last_deepest_; }
+  const GrainState& last_good_state() const { return last_good_; }
+  long last_good_step() const { return last_good_step_; }
+
+ private:
+  double mechanical_energy(const GrainState& s) const;
+
+  double max_overlap_;
+  double gravity_;
+  bool relaxing_ = false;
+  bool have_reference_ = false;
+  double energy_ = 0, reinsertion_energy_ = 0;
+  long lost_seen_ = 0;
+  double last_deepest_ = 0;
+  GrainState last_good_;
+  long last_good_step_ = -1;
+};
+
+// The grains as CSV (id, x, y, vx, vy, omega, radius, mass), full precision: for a diagnostic.
+std::string grains_csv(const GrainState& s);
+
+}  // namespace silo
