@@ -419,6 +419,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   const double a = s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity);
   const double top = lattice_fill_top(s.silo.width, s.grains.count, a);
   const double v_max = std::sqrt(2 * s.gravity * (top + s.reinsertion.below));
+  s.largest_speed = v_max;
   require(v_max * s.time.dt < kMaxStepTravel * r_min, origin, "time.dt",
           "= " + num(s.time.dt) + " lets a grain falling from the top of the filling (y = " + num(top) +
               ") at v = " + num(v_max) + " move " + num(v_max * s.time.dt / r_min) +

@@ -76,6 +76,9 @@ struct Scenario {
     std::uint64_t seed = 1;
   } ensemble;
 
+  // Derived at load: free fall from the top of the initial filling to the reinsertion depth,
+  // the fastest a grain moves in this scene (checked against dt and the wall stiffness).
+  double largest_speed = 0;
   std::vector<std::string> warnings;  // accepted, but worth saying (printed, and kept in summary.json)
   nlohmann::json resolved;  // the full scenario with every default filled in, as written to results
 };

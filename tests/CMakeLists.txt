@@ -11,6 +11,7 @@ add_executable(silo_tests
   test_cell_list.cpp
   test_scenario.cpp
   test_silo_runs.cpp
+  test_time_step_bounds.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
