@@ -100,6 +100,7 @@ void NativeBackend::compute_forces() {
   // Grain-grain contacts. n points from i to j; the law returns the force on i.
   cells_.build(x, y, n, cell_size_, x_min_, x_max_);
   const LinearSpringDashpot law = grain_law_;
+  double pair_overlap2 = 0, wall_overlap2 = 0;  // sums of delta^2, for the elastic energy
   cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double reach = r[i] + r[j];
@@ -111,6 +112,7 @@ void NativeBackend::compute_forces() {
     const double m_e = m[i] * m[j] / (m[i] + m[j]);
     const double overlap = reach - dist;
     if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], static_cast<long>(s_.id[j])};
+    pair_overlap2 += overlap * overlap;
     const ContactForce f = law.evaluate(overlap, nrm, u, m_e);
     const Vec2 total = f.normal + f.tangential;
     fx[i] += total.x, fy[i] += total.y;
@@ -137,12 +139,14 @@ void NativeBackend::compute_forces() {
       const Vec2 u = Vec2{vx[i], vy[i]} + perp(r[i] * w[i], nrm);
       const double overlap = r[i] - dist;
       if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], -1};
+      wall_overlap2 += overlap * overlap;
       const ContactForce f = wall_law_.evaluate(overlap, nrm, u, m[i]);
       fx[i] += f.normal.x + f.tangential.x;
       fy[i] += f.normal.y + f.tangential.y;
       tq[i] += r[i] * cross(nrm, f.tangential);
     }
   }
+  elastic_energy_ = 0.5 * (grain_law_.stiffness() * pair_overlap2 + wall_law_.stiffness() * wall_overlap2);
 }
 
 OverlapRecord NativeBackend::take_largest_overlap() {
@@ -158,6 +162,7 @@ void NativeBackend::save(CheckpointWriter& w) const {
   // The grid's x range was fixed when the walls were last set; a different range would order
   // the pairs differently and change the sums in the last bits.
   w.f64(cell_size_), w.f64(x_min_), w.f64(x_max_);
+  w.f64(elastic_energy_);
 }
 
 void NativeBackend::load(CheckpointReader& r) {
@@ -167,6 +172,8 @@ void NativeBackend::load(CheckpointReader& r) {
   s_.id = r.u32s();
   refresh_derived();
   cell_size_ = r.f64(), x_min_ = r.f64(), x_max_ = r.f64();
+  elastic_energy_ = r.f64();
+  deepest_ = {};  // what set_walls() saw on the state before loading is not this run's
   for (const auto* v : {&s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx, &fy, &tq})
     if (v->size() != s_.size()) throw std::runtime_error("checkpoint: grain arrays of different lengths");
   if (s_.id.size() != s_.size()) throw std::runtime_error("checkpoint: grain ids do not match the grain count");

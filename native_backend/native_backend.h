@@ -33,6 +33,7 @@ class NativeBackend final : public Backend {
   void state_changed() override;
   long steps_done() const override { return steps_; }
   OverlapRecord take_largest_overlap() override;
+  double elastic_energy() const override { return elastic_energy_; }
   void save(CheckpointWriter& w) const override;
   void load(CheckpointReader& r) override;
 
@@ -61,6 +62,7 @@ class NativeBackend final : public Backend {
   double x_min_ = 0, x_max_ = 0;
   long steps_ = 0;
   OverlapRecord deepest_;
+  double elastic_energy_ = 0;
 };
 
 }  // namespace silo

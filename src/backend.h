@@ -44,6 +44,8 @@ class Backend {
   virtual long steps_done() const = 0;
   // The largest overlap over every force evaluation since the last call; resets it.
   virtual OverlapRecord take_largest_overlap() = 0;
+  // Energy stored in the normal springs at the last force evaluation, sum of k delta^2 / 2.
+  virtual double elastic_energy() const = 0;
   // Everything the next steps depend on (state, forces of the last evaluation, grid, step count),
   // so that load() after save() continues bit for bit. The walls are the caller's: set them first.
   virtual void save(CheckpointWriter& w) const = 0;

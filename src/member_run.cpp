@@ -13,7 +13,7 @@ namespace silo {
 namespace {
 
 constexpr long kChunk = 1000;              // steps between checks outside sampling
-constexpr double kRelaxedOverlap = 0.02;   // of the smallest radius: relaxation is over
+constexpr double kRelaxedOverlap = 0.02;   // of the smallest radius: an overlapping filling needs relaxing
 
 double mean_kinetic_energy(const GrainState& s) {
   double e = 0;
@@ -144,6 +144,26 @@ void MemberRun::load_checkpoint(const std::string& path) {
   monitor_.set_relaxing(phase_ == Phase::Relaxing);
 }
 
+void MemberRun::end_relaxation_if_relaxed() {
+  // Relaxed when the deepest overlap of the last chunk is no deeper than an impact at the speed
+  // cap makes (heaviest grain on the softer law, delta = v sqrt(m / k)): what the springs still
+  // hold is then no more than the capped motion carries, and releasing it launches nothing.
+  const double r_max = s_.grains.diameter * (1 + s_.grains.polydispersity) / 2;
+  const double m_max = disc_mass(s_.grains.density, r_max);
+  const double relaxed = s_.filling.relax_speed * std::sqrt(m_max / std::min(s_.contact.stiffness, s_.walls.stiffness));
+  if (monitor_.last_deepest_overlap() < relaxed) {
+    silo_.events->set_speed_limit(0);
+    monitor_.set_relaxing(false);
+    phase_ = Phase::Settling;
+  } else if (res_.relax_steps >= steps_for(s_.filling.max_settle_time, s_.time.dt)) {
+    throw InstabilityError(silo_.backend->steps_done(),
+                           "the overlapping filling did not relax within filling.max_settle_time = " +
+                               std::to_string(s_.filling.max_settle_time) + " (deepest overlap still " +
+                               std::to_string(monitor_.last_deepest_overlap()) + "; raise filling.max_settle_time or "
+                               "filling.relax_speed)");
+  }
+}
+
 void MemberRun::open_outlet() {
   res_.settled_kinetic_energy = mean_kinetic_energy(silo_.backend->state());
   silo_.backend->set_walls(silo_.geometry.walls(false));
@@ -165,18 +185,9 @@ long MemberRun::advance_chunk() {
   const double dt = s_.time.dt;
   switch (phase_) {
     case Phase::Relaxing: {
-      const long k = 100;
+      const long k = 100;  // run() checks after each chunk whether the filling has relaxed
       b.advance(k);
       res_.relax_steps += k;
-      if (monitor_.last_deepest_overlap() < kRelaxedOverlap * smallest_radius(s_) && res_.relax_steps > k) {
-        silo_.events->set_speed_limit(0);
-        monitor_.set_relaxing(false);
-        phase_ = Phase::Settling;
-      } else if (res_.relax_steps >= steps_for(s_.filling.max_settle_time, dt)) {
-        throw InstabilityError(b.steps_done(), "the overlapping filling did not relax within filling.max_settle_time = " +
-                                                   std::to_string(s_.filling.max_settle_time) +
-                                                   " (raise it or filling.relax_speed)");
-      }
       return k;
     }
     case Phase::Settling: {
@@ -226,6 +237,7 @@ bool MemberRun::run(const RunControl& control) {
   const auto n = static_cast<long>(silo_.backend->state().size());
   Backend& b = *silo_.backend;
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
+  if (monitor_.last_good_step() < 0) monitor_.check(b, *silo_.events, b.steps_done());  // the start is the first good state
 
   while (phase_ != Phase::Done) {
     const long k = advance_chunk();
@@ -263,6 +275,7 @@ bool MemberRun::run(const RunControl& control) {
         throw;
       }
     }
+    if (phase_ == Phase::Relaxing) end_relaxation_if_relaxed();  // uses this chunk's deepest overlap
     if (phase_ == Phase::Done) break;
 
     const bool stop = control.stop && control.stop->load();

@@ -3,7 +3,8 @@
 //
 // Phases: [relaxing] -> settling -> transient -> sampling -> done.
 //  - relaxing, only when the filling overlaps (filling.lattice_spacing < 1): speeds are capped at
-//    filling.relax_speed until the deepest overlap is below 2% of the smallest radius;
+//    filling.relax_speed until the deepest overlap is no deeper than an impact at that speed
+//    makes (delta < v sqrt(m_max / k));
 //  - settling with the outlet closed until the mean kinetic energy per grain drops below
 //    filling.settled_kinetic_energy (or filling.max_settle_time);
 //  - the outlet opens: time.transient, then sampling every time.sample_every steps for
@@ -92,6 +93,7 @@ class MemberRun {
  private:
   long advance_chunk();
   void open_outlet();
+  void end_relaxation_if_relaxed();
   void finish();
 
   const Scenario& s_;

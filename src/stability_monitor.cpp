@@ -36,6 +36,13 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents& events, long s
                                        " has a non-finite position, velocity or spin: the integration diverged "
                                        "(reduce time.dt; silo validate prints the bounds)");
 
+  if (events.lost > lost_seen_) {
+    const GrainLoss& l = events.first_loss;
+    throw InstabilityError(step, at(step) + "grain " + std::to_string(l.grain) + " passed through " + l.through +
+                                     " (now at x = " + fmt(l.x) + ", y = " + fmt(l.y) +
+                                     "): it moved too far in one step against the wall's stiffness (lower time.dt)");
+  }
+
   const OverlapRecord deepest = backend.take_largest_overlap();
   last_deepest_ = deepest.overlap;
   if (!relaxing_ && deepest.overlap > max_overlap_)
@@ -45,15 +52,8 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents& events, long s
                                      " of the smallest radius: the contacts are too soft for this scene, or dt too "
                                      "large (raise contact.stiffness or lower time.dt)");
 
-  if (events.lost > lost_seen_) {
-    const GrainLoss& l = events.first_loss;
-    throw InstabilityError(step, at(step) + "grain " + std::to_string(l.grain) + " passed through " + l.through +
-                                     " (now at x = " + fmt(l.x) + ", y = " + fmt(l.y) +
-                                     "): it moved too far in one step against the wall's stiffness (lower time.dt)");
-  }
-
-  const double e = mechanical_energy(s);
-  if (have_reference_ && !relaxing_) {
+  const double e = mechanical_energy(s) + backend.elastic_energy();
+  if (have_reference_ && !relaxing_ && !was_relaxing_) {
     const double input = events.reinsertion_energy - reinsertion_energy_;
     double mean_mass = 0;
     for (double m : s.mass) mean_mass += m;
@@ -72,6 +72,7 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents& events, long s
                                        fmt(std::sqrt(v2)) + ": the integration is unstable (lower time.dt)");
     }
   }
+  was_relaxing_ = relaxing_;
   energy_ = e;
   reinsertion_energy_ = events.reinsertion_energy;
   have_reference_ = true;

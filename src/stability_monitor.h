@@ -8,10 +8,10 @@
 //  - no overlap deeper than kMaxOverlapFraction of the smallest radius (the backend reports the
 //    deepest since the last check, so a spike between checks is caught);
 //  - no grain crossed a wall (SceneEvents saw its centre pass through one);
-//  - the mechanical energy (kinetic + gravitational) did not grow by more than the energy that
-//    reinsertion put in plus a tolerance: contacts only dissipate. The elastic energy of the
-//    overlaps is left out of the sum; the tolerance (kEnergyGrowthPerGrain m g d per grain)
-//    covers what it can give back many times over (~1e-4 m g d per grain at k_n = 1e6).
+//  - the mechanical energy (kinetic + gravitational + elastic) did not grow by more than the
+//    energy that reinsertion put in plus a tolerance (kEnergyGrowthPerGrain m g d per grain):
+//    contacts only dissipate. The elastic part is the backend's at its last force evaluation,
+//    half a step away from the velocities, so the sum is exact only to O(dt): the tolerance.
 #include <stdexcept>
 #include <string>
 
@@ -52,7 +52,7 @@ class StabilityMonitor {
 
   double max_overlap_;
   double gravity_;
-  bool relaxing_ = false;
+  bool relaxing_ = false, was_relaxing_ = false;
   bool have_reference_ = false;
   double energy_ = 0, reinsertion_energy_ = 0;
   long lost_seen_ = 0;

@@ -12,6 +12,8 @@ add_executable(silo_tests
   test_scenario.cpp
   test_silo_runs.cpp
   test_time_step_bounds.cpp
+  test_stability_monitor.cpp
+  test_checkpoint_resume.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
