@@ -23,5 +23,18 @@ expect_error "cannot open" validate "$tmp/missing.json"
 echo '{}' > "$tmp/ok.json"
 expect_error "'time.dt'" validate "$tmp/ok.json" --set time.dt=0.1
 expect_error "unknown backend" run "$tmp/ok.json" --backend nonsense --out "$tmp/out"
+expect_error "unknown key 'grains.cont'" validate "$tmp/ok.json" --set grains.cont=5
+expect_error "both given" validate "$tmp/ok.json" --set silo.outlet.center=1 --set silo.outlet.gap_to_right_wall=2
+expect_error "must be in (0, 1]" validate "$tmp/ok.json" --set contact.restitution=1.5
+expect_error "must be >= 0" validate "$tmp/ok.json" --set contact.friction=-1
+expect_error "wider than the silo" validate "$tmp/ok.json" --set silo.outlet.width=50
+expect_error "outside the base" validate "$tmp/ok.json" --set silo.outlet.center=20
+expect_error "must be a number" validate "$tmp/ok.json" --set grains.diameter='"big"'
+# An output folder that cannot be made is refused before any work, exit 2.
+touch "$tmp/a_file"
+out=$("$silo" run "$tmp/ok.json" --out "$tmp/a_file/results" 2>&1); rc=$?
+[[ $rc -eq 2 ]] || fail "unwritable --out exited $rc: $out"
+grep -qF -- "--out: output folder" <<<"$out" || fail "unwritable --out said: $out"
+expect_error "no run.json there" run --resume "$tmp"
 "$silo" validate "$tmp/ok.json" > /dev/null || fail "a valid scenario was refused"
 echo "ok"
