@@ -14,6 +14,7 @@ add_executable(silo_tests
   test_time_step_bounds.cpp
   test_stability_monitor.cpp
   test_checkpoint_resume.cpp
+  test_hard_cases.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})

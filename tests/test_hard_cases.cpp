@@ -1,0 +1,345 @@
+// Hard cases: every scenario in scenarios/hard/ runs stable and gives what physics says, and the
+// geometric corner cases (a grain on an outlet corner, grains at the foot of a side wall) behave.
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numeric>
+
+#include <doctest/doctest.h>
+
+#include "src/filling.h"
+#include "src/member_run.h"
+#include "src/results.h"
+#include "src/scenario.h"
+#include "src/time_step.h"
+#include "tests/helpers.h"
+
+using namespace silo;
+using namespace silo::test;
+
+namespace {
+
+Scenario hard(const std::string& name, const std::vector<std::string>& sets = {}) {
+  return load_scenario(std::string(SILO_SOURCE_DIR) + "/scenarios/hard/" + name + ".json", sets);
+}
+
+// Runs member 0 to the end (the stability monitor is on: an instability throws).
+MemberResult run(const Scenario& s, GrainState* final_state = nullptr) {
+  MemberRun r(s, "native", 0);
+  REQUIRE(r.run(RunControl{}));
+  if (final_state) *final_state = r.backend().state();
+  return r.result();
+}
+
+double rate(const MemberResult& m) {
+  const ProfileSums t = m.total();
+  return t.discharged / t.duration;
+}
+
+double mechanical_energy(Backend& b, double g) {
+  const GrainState& s = b.state();
+  double e = b.elastic_energy();
+  for (std::size_t i = 0; i < s.size(); ++i)
+    e += s.mass[i] * (0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.25 * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i] + g * s.y[i]);
+  return e;
+}
+
+double total_mass(const GrainState& s) { return std::accumulate(s.mass.begin(), s.mass.end(), 0.0); }
+
+double centre_of_mass_y(const GrainState& s) {
+  double my = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) my += s.mass[i] * s.y[i];
+  return my / total_mass(s);
+}
+
+// Bond-orientational order |<psi_6>| over grains with neighbours within 1.2 mean diameters:
+// 1 for a perfect triangular packing, ~0.2-0.4 for a disordered one.
+double hexatic_order(const GrainState& s, double d) {
+  double sum = 0;
+  int counted = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    std::complex<double> psi = 0;
+    int k = 0;
+    for (std::size_t j = 0; j < s.size(); ++j) {
+      const double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+      if (j == i || dx * dx + dy * dy > 1.44 * d * d) continue;
+      psi += std::polar(1.0, 6 * std::atan2(dy, dx));
+      ++k;
+    }
+    if (k >= 4) sum += std::abs(psi) / k, ++counted;
+  }
+  return counted ? sum / counted : 0;
+}
+
+}  // namespace
+
+// Largest |E(t) - E(0)| over 3 time units in the closed silo, E = kinetic + gravitational + elastic.
+double energy_error_closed_silo(const Scenario& s, double dt) {
+  Scenario fine = s;
+  fine.time.dt = dt;
+  SiloSetup silo = make_silo(fine, "native", 3);
+  Backend& b = *silo.backend;
+  const double e0 = mechanical_energy(b, s.gravity);
+  double worst = 0;
+  const long steps = std::lround(3 / dt);
+  for (int k = 0; k < 30; ++k) {
+    b.advance(steps / 30);
+    worst = std::max(worst, std::fabs(mechanical_energy(b, s.gravity) - e0));
+  }
+  for (double w : b.state().omega) REQUIRE(w == 0.0);  // gamma_t = gamma_n = 0: no tangential force
+  return worst;
+}
+
+TEST_CASE("restitution_1_conserves_energy_to_the_integrator_error_and_never_spins_a_grain") {
+  const Scenario s = hard("restitution_1");
+  const double scale = s.grains.count * disc_mass(1, 0.5) * s.gravity * s.grains.diameter;  // N m g d
+  const double coarse = energy_error_closed_silo(s, s.time.dt), fine = energy_error_closed_silo(s, s.time.dt / 2);
+  MESSAGE("largest energy error: " << coarse / scale << " N m g d at dt, " << fine / scale << " at dt/2");
+  // Grains fall from the lattice and collide at up to ~5 sqrt(g d); each contact that begins
+  // inside a step costs O(dt) of its energy (README 'Time step'), so the error falls with dt.
+  CHECK(coarse < 3e-3 * scale);
+  CHECK(fine < 0.5 * coarse);
+  CHECK(run(s).lost == 0);
+}
+
+TEST_CASE("restitution_0_05_runs_stable_at_its_own_bound_and_restitutes_5_percent") {
+  const Scenario s = hard("restitution_005");
+  CHECK(rate(run(s)) > 0);
+  // A head-on pair at this dt: the restitution that comes out (first order in dt: absolute
+  // error ~0.03 at 15 steps per contact, README 'Time step').
+  const double v = 0.5;
+  auto b = native({{-0.51, 0, v, 0, 0, 0.5}, {0.51, 0, -v, 0, 0, 0.5}}, s.contact, 0, s.time.dt);
+  b->advance(2000);
+  const GrainState& st = b->state();
+  const double e = (st.vx[index_of(st, 1)] - st.vx[index_of(st, 0)]) / (2 * v);
+  MESSAGE("restitution out " << e);
+  CHECK(e == doctest::Approx(0.05).epsilon(0.4));
+}
+
+TEST_CASE("friction_0_never_spins_a_grain_and_flows_faster_than_friction_10") {
+  GrainState st;
+  const MemberResult frictionless = run(hard("friction_0"), &st);
+  for (double w : st.omega) REQUIRE(w == 0.0);
+  const MemberResult sticky = run(hard("friction_10"));
+  MESSAGE("discharge rate: friction 0: " << rate(frictionless) << ", friction 10: " << rate(sticky));
+  CHECK(rate(frictionless) > 1.2 * rate(sticky));
+}
+
+TEST_CASE("stiffness_1e4_and_1e8_run_stable_at_the_accuracy_bound") {
+  for (const char* name : {"stiffness_1e4", "stiffness_1e8"}) {
+    CAPTURE(name);
+    const Scenario s = hard(name);
+    const double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
+    const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
+    CHECK(s.time.dt == doctest::Approx(tb.accuracy).epsilon(0.01));
+    const MemberResult m = run(s);
+    CHECK(m.lost == 0);
+    CHECK(rate(m) > 0);
+  }
+}
+
+TEST_CASE("monodisperse_discs_crystallise_and_a_wide_size_distribution_runs_stable") {
+  const Scenario mono = hard("monodisperse");
+  const Scenario poly = hard("monodisperse", {"grains.polydispersity=0.1"});
+  SiloSetup a = make_silo(mono, "native", 1), b = make_silo(poly, "native", 1);
+  a.backend->advance(40000), b.backend->advance(40000);
+  const double order_mono = hexatic_order(a.backend->state(), 1), order_poly = hexatic_order(b.backend->state(), 1);
+  MESSAGE("hexatic order after settling: monodisperse " << order_mono << ", polydispersity 0.1 " << order_poly);
+  CHECK(order_mono > 0.8);
+  CHECK(order_mono > order_poly + 0.1);
+  CHECK(run(mono).lost == 0);
+  CHECK(rate(run(hard("polydispersity_05"))) > 0);
+}
+
+TEST_CASE("outlets_at_the_wall_flow_and_lose_nothing") {
+  for (const char* name : {"flush_right_wall", "widest_e13"}) {
+    CAPTURE(name);
+    const Scenario s = hard(name);
+    CHECK(s.silo.outlet.gap_to_right_wall == 0);
+    MemberRun r(s, "native", 0);
+    REQUIRE(r.run(RunControl{}));
+    CHECK(r.result().lost == 0);
+    // Grains leave along the wall: the bin at the outlet's right corner (the foot of the wall) flows.
+    EnsembleResult e;
+    e.members.push_back(r.result());
+    const auto rows = ensemble_profile(s, e);
+    const auto corner = std::find_if(rows.begin(), rows.end(), [](const ProfileRow& p) { return std::fabs(p.xhat - 1) < 1e-9; });
+    REQUIRE(corner != rows.end());
+    CHECK(corner->vy < -0.2);
+  }
+}
+
+TEST_CASE("an_overlapping_filling_relaxes_without_an_explosion") {
+  const Scenario s = hard("overlapping_filling");
+  // Without the speed cap the same filling explodes: springs compressed by up to 0.2 d release
+  // k delta^2 / 2 ~ 2e4 per contact.
+  {
+    SiloSetup silo = make_silo(s, "native", member_seed(s.ensemble.seed, 0));
+    silo.backend->advance(500);
+    double vmax = 0;
+    for (std::size_t i = 0; i < silo.backend->state().size(); ++i)
+      vmax = std::max(vmax, std::hypot(silo.backend->state().vx[i], silo.backend->state().vy[i]));
+    MESSAGE("without relaxation: fastest grain " << vmax);
+    CHECK(vmax > 20);
+  }
+  // With it: the member relaxes, settles and flows, and the monitor never fires.
+  MemberRun r(s, "native", 0);
+  REQUIRE(r.phase() == MemberRun::Phase::Relaxing);
+  REQUIRE(r.run(RunControl{}));
+  MESSAGE("relaxed in " << static_cast<double>(r.result().relax_steps) * s.time.dt << " time units");
+  CHECK(r.result().relax_steps > 0);
+  CHECK(r.result().settled_kinetic_energy < s.filling.settled_kinetic_energy);
+  CHECK(r.result().lost == 0);
+  CHECK(rate(r.result()) > 0);
+}
+
+TEST_CASE("a_deep_static_pile_never_gains_energy_and_its_creep_dies_out") {
+  // The paper's tangential force is a capped dashpot (no static friction), so a loaded pile
+  // creeps; what must hold is that it only loses energy and that the creep slows to a stop.
+  const Scenario s = hard("deep_static_pile");
+  SiloSetup silo = make_silo(s, "native", 2);
+  Backend& b = *silo.backend;
+  b.advance(100000);  // 10 time units: settled
+  const double y0 = centre_of_mass_y(b.state());
+  double energy = mechanical_energy(b, s.gravity);
+  const double tolerance = 1e-6 * total_mass(b.state()) * s.gravity * s.grains.diameter;
+  std::vector<double> sink;
+  for (int k = 0; k < 4; ++k) {  // 4 x 2.5 time units
+    for (int j = 0; j < 25; ++j) {
+      b.advance(1000);
+      const double e = mechanical_energy(b, s.gravity);
+      REQUIRE(e <= energy + tolerance);
+      energy = e;
+    }
+    sink.push_back(y0 - centre_of_mass_y(b.state()));
+  }
+  MESSAGE("centre of mass sank " << sink[0] << ", " << sink[1] << ", " << sink[2] << ", " << sink[3]
+                                  << " (after 2.5, 5, 7.5, 10 time units)");
+  // Each quarter sinks less than the one before, and the last less than a quarter of the first.
+  std::vector<double> step = {sink[0], sink[1] - sink[0], sink[2] - sink[1], sink[3] - sink[2]};
+  for (int k = 1; k < 4; ++k) CHECK(step[k] < step[k - 1]);
+  CHECK(step[3] < 0.25 * step[0]);
+  CHECK(sink[3] < 0.1 * s.grains.diameter);  // ~0.1% of the column height
+  CHECK(silo.events->lost == 0);
+}
+
+TEST_CASE("the_fastest_grain_the_scene_allows_does_not_tunnel_through_the_base") {
+  // Paper silo at full height: the loader's largest speed, a grain arriving at it on the base.
+  const Scenario s = hard("fast_drop");
+  const double v = s.largest_speed, r = 0.45, m = disc_mass(1, r);
+  CHECK(v * s.time.dt < 0.1 * r);  // what the loader checked
+  auto b = native({{0, r + 0.01, 0, -v, 0, r}}, s.walls, s.gravity, s.time.dt, SiloGeometry::from(s).walls(true));
+  double lowest = 1e9, vy_max = 0;
+  for (int k = 0; k < 3000; ++k) {
+    b->advance(1);
+    lowest = std::min(lowest, b->state().y[0]);
+    vy_max = std::max(vy_max, b->state().vy[0]);
+  }
+  const double predicted = v * std::sqrt(m / s.walls.stiffness);  // undamped peak overlap
+  MESSAGE("speed " << v << ": peak overlap " << r - lowest << " (undamped bound " << predicted << "), rebound " << vy_max / v);
+  CHECK(lowest > 0);                            // never through the base
+  CHECK(r - lowest <= predicted);               // the damped peak is below the undamped one
+  CHECK(r - lowest > 0.9 * predicted);          // ... but close to it: zeta = 0.034
+  CHECK(vy_max / v == doctest::Approx(s.walls.restitution).epsilon(0.02));  // and it bounces back
+}
+
+TEST_CASE("an_outlet_of_three_grains_jams_and_the_run_says_so") {
+  const Scenario s = hard("jam_D3");
+  const MemberResult m = run(s);
+  MESSAGE("jammed " << m.jammed << " at " << m.jam_time << " after the outlet opened");
+  CHECK(m.jammed);
+  CHECK(m.sampling_steps < std::lround(s.time.duration / s.time.dt));  // it ended early
+  EnsembleResult e;
+  e.members.push_back(m);
+  const auto summary = make_summary(s, "native", e, 1);
+  CHECK(summary["jammed"] == true);
+  CHECK(summary["per_member"][0]["jam_time"].get<double>() == doctest::Approx(m.jam_time));
+  // A flowing outlet is not jammed.
+  EnsembleResult flowing;
+  flowing.members.push_back(run(hard("flush_right_wall")));
+  CHECK(make_summary(s, "native", flowing, 1)["jammed"] == false);
+}
+
+TEST_CASE("a_long_discharge_keeps_every_grain_and_a_steady_centre_of_mass") {
+  const Scenario s = hard("long_discharge");
+  SiloSetup silo = make_silo(s, "native", 4);
+  Backend& b = *silo.backend;
+  b.advance(40000);
+  b.set_walls(silo.geometry.walls(false));
+  b.advance(50000);  // transient
+  const GrainState& st = b.state();
+  const double mass0 = total_mass(st);
+  std::vector<double> first, second, com_x;
+  for (int k = 0; k < 60; ++k) {  // 30 time units
+    b.advance(5000);
+    std::vector<std::uint32_t> ids = st.id;
+    std::sort(ids.begin(), ids.end());
+    for (std::uint32_t i = 0; i < ids.size(); ++i) REQUIRE(ids[i] == i);
+    CHECK(total_mass(st) == doctest::Approx(mass0).epsilon(1e-14));
+    (k < 30 ? first : second).push_back(centre_of_mass_y(st));
+    double mx = 0;
+    for (std::size_t i = 0; i < st.size(); ++i) mx += st.mass[i] * st.x[i];
+    com_x.push_back(mx / mass0);
+  }
+  auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); };
+  double spread = 0;
+  for (double y : first) spread = std::max(spread, std::fabs(y - mean(first)));
+  MESSAGE("centre of mass height: first half " << mean(first) << ", second half " << mean(second) << " (fluctuation " << spread
+                                               << "); mean x " << mean(com_x));
+  CHECK(std::fabs(mean(second) - mean(first)) < 0.5);  // no drift beyond the flow's own fluctuation
+  CHECK(std::fabs(mean(com_x)) < 0.5);                 // centric outlet: symmetric about x = 0
+  CHECK(silo.events->lost == 0);
+}
+
+TEST_CASE("a_grain_exactly_on_an_outlet_corner_balances_and_tips_the_way_it_leans") {
+  // The outlet's left corner is the end point of the left base segment; a disc centred exactly
+  // above it is pushed straight up (closest point: the corner) and stays; nudged, it falls in or
+  // rests on the base.
+  const Scenario s = parse_scenario("{}", "corner.json", {"silo.width=20", "silo.outlet.width=6"});
+  const SiloGeometry g = SiloGeometry::from(s);
+  ContactParams p;
+  const double r = 0.5, m = disc_mass(1, r), sag = m / p.stiffness;
+  for (double nudge : {0.0, 0.05, -0.05}) {
+    CAPTURE(nudge);
+    auto b = native({{g.outlet_left + nudge, r - sag, 0, 0, 0, r}}, p, 1, 1e-4, g.walls(false));
+    b->advance(60000);  // 6 time units: tipping from 0.1 rad grows as exp(t sqrt(g / r)) at most
+    const GrainState& st = b->state();
+    if (nudge == 0) {
+      CHECK(st.x[0] == g.outlet_left);              // no sideways force at all
+      CHECK(st.y[0] == doctest::Approx(r - sag).epsilon(1e-6));
+    } else if (nudge > 0) {
+      CHECK(st.y[0] < 0);                            // over the outlet: rolled off and fell
+    } else {
+      CHECK(st.y[0] == doctest::Approx(r - sag).epsilon(1e-4));  // on the base
+      CHECK(st.x[0] < g.outlet_left);
+    }
+  }
+}
+
+TEST_CASE("grains_at_the_foot_of_a_side_wall_stay_in_the_corner") {
+  const Scenario s = parse_scenario("{}", "corner.json", {"silo.width=20", "silo.outlet.width=6"});
+  const SiloGeometry g = SiloGeometry::from(s);
+  ContactParams p;
+  const double r = 0.5, left = -g.width / 2, m = disc_mass(1, r);
+  {  // At rest in the corner, touching both walls: the base carries the weight, the wall nothing.
+    auto b = native({{left + r, r - m / p.stiffness, 0, 0, 0, r}}, p, 1, 1e-4, g.walls(true));
+    b->advance(10000);
+    const GrainState& st = b->state();
+    CHECK(st.x[0] - left == doctest::Approx(r).epsilon(1e-9));
+    CHECK(std::fabs(b->force_x()[0]) < 1e-9 * m);
+    CHECK(b->force_y()[0] == doctest::Approx(m).epsilon(1e-6));
+  }
+  {  // Thrown diagonally into the corner at the paper silo's top speed: it never gets out.
+    auto b = native({{left + 3, 3, -19, -19, 0, r}}, p, 1, 1e-4, g.walls(true));
+    double deepest = 0;
+    for (int k = 0; k < 30000; ++k) {
+      b->advance(1);
+      const GrainState& st = b->state();
+      REQUIRE(st.x[0] > left);
+      REQUIRE(st.y[0] > 0);
+      deepest = std::max({deepest, r - (st.x[0] - left), r - st.y[0]});
+    }
+    MESSAGE("deepest overlap in the corner: " << deepest);
+    CHECK(deepest < 0.25 * r);
+  }
+}
