@@ -14,10 +14,11 @@ int sites_per_row(double width, double a, int row) {
 }  // namespace
 
 double lattice_fill_top(double width, int count, double a) {
-  const double row_height = a * std::sqrt(3.0) / 2;
-  int rows = 0;
-  for (long placed = 0; placed < count; ++rows) placed += std::max(1, sites_per_row(width, a, rows));
-  return a / 2 + (rows - 1) * row_height + a / 2;
+  // Rows alternate between the even and odd site counts: O(1), whatever the count.
+  const long even = std::max(1, sites_per_row(width, a, 0)), odd = std::max(1, sites_per_row(width, a, 1));
+  const long pairs = count / (even + odd), rest = count % (even + odd);
+  const long rows = 2 * pairs + (rest == 0 ? 0 : rest <= even ? 1 : 2);
+  return a / 2 + static_cast<double>(std::max(rows, 1L) - 1) * a * std::sqrt(3.0) / 2 + a / 2;
 }
 
 GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {

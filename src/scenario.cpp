@@ -120,7 +120,8 @@ std::string type_name(const json& v) { return v.type_name(); }
 
 void check_type(const Key& key, const json& v, const std::string& origin) {
   auto fail = [&](const std::string& want) {
-    throw ScenarioError(origin + ": key '" + key.path + "' must be " + want + ", got " + type_name(v) + " " + v.dump());
+    throw ScenarioError(origin + ": key '" + key.path + "' must be " + want + ", got " + type_name(v) + " " +
+                        v.dump(-1, ' ', false, json::error_handler_t::replace));
   };
   switch (key.kind) {
     case Kind::String:
@@ -192,6 +193,10 @@ json parse_json_text(const std::string& text, const std::string& origin) {
     std::string what = e.what();
     if (auto pos = what.find("syntax error"); pos != std::string::npos) what = what.substr(pos);
     throw ScenarioError(origin + ":" + std::to_string(line) + ":" + std::to_string(col) + ": malformed JSON: " + what);
+  } catch (const json::exception& e) {  // e.g. out_of_range: a number too large for a double
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    throw ScenarioError(origin + ": malformed JSON: " + what);
   }
   if (!duplicate.empty()) throw ScenarioError(origin + ": key '" + duplicate + "' appears twice in the same section");
   if (!j.is_object()) throw ScenarioError(origin + ": a scenario must be a JSON object, got " + type_name(j));
@@ -213,8 +218,15 @@ void apply_override(json& user, const std::string& assignment) {
   json value;
   try {
     value = json::parse(text);
+  } catch (const json::out_of_range&) {
+    throw ScenarioError(origin + ": the value of '" + path + "' is a number too large for a double");
   } catch (const json::parse_error&) {
     value = text;  // a bare word is a string
+    try {
+      (void)value.dump();  // results are JSON: the text must be valid UTF-8
+    } catch (const json::type_error&) {
+      throw ScenarioError(origin + ": the value of '" + path + "' is not valid UTF-8 text");
+    }
   }
   check_type(*key, value, origin);
   user[pointer_of(path)] = value;

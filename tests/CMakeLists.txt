@@ -28,3 +28,9 @@ add_test(NAME cli_interrupt_checkpoints_and_resume_gives_the_same_profile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt_and_resume.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_validates_every_shipped_scenario
          COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do $<TARGET_FILE:silo> validate $f > /dev/null || exit 1; done")
+
+# Fuzz smoke run of the scenario loader (libFuzzer + ASan + UBSan, built with clang by the
+# script; skipped, exit 77, where clang or its fuzzer runtime is missing).
+add_test(NAME fuzz_smoke_scenario_loader_never_crashes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz_smoke.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} 20)
+set_tests_properties(fuzz_smoke_scenario_loader_never_crashes PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
