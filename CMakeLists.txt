@@ -47,6 +47,8 @@ add_library(silo_core STATIC
   src/time_step.cpp
   src/checkpoint.cpp
   src/atomic_file.cpp
+  src/explicit_scene.cpp
+  src/trajectory.cpp
   src/results.cpp
   src/backend.cpp
   native_backend/native_backend.cpp

@@ -81,7 +81,8 @@ void NativeBackend::advance(long steps) {
   }
 }
 
-void NativeBackend::compute_forces() {
+template <bool kRecord>
+void NativeBackend::compute_forces_impl() {
   const std::size_t n = s_.size();
   std::fill(fx_.begin(), fx_.end(), 0.0);
   std::fill(fy_.begin(), fy_.end(), 0.0);
@@ -101,6 +102,7 @@ void NativeBackend::compute_forces() {
   cells_.build(x, y, n, cell_size_, x_min_, x_max_);
   const LinearSpringDashpot law = grain_law_;
   double pair_overlap2 = 0, wall_overlap2 = 0;  // sums of delta^2, for the elastic energy
+  if constexpr (kRecord) contacts_.clear();
   cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double reach = r[i] + r[j];
@@ -115,6 +117,9 @@ void NativeBackend::compute_forces() {
     pair_overlap2 += overlap * overlap;
     const ContactForce f = law.evaluate(overlap, nrm, u, m_e);
     const Vec2 total = f.normal + f.tangential;
+    if constexpr (kRecord)
+      contacts_.push_back({s_.id[i], static_cast<long>(s_.id[j]), -1, overlap, -dot(f.normal, nrm),
+                           dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
     fx[i] += total.x, fy[i] += total.y;
     fx[j] -= total.x, fy[j] -= total.y;
     // Torque about each centre from the tangential force at the contact point (arm R n).
@@ -124,7 +129,8 @@ void NativeBackend::compute_forces() {
   });
 
   // Grain-wall contacts: the closest point of each segment (an end point is a corner).
-  for (const WallSegment& wall : walls_) {
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const WallSegment& wall = walls_[k];
     const Vec2 ab = wall.b - wall.a;
     const double len2 = dot(ab, ab);
     const double inv_len2 = len2 > 0 ? 1 / len2 : 0;
@@ -141,6 +147,9 @@ void NativeBackend::compute_forces() {
       if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], -1};
       wall_overlap2 += overlap * overlap;
       const ContactForce f = wall_law_.evaluate(overlap, nrm, u, m[i]);
+      if constexpr (kRecord)
+        contacts_.push_back({s_.id[i], -1, static_cast<long>(k), overlap, -dot(f.normal, nrm),
+                             dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
       fx[i] += f.normal.x + f.tangential.x;
       fy[i] += f.normal.y + f.tangential.y;
       tq[i] += r[i] * cross(nrm, f.tangential);

@@ -34,6 +34,8 @@ class NativeBackend final : public Backend {
   long steps_done() const override { return steps_; }
   OverlapRecord take_largest_overlap() override;
   double elastic_energy() const override { return elastic_energy_; }
+  void set_contact_recording(bool on) override { record_ = on; }
+  const std::vector<ContactRecord>& recorded_contacts() const override { return contacts_; }
   void save(CheckpointWriter& w) const override;
   void load(CheckpointReader& r) override;
 
@@ -42,7 +44,9 @@ class NativeBackend final : public Backend {
   const std::vector<double>& force_y() const { return fy_; }
 
  private:
-  void compute_forces();
+  void compute_forces() { record_ ? compute_forces_impl<true>() : compute_forces_impl<false>(); }
+  template <bool kRecord>
+  void compute_forces_impl();
   void reorder_by_cell();
   void refresh_derived();
 
@@ -63,6 +67,8 @@ class NativeBackend final : public Backend {
   long steps_ = 0;
   OverlapRecord deepest_;
   double elastic_energy_ = 0;
+  bool record_ = false;
+  std::vector<ContactRecord> contacts_;
 };
 
 }  // namespace silo

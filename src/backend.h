@@ -29,6 +29,17 @@ struct OverlapRecord {
   long partner = -1;  // id of the other grain, or -1 for a wall
 };
 
+// One contact of a force evaluation, for trajectories (recording is off in production runs).
+struct ContactRecord {
+  std::uint32_t grain = 0;
+  long partner = -1;  // id of the other grain, or -1 for a wall
+  long wall = -1;     // index of the wall segment, or -1 for a grain
+  double overlap = 0;
+  double normal_force = 0;      // on `grain`, along -n (positive: repulsive)
+  double tangential_force = 0;  // on `grain`, along t = z x n
+  double nx = 0, ny = 0;        // unit normal from `grain` towards the partner
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -46,6 +57,9 @@ class Backend {
   virtual OverlapRecord take_largest_overlap() = 0;
   // Energy stored in the normal springs at the last force evaluation, sum of k delta^2 / 2.
   virtual double elastic_energy() const = 0;
+  // While on, every force evaluation keeps its contacts (replacing the previous list).
+  virtual void set_contact_recording(bool on) = 0;
+  virtual const std::vector<ContactRecord>& recorded_contacts() const = 0;
   // Everything the next steps depend on (state, forces of the last evaluation, grid, step count),
   // so that load() after save() continues bit for bit. The walls are the caller's: set them first.
   virtual void save(CheckpointWriter& w) const = 0;

@@ -16,6 +16,7 @@
 #include "src/atomic_file.h"
 #include "src/backend.h"
 #include "src/ensemble.h"
+#include "src/explicit_scene.h"
 #include "src/results.h"
 #include "src/scenario.h"
 #include "src/stability_monitor.h"
@@ -36,18 +37,28 @@ extern "C" void on_signal(int sig) {
 }
 
 void print_derived(const Scenario& s) {
-  const double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
-  const TimeStepBounds b = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
-  std::printf("grains: %d, fill height ~ %.1f (solid fraction %.2f assumed)\n", s.grains.count, s.silo.fill_height,
-              kSettledSolidFraction);
-  std::printf("outlet: D = %g, e = %g, s = %g (corners at x = %g and %g)\n", s.silo.outlet.width, s.silo.outlet.center,
-              s.silo.outlet.gap_to_right_wall, s.silo.outlet.center - s.silo.outlet.width / 2,
-              s.silo.outlet.center + s.silo.outlet.width / 2);
+  const TimeStepBounds b = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, s.smallest_radius));
+  if (s.scene.given) {
+    std::printf("explicit scene: %zu grains, %zu wall segments, gravity %g\n", s.scene.grains.size(), s.scene.walls.size(),
+                s.gravity);
+  } else {
+    std::printf("grains: %d, fill height ~ %.1f (solid fraction %.2f assumed)\n", s.grains.count, s.silo.fill_height,
+                kSettledSolidFraction);
+    std::printf("outlet: D = %g, e = %g, s = %g (corners at x = %g and %g)\n", s.silo.outlet.width, s.silo.outlet.center,
+                s.silo.outlet.gap_to_right_wall, s.silo.outlet.center - s.silo.outlet.width / 2,
+                s.silo.outlet.center + s.silo.outlet.width / 2);
+  }
   std::printf("contact duration of the lightest pair: %.4g (%.1f steps); against a wall: %.4g (%.1f steps)\n",
               b.contact_duration_pair, b.contact_duration_pair / s.time.dt, b.contact_duration_wall,
               b.contact_duration_wall / s.time.dt);
   std::printf("time step: dt = %g; stability bound %.4g (%s); accuracy bound %.4g (%g steps per contact)\n", s.time.dt,
               b.stability, b.stability_limited_by.c_str(), b.accuracy, kMinStepsPerContact);
+  std::printf("fastest grain the scene allows: %.4g (%.3g smallest radii per step)\n", s.largest_speed,
+              s.largest_speed * s.time.dt / s.smallest_radius);
+  if (s.scene.given) {
+    std::printf("steps: %.3g\n", s.time.duration / s.time.dt);
+    return;
+  }
   const double steps = (s.time.transient + s.time.duration) / s.time.dt;
   std::printf("per member: up to %.3g settling + %.3g flowing steps; %d members: up to %.3g particle-steps\n",
               s.filling.max_settle_time / s.time.dt, steps, s.ensemble.members,
@@ -96,7 +107,31 @@ struct RunOptions {
   bool quiet = false;
   double checkpoint_minutes = 10;
   long checkpoint_steps = 0;
+  std::string trajectory;
+  long every = 1;
 };
+
+// An explicit scene: short, deterministic, no members, no checkpoints.
+int run_scene(const Scenario& s, const RunOptions& o) {
+  if (!o.resume_dir.empty()) throw ScenarioError("--resume: explicit scenes are not checkpointed; run them again");
+  if (o.every < 1) throw ScenarioError("--every must be >= 1, got " + std::to_string(o.every));
+  const std::string dir = o.out_dir.empty() ? "results/" + s.name : o.out_dir;
+  try {
+    require_writable_folder(dir);
+  } catch (const std::exception& e) {
+    throw ScenarioError(std::string("--out: ") + e.what());
+  }
+  const TrajectoryOptions traj{o.trajectory, o.every};
+  const SceneResult r = run_explicit_scene(s, o.backend, traj);
+  write_file_atomically(dir + "/summary.json", scene_summary(s, o.backend, r, traj).dump(2) + "\n");
+  write_file_atomically(dir + "/final_state.csv", grains_csv(r.final_state));
+  if (!o.quiet)
+    std::fprintf(stderr, "[silo] scene %s: %ld steps in %.2f s, energy %.10g -> %.10g\n", s.name.c_str(), r.steps,
+                 r.wall_seconds, r.energy_initial, r.energy_final);
+  std::printf("summary: %s/summary.json\nfinal state: %s/final_state.csv\n", dir.c_str(), dir.c_str());
+  if (!o.trajectory.empty()) std::printf("trajectory: %s and %s.contacts\n", o.trajectory.c_str(), o.trajectory.c_str());
+  return 0;
+}
 
 int run(RunOptions o) {
   RunRecord record;
@@ -112,6 +147,10 @@ int run(RunOptions o) {
   const Scenario s = parse_scenario(record.scenario_text, record.scenario_file, record.overrides);
   print_warnings(s);
   make_backend(record.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails before any work
+  if (s.scene.given) return run_scene(s, o);
+  if (!o.trajectory.empty())
+    throw ScenarioError("--trajectory records explicit scenes (scene.* keys); a silo run has thousands of grains per "
+                        "member, see its summary.json and profile.csv");
   if (o.out_dir.empty()) o.out_dir = "results/" + s.name;
   if (o.threads <= 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   try {
@@ -184,6 +223,9 @@ int main(int argc, char** argv) {
       ->default_val(10)->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--checkpoint-steps", o.checkpoint_steps, "also checkpoint every N steps (0: off)")
       ->default_val(0)->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--trajectory", o.trajectory, "explicit scenes: write every grain's state to FILE and every "
+                                                    "contact's forces to FILE.contacts (CSV)");
+  run_cmd->add_option("--every", o.every, "steps between trajectory records (default 1)");
   run_cmd->add_flag("--quiet", o.quiet, "no progress on stderr");
 
   std::string file;

@@ -26,7 +26,7 @@ double mean_kinetic_energy(const GrainState& s) {
 
 long steps_for(double time, double dt) { return static_cast<long>(std::llround(time / dt)); }
 
-double smallest_radius(const Scenario& s) { return s.grains.diameter * (1 - s.grains.polydispersity) / 2; }
+double smallest_radius(const Scenario& s) { return s.smallest_radius; }
 
 nlohmann::json sums_to_json(const ProfileSums& b) {
   return {{"sum_vy", b.sum_vy}, {"count", b.count}, {"sum_phi", b.sum_phi}, {"snapshots", b.snapshots},
@@ -237,7 +237,7 @@ bool MemberRun::run(const RunControl& control) {
   const auto n = static_cast<long>(silo_.backend->state().size());
   Backend& b = *silo_.backend;
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
-  if (monitor_.last_good_step() < 0) monitor_.check(b, *silo_.events, b.steps_done());  // the start is the first good state
+  if (monitor_.last_good_step() < 0) monitor_.check(b, silo_.events.get(), b.steps_done());  // the start is the first good state
 
   while (phase_ != Phase::Done) {
     const long k = advance_chunk();
@@ -261,7 +261,7 @@ bool MemberRun::run(const RunControl& control) {
     if (steps_since_check_ >= kChunk || phase_ == Phase::Done || phase_ == Phase::Relaxing) {
       steps_since_check_ = 0;
       try {
-        monitor_.check(b, *silo_.events, b.steps_done());
+        monitor_.check(b, silo_.events.get(), b.steps_done());
       } catch (const InstabilityError& e) {
         if (!control.failure_path.empty()) {
           write_file_atomically(control.failure_path,

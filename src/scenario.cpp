@@ -19,7 +19,7 @@ namespace {
 
 using nlohmann::json;
 
-enum class Kind { Number, Integer, String, OptionalNumber };
+enum class Kind { Number, Integer, String, OptionalNumber, GrainList, WallList };
 
 struct Key {
   std::string path;
@@ -65,6 +65,13 @@ const std::vector<Key>& schema() {
       {"sampling.profile_height", Kind::Number, 0.0, "y of the outlet profile"},
       {"ensemble.members", Kind::Integer, 50, "number of independent data sets (initial fillings)"},
       {"ensemble.seed", Kind::Integer, 1, "master seed; member k uses a seed derived from it"},
+      {"scene.grains", Kind::GrainList, nullptr,
+       "explicit scene: [{x, y, vx, vy, omega, diameter, id}, ...] instead of a filled silo (vx.. default 0, diameter grains.diameter)"},
+      {"scene.walls", Kind::WallList, nullptr, "explicit scene: wall segments [{\"from\": [x, y], \"to\": [x, y]}, ...]"},
+      {"scene.box.left", Kind::OptionalNumber, nullptr, "explicit scene: a box of four walls (give all four sides)"},
+      {"scene.box.right", Kind::OptionalNumber, nullptr, "explicit scene: right side of the box"},
+      {"scene.box.bottom", Kind::OptionalNumber, nullptr, "explicit scene: bottom of the box"},
+      {"scene.box.top", Kind::OptionalNumber, nullptr, "explicit scene: top of the box"},
   };
   return keys;
 }
@@ -134,6 +141,46 @@ void check_type(const Key& key, const json& v, const std::string& origin) {
       if (!v.is_number()) fail("a number");
       if (!std::isfinite(v.get<double>())) fail("a finite number");
       break;
+    case Kind::GrainList:
+    case Kind::WallList: {
+      if (v.is_null()) break;
+      if (!v.is_array()) fail("a list");
+      const bool grains = key.kind == Kind::GrainList;
+      const std::vector<std::string> fields =
+          grains ? std::vector<std::string>{"x", "y", "vx", "vy", "omega", "diameter", "id"} : std::vector<std::string>{"from", "to"};
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        const std::string at = key.path + "[" + std::to_string(k) + "]";
+        if (!v[k].is_object()) throw ScenarioError(origin + ": '" + at + "' must be an object, got " + type_name(v[k]));
+        for (auto f = v[k].begin(); f != v[k].end(); ++f) {
+          if (std::find(fields.begin(), fields.end(), f.key()) == fields.end()) {
+            std::string best;
+            std::size_t best_d = 1000;
+            for (const auto& c : fields)
+              if (edit_distance(f.key(), c) < best_d) best_d = edit_distance(f.key(), c), best = c;
+            std::string list;
+            for (const auto& c : fields) list += (list.empty() ? "" : ", ") + c;
+            throw ScenarioError(origin + ": unknown field '" + f.key() + "' in '" + at + "'" +
+                                (best_d <= 2 ? " (did you mean '" + best + "'?)" : "") + "; fields: " + list);
+          }
+          const json& x = f.value();
+          if (grains) {
+            const bool ok = f.key() == "id" ? (x.is_number_unsigned() || (x.is_number_integer() && x.get<long long>() >= 0))
+                                             : (x.is_number() && std::isfinite(x.get<double>()));
+            if (!ok)
+              throw ScenarioError(origin + ": '" + at + "." + f.key() + "' must be " +
+                                  (f.key() == "id" ? "an integer >= 0" : "a finite number") + ", got " +
+                                  x.dump(-1, ' ', false, json::error_handler_t::replace));
+          } else if (!(x.is_array() && x.size() == 2 && x[0].is_number() && x[1].is_number() &&
+                       std::isfinite(x[0].get<double>()) && std::isfinite(x[1].get<double>()))) {
+            throw ScenarioError(origin + ": '" + at + "." + f.key() + "' must be a point [x, y], got " +
+                                x.dump(-1, ' ', false, json::error_handler_t::replace));
+          }
+        }
+        for (const char* req : grains ? std::vector<const char*>{"x", "y"} : std::vector<const char*>{"from", "to"})
+          if (!v[k].contains(req)) throw ScenarioError(origin + ": '" + at + "' needs '" + req + "'");
+      }
+      break;
+    }
     case Kind::Integer:
       if (!v.is_number_integer()) {
         if (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>() && std::fabs(v.get<double>()) < 9e15) break;
@@ -266,6 +313,67 @@ void validate_contact(const ContactParams& p, const std::string& section, const 
           "must be >= 0, got " + num(p.tangential_damping_ratio));
 }
 
+// The explicit scene: its grains, walls and box, and the silo keys it must not be given.
+void parse_scene(const json& user, const json& r, Scenario& s, const std::string& origin) {
+  // Keys of the silo protocol have no meaning here; giving one is a mistake worth naming.
+  for (const auto& k : schema()) {
+    const bool silo_only = k.path.rfind("silo.", 0) == 0 || k.path.rfind("filling.", 0) == 0 ||
+                           k.path.rfind("reinsertion.", 0) == 0 || k.path.rfind("sampling.", 0) == 0 ||
+                           k.path == "grains.count" || k.path == "grains.polydispersity" || k.path == "time.transient" ||
+                           k.path == "time.sample_every" || k.path == "time.jam_after" || k.path == "ensemble.members" ||
+                           k.path == "ensemble.seed";
+    if (silo_only && user.contains(pointer_of(k.path)))
+      throw ScenarioError(origin + ": key '" + k.path + "' belongs to the silo protocol and does not apply to an "
+                          "explicit scene (scene.*); remove it");
+  }
+  const json& grains = r.at(pointer_of("scene.grains"));
+  require(grains.is_array() && !grains.empty(), origin, "scene.grains", "must list at least one grain in an explicit scene");
+  std::set<std::uint32_t> ids;
+  for (std::size_t k = 0; k < grains.size(); ++k) {
+    const json& g = grains[k];
+    const std::string at = "scene.grains[" + std::to_string(k) + "]";
+    SceneGrain sg;
+    sg.x = g.at("x").get<double>(), sg.y = g.at("y").get<double>();
+    sg.vx = g.value("vx", 0.0), sg.vy = g.value("vy", 0.0), sg.omega = g.value("omega", 0.0);
+    sg.diameter = g.value("diameter", s.grains.diameter);
+    require(sg.diameter > 0, origin, at + ".diameter", "must be > 0, got " + num(sg.diameter));
+    const std::uint64_t id = g.contains("id") ? g.at("id").get<std::uint64_t>() : k;
+    require(id <= 0xffffffffULL, origin, at + ".id", "must fit in 32 bits");
+    sg.id = static_cast<std::uint32_t>(id);
+    require(ids.insert(sg.id).second, origin, at + ".id", "= " + std::to_string(sg.id) + " is used twice");
+    s.scene.grains.push_back(sg);
+  }
+  const json& walls = r.at(pointer_of("scene.walls"));
+  if (walls.is_array())
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      const json& w = walls[k];
+      SceneWall sw{w["from"][0].get<double>(), w["from"][1].get<double>(), w["to"][0].get<double>(), w["to"][1].get<double>()};
+      require(sw.x0 != sw.x1 || sw.y0 != sw.y1, origin, "scene.walls[" + std::to_string(k) + "]",
+              "has zero length (from and to are the same point)");
+      s.scene.walls.push_back(sw);
+    }
+  int sides = 0;
+  for (const char* side : {"left", "right", "bottom", "top"}) sides += !r.at(pointer_of(std::string("scene.box.") + side)).is_null();
+  if (sides > 0) {
+    require(sides == 4, origin, "scene.box", "needs all four of left, right, bottom and top");
+    const double l = number_at(r, "scene.box.left"), rt = number_at(r, "scene.box.right");
+    const double b = number_at(r, "scene.box.bottom"), tp = number_at(r, "scene.box.top");
+    require(l < rt, origin, "scene.box.right", "must be greater than scene.box.left");
+    require(b < tp, origin, "scene.box.top", "must be greater than scene.box.bottom");
+    for (std::size_t k = 0; k < s.scene.grains.size(); ++k) {
+      const SceneGrain& g = s.scene.grains[k];
+      require(g.x > l && g.x < rt && g.y > b && g.y < tp, origin, "scene.grains[" + std::to_string(k) + "]",
+              "lies outside scene.box");
+    }
+    s.scene.walls.push_back({l, b, rt, b});
+    s.scene.walls.push_back({rt, b, rt, tp});
+    s.scene.walls.push_back({rt, tp, l, tp});
+    s.scene.walls.push_back({l, tp, l, b});
+  }
+  s.grains.count = static_cast<int>(s.scene.grains.size());
+  s.ensemble.members = 1;
+}
+
 }  // namespace
 
 const std::vector<KeyInfo>& scenario_keys() {
@@ -296,6 +404,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     if (user.contains(pointer_of(k.path))) r[pointer_of(k.path)] = user.at(pointer_of(k.path));
 
   Scenario s;
+  s.scene.given = given("scene.grains") || given("scene.walls") || given("scene.box.left") || given("scene.box.right") ||
+                  given("scene.box.bottom") || given("scene.box.top");
   s.name = r["name"].get<std::string>();
   if (s.name.empty()) s.name = std::filesystem::path(origin).stem().string();
   r["name"] = s.name;
@@ -406,9 +516,24 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   require(!seed.is_number_integer() || seed.is_number_unsigned() || seed.get<long long>() >= 0, origin, "ensemble.seed", "must be >= 0");
   s.ensemble.seed = seed.is_number_float() ? static_cast<std::uint64_t>(seed.get<double>()) : seed.get<std::uint64_t>();
 
+  if (s.scene.given) {
+    parse_scene(user, r, s, origin);
+    for (const char* silo_only : {"silo", "filling", "reinsertion", "sampling"}) r.erase(silo_only);
+    r["grains"].erase("count"), r["grains"].erase("polydispersity");
+    for (const char* k : {"transient", "sample_every", "jam_after"}) r["time"].erase(k);
+    r.erase("ensemble");
+  } else {
+    r.erase("scene");
+  }
+
   // The time step: refused at or above the stability bound, a warning above the accuracy bound
   // (src/time_step.h derives both).
-  const double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
+  double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
+  if (s.scene.given) {
+    r_min = 1e300;
+    for (const auto& g : s.scene.grains) r_min = std::min(r_min, g.diameter / 2);
+  }
+  s.smallest_radius = r_min;
   const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
   require(s.time.dt < tb.stability, origin, "time.dt",
           "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
@@ -428,12 +553,26 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   // The fastest a grain can move in this scene: free fall from the top of the initial filling to
   // the reinsertion depth. It must move a small fraction of the smallest radius per step (no
   // tunnelling through the base), and its impact overlap sqrt(m / k) v should stay small.
-  const double a = s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity);
-  const double top = lattice_fill_top(s.silo.width, s.grains.count, a);
-  const double v_max = std::sqrt(2 * s.gravity * (top + s.reinsertion.below));
+  double top, v_max;
+  if (s.scene.given) {
+    // Explicit scene: the fastest initial grain falling from the highest grain to the lowest
+    // wall point (or grain) of the scene.
+    double y_hi = -1e300, y_lo = 1e300, v2 = 0;
+    for (const auto& g : s.scene.grains) {
+      y_hi = std::max(y_hi, g.y), y_lo = std::min(y_lo, g.y);
+      v2 = std::max(v2, g.vx * g.vx + g.vy * g.vy + (g.omega * g.diameter / 2) * (g.omega * g.diameter / 2));
+    }
+    for (const auto& w : s.scene.walls) y_lo = std::min({y_lo, w.y0, w.y1});
+    top = y_hi;
+    v_max = std::sqrt(v2 + 2 * s.gravity * std::max(0.0, y_hi - y_lo));
+  } else {
+    const double a = s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity);
+    top = lattice_fill_top(s.silo.width, s.grains.count, a);
+    v_max = std::sqrt(2 * s.gravity * (top + s.reinsertion.below));
+  }
   s.largest_speed = v_max;
   require(v_max * s.time.dt < kMaxStepTravel * r_min, origin, "time.dt",
-          "= " + num(s.time.dt) + " lets a grain falling from the top of the filling (y = " + num(top) +
+          "= " + num(s.time.dt) + " lets the fastest grain (from y = " + num(top) +
               ") at v = " + num(v_max) + " move " + num(v_max * s.time.dt / r_min) +
               " smallest radii per step; at most " + num(kMaxStepTravel) + " is allowed (it could pass through a wall)");
   const double impact_overlap = v_max * std::sqrt(disc_mass(s.grains.density, r_min) / s.walls.stiffness);

@@ -21,8 +21,25 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An explicit scene (verification experiments, custom tests): grains placed by hand between
+// given walls, instead of a filled silo. Walls are segments; a box is four of them.
+struct SceneGrain {
+  double x = 0, y = 0, vx = 0, vy = 0, omega = 0;
+  double diameter = 1;
+  std::uint32_t id = 0;
+};
+struct SceneWall {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+struct Scene {
+  bool given = false;  // a "scene" section makes the scenario an explicit scene
+  std::vector<SceneGrain> grains;
+  std::vector<SceneWall> walls;  // scene.walls, then the box's four sides
+};
+
 struct Scenario {
   std::string name;  // file stem unless "name" is given
+  Scene scene;
 
   struct Outlet {
     double width = 10;              // D
@@ -79,6 +96,7 @@ struct Scenario {
   // Derived at load: free fall from the top of the initial filling to the reinsertion depth,
   // the fastest a grain moves in this scene (checked against dt and the wall stiffness).
   double largest_speed = 0;
+  double smallest_radius = 0;  // of any grain: sets the time-step bounds and the overlap limit
   std::vector<std::string> warnings;  // accepted, but worth saying (printed, and kept in summary.json)
   nlohmann::json resolved;  // the full scenario with every default filled in, as written to results
 };

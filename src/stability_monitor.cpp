@@ -27,7 +27,7 @@ double StabilityMonitor::mechanical_energy(const GrainState& s) const {
   return e;
 }
 
-void StabilityMonitor::check(Backend& backend, const SceneEvents& events, long step) {
+void StabilityMonitor::check(Backend& backend, const SceneEvents* events, long step) {
   const GrainState& s = backend.state();
   for (std::size_t i = 0; i < s.size(); ++i)
     if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]) ||
@@ -36,8 +36,8 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents& events, long s
                                        " has a non-finite position, velocity or spin: the integration diverged "
                                        "(reduce time.dt; silo validate prints the bounds)");
 
-  if (events.lost > lost_seen_) {
-    const GrainLoss& l = events.first_loss;
+  if (events && events->lost > lost_seen_) {
+    const GrainLoss& l = events->first_loss;
     throw InstabilityError(step, at(step) + "grain " + std::to_string(l.grain) + " passed through " + l.through +
                                      " (now at x = " + fmt(l.x) + ", y = " + fmt(l.y) +
                                      "): it moved too far in one step against the wall's stiffness (lower time.dt)");
@@ -54,7 +54,7 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents& events, long s
 
   const double e = mechanical_energy(s) + backend.elastic_energy();
   if (have_reference_ && !relaxing_ && !was_relaxing_) {
-    const double input = events.reinsertion_energy - reinsertion_energy_;
+    const double input = events ? events->reinsertion_energy - reinsertion_energy_ : 0.0;
     double mean_mass = 0;
     for (double m : s.mass) mean_mass += m;
     mean_mass /= static_cast<double>(std::max<std::size_t>(1, s.size()));
@@ -74,9 +74,9 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents& events, long s
   }
   was_relaxing_ = relaxing_;
   energy_ = e;
-  reinsertion_energy_ = events.reinsertion_energy;
+  reinsertion_energy_ = events ? events->reinsertion_energy : 0.0;
   have_reference_ = true;
-  lost_seen_ = events.lost;
+  lost_seen_ = events ? events->lost : 0;
   last_good_ = s;
   last_good_step_ = step;
 }

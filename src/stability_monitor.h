@@ -37,7 +37,8 @@ class StabilityMonitor {
   StabilityMonitor(double smallest_radius, double gravity);
 
   // Checks the backend's state after `step` steps; on success remembers it as the last good one.
-  void check(Backend& backend, const SceneEvents& events, long step);
+  // `events` (null in an explicit scene) reports grains through walls and reinsertion energy.
+  void check(Backend& backend, const SceneEvents* events, long step);
 
   // Overlap and energy checks off (relaxing an overlapping filling); the rest stays on.
   void set_relaxing(bool relaxing) { relaxing_ = relaxing; }

@@ -74,7 +74,7 @@ TEST_CASE("an_overlap_beyond_a_quarter_radius_is_reported_with_both_grains") {
   auto b = native({{0, 5, 0, 0, 0, 0.5}, {0.7, 5, 0, 0, 0, 0.5}}, p, 0, 1e-5, kBox);  // overlap 0.3
   SceneEvents events(SiloGeometry{}, 6, 1e-5, 0, 1);
   StabilityMonitor monitor(0.5, 0);
-  const std::string what = failure_of([&] { monitor.check(*b, events, 7); });
+  const std::string what = failure_of([&] { monitor.check(*b, &events, 7); });
   CHECK(what.find("at step 7") != std::string::npos);
   CHECK(what.find("grain 0 overlaps grain 1") != std::string::npos);
 }
@@ -84,9 +84,9 @@ TEST_CASE("a_non_finite_state_is_reported_with_the_grain") {
   auto b = native({{0, 5, 0, 0, 0, 0.5}, {2, 5, 0, 0, 0, 0.5}}, p, 0, 1e-5, kBox);
   SceneEvents events(SiloGeometry{}, 6, 1e-5, 0, 1);
   StabilityMonitor monitor(0.5, 0);
-  monitor.check(*b, events, 1);
+  monitor.check(*b, &events, 1);
   b->state().vy[index_of(b->state(), 1)] = NAN;
-  CHECK(failure_of([&] { monitor.check(*b, events, 2); }).find("grain 1 has a non-finite") != std::string::npos);
+  CHECK(failure_of([&] { monitor.check(*b, &events, 2); }).find("grain 1 has a non-finite") != std::string::npos);
   CHECK(monitor.last_good_step() == 1);
 }
 
@@ -99,7 +99,7 @@ TEST_CASE("a_grain_through_a_side_wall_is_reported_with_the_wall") {
   auto b = native({{5.05, 5, 100, 0, 0, 0.5}}, p, 1, 1e-3, kBox);
   events.after_drift(b->state());
   StabilityMonitor monitor(0.5, 1);
-  CHECK(failure_of([&] { monitor.check(*b, events, 3); }).find("grain 0 passed through the right wall") != std::string::npos);
+  CHECK(failure_of([&] { monitor.check(*b, &events, 3); }).find("grain 0 passed through the right wall") != std::string::npos);
 }
 
 TEST_CASE("energy_gained_without_input_is_reported_and_reinsertion_is_not_mistaken_for_it") {
@@ -107,14 +107,14 @@ TEST_CASE("energy_gained_without_input_is_reported_and_reinsertion_is_not_mistak
   auto b = native({{0, 5, 0, 0, 0, 0.5}, {2, 5, 0, 0, 0, 0.5}}, p, 1, 1e-4, kBox);
   SceneEvents events(SiloGeometry{}, 6, 1e-4, 1, 1);
   StabilityMonitor monitor(0.5, 1);
-  monitor.check(*b, events, 0);
+  monitor.check(*b, &events, 0);
   // Reinsertion lifts grains: an energy input the monitor is told about.
   events.reinsertion_energy += 10 * b->state().mass[0];
   b->state().y[0] += 10;
-  CHECK_NOTHROW(monitor.check(*b, events, 1));
+  CHECK_NOTHROW(monitor.check(*b, &events, 1));
   // A kick nobody accounts for is an instability, and the fastest grain is named.
   b->state().vx[index_of(b->state(), 1)] = 3;
-  const std::string what = failure_of([&] { monitor.check(*b, events, 2); });
+  const std::string what = failure_of([&] { monitor.check(*b, &events, 2); });
   CHECK(what.find("mechanical energy grew") != std::string::npos);
   CHECK(what.find("fastest grain 1") != std::string::npos);
 }
