@@ -49,6 +49,8 @@ add_library(silo_core STATIC
   src/atomic_file.cpp
   src/explicit_scene.cpp
   src/trajectory.cpp
+  src/impact_theory.cpp
+  src/verification.cpp
   src/results.cpp
   src/backend.cpp
   native_backend/native_backend.cpp

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "src/scenario.h"
 #include "src/stability_monitor.h"
 #include "src/time_step.h"
+#include "src/verification.h"
 #include "version.h"
 
 namespace {
@@ -203,6 +205,53 @@ int run(RunOptions o) {
   return 0;
 }
 
+// silo verify: the oblique impact over incidence angles, DEM against theory; a CSV and, with
+// gnuplot installed, a figure.
+int verify(const std::string& file, const std::vector<std::string>& sets, const std::string& backend, std::string dir,
+           double step_deg) {
+  const Scenario s = load_scenario(file, sets);
+  print_warnings(s);
+  if (dir.empty()) dir = "results/" + s.name;
+  if (!(step_deg > 0 && step_deg <= 45)) throw ScenarioError("--step must be in (0, 45] degrees");
+  try {
+    require_writable_folder(dir);
+  } catch (const std::exception& e) {
+    throw ScenarioError(std::string("--out: ") + e.what());
+  }
+  std::vector<double> angles;
+  for (double a = 0; a < 89.9; a += step_deg) angles.push_back(a);
+  angles.push_back(89);
+  const auto points = oblique_impact_sweep(s, backend, angles);
+  double worst = 0;
+  for (const auto& p : points)
+    worst = std::max({worst, std::fabs(p.vt_dem - p.vt_theory), std::fabs(p.spin_dem - p.spin_theory),
+                      std::fabs(p.vn_dem - p.vn_theory)});
+  const std::string csv = dir + "/oblique_impact.csv";
+  write_file_atomically(csv, oblique_csv(points));
+  const std::string gp = dir + "/oblique_impact.gp";
+  write_file_atomically(
+      gp,
+      "# gnuplot " + gp + "  (written by silo verify " + file + ")\n"
+      "set terminal pngcairo size 900,600 font ',11'\nset output '" + dir + "/oblique_impact.png'\n"
+      "set datafile separator ','\nset key top left\nset grid\n"
+      "set xlabel 'incoming slip at the contact point / normal speed, u_{t0} / v_n'\n"
+      "set ylabel 'rebound / v_n'\n"
+      "set title 'Oblique disc-wall impact: silo-dem (" + backend + ") against the analytic reference'\n"
+      "plot '" + csv + "' skip 1 using 2:4 with lines lw 2 lc rgb '#1f77b4' title 'tangential velocity, theory', \\\n"
+      "     '' skip 1 using 2:3 with points pt 7 ps 1 lc rgb '#1f77b4' title 'tangential velocity, DEM', \\\n"
+      "     '' skip 1 using 2:6 with lines lw 2 lc rgb '#d62728' title 'spin R omega, theory', \\\n"
+      "     '' skip 1 using 2:5 with points pt 5 ps 1 lc rgb '#d62728' title 'spin R omega, DEM'\n");
+  std::printf("oblique impact, %zu angles from 0 to 89 degrees: largest |DEM - theory| = %.3g v_n\n", points.size(), worst);
+  std::printf("table: %s\n", csv.c_str());
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    if (std::system(("gnuplot '" + gp + "'").c_str()) != 0) throw std::runtime_error("gnuplot failed on " + gp);
+    std::printf("figure: %s/oblique_impact.png\n", dir.c_str());
+  } else {
+    std::printf("figure: install gnuplot (apt-get install gnuplot-nox), then run: gnuplot %s\n", gp.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -236,6 +285,16 @@ int main(int argc, char** argv) {
 
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default");
 
+  std::string verify_backend = "native", verify_out;
+  double verify_step = 5;
+  auto* verify_cmd = app.add_subcommand("verify", "sweep an oblique-impact scene (one grain, one wall) over the angle "
+                                                  "of incidence and compare with the analytic answer");
+  verify_cmd->add_option("scenario", file, "explicit scene, e.g. scenarios/verification/oblique_impact_wall.json")->required();
+  verify_cmd->add_option("--set", sets, "override a scenario key (repeatable)");
+  verify_cmd->add_option("--backend", verify_backend, "native");
+  verify_cmd->add_option("--out", verify_out, "folder for oblique_impact.csv/.gp/.png (default results/<name>)");
+  verify_cmd->add_option("--step", verify_step, "angle step in degrees (default 5)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run_cmd->parsed()) return run(o);
@@ -247,6 +306,7 @@ int main(int argc, char** argv) {
       std::printf("resolved scenario:\n%s\n", s.resolved.dump(2).c_str());
       return 0;
     }
+    if (verify_cmd->parsed()) return verify(file, sets, verify_backend, verify_out, verify_step);
     if (keys_cmd->parsed()) {
       for (const auto& k : silo::scenario_keys())
         std::printf("%-34s %-10s %s\n", k.path.c_str(), k.default_value.dump().c_str(), k.help.c_str());

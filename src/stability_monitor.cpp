@@ -58,7 +58,8 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents* events, long s
     double mean_mass = 0;
     for (double m : s.mass) mean_mass += m;
     mean_mass /= static_cast<double>(std::max<std::size_t>(1, s.size()));
-    const double tolerance = kEnergyGrowthPerGrain * static_cast<double>(s.size()) * mean_mass * std::max(gravity_, 1e-3);
+    const double tolerance =
+        kEnergyGrowthPerGrain * static_cast<double>(s.size()) * mean_mass * gravity_ + kEnergyGrowthOfKinetic * kinetic_;
     const double gain = e - energy_ - input;
     if (gain > tolerance) {
       // Name the fastest grain: where an instability grows, it is usually the culprit.
@@ -74,6 +75,9 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents* events, long s
   }
   was_relaxing_ = relaxing_;
   energy_ = e;
+  kinetic_ = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    kinetic_ += s.mass[i] * (0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.25 * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i]);
   reinsertion_energy_ = events ? events->reinsertion_energy : 0.0;
   have_reference_ = true;
   lost_seen_ = events ? events->lost : 0;

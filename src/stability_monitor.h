@@ -9,9 +9,11 @@
 //    deepest since the last check, so a spike between checks is caught);
 //  - no grain crossed a wall (SceneEvents saw its centre pass through one);
 //  - the mechanical energy (kinetic + gravitational + elastic) did not grow by more than the
-//    energy that reinsertion put in plus a tolerance (kEnergyGrowthPerGrain m g d per grain):
-//    contacts only dissipate. The elastic part is the backend's at its last force evaluation,
-//    half a step away from the velocities, so the sum is exact only to O(dt): the tolerance.
+//    energy that reinsertion put in plus a tolerance (0.05 m g d per grain + 5% of the kinetic
+//    energy at the last check): contacts only dissipate, but a contact that begins inside a step
+//    changes the energy by O(dt) of its own (README 'Time step'), and the elastic part is taken
+//    at the last force evaluation, half a step from the velocities. An instability grows
+//    exponentially and passes the tolerance within a few checks.
 #include <stdexcept>
 #include <string>
 
@@ -23,7 +25,8 @@ namespace silo {
 
 inline constexpr double kMaxOverlapFraction = 0.25;   // of the smallest radius: the run stops
 inline constexpr double kMaxStepTravel = 0.1;         // of the smallest radius per step (scenario check)
-inline constexpr double kEnergyGrowthPerGrain = 0.05; // x m_mean g d, tolerance between checks
+inline constexpr double kEnergyGrowthPerGrain = 0.05; // x m_mean g d per grain, tolerance between checks
+inline constexpr double kEnergyGrowthOfKinetic = 0.05; // + this fraction of the kinetic energy
 
 class InstabilityError : public std::runtime_error {
  public:
@@ -55,7 +58,7 @@ class StabilityMonitor {
   double gravity_;
   bool relaxing_ = false, was_relaxing_ = false;
   bool have_reference_ = false;
-  double energy_ = 0, reinsertion_energy_ = 0;
+  double energy_ = 0, reinsertion_energy_ = 0, kinetic_ = 0;
   long lost_seen_ = 0;
   double last_deepest_ = 0;
   GrainState last_good_;

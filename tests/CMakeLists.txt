@@ -15,6 +15,8 @@ add_executable(silo_tests
   test_stability_monitor.cpp
   test_checkpoint_resume.cpp
   test_hard_cases.cpp
+  test_verification.cpp
+  test_explicit_scene.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
