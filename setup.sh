@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(build-essential cmake git libbox2d-dev libeigen3-dev libcli11-dev doctest-dev nlohmann-json3-dev
-          clang libclang-rt-14-dev)  # clang: the fuzz smoke test (libFuzzer)
+          clang libclang-rt-14-dev  # clang: the fuzz smoke test (libFuzzer)
+          gnuplot-nox)              # figures (silo verify)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -55,18 +55,29 @@ TangentialImpact tangential_impact(const ContactParams& p, double m_e, double v_
   TangentialImpact r;
   r.slid_throughout = u_t0 != 0;  // no slip, nothing slides
   double u = u_t0;
-  // Within a step, either the cap holds (u changes by mu |F_n| h / m_t toward 0, never past it)
-  // or the dashpot does (u decays exactly as exp(-gamma_t h / m_t)): an exact update per regime.
+  // Exact within each step, with the cap frozen at its midpoint value: while gamma_t |u| > cap
+  // the slip falls linearly at cap / m_t until gamma_t |u| = cap; from there the dashpot holds
+  // and it decays as exp(-gamma_t t / m_t).
   for (int k = 0; k < kSteps && u != 0; ++k) {
     const double cap = p.friction * std::fabs(o.force((k + 0.5) * h));
     const double sign = u > 0 ? 1 : -1;
-    if (gamma_t * std::fabs(u) > cap) {
-      const double next = u - sign * cap * h / slip_mass;
-      u = (next > 0) == (u > 0) ? std::max(std::fabs(next), gamma_t > 0 ? cap / gamma_t : 0.0) * sign : 0.0;
-    } else {
-      r.slid_throughout = false;
-      u *= std::exp(-gamma_t * h / slip_mass);
+    double a = std::fabs(u), left = h;
+    if (gamma_t * a > cap) {
+      const double boundary = gamma_t > 0 ? cap / gamma_t : 0.0;
+      const double tau = cap > 0 ? (a - boundary) * slip_mass / cap : 1e300;  // time to reach it
+      if (tau >= left) {
+        a -= cap * left / slip_mass;
+        left = 0;
+      } else {
+        a = boundary;
+        left -= tau;
+      }
     }
+    if (left > 0) {  // the dashpot held for part of this step
+      r.slid_throughout = false;
+      a *= std::exp(-gamma_t * left / slip_mass);
+    }
+    u = sign * a;
   }
   r.slip_after = u;
   r.tangential_impulse = slip_mass * (u - u_t0);

@@ -213,6 +213,9 @@ int verify(const std::string& file, const std::vector<std::string>& sets, const 
   print_warnings(s);
   if (dir.empty()) dir = "results/" + s.name;
   if (!(step_deg > 0 && step_deg <= 45)) throw ScenarioError("--step must be in (0, 45] degrees");
+  if (!s.scene.given || s.scene.grains.size() != 1 || s.scene.walls.empty())
+    throw ScenarioError(file + ": silo verify needs an explicit scene with one grain and a wall (e.g. "
+                        "scenarios/verification/oblique_impact_wall.json)");
   try {
     require_writable_folder(dir);
   } catch (const std::exception& e) {
@@ -228,19 +231,22 @@ int verify(const std::string& file, const std::vector<std::string>& sets, const 
                       std::fabs(p.vn_dem - p.vn_theory)});
   const std::string csv = dir + "/oblique_impact.csv";
   write_file_atomically(csv, oblique_csv(points));
+  const std::string theory = dir + "/oblique_impact_theory.csv";
+  write_file_atomically(theory, oblique_theory_csv(s, 12, 240));
   const std::string gp = dir + "/oblique_impact.gp";
   write_file_atomically(
       gp,
       "# gnuplot " + gp + "  (written by silo verify " + file + ")\n"
       "set terminal pngcairo size 900,600 font ',11'\nset output '" + dir + "/oblique_impact.png'\n"
       "set datafile separator ','\nset key top left\nset grid\n"
-      "set xlabel 'incoming slip at the contact point / normal speed, u_{t0} / v_n'\n"
-      "set ylabel 'rebound / v_n'\n"
-      "set title 'Oblique disc-wall impact: silo-dem (" + backend + ") against the analytic reference'\n"
-      "plot '" + csv + "' skip 1 using 2:4 with lines lw 2 lc rgb '#1f77b4' title 'tangential velocity, theory', \\\n"
-      "     '' skip 1 using 2:3 with points pt 7 ps 1 lc rgb '#1f77b4' title 'tangential velocity, DEM', \\\n"
-      "     '' skip 1 using 2:6 with lines lw 2 lc rgb '#d62728' title 'spin R omega, theory', \\\n"
-      "     '' skip 1 using 2:5 with points pt 5 ps 1 lc rgb '#d62728' title 'spin R omega, DEM'\n");
+      "set xlabel 'incoming slip at the contact point / normal speed, u_{t0} / v_n  (0 to 89 degrees of incidence)'\n"
+      "set ylabel 'change on rebound / v_n'\nset xrange [0:12]\n"
+      "set title \"Oblique disc-wall impact: silo-dem (" + backend + ") against the analytic reference\\n"
+      "dashpot-limited at small incidence, sliding (impulse = mu x integral |F_n|) at large\"\n"
+      "plot '" + theory + "' skip 1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'tangential velocity, theory', \\\n"
+      "     '" + csv + "' skip 1 using 2:($3-$2) with points pt 7 ps 1.2 lc rgb '#1f77b4' title 'tangential velocity, DEM', \\\n"
+      "     '" + theory + "' skip 1 using 1:3 with lines lw 2 lc rgb '#d62728' title 'spin R omega, theory', \\\n"
+      "     '" + csv + "' skip 1 using 2:5 with points pt 5 ps 1.2 lc rgb '#d62728' title 'spin R omega, DEM'\n");
   std::printf("oblique impact, %zu angles from 0 to 89 degrees: largest |DEM - theory| = %.3g v_n\n", points.size(), worst);
   std::printf("table: %s\n", csv.c_str());
   if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {

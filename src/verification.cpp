@@ -12,22 +12,54 @@
 
 namespace silo {
 
-std::vector<ObliquePoint> oblique_impact_sweep(const Scenario& base, const std::string& backend,
-                                               const std::vector<double>& angles_deg) {
+namespace {
+
+struct ImpactGeometry {
+  Vec2 n, t;  // n: from the grain's centre to the closest point of the wall; t = z x n
+  double v_n, r, m;
+};
+
+ImpactGeometry impact_geometry(const Scenario& base) {
   if (!base.scene.given || base.scene.grains.size() != 1 || base.scene.walls.empty())
     throw ScenarioError(base.name + ": the oblique impact needs an explicit scene with one grain and a wall");
-  const SceneGrain g0 = base.scene.grains[0];
+  const SceneGrain& g0 = base.scene.grains[0];
   const SceneWall& w = base.scene.walls[0];
-  // n: from the grain's centre to the closest point of the wall; t = z x n (the law's tangent).
   const Vec2 a{w.x0, w.y0}, b{w.x1, w.y1}, p{g0.x, g0.y};
   const Vec2 ab = b - a;
   const double along = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
-  Vec2 n = (a + along * ab) - p;
-  n = (1 / std::sqrt(dot(n, n))) * n;
-  const Vec2 t = perp(1, n);
-  const double v_n = dot(Vec2{g0.vx, g0.vy}, n);
-  if (v_n <= 0) throw ScenarioError(base.name + ": the grain must move towards the wall");
-  const double r = g0.diameter / 2, m = disc_mass(base.grains.density, r);
+  ImpactGeometry geo;
+  geo.n = (a + along * ab) - p;
+  geo.n = (1 / std::sqrt(dot(geo.n, geo.n))) * geo.n;
+  geo.t = perp(1, geo.n);
+  geo.v_n = dot(Vec2{g0.vx, g0.vy}, geo.n);
+  if (geo.v_n <= 0) throw ScenarioError(base.name + ": the grain must move towards the wall");
+  geo.r = g0.diameter / 2;
+  geo.m = disc_mass(base.grains.density, geo.r);
+  return geo;
+}
+
+}  // namespace
+
+std::string oblique_theory_csv(const Scenario& base, double max_slip, int points) {
+  const ImpactGeometry geo = impact_geometry(base);
+  std::ostringstream o;
+  o.precision(10);
+  o << "slip_in,vt_change,spin,sliding_theory\n";
+  for (int k = 0; k <= points; ++k) {
+    const double slip = max_slip * k / points, u0 = slip * geo.v_n;
+    const TangentialImpact tan = tangential_impact(base.walls, geo.m, geo.v_n, u0, geo.m / 3);
+    o << slip << ',' << tan.tangential_impulse / (geo.m * geo.v_n) << ','
+      << (geo.r * base.scene.grains[0].omega + 2 * tan.tangential_impulse / geo.m) / geo.v_n << ','
+      << (tan.slid_throughout ? 1 : 0) << '\n';
+  }
+  return o.str();
+}
+
+std::vector<ObliquePoint> oblique_impact_sweep(const Scenario& base, const std::string& backend,
+                                               const std::vector<double>& angles_deg) {
+  const ImpactGeometry geo = impact_geometry(base);
+  const Vec2 n = geo.n, t = geo.t;
+  const double v_n = geo.v_n, r = geo.r, m = geo.m;
   const NormalImpact normal = normal_impact(base.walls, m, v_n);
 
   std::vector<ObliquePoint> out;

@@ -25,4 +25,8 @@ std::vector<ObliquePoint> oblique_impact_sweep(const Scenario& base, const std::
 
 std::string oblique_csv(const std::vector<ObliquePoint>& points);
 
+// The theory alone on a fine grid of incoming slip u_t0 / v_n (for the figure's curves):
+// CSV slip_in,vt_change,spin (both over v_n), sliding_theory.
+std::string oblique_theory_csv(const Scenario& base, double max_slip, int points);
+
 }  // namespace silo

@@ -28,6 +28,8 @@ add_test(NAME cli_rejects_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects_bad_input.sh $<TARGET_FILE:silo> ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME cli_interrupt_checkpoints_and_resume_gives_the_same_profile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt_and_resume.sh $<TARGET_FILE:silo>)
+add_test(NAME cli_explicit_scenes_trajectories_and_verify
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_explicit_scenes.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_validates_every_shipped_scenario
          COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do $<TARGET_FILE:silo> validate $f > /dev/null || exit 1; done")
 

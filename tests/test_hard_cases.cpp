@@ -7,6 +7,7 @@
 
 #include <doctest/doctest.h>
 
+#include "src/explicit_scene.h"
 #include "src/filling.h"
 #include "src/member_run.h"
 #include "src/results.h"
@@ -295,51 +296,52 @@ TEST_CASE("a_grain_exactly_on_an_outlet_corner_balances_and_tips_the_way_it_lean
   // The outlet's left corner is the end point of the left base segment; a disc centred exactly
   // above it is pushed straight up (closest point: the corner) and stays; nudged, it falls in or
   // rests on the base.
-  const Scenario s = parse_scenario("{}", "corner.json", {"silo.width=20", "silo.outlet.width=6"});
-  const SiloGeometry g = SiloGeometry::from(s);
-  ContactParams p;
-  const double r = 0.5, m = disc_mass(1, r), sag = m / p.stiffness;
+  const Scenario base = hard("grain_on_outlet_corner");
+  const double corner = base.scene.walls[0].x1, y_eq = base.scene.grains[0].y;
   for (double nudge : {0.0, 0.05, -0.05}) {
     CAPTURE(nudge);
-    auto b = native({{g.outlet_left + nudge, r - sag, 0, 0, 0, r}}, p, 1, 1e-4, g.walls(false));
-    b->advance(60000);  // 6 time units: tipping from 0.1 rad grows as exp(t sqrt(g / r)) at most
-    const GrainState& st = b->state();
+    Scenario s = base;
+    s.scene.grains[0].x += nudge;
+    const GrainState st = run_explicit_scene(s, "native", {}).final_state;  // 6 time units
     if (nudge == 0) {
-      CHECK(st.x[0] == g.outlet_left);              // no sideways force at all
-      CHECK(st.y[0] == doctest::Approx(r - sag).epsilon(1e-6));
+      CHECK(st.x[0] == corner);  // no sideways force at all
+      CHECK(st.y[0] == doctest::Approx(y_eq).epsilon(1e-6));
     } else if (nudge > 0) {
-      CHECK(st.y[0] < 0);                            // over the outlet: rolled off and fell
+      CHECK(st.y[0] < 0);  // over the outlet: tipped off and fell
     } else {
-      CHECK(st.y[0] == doctest::Approx(r - sag).epsilon(1e-4));  // on the base
-      CHECK(st.x[0] < g.outlet_left);
+      CHECK(st.y[0] == doctest::Approx(y_eq).epsilon(1e-4));  // on the base
+      CHECK(st.x[0] < corner);
     }
   }
 }
 
 TEST_CASE("grains_at_the_foot_of_a_side_wall_stay_in_the_corner") {
-  const Scenario s = parse_scenario("{}", "corner.json", {"silo.width=20", "silo.outlet.width=6"});
-  const SiloGeometry g = SiloGeometry::from(s);
-  ContactParams p;
-  const double r = 0.5, left = -g.width / 2, m = disc_mass(1, r);
+  const Scenario base = hard("grains_at_wall_foot");
+  const double left = base.scene.walls[2].x0, right = base.scene.walls[3].x0;
   {  // At rest in the corner, touching both walls: the base carries the weight, the wall nothing.
-    auto b = native({{left + r, r - m / p.stiffness, 0, 0, 0, r}}, p, 1, 1e-4, g.walls(true));
-    b->advance(10000);
-    const GrainState& st = b->state();
-    CHECK(st.x[0] - left == doctest::Approx(r).epsilon(1e-9));
-    CHECK(std::fabs(b->force_x()[0]) < 1e-9 * m);
-    CHECK(b->force_y()[0] == doctest::Approx(m).epsilon(1e-6));
+    Scenario s = base;
+    s.scene.grains = {base.scene.grains[0]};
+    const SceneResult r = run_explicit_scene(s, "native", {});
+    CHECK(r.final_state.x[0] - left == doctest::Approx(0.5).epsilon(1e-9));
+    CHECK(r.final_state.y[0] == doctest::Approx(base.scene.grains[0].y).epsilon(1e-9));
+    CHECK(r.energy_final == doctest::Approx(r.energy_initial).epsilon(1e-9));  // nothing moves
   }
-  {  // Thrown diagonally into the corner at the paper silo's top speed: it never gets out.
-    auto b = native({{left + 3, 3, -19, -19, 0, r}}, p, 1, 1e-4, g.walls(true));
+  {  // Thrown diagonally into the other corner at the paper silo's top speed: it never gets out.
+    // Stepped one at a time here, to check every step.
+    const SceneGrain& g = base.scene.grains[1];
+    std::vector<WallSegment> walls;
+    for (const auto& w : base.scene.walls) walls.push_back({{w.x0, w.y0}, {w.x1, w.y1}});
+    auto b = native({{g.x, g.y, g.vx, g.vy, 0, g.diameter / 2}}, base.contact, base.gravity, base.time.dt, walls);
     double deepest = 0;
     for (int k = 0; k < 30000; ++k) {
       b->advance(1);
       const GrainState& st = b->state();
+      REQUIRE(st.x[0] < right);
       REQUIRE(st.x[0] > left);
-      REQUIRE(st.y[0] > 0);
-      deepest = std::max({deepest, r - (st.x[0] - left), r - st.y[0]});
+      REQUIRE((st.y[0] > 0 || std::fabs(st.x[0]) < 3));  // below the base only through the outlet
+      if (std::fabs(st.x[0]) >= 3) deepest = std::max({deepest, 0.5 - (right - st.x[0]), 0.5 - (st.x[0] - left), 0.5 - st.y[0]});
     }
     MESSAGE("deepest overlap in the corner: " << deepest);
-    CHECK(deepest < 0.25 * r);
+    CHECK(deepest < 0.25 * 0.5);
   }
 }
