@@ -13,12 +13,7 @@ namespace silo {
 namespace {
 
 double total_energy(Backend& b, double g) {
-  const GrainState& s = b.state();
-  double e = b.elastic_energy();
-  for (std::size_t i = 0; i < s.size(); ++i)
-    e += s.mass[i] * (0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.25 * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i] +
-                      g * s.y[i]);
-  return e;
+  return kinetic_energy(b.state()) + gravitational_energy(b.state(), g) + b.elastic_energy();
 }
 
 }  // namespace

@@ -28,4 +28,19 @@ struct GrainState {
 // Disc mass, 2D: m = rho pi r^2 (the moment of inertia is m r^2 / 2).
 inline double disc_mass(double density, double radius) { return density * std::numbers::pi * radius * radius; }
 
+// Kinetic energy, translation and rotation: sum m v^2 / 2 + (m r^2 / 2) omega^2 / 2.
+inline double kinetic_energy(const GrainState& s) {
+  double e = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    e += s.mass[i] * (0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.25 * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i]);
+  return e;
+}
+
+// Gravitational energy sum m g y (zero at the base).
+inline double gravitational_energy(const GrainState& s, double gravity) {
+  double e = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) e += s.mass[i] * gravity * s.y[i];
+  return e;
+}
+
 }  // namespace silo

@@ -16,12 +16,7 @@ constexpr long kChunk = 1000;              // steps between checks outside sampl
 constexpr double kRelaxedOverlap = 0.02;   // of the smallest radius: an overlapping filling needs relaxing
 
 double mean_kinetic_energy(const GrainState& s) {
-  double e = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const double inertia = 0.5 * s.mass[i] * s.radius[i] * s.radius[i];
-    e += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.5 * inertia * s.omega[i] * s.omega[i];
-  }
-  return s.size() ? e / static_cast<double>(s.size()) : 0;
+  return s.size() ? kinetic_energy(s) / static_cast<double>(s.size()) : 0;
 }
 
 long steps_for(double time, double dt) { return static_cast<long>(std::llround(time / dt)); }

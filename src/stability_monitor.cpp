@@ -19,14 +19,6 @@ std::string fmt(double v) {
 StabilityMonitor::StabilityMonitor(double smallest_radius, double gravity)
     : max_overlap_(kMaxOverlapFraction * smallest_radius), gravity_(gravity) {}
 
-double StabilityMonitor::mechanical_energy(const GrainState& s) const {
-  double e = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    e += s.mass[i] * (0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) +
-                      0.25 * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i] + gravity_ * s.y[i]);
-  return e;
-}
-
 void StabilityMonitor::check(Backend& backend, const SceneEvents* events, long step) {
   const GrainState& s = backend.state();
   for (std::size_t i = 0; i < s.size(); ++i)
@@ -52,7 +44,7 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents* events, long s
                                      " of the smallest radius: the contacts are too soft for this scene, or dt too "
                                      "large (raise contact.stiffness or lower time.dt)");
 
-  const double e = mechanical_energy(s) + backend.elastic_energy();
+  const double e = kinetic_energy(s) + gravitational_energy(s, gravity_) + backend.elastic_energy();
   if (have_reference_ && !relaxing_ && !was_relaxing_) {
     const double input = events ? events->reinsertion_energy - reinsertion_energy_ : 0.0;
     double mean_mass = 0;
@@ -75,9 +67,7 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents* events, long s
   }
   was_relaxing_ = relaxing_;
   energy_ = e;
-  kinetic_ = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    kinetic_ += s.mass[i] * (0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.25 * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i]);
+  kinetic_ = kinetic_energy(s);
   reinsertion_energy_ = events ? events->reinsertion_energy : 0.0;
   have_reference_ = true;
   lost_seen_ = events ? events->lost : 0;

@@ -52,8 +52,6 @@ class StabilityMonitor {
   long last_good_step() const { return last_good_step_; }
 
  private:
-  double mechanical_energy(const GrainState& s) const;
-
   double max_overlap_;
   double gravity_;
   bool relaxing_ = false, was_relaxing_ = false;

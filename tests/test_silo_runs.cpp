@@ -22,14 +22,6 @@ Scenario small_silo(const std::vector<std::string>& extra = {}) {
   return parse_scenario("{}", "small.json", sets);
 }
 
-double kinetic_energy(const GrainState& s) {
-  double e = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    e += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) +
-         0.25 * s.mass[i] * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i];
-  return e;
-}
-
 // Kinetic + gravitational (g = 1) + spring energy in a closed box of half width `half_width`.
 double mechanical_energy(const GrainState& s, double stiffness, double half_width) {
   double e = kinetic_energy(s);

@@ -61,13 +61,6 @@ Recorded run_recorded(const Scenario& s, const std::string& tag) {
   return r;
 }
 
-double kinetic_energy(const GrainState& s) {
-  double e = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    e += s.mass[i] * (0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.25 * s.radius[i] * s.radius[i] * s.omega[i] * s.omega[i]);
-  return e;
-}
-
 }  // namespace
 
 TEST_CASE("normal_impact_on_a_wall_restitutes_e_and_lasts_pi_over_the_damped_frequency") {
