@@ -36,31 +36,58 @@ struct ContactForce {
 };
 
 // The law with its mass-independent constants precomputed once per material pair.
-class LinearSpringDashpot {
+//
+// Compile-time effects (the force loop is instantiated per active set, no per-pair branch on a
+// switched-off effect): kDamping, the normal dashpot of Eq. (1); kFriction, the tangential force
+// of Eq. (3). Off, a term is not computed at all; on with a zero coefficient (e_n = 1, mu = 0)
+// it evaluates to exactly zero, so both give the same trajectory bit for bit (tested).
+// In this law gamma_t = ratio x gamma_n, so there is no tangential force without normal damping.
+template <bool kDamping = true, bool kFriction = true>
+class LinearSpringDashpotT {
+  static_assert(kDamping || !kFriction, "the tangential dashpot scales with the normal one (gamma_t = r gamma_n)");
+
  public:
-  explicit LinearSpringDashpot(const ContactParams& p)
+  explicit LinearSpringDashpotT(const ContactParams& p)
       : stiffness_(p.stiffness),
         friction_(p.friction),
         tangential_ratio_(p.tangential_damping_ratio),
         damping_per_sqrt_mass_(normal_damping_per_sqrt_mass(p.stiffness, p.restitution)) {}
 
+  // gamma_n of Eq. (4) for this effective mass (one sqrt per pair; constant for equal grains).
+  double damping(double effective_mass) const {
+    if constexpr (kDamping) return damping_per_sqrt_mass_ * std::sqrt(effective_mass);
+    else return 0.0;
+  }
+
   // overlap: delta = R_i + R_j - |r_ij| >= 0; n: unit vector from i towards j (or the wall point);
   // u_ij: velocity of i relative to j at the contact, u_i - u_j + (R_i w_i + R_j w_j) z x n;
   // effective_mass: m_i m_j / (m_i + m_j), or m_i against a wall.
   ContactForce evaluate(double overlap, Vec2 n, Vec2 u_ij, double effective_mass) const {
-    const double gamma_n = damping_per_sqrt_mass_ * std::sqrt(effective_mass);
-    const double u_nn = dot(u_ij, n);
+    return evaluate_with_damping(overlap, n, u_ij, damping(effective_mass));
+  }
+
+  // The same with gamma_n = damping(m_e) given (precomputed for monodisperse grains).
+  ContactForce evaluate_with_damping(double overlap, Vec2 n, Vec2 u_ij, double gamma_n) const {
     // Eq. (1): F_n = -k_n delta n - gamma_n u_n. As in the paper it is not clipped at zero: at the
     // end of a contact the dashpot may pull slightly, which is what Eq. (4) assumes for e_n.
-    const double fn = -stiffness_ * overlap - gamma_n * u_nn;
-    const Vec2 u_t = u_ij - u_nn * n;
-    // Eq. (3): F_t = -min(mu |F_n|, gamma_t |u_t|) t_hat, t_hat = u_t / |u_t|.
-    const double gamma_t = tangential_ratio_ * gamma_n;
-    const double cap = friction_ * std::fabs(fn);
-    const double ut2 = dot(u_t, u_t);
-    double scale = gamma_t;  // F_t = -scale * u_t
-    if (gamma_t * gamma_t * ut2 > cap * cap) scale = cap / std::sqrt(ut2);  // Coulomb: ut2 > 0 here
-    return {fn * n, -scale * u_t};
+    double fn = -stiffness_ * overlap;
+    double u_nn = 0;
+    if constexpr (kDamping) {
+      u_nn = dot(u_ij, n);
+      fn -= gamma_n * u_nn;
+    }
+    if constexpr (kFriction) {
+      const Vec2 u_t = u_ij - u_nn * n;
+      // Eq. (3): F_t = -min(mu |F_n|, gamma_t |u_t|) t_hat, t_hat = u_t / |u_t|.
+      const double gamma_t = tangential_ratio_ * gamma_n;
+      const double cap = friction_ * std::fabs(fn);
+      const double ut2 = dot(u_t, u_t);
+      double scale = gamma_t;  // F_t = -scale * u_t
+      if (gamma_t * gamma_t * ut2 > cap * cap) scale = cap / std::sqrt(ut2);  // Coulomb: ut2 > 0 here
+      return {fn * n, -scale * u_t};
+    } else {
+      return {fn * n, Vec2{0, 0}};
+    }
   }
 
   double stiffness() const { return stiffness_; }
@@ -72,6 +99,9 @@ class LinearSpringDashpot {
   double tangential_ratio_;
   double damping_per_sqrt_mass_;
 };
+
+// The paper's law with every term on.
+using LinearSpringDashpot = LinearSpringDashpotT<true, true>;
 
 // Contact duration of the damped linear oscillator: t_c = pi / sqrt(k/m_e - (gamma_n / 2 m_e)^2).
 inline double contact_duration(const ContactParams& p, double effective_mass) {

@@ -13,6 +13,8 @@
 //
 // State is double precision and structure-of-arrays. Every 100 steps the grains are reordered
 // along the cell list (row by row) so that neighbours sit close in memory; ids travel along.
+#include <array>
+#include <utility>
 #include <vector>
 
 #include "contact/linear_spring_dashpot.h"
@@ -39,21 +41,30 @@ class NativeBackend final : public Backend {
   void save(CheckpointWriter& w) const override;
   void load(CheckpointReader& r) override;
 
-  // Forces of the last evaluation (tests).
+  // Torques of the last evaluation; empty when rotation is off (tests).
+  const std::vector<double>& torque() const { return torque_; }
   const std::vector<double>& force_x() const { return fx_; }
   const std::vector<double>& force_y() const { return fy_; }
 
  private:
-  void compute_forces() { record_ ? compute_forces_impl<true>() : compute_forces_impl<false>(); }
-  template <bool kRecord>
+  using ForceLoop = void (NativeBackend::*)();
+  template <std::size_t... I>
+  static constexpr std::array<ForceLoop, sizeof...(I)> force_loops(std::index_sequence<I...>);
+  void compute_forces();  // one indirect call per step into the loop of the active effects
+  template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord>
   void compute_forces_impl();
+  template <bool kGravity, bool kRotation>
+  void advance_impl(long steps);
   void reorder_by_cell();
   void refresh_derived();
 
   GrainState s_;
   BackendConfig cfg_;
-  LinearSpringDashpot grain_law_;
-  LinearSpringDashpot wall_law_;
+  ContactParams grain_params_;
+  ContactParams wall_params_;
+  struct Uniform {              // equal grains (effects.polydispersity off)
+    double reach = 0, pair_mass = 0, wall_mass = 0;
+  } uniform_;
   std::vector<WallSegment> walls_;
   SceneEvents* events_;
 

@@ -9,6 +9,7 @@
 
 #include "contact/linear_spring_dashpot.h"
 #include "src/checkpoint.h"
+#include "src/effects.h"
 #include "src/grain_state.h"
 #include "src/scene_events.h"
 #include "src/silo_geometry.h"
@@ -20,6 +21,7 @@ struct BackendConfig {
   ContactParams walls;    // grain-wall
   double gravity = 1;     // along -y
   double dt = 1e-4;
+  Effects effects;        // what the force loop computes (all on: the general law)
 };
 
 // The deepest overlap a backend saw since it was last asked (run-time stability checks).

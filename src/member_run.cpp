@@ -82,7 +82,7 @@ SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t
   GrainState grains = fill_silo(s, silo.geometry, rng);
   silo.events =
       std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed));
-  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt};
+  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects};
   silo.backend = make_backend(backend, std::move(grains), cfg, silo.geometry.walls(true), silo.events.get());
   return silo;
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -19,7 +20,7 @@ namespace {
 
 using nlohmann::json;
 
-enum class Kind { Number, Integer, String, OptionalNumber, GrainList, WallList };
+enum class Kind { Number, Integer, String, OptionalNumber, OptionalBool, GrainList, WallList };
 
 struct Key {
   std::string path;
@@ -65,6 +66,15 @@ const std::vector<Key>& schema() {
       {"sampling.profile_height", Kind::Number, 0.0, "y of the outlet profile"},
       {"ensemble.members", Kind::Integer, 50, "number of independent data sets (initial fillings)"},
       {"ensemble.seed", Kind::Integer, 1, "master seed; member k uses a seed derived from it"},
+      {"effects.gravity", Kind::OptionalBool, nullptr, "effect on/off (default: inferred, on when gravity > 0)"},
+      {"effects.normal_damping", Kind::OptionalBool, nullptr, "the normal dashpot (default: on when a restitution is < 1)"},
+      {"effects.friction", Kind::OptionalBool, nullptr, "the tangential force (default: on when friction > 0 with damping)"},
+      {"effects.rotation", Kind::OptionalBool, nullptr, "integrate spins (default: on with friction; off with friction: grains slide without spinning)"},
+      {"effects.polydispersity", Kind::OptionalBool, nullptr, "unequal grains (default: on when sizes differ)"},
+      {"effects.walls", Kind::OptionalBool, nullptr, "wall contacts (default: on when there are walls)"},
+      {"effects.outlet", Kind::OptionalBool, nullptr, "silo: open the outlet after settling (default on; off: a closed silo)"},
+      {"effects.reinsertion", Kind::OptionalBool, nullptr, "silo: grains below -h_e re-enter (default on; off: they are removed)"},
+      {"effects.sampling", Kind::OptionalBool, nullptr, "silo: sample the outlet profile (default on)"},
       {"scene.grains", Kind::GrainList, nullptr,
        "explicit scene: [{x, y, vx, vy, omega, diameter, id}, ...] instead of a filled silo (vx.. default 0, diameter grains.diameter)"},
       {"scene.walls", Kind::WallList, nullptr, "explicit scene: wall segments [{\"from\": [x, y], \"to\": [x, y]}, ...]"},
@@ -133,6 +143,9 @@ void check_type(const Key& key, const json& v, const std::string& origin) {
   switch (key.kind) {
     case Kind::String:
       if (!v.is_string()) fail("a string");
+      break;
+    case Kind::OptionalBool:
+      if (!v.is_null() && !v.is_boolean()) fail("true or false");
       break;
     case Kind::OptionalNumber:
       if (v.is_null()) break;
@@ -374,6 +387,71 @@ void parse_scene(const json& user, const json& r, Scenario& s, const std::string
   s.ensemble.members = 1;
 }
 
+// Effects: each inferred from its parameters, or stated; a stated effect must agree with them.
+// Off, an effect's coefficient is set to its neutral value in the resolved scenario (restitution
+// 1, friction 0, gravity 0, polydispersity 0), so what is written is what ran.
+void resolve_effects(const json& user, json& r, Scenario& s, const std::string& origin) {
+  auto stated = [&](const char* name) -> std::optional<bool> {
+    const auto ptr = pointer_of(std::string("effects.") + name);
+    if (!user.contains(ptr) || user.at(ptr).is_null()) return std::nullopt;
+    return user.at(ptr).get<bool>();
+  };
+  auto user_gave = [&](const std::string& path) { return user.contains(pointer_of(path)) && !user.at(pointer_of(path)).is_null(); };
+  // An effect stated on against its parameters, or stated off while its parameters are given.
+  auto settle = [&](const char* name, bool inferred, const std::string& why_off, const std::vector<std::string>& params) {
+    const auto st = stated(name);
+    if (!st) return inferred;
+    if (*st && !inferred)
+      throw ScenarioError(origin + ": key 'effects." + name + "' is on, but " + why_off);
+    if (!*st)
+      for (const auto& p : params)
+        if (user_gave(p))
+          throw ScenarioError(origin + ": key 'effects." + name + "' is off, but '" + p +
+                              "' is given for it; remove one of the two");
+    return *st;
+  };
+  Effects& fx = s.effects;
+  const bool scene = s.scene.given;
+  fx.gravity = settle("gravity", s.gravity > 0, "gravity is 0", {"gravity"});
+  const bool damped = s.contact.restitution < 1 || s.walls.restitution < 1;
+  fx.normal_damping = settle("normal_damping", damped, "every restitution is 1 (no damping)",
+                             {"contact.restitution", "walls.restitution"});
+  auto has_friction = [&](const ContactParams& p) { return p.friction > 0 && p.tangential_damping_ratio > 0 && p.restitution < 1; };
+  const bool rubs = fx.normal_damping && (has_friction(s.contact) || has_friction(s.walls));
+  fx.friction = settle("friction", rubs,
+                       "there is no tangential force: it needs friction > 0, tangential_damping_ratio > 0 and normal "
+                       "damping (gamma_t = ratio x gamma_n in the paper's law)",
+                       {"contact.friction", "walls.friction", "contact.tangential_damping_ratio", "walls.tangential_damping_ratio"});
+  fx.rotation = settle("rotation", fx.friction, "nothing exerts a torque without a tangential force (effects.friction)", {});
+  bool unequal = s.grains.polydispersity > 0;
+  if (scene)
+    for (const auto& g : s.scene.grains) unequal = unequal || g.diameter != s.scene.grains.front().diameter;
+  fx.polydispersity = settle("polydispersity", unequal, "every grain has the same diameter", {"grains.polydispersity"});
+  fx.walls = settle("walls", !scene || !s.scene.walls.empty(), "the scene has no walls", {"scene.walls", "scene.box.left"});
+  if (!scene && !fx.walls) throw ScenarioError(origin + ": key 'effects.walls' cannot be off in a silo: the silo is its walls");
+  for (const char* silo_only : {"outlet", "reinsertion", "sampling"})
+    if (scene && stated(silo_only))
+      throw ScenarioError(origin + ": key 'effects." + std::string(silo_only) + "' belongs to the silo protocol, not to an explicit scene");
+  fx.outlet = !scene && stated("outlet").value_or(true);
+  fx.reinsertion = !scene && stated("reinsertion").value_or(true);
+  fx.sampling = !scene && stated("sampling").value_or(true);
+
+  // What ran is what is written: neutral coefficients for the effects that are off.
+  if (!fx.gravity) s.gravity = 0;
+  if (!fx.normal_damping) s.contact.restitution = s.walls.restitution = 1;
+  if (!fx.friction) s.contact.friction = s.walls.friction = 0;
+  if (!fx.polydispersity && !scene) s.grains.polydispersity = 0;
+  r["gravity"] = s.gravity;
+  r["contact"]["restitution"] = s.contact.restitution, r["walls"]["restitution"] = s.walls.restitution;
+  r["contact"]["friction"] = s.contact.friction, r["walls"]["friction"] = s.walls.friction;
+  if (!scene) r["grains"]["polydispersity"] = s.grains.polydispersity;
+  r["effects"] = fx.to_json();
+  if (scene) {
+    auto& e = r["effects"];
+    e.erase("outlet"), e.erase("reinsertion"), e.erase("sampling");
+  }
+}
+
 }  // namespace
 
 const std::vector<KeyInfo>& scenario_keys() {
@@ -525,6 +603,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   } else {
     r.erase("scene");
   }
+
+  resolve_effects(user, r, s, origin);
 
   // The time step: refused at or above the stability bound, a warning above the accuracy bound
   // (src/time_step.h derives both).

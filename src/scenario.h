@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contact/linear_spring_dashpot.h"
+#include "src/effects.h"
 
 namespace silo {
 
@@ -97,6 +98,8 @@ struct Scenario {
   // the fastest a grain moves in this scene (checked against dt and the wall stiffness).
   double largest_speed = 0;
   double smallest_radius = 0;  // of any grain: sets the time-step bounds and the overlap limit
+  Effects effects;  // what runs: inferred from the parameters or stated, checked against them
+
   std::vector<std::string> warnings;  // accepted, but worth saying (printed, and kept in summary.json)
   nlohmann::json resolved;  // the full scenario with every default filled in, as written to results
 };
