@@ -100,7 +100,7 @@ void NativeBackend::advance_impl(long steps) {
     for (std::size_t i = 0; i < n; ++i) {
       vx[i] += h * fx_[i] * inv_mass_[i];
       if constexpr (kGravity) vy[i] += h * (fy_[i] * inv_mass_[i] - g);
-      else vy[i] += h * fy_[i] * inv_mass_[i];
+      else vy[i] += h * (fy_[i] * inv_mass_[i]);  // the same rounding as with g = 0 above
     }
     if constexpr (kRotation) {
       double* w = s_.omega.data();

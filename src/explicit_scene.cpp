@@ -89,6 +89,7 @@ nlohmann::json scene_summary(const Scenario& s, const std::string& backend, cons
           {"backend", backend},
           {"scenario", s.resolved},
           {"kind", "explicit scene"},
+          {"effects", s.resolved.at("effects")},
           {"steps", r.steps},
           {"simulated_time", static_cast<double>(r.steps) * s.time.dt},
           {"wall_seconds", r.wall_seconds},

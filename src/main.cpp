@@ -194,14 +194,15 @@ int run(RunOptions o) {
     return g_signal == SIGTERM ? 143 : 130;
   }
   const auto summary = make_summary(s, record.backend, e, o.threads);
-  write_file_atomically(o.out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
+  if (s.effects.sampling) write_file_atomically(o.out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
   write_file_atomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");
   const auto& rate = summary["discharge_rate"];
   std::fprintf(stderr, "[silo] done in %.1f s: %.3g particle-steps/s per thread, discharge rate %s +- %s grains/time%s\n",
                e.wall_seconds, summary["particle_steps_per_second"].get<double>(), rate["value"].dump().c_str(),
                rate["stderr"].dump().c_str(), summary["jammed"].get<bool>() ? ", JAMMED (see summary.json)" : "");
   std::fprintf(stderr, "[silo] error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
-  std::printf("profile: %s/profile.csv\nsummary: %s/summary.json\n", o.out_dir.c_str(), o.out_dir.c_str());
+  if (s.effects.sampling) std::printf("profile: %s/profile.csv\n", o.out_dir.c_str());
+  std::printf("summary: %s/summary.json\n", o.out_dir.c_str());
   return 0;
 }
 

@@ -1,5 +1,6 @@
 #include "src/member_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -54,7 +55,7 @@ nlohmann::json to_json(const MemberResult& m) {
   return {{"member", m.member}, {"seed", m.seed}, {"relax_steps", m.relax_steps}, {"settle_steps", m.settle_steps},
           {"transient_steps", m.transient_steps}, {"sampling_steps", m.sampling_steps},
           {"settled_kinetic_energy", m.settled_kinetic_energy}, {"reinserted", m.reinserted}, {"lost", m.lost},
-          {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"wall_seconds", m.wall_seconds}, {"blocks", blocks}};
+          {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"drained", m.drained}, {"removed", m.removed}, {"wall_seconds", m.wall_seconds}, {"blocks", blocks}};
 }
 
 MemberResult member_result_from_json(const nlohmann::json& j) {
@@ -70,6 +71,8 @@ MemberResult member_result_from_json(const nlohmann::json& j) {
   m.lost = j.at("lost").get<long>();
   m.jammed = j.at("jammed").get<bool>();
   m.jam_time = j.at("jam_time").get<double>();
+  m.drained = j.at("drained").get<bool>();
+  m.removed = j.at("removed").get<long>();
   m.wall_seconds = j.at("wall_seconds").get<double>();
   for (const auto& b : j.at("blocks")) m.blocks.push_back(sums_from_json(b));
   return m;
@@ -80,8 +83,8 @@ SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t
   silo.geometry = SiloGeometry::from(s);
   Rng rng(seed);
   GrainState grains = fill_silo(s, silo.geometry, rng);
-  silo.events =
-      std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed));
+  silo.events = std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed),
+                                              s.effects.reinsertion);
   const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects};
   silo.backend = make_backend(backend, std::move(grains), cfg, silo.geometry.walls(true), silo.events.get());
   return silo;
@@ -132,7 +135,7 @@ void MemberRun::load_checkpoint(const std::string& path) {
   snapshots_ = r.i64(), outlet_open_step_ = r.i64(), last_discharge_step_ = r.i64(), discharged_seen_ = r.i64();
   steps_since_check_ = r.i64();
   silo_.events->load(r);
-  const bool open = phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Done;
+  const bool open = s_.effects.outlet && (phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Done);
   silo_.backend->set_walls(silo_.geometry.walls(!open));  // before load(): it re-derives the forces
   silo_.backend->load(r);
   r.expect_end();
@@ -161,7 +164,7 @@ void MemberRun::end_relaxation_if_relaxed() {
 
 void MemberRun::open_outlet() {
   res_.settled_kinetic_energy = mean_kinetic_energy(silo_.backend->state());
-  silo_.backend->set_walls(silo_.geometry.walls(false));
+  if (s_.effects.outlet) silo_.backend->set_walls(silo_.geometry.walls(false));  // off: it stays closed
   silo_.events->reinserted = 0;
   outlet_open_step_ = last_discharge_step_ = silo_.backend->steps_done();
   discharged_seen_ = silo_.events->discharged;
@@ -170,6 +173,7 @@ void MemberRun::open_outlet() {
 
 void MemberRun::finish() {
   res_.reinserted = silo_.events->reinserted;
+  res_.removed = silo_.events->removed;
   res_.lost = silo_.events->lost;
   phase_ = Phase::Done;
 }
@@ -210,7 +214,7 @@ long MemberRun::advance_chunk() {
       ProfileSums& block = res_.blocks[static_cast<std::size_t>(snapshots_ * kTimeBlocks / snapshots_total_)];
       const long discharged_before = silo_.events->discharged;
       b.advance(s_.time.sample_every);
-      profile_.sample(b.state(), block);
+      if (s_.effects.sampling) profile_.sample(b.state(), block);
       block.discharged += static_cast<double>(silo_.events->discharged - discharged_before);
       block.duration += s_.time.sample_every * dt;
       res_.sampling_steps += s_.time.sample_every;
@@ -239,9 +243,17 @@ bool MemberRun::run(const RunControl& control) {
     if (control.particle_steps) *control.particle_steps += k * n;
     steps_since_check_ += k, steps_since_checkpoint += k;
 
+    // Drained (no reinsertion): no grain left in the silo; the member ends.
+    const bool open = s_.effects.outlet && (phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Done);
+    if (open && !s_.effects.reinsertion && phase_ != Phase::Done) {
+      const GrainState& st = b.state();
+      if (std::none_of(st.y.begin(), st.y.end(), [](double y) { return y > 0; })) {
+        res_.drained = true;
+        finish();
+      }
+    }
     // Jam: the outlet is open and nothing has come through it for time.jam_after.
-    const bool open = phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Done;
-    if (open && k > 0) {
+    if (open && k > 0 && !res_.drained) {
       if (silo_.events->discharged > discharged_seen_) {
         discharged_seen_ = silo_.events->discharged;
         last_discharge_step_ = b.steps_done();

@@ -39,6 +39,8 @@ struct MemberResult {
   long lost = 0;                      // over the whole run (a run with a loss stops: 0 or 1)
   bool jammed = false;
   double jam_time = 0;                // when jammed: time after the outlet opened of the last discharge
+  bool drained = false;               // no reinsertion: every grain has left; the member ended
+  long removed = 0;                   // no reinsertion: grains that left and were removed
   double wall_seconds = 0;            // summed over the pieces of a resumed run
   std::vector<ProfileSums> blocks;    // kTimeBlocks consecutive pieces of the sampling window
 

@@ -37,7 +37,7 @@ std::vector<ProfileSums> error_groups(const EnsembleResult& e) {
     for (const auto& m : e.members) groups.push_back(m.total());
   } else if (!e.members.empty()) {
     for (const auto& b : e.members.front().blocks)
-      if (b.snapshots > 0) groups.push_back(b);
+      if (b.duration > 0) groups.push_back(b);
   }
   return groups;
 }
@@ -111,6 +111,8 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
                        {"grains_reinserted", m.reinserted},
                        {"grains_lost", m.lost},
                        {"jammed", m.jammed},
+                       {"drained", m.drained},
+                       {"grains_removed", m.removed},
                        {"jam_time", m.jammed ? json(m.jam_time) : json(nullptr)},
                        {"wall_seconds", m.wall_seconds}});
     if (m.jammed) ++jammed;
@@ -123,6 +125,7 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
       {"version", kVersion},
       {"git", kGitDescribe},
       {"backend", backend},
+      {"effects", s.effects.to_json()},
       {"scenario", s.resolved},
       {"seeds", {{"ensemble_seed", s.ensemble.seed}, {"member_seed", "splitmix64(splitmix64(ensemble_seed) ^ member)"}}},
       {"threads", threads},

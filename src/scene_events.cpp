@@ -20,7 +20,26 @@ void SceneEvents::after_drift(GrainState& s) {
     }
     if (y > 0 && (x_old >= left) != (x >= left)) record_loss(s, i, "the left wall");
     if (y > 0 && (x_old <= right) != (x <= right)) record_loss(s, i, "the right wall");
-    if (y < -reinsert_below_) reinsert(s, i);
+    if (y < -reinsert_below_) {
+      if (reinsert_) reinsert(s, i);
+      else leaving_.push_back(i);
+    }
+  }
+  if (!leaving_.empty()) {  // keep the order of the others; the backend sees the new size
+    std::size_t out = 0, next = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (next < leaving_.size() && leaving_[next] == i) {
+        ++next;
+        continue;
+      }
+      s.x[out] = s.x[i], s.y[out] = s.y[i], s.vx[out] = s.vx[i], s.vy[out] = s.vy[i], s.omega[out] = s.omega[i];
+      s.radius[out] = s.radius[i], s.mass[out] = s.mass[i], s.id[out] = s.id[i];
+      ++out;
+    }
+    for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.omega, &s.radius, &s.mass}) v->resize(out);
+    s.id.resize(out);
+    removed += static_cast<long>(leaving_.size());
+    leaving_.clear();
   }
   if (speed_limit_ > 0) {
     const double v2max = speed_limit_ * speed_limit_;
@@ -57,14 +76,14 @@ void SceneEvents::reinsert(GrainState& s, std::size_t i) {
 }
 
 void SceneEvents::save(CheckpointWriter& w) const {
-  w.i64(reinserted), w.i64(lost), w.i64(discharged);
+  w.i64(reinserted), w.i64(removed), w.i64(lost), w.i64(discharged);
   w.f64(reinsertion_energy);
   w.f64(speed_limit_);
   w.text(rng_.state());
 }
 
 void SceneEvents::load(CheckpointReader& r) {
-  reinserted = r.i64(), lost = r.i64(), discharged = r.i64();
+  reinserted = r.i64(), removed = r.i64(), lost = r.i64(), discharged = r.i64();
   reinsertion_energy = r.f64();
   speed_limit_ = r.f64();
   rng_.set_state(r.text());

@@ -1,7 +1,8 @@
 #pragma once
 // What the silo scene does to grains between integrator steps, shared by every backend:
 //  - reinsertion: a grain below y = -h_e re-enters on top at a random x with the same velocity
-//    (paper Sec. II), just above the highest grain of its column, so it overlaps nothing;
+//    (paper Sec. II), just above the highest grain of its column, so it overlaps nothing; with
+//    effects.reinsertion off it is removed from the state instead (the silo drains);
 //  - discharge counting: net number of grains crossing y = 0 downwards over the outlet;
 //  - loss detection: a grain whose centre crosses a side wall, or the base outside the outlet,
 //    went through a wall: a numerical failure; the first one is recorded for the diagnostic;
@@ -9,6 +10,7 @@
 // The backend calls after_drift() once per step, after positions are updated and before forces.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "src/checkpoint.h"
 #include "src/grain_state.h"
@@ -25,8 +27,10 @@ struct GrainLoss {
 
 class SceneEvents {
  public:
-  SceneEvents(const SiloGeometry& g, double reinsert_below, double dt, double gravity, std::uint64_t seed)
-      : geom_(g), reinsert_below_(reinsert_below), dt_(dt), gravity_(gravity), rng_(seed) {}
+  // `reinsert` false (effects.reinsertion off): grains below -h_e are removed instead.
+  SceneEvents(const SiloGeometry& g, double reinsert_below, double dt, double gravity, std::uint64_t seed,
+              bool reinsert = true)
+      : geom_(g), reinsert_below_(reinsert_below), dt_(dt), gravity_(gravity), reinsert_(reinsert), rng_(seed) {}
 
   void after_drift(GrainState& s);
 
@@ -34,6 +38,7 @@ class SceneEvents {
   void set_speed_limit(double v) { speed_limit_ = v; }
 
   long reinserted = 0;
+  long removed = 0;                // without reinsertion
   long lost = 0;
   long discharged = 0;             // net downward crossings of y = 0 over the outlet
   double reinsertion_energy = 0;   // potential energy m g dy added by reinsertion
@@ -50,7 +55,9 @@ class SceneEvents {
   double reinsert_below_;
   double dt_;
   double gravity_;
+  bool reinsert_;
   double speed_limit_ = 0;
+  std::vector<std::size_t> leaving_;  // scratch: grains to remove this step
   Rng rng_;
 };
 

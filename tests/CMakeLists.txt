@@ -17,6 +17,7 @@ add_executable(silo_tests
   test_hard_cases.cpp
   test_verification.cpp
   test_explicit_scene.cpp
+  test_effects.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
