@@ -66,3 +66,9 @@ target_compile_options(silo PRIVATE ${SILO_WARNINGS})
 
 enable_testing()
 add_subdirectory(tests)
+
+# Benchmarks: programs that print figures (not tests).
+add_executable(silo_bench_effects bench/bench_effects.cpp)
+target_link_libraries(silo_bench_effects PRIVATE silo_core)
+target_compile_options(silo_bench_effects PRIVATE ${SILO_WARNINGS})
+set_target_properties(silo_bench_effects PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
