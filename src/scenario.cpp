@@ -427,6 +427,8 @@ void resolve_effects(const json& user, json& r, Scenario& s, const std::string& 
   if (scene)
     for (const auto& g : s.scene.grains) unequal = unequal || g.diameter != s.scene.grains.front().diameter;
   fx.polydispersity = settle("polydispersity", unequal, "every grain has the same diameter", {"grains.polydispersity"});
+  if (scene && unequal && !fx.polydispersity)
+    throw ScenarioError(origin + ": key 'effects.polydispersity' is off, but the scene's grains differ in diameter");
   fx.walls = settle("walls", !scene || !s.scene.walls.empty(), "the scene has no walls", {"scene.walls", "scene.box.left"});
   if (!scene && !fx.walls) throw ScenarioError(origin + ": key 'effects.walls' cannot be off in a silo: the silo is its walls");
   for (const char* silo_only : {"outlet", "reinsertion", "sampling"})

@@ -139,6 +139,9 @@ TEST_CASE("stated_effects_must_agree_with_their_parameters") {
   CHECK(refusal({"effects.normal_damping=true", "contact.restitution=1", "walls.restitution=1"}).find("no damping") != std::string::npos);
   CHECK(refusal({"effects.walls=false"}).find("the silo is its walls") != std::string::npos);
   CHECK(refusal({"effects.polydispersity=true", "grains.polydispersity=0"}).find("same diameter") != std::string::npos);
+  CHECK_THROWS_WITH_AS(parse_scenario(R"({"effects": {"polydispersity": false}, "scene": {"grains": [
+      {"x": 0, "y": 1}, {"x": 2, "y": 1, "diameter": 0.8}]}})", "x.json"),
+                       doctest::Contains("differ in diameter"), ScenarioError);
   // Off, an effect's coefficient is written as its neutral value: what is written is what ran.
   const Scenario s = parse_scenario("{}", "x.json", {"effects.friction=false"});
   CHECK(s.contact.friction == 0);
