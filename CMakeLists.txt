@@ -51,6 +51,8 @@ add_library(silo_core STATIC
   src/trajectory.cpp
   src/impact_theory.cpp
   src/verification.cpp
+  src/vtk_output.cpp
+  src/movie.cpp
   src/results.cpp
   src/backend.cpp
   native_backend/native_backend.cpp

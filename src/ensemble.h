@@ -22,6 +22,7 @@ struct EnsembleOptions {
   double checkpoint_minutes = 10;  // per running member, wall clock (0: off)
   long checkpoint_steps = 0;       // per running member, steps (0: off)
   const std::atomic<bool>* stop = nullptr;  // SIGINT/SIGTERM: checkpoint running members, start no more
+  long dump_every = 0;             // member 0 writes VTK snapshots to DIR/dump every this many steps
 };
 
 struct EnsembleResult {

@@ -18,6 +18,7 @@
 #include "src/backend.h"
 #include "src/ensemble.h"
 #include "src/explicit_scene.h"
+#include "src/movie.h"
 #include "src/results.h"
 #include "src/scenario.h"
 #include "src/stability_monitor.h"
@@ -111,6 +112,7 @@ struct RunOptions {
   long checkpoint_steps = 0;
   std::string trajectory;
   long every = 1;
+  long dump_every = 0;
 };
 
 // An explicit scene: short, deterministic, no members, no checkpoints.
@@ -149,7 +151,11 @@ int run(RunOptions o) {
   const Scenario s = parse_scenario(record.scenario_text, record.scenario_file, record.overrides);
   print_warnings(s);
   make_backend(record.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails before any work
-  if (s.scene.given) return run_scene(s, o);
+  if (o.dump_every < 0) throw ScenarioError("--dump must be >= 1 (steps between snapshots), got " + std::to_string(o.dump_every));
+  if (s.scene.given) {
+    if (o.dump_every > 0) throw ScenarioError("--dump writes silo runs; record an explicit scene with --trajectory");
+    return run_scene(s, o);
+  }
   if (!o.trajectory.empty())
     throw ScenarioError("--trajectory records explicit scenes (scene.* keys); a silo run has thousands of grains per "
                         "member, see its summary.json and profile.csv");
@@ -186,6 +192,7 @@ int run(RunOptions o) {
   opt.checkpoint_minutes = o.checkpoint_minutes;
   opt.checkpoint_steps = o.checkpoint_steps;
   opt.stop = &g_stop;
+  opt.dump_every = o.dump_every;
   const EnsembleResult e = run_ensemble(s, record.backend, opt);
   if (e.interrupted) {
     std::fprintf(stderr, "[silo] interrupted: %zu of %d members finished, the running ones are checkpointed in %s; "
@@ -282,6 +289,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--trajectory", o.trajectory, "explicit scenes: write every grain's state to FILE and every "
                                                     "contact's forces to FILE.contacts (CSV)");
   run_cmd->add_option("--every", o.every, "steps between trajectory records (default 1)");
+  run_cmd->add_option("--dump", o.dump_every, "member 0 writes VTK snapshots (ParaView: DIR/dump/grains.pvd) every N steps");
   run_cmd->add_flag("--quiet", o.quiet, "no progress on stderr");
 
   std::string file;
@@ -291,6 +299,16 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--set", sets, "override a scenario key (repeatable)");
 
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default");
+
+  std::string movie_dir;
+  MovieOptions movie;
+  auto* movie_cmd = app.add_subcommand("movie", "render DIR/dump (a run with --dump) into DIR/movie.mp4 and DIR/last_frame.png");
+  movie_cmd->add_option("results", movie_dir, "results folder of silo run --dump")->required();
+  movie_cmd->add_option("--fps", movie.fps, "frames per second (default 25)")->check(CLI::PositiveNumber);
+  movie_cmd->add_option("--from", movie.from, "first simulated time shown");
+  movie_cmd->add_option("--to", movie.to, "last simulated time shown");
+  movie_cmd->add_option("--height", movie.height, "frame height in pixels (default 720)")->check(CLI::Range(64, 4320));
+  movie_cmd->add_option("--top", movie.top, "highest y shown (default: the first frame's top grain + 2)");
 
   std::string verify_backend = "native", verify_out;
   double verify_step = 5;
@@ -314,6 +332,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (verify_cmd->parsed()) return verify(file, sets, verify_backend, verify_out, verify_step);
+    if (movie_cmd->parsed()) {
+      const MovieResult m = make_movie(movie_dir, movie);
+      std::printf("movie: %s (%d frames, %dx%d, %g frames/s)\nlast frame: %s\n", m.mp4.c_str(), m.frames, m.width, m.height,
+                  movie.fps, m.png.c_str());
+      return 0;
+    }
     if (keys_cmd->parsed()) {
       for (const auto& k : silo::scenario_keys())
         std::printf("%-34s %-10s %s\n", k.path.c_str(), k.default_value.dump().c_str(), k.help.c_str());

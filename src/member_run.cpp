@@ -14,6 +14,7 @@ namespace silo {
 namespace {
 
 constexpr long kChunk = 1000;              // steps between checks outside sampling
+constexpr double kFieldTop = 60;           // coarse-grained fields in the snapshots reach this high
 constexpr double kRelaxedOverlap = 0.02;   // of the smallest radius: an overlapping filling needs relaxing
 
 double mean_kinetic_energy(const GrainState& s) {
@@ -142,6 +143,43 @@ void MemberRun::load_checkpoint(const std::string& path) {
   monitor_.set_relaxing(phase_ == Phase::Relaxing);
 }
 
+// Snapshots fall on multiples of dump_every steps: the backend advances to the step before,
+// records that step's contacts (the general force loop: the same forces, bit for bit), and
+// advances it. The state evolves exactly as without snapshots.
+void MemberRun::advance_steps(long k) {
+  Backend& b = *silo_.backend;
+  if (!dump_) {
+    b.advance(k);
+    return;
+  }
+  while (k > 0) {
+    const long to_next = dump_every_ - b.steps_done() % dump_every_;
+    if (to_next > k) {
+      b.advance(k);
+      return;
+    }
+    if (to_next > 1) b.advance(to_next - 1);
+    b.set_contact_recording(true);
+    b.advance(1);
+    b.set_contact_recording(false);
+    dump_snapshot();
+    k -= to_next;
+  }
+}
+
+void MemberRun::dump_snapshot() {
+  Backend& b = *silo_.backend;
+  dump_->write(b.steps_done(), static_cast<double>(b.steps_done()) * s_.time.dt, b.state(), b.recorded_contacts());
+}
+
+void MemberRun::dump_walls() {
+  if (!dump_) return;
+  const bool open = s_.effects.outlet && phase_ != Phase::Relaxing && phase_ != Phase::Settling;
+  std::vector<WallSegment> opening;
+  if (open) opening.push_back({{silo_.geometry.outlet_left, 0}, {silo_.geometry.outlet_right, 0}});
+  dump_->write_walls(silo_.geometry.walls(!open), opening, 1.3 * s_.silo.fill_height + 10);
+}
+
 void MemberRun::end_relaxation_if_relaxed() {
   // Relaxed when the deepest overlap of the last chunk is no deeper than an impact at the speed
   // cap makes (heaviest grain on the softer law, delta = v sqrt(m / k)): what the springs still
@@ -169,6 +207,7 @@ void MemberRun::open_outlet() {
   outlet_open_step_ = last_discharge_step_ = silo_.backend->steps_done();
   discharged_seen_ = silo_.events->discharged;
   phase_ = s_.time.transient > 0 ? Phase::Transient : Phase::Sampling;
+  dump_walls();
 }
 
 void MemberRun::finish() {
@@ -185,14 +224,14 @@ long MemberRun::advance_chunk() {
   switch (phase_) {
     case Phase::Relaxing: {
       const long k = 100;  // run() checks after each chunk whether the filling has relaxed
-      b.advance(k);
+      advance_steps(k);
       res_.relax_steps += k;
       return k;
     }
     case Phase::Settling: {
       const long settle_max = steps_for(s_.filling.max_settle_time, dt);
       const long k = std::min(kChunk, settle_max - res_.settle_steps);
-      if (k > 0) b.advance(k);
+      if (k > 0) advance_steps(k);
       res_.settle_steps += std::max(k, 0L);
       if (res_.settle_steps >= settle_max || mean_kinetic_energy(b.state()) < s_.filling.settled_kinetic_energy)
         open_outlet();
@@ -201,7 +240,7 @@ long MemberRun::advance_chunk() {
     case Phase::Transient: {
       const long total = steps_for(s_.time.transient, dt);
       const long k = std::min(kChunk, total - res_.transient_steps);
-      b.advance(k);
+      advance_steps(k);
       res_.transient_steps += k;
       if (res_.transient_steps >= total) phase_ = Phase::Sampling;
       return k;
@@ -213,7 +252,7 @@ long MemberRun::advance_chunk() {
       }
       ProfileSums& block = res_.blocks[static_cast<std::size_t>(snapshots_ * kTimeBlocks / snapshots_total_)];
       const long discharged_before = silo_.events->discharged;
-      b.advance(s_.time.sample_every);
+      advance_steps(s_.time.sample_every);
       if (s_.effects.sampling) profile_.sample(b.state(), block);
       block.discharged += static_cast<double>(silo_.events->discharged - discharged_before);
       block.duration += s_.time.sample_every * dt;
@@ -237,6 +276,19 @@ bool MemberRun::run(const RunControl& control) {
   Backend& b = *silo_.backend;
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   if (monitor_.last_good_step() < 0) monitor_.check(b, silo_.events.get(), b.steps_done());  // the start is the first good state
+  if (!control.dump_dir.empty() && control.dump_every > 0 && !dump_) {
+    dump_ = std::make_unique<VtkDump>(control.dump_dir, s_.sampling.bin_width, -s_.reinsertion.below, kFieldTop);
+    dump_every_ = control.dump_every;
+    dump_walls();
+    if (b.steps_done() == 0) {
+      b.set_contact_recording(true);
+      b.state_changed();  // the same forces as at construction, now recorded
+      b.set_contact_recording(false);
+      dump_snapshot();
+    } else {
+      dump_->adopt_existing();  // a resumed run continues the series
+    }
+  }
 
   while (phase_ != Phase::Done) {
     const long k = advance_chunk();

@@ -25,6 +25,7 @@
 #include "src/scenario.h"
 #include "src/scene_events.h"
 #include "src/stability_monitor.h"
+#include "src/vtk_output.h"
 
 namespace silo {
 
@@ -70,6 +71,8 @@ struct RunControl {
   long checkpoint_steps = 0;             // step cadence (0: off)
   const std::atomic<bool>* stop = nullptr;  // when set: checkpoint and return at the next chunk
   std::atomic<long>* particle_steps = nullptr;  // progress counter
+  std::string dump_dir;                  // "" : no VTK snapshots (src/vtk_output.h)
+  long dump_every = 0;                   // steps between snapshots
 };
 
 class MemberRun {
@@ -94,6 +97,9 @@ class MemberRun {
 
  private:
   long advance_chunk();
+  void advance_steps(long k);  // the backend's advance, with the snapshots that fall inside
+  void dump_snapshot();
+  void dump_walls();
   void open_outlet();
   void end_relaxation_if_relaxed();
   void finish();
@@ -108,6 +114,8 @@ class MemberRun {
   long snapshots_ = 0, snapshots_total_ = 0;
   long outlet_open_step_ = 0, last_discharge_step_ = 0, discharged_seen_ = 0;
   long steps_since_check_ = 0;
+  std::unique_ptr<VtkDump> dump_;
+  long dump_every_ = 0;
 };
 
 }  // namespace silo
