@@ -286,7 +286,7 @@ bool MemberRun::run(const RunControl& control) {
       b.set_contact_recording(false);
       dump_snapshot();
     } else {
-      dump_->adopt_existing();  // a resumed run continues the series
+      dump_->adopt_existing(b.steps_done());  // a resumed run continues the series
     }
   }
 

@@ -177,12 +177,14 @@ void VtkDump::write_index(const std::string& name, const std::string& prefix) co
   write_file_atomically((std::filesystem::path(dir_) / name).string(), o.str());
 }
 
-void VtkDump::adopt_existing() {
+void VtkDump::adopt_existing(long up_to) {
   steps_.clear(), times_.clear();
   if (!std::filesystem::exists(std::filesystem::path(dir_) / "grains.pvd")) return;
   for (const auto& [t, file] : read_dump_index(dir_)) {
+    const long step = std::stol(file.substr(std::strlen("grains_"), 9));
+    if (step > up_to) break;
     times_.push_back(t);
-    steps_.push_back(std::stol(file.substr(std::strlen("grains_"), 9)));
+    steps_.push_back(step);
   }
 }
 

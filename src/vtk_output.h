@@ -27,8 +27,9 @@ class VtkDump {
   void write_walls(const std::vector<WallSegment>& walls, const std::vector<WallSegment>& openings, double top);
   // One snapshot: the grains (contacts: the backend's recorded contacts of this step).
   void write(long step, double time, const GrainState& s, const std::vector<ContactRecord>& contacts);
-  // Snapshots already on disk (a resumed run): re-read the index so it keeps growing.
-  void adopt_existing();
+  // Snapshots already on disk (a resumed run): re-read the index up to `step`, where the run
+  // continues (later ones are rewritten, identically, as the run replays them).
+  void adopt_existing(long step);
 
   const std::string& dir() const { return dir_; }
   std::size_t snapshots() const { return times_.size(); }

@@ -1,0 +1,70 @@
+"""Reads a silo run's VTK snapshots back with VTK's own readers (Debian's python3-vtk9) and
+checks them against the run: usage vtk_read_back.py RESULTS_DIR GRAINS DUMP_EVERY DT."""
+import json
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import vtk
+
+results, grains, every, dt = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
+dump = os.path.join(results, "dump")
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def read(reader, path):
+    r = reader()
+    r.SetFileName(path)
+    r.Update()
+    return r.GetOutput()
+
+
+for index, kind in (("grains.pvd", ".vtp"), ("fields.pvd", ".vti")):
+    sets = ET.parse(os.path.join(dump, index)).getroot().find("Collection").findall("DataSet")
+    if len(sets) < 3:
+        fail(f"{index}: only {len(sets)} snapshots")
+    for k, ds in enumerate(sets):
+        t, f = float(ds.get("timestep")), ds.get("file")
+        if abs(t - k * every * dt) > 1e-9:
+            fail(f"{index}: snapshot {k} at t = {t}, expected {k * every * dt}")
+        if not f.endswith(kind):
+            fail(f"{index}: {f}")
+        path = os.path.join(dump, f)
+        if kind == ".vtp":
+            o = read(vtk.vtkXMLPolyDataReader, path)
+            if o.GetNumberOfPoints() != grains or o.GetNumberOfVerts() != grains:
+                fail(f"{f}: {o.GetNumberOfPoints()} points, {grains} grains")
+            pd = o.GetPointData()
+            names = sorted(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays()))
+            if names != ["angular_velocity", "contacts", "id", "radius", "velocity"]:
+                fail(f"{f}: arrays {names}")
+            ids = sorted(int(pd.GetArray("id").GetValue(i)) for i in range(grains))
+            if ids != list(range(grains)):
+                fail(f"{f}: ids are not one per grain")
+            lo, hi = pd.GetArray("radius").GetRange()
+            if not (0.44 < lo <= hi < 0.56):
+                fail(f"{f}: radii {lo} {hi}")
+            if abs(o.GetFieldData().GetArray("TimeValue").GetValue(0) - t) > 1e-9:
+                fail(f"{f}: TimeValue differs from the index")
+            if k == len(sets) - 1 and pd.GetArray("contacts").GetRange()[1] < 2:
+                fail(f"{f}: a settled pile without contacts")
+        else:
+            im = read(vtk.vtkXMLImageDataReader, path)
+            phi = im.GetCellData().GetArray("solid_fraction")
+            n = im.GetCellData().GetArray("grains")
+            if phi is None or n is None or im.GetCellData().GetArray("velocity") is None:
+                fail(f"{f}: missing field arrays")
+            if sum(n.GetValue(i) for i in range(n.GetNumberOfTuples())) > grains:
+                fail(f"{f}: more grains in the cells than in the silo")
+walls = read(vtk.vtkXMLPolyDataReader, os.path.join(dump, "walls.vtp"))
+kinds = [int(walls.GetCellData().GetArray("kind").GetValue(i)) for i in range(walls.GetNumberOfLines())]
+if kinds.count(1) != 1 or kinds.count(0) < 3:
+    fail(f"walls.vtp: kinds {kinds} (want walls and one outlet opening)")
+summary = json.load(open(os.path.join(results, "summary.json")))
+if len(sets) != summary["steps"] // every + 1:
+    fail(f"{len(sets)} snapshots for {summary['steps']} steps every {every}")
+print("ok:", len(sets), "snapshots read back;", os.path.getsize(path), "bytes per field file")
