@@ -58,8 +58,20 @@ for index, kind in (("grains.pvd", ".vtp"), ("fields.pvd", ".vti")):
             n = im.GetCellData().GetArray("grains")
             if phi is None or n is None or im.GetCellData().GetArray("velocity") is None:
                 fail(f"{f}: missing field arrays")
-            if sum(n.GetValue(i) for i in range(n.GetNumberOfTuples())) > grains:
-                fail(f"{f}: more grains in the cells than in the silo")
+            # The fields against the grains of the same snapshot: every centre inside the grid is
+            # counted once, and the solid fractions sum to the grains' disc area.
+            g = read(vtk.vtkXMLPolyDataReader, path.replace("fields_", "grains_").replace(".vti", ".vtp"))
+            (x0, y0, _), (w, _, _) = im.GetOrigin(), im.GetSpacing()
+            nx, ny = im.GetDimensions()[0] - 1, im.GetDimensions()[1] - 1
+            inside = [i for i in range(grains)
+                      if 0 <= (g.GetPoint(i)[0] - x0) / w < nx and 0 <= (g.GetPoint(i)[1] - y0) / w < ny]
+            counted = sum(n.GetValue(i) for i in range(n.GetNumberOfTuples()))
+            if counted != len(inside):
+                fail(f"{f}: {counted} grains in the cells, {len(inside)} centres inside the grid")
+            area = sum(3.141592653589793 * g.GetPointData().GetArray("radius").GetValue(i) ** 2 for i in inside)
+            phi_area = sum(phi.GetValue(i) for i in range(phi.GetNumberOfTuples())) * w * w
+            if abs(area - phi_area) > 1e-9 * max(1.0, area):
+                fail(f"{f}: solid fraction integrates to {phi_area}, the grains' area is {area}")
 walls = read(vtk.vtkXMLPolyDataReader, os.path.join(dump, "walls.vtp"))
 kinds = [int(walls.GetCellData().GetArray("kind").GetValue(i)) for i in range(walls.GetNumberOfLines())]
 if kinds.count(1) != 1 or kinds.count(0) < 3:
