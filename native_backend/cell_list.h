@@ -11,6 +11,8 @@ namespace silo {
 
 class CellList {
  public:
+  static constexpr const char* kName = "native";  // the backend that finds its pairs here
+
   // cell_size >= largest interaction distance (2 r_max).
   void build(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max);
 

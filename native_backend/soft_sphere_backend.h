@@ -1,0 +1,90 @@
+#pragma once
+// The soft-sphere DEM backend (the native backend is SoftSphereBackend<CellList>).
+//
+// Data flow of one step (velocity-Verlet, "kick-drift-kick"):
+//   v += a dt/2, w += alpha dt/2          half kick with the forces of the previous step
+//   x += v dt                             drift
+//   SceneEvents::after_drift              reinsertion, discharge count, loss check
+//   cell list -> pair forces, wall forces contact law (contact/) at the new positions
+//   v += a dt/2, w += alpha dt/2          second half kick
+// The velocity-dependent forces (dashpots, Coulomb-capped tangential force) are evaluated with
+// the half-step velocities v(t + dt/2), as LAMMPS and most DEM codes do: exact for the springs,
+// first order in dt for the dissipative part (measured: tests/test_binary_collision.cpp).
+//
+// State is double precision and structure-of-arrays. Every 100 steps the grains are reordered
+// along the cell list (row by row) so that neighbours sit close in memory; ids travel along.
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "contact/linear_spring_dashpot.h"
+#include "native_backend/cell_list.h"
+#include "src/backend.h"
+
+namespace silo {
+
+template <class PairFinder>
+class SoftSphereBackend final : public Backend {
+ public:
+  SoftSphereBackend(GrainState initial, const BackendConfig& config, const std::vector<WallSegment>& walls,
+                SceneEvents* events);
+
+  std::string name() const override { return PairFinder::kName; }
+  void set_walls(const std::vector<WallSegment>& walls) override;
+  void advance(long steps) override;
+  GrainState& state() override { return s_; }
+  void state_changed() override;
+  long steps_done() const override { return steps_; }
+  OverlapRecord take_largest_overlap() override;
+  double elastic_energy() const override { return elastic_energy_; }
+  void set_contact_recording(bool on) override { record_ = on; }
+  const std::vector<ContactRecord>& recorded_contacts() const override { return contacts_; }
+  void save(CheckpointWriter& w) const override;
+  void load(CheckpointReader& r) override;
+
+  // Torques of the last evaluation; empty when rotation is off (tests).
+  const std::vector<double>& torque() const { return torque_; }
+  const std::vector<double>& force_x() const { return fx_; }
+  const std::vector<double>& force_y() const { return fy_; }
+
+ private:
+  using ForceLoop = void (SoftSphereBackend::*)();
+  template <std::size_t... I>
+  static constexpr std::array<ForceLoop, sizeof...(I)> force_loops(std::index_sequence<I...>);
+  void compute_forces();  // one indirect call per step into the loop of the active effects
+  template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord>
+  void compute_forces_impl();
+  template <bool kGravity, bool kRotation>
+  void advance_impl(long steps);
+  void reorder_by_cell();
+  void refresh_derived();
+
+  GrainState s_;
+  BackendConfig cfg_;
+  ContactParams grain_params_;
+  ContactParams wall_params_;
+  struct Uniform {              // equal grains (effects.polydispersity off)
+    double reach = 0, pair_mass = 0, wall_mass = 0;
+  } uniform_;
+  std::vector<WallSegment> walls_;
+  SceneEvents* events_;
+
+  std::vector<double> fx_, fy_, torque_;
+  std::vector<double> inv_mass_, inv_inertia_;
+  std::vector<double> scratch_;            // reordering buffers, kept to avoid allocation
+  std::vector<std::uint32_t> scratch_id_;
+  PairFinder cells_;  // candidate pairs
+  double cell_size_ = 1;
+  double x_min_ = 0, x_max_ = 0;
+  long steps_ = 0;
+  OverlapRecord deepest_;
+  double elastic_energy_ = 0;
+  bool record_ = false;
+  std::vector<ContactRecord> contacts_;
+};
+
+// The reference backend: candidate pairs from the cell list.
+using NativeBackend = SoftSphereBackend<CellList>;
+extern template class SoftSphereBackend<CellList>;
+
+}  // namespace silo
