@@ -18,6 +18,7 @@ add_executable(silo_tests
   test_verification.cpp
   test_explicit_scene.cpp
   test_effects.cpp
+  test_box2d_backend.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
