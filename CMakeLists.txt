@@ -53,6 +53,7 @@ add_library(silo_core STATIC
   src/verification.cpp
   src/vtk_output.cpp
   src/movie.cpp
+  src/crosscheck.cpp
   src/results.cpp
   src/backend.cpp
   native_backend/native_backend.cpp

@@ -2,7 +2,8 @@
 //
 // Exit codes: 0 done; 1 failed (I/O, internal); 2 bad input (scenario, options, output folder);
 // 3 numerically unstable (the diagnostic names the step, the grain and the cause);
-// 130 / 143 interrupted by SIGINT / SIGTERM after checkpointing (continue with --resume DIR).
+// 4 crosscheck: the backends disagree; 130 / 143 interrupted by SIGINT / SIGTERM after
+// checkpointing (continue with --resume DIR).
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "src/atomic_file.h"
 #include "src/backend.h"
 #include "src/ensemble.h"
+#include "src/crosscheck.h"
 #include "src/explicit_scene.h"
 #include "src/movie.h"
 #include "src/results.h"
@@ -266,6 +268,79 @@ int verify(const std::string& file, const std::vector<std::string>& sets, const 
   return 0;
 }
 
+// silo crosscheck: the scenario on two backends (or one backend with a variant), compared
+// statistically (src/crosscheck.h). Exit 0 when they agree, 4 when they do not.
+struct CrosscheckOptions {
+  std::string file, out, backends = "native,box2d";
+  std::vector<std::string> sets, second_sets;
+  int threads = 0;
+};
+
+int crosscheck(const CrosscheckOptions& o) {
+  std::vector<std::string> names;
+  for (std::stringstream in(o.backends); in.good();) {
+    std::string b;
+    std::getline(in, b, ',');
+    if (!b.empty()) names.push_back(b);
+  }
+  if (names.size() == 1) names.push_back(names.front());
+  if (names.size() != 2) throw ScenarioError("--backends: give two, e.g. native,box2d (or one, with --second-set)");
+  const std::string text = read_text(o.file);
+  std::vector<std::string> second = o.sets;
+  second.insert(second.end(), o.second_sets.begin(), o.second_sets.end());
+  const Scenario a = parse_scenario(text, o.file, o.sets), b = parse_scenario(text, o.file, second);
+  if (a.scene.given) throw ScenarioError(o.file + ": crosscheck compares silo runs, not explicit scenes");
+  for (const auto& n : names) make_backend(n, GrainState{}, BackendConfig{}, {}, nullptr);
+  const std::string dir = o.out.empty() ? "results/crosscheck_" + a.name : o.out;
+  try {
+    require_writable_folder(dir);
+  } catch (const std::exception& e) {
+    throw ScenarioError(std::string("--out: ") + e.what());
+  }
+  nlohmann::json report = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"scenario_file", o.file}};
+  std::vector<std::vector<ProfileRow>> profiles;
+  std::vector<MeanAndError> rates;
+  for (int k = 0; k < 2; ++k) {
+    const Scenario& s = k == 0 ? a : b;
+    const std::string sub = dir + "/" + names[static_cast<std::size_t>(k)] + (k == 1 && !o.second_sets.empty() ? "_variant" : "");
+    EnsembleOptions opt;
+    opt.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    opt.dir = sub;
+    std::fprintf(stderr, "[silo] crosscheck: %s on %s (%d members) ...\n", s.name.c_str(), names[static_cast<std::size_t>(k)].c_str(),
+                 s.ensemble.members);
+    const EnsembleResult e = run_ensemble(s, names[static_cast<std::size_t>(k)], opt);
+    const auto summary = make_summary(s, names[static_cast<std::size_t>(k)], e, opt.threads);
+    write_file_atomically(sub + "/summary.json", summary.dump(2) + "\n");
+    profiles.push_back(ensemble_profile(s, e));
+    write_file_atomically(sub + "/profile.csv", profile_csv(profiles.back()));
+    rates.push_back(discharge_rate(e));
+    report["runs"].push_back({{"backend", names[static_cast<std::size_t>(k)]},
+                              {"overrides", k == 0 ? o.sets : second},
+                              {"folder", sub},
+                              {"members", s.ensemble.members},
+                              {"discharge_rate", rates.back().mean},
+                              {"discharge_rate_stderr", rates.back().stderr_},
+                              {"particle_steps_per_second", summary["particle_steps_per_second"]}});
+  }
+  const Comparison c = compare_profiles(profiles[0], rates[0], profiles[1], rates[1]);
+  report["comparison"] = c.to_json();
+  if (a.ensemble.members < 2)
+    report["warning"] = "one member: error bars from time blocks underestimate the scatter; use ensemble.members >= 2";
+  write_file_atomically(dir + "/crosscheck.json", report.dump(2) + "\n");
+  const std::string gp = dir + "/crosscheck.gp";
+  write_file_atomically(gp, "set terminal pngcairo size 900,500 font ',11'\nset output '" + dir + "/crosscheck.png'\n"
+                            "set datafile separator ','\nset xlabel 'xhat = 2 (x - e) / D'\nset ylabel 'v_y'\nset key bottom right\n"
+                            "set title 'crosscheck: outlet v_y, " + names[0] + " against " + names[1] + "'\n"
+                            "plot '" + dir + "/" + names[0] + "/profile.csv' skip 1 using 2:3:4 with yerrorlines title '" + names[0] +
+                            "', '" + report["runs"][1]["folder"].get<std::string>() + "/profile.csv' skip 1 using 2:3:4 with yerrorlines title '" +
+                            names[1] + (o.second_sets.empty() ? "" : " (variant)") + "'\n");
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) (void)!std::system(("gnuplot '" + gp + "'").c_str());
+  std::printf("crosscheck: chi2/dof = %.3g over %d bins (threshold %.3g), worst %s (z = %.2f), discharge rate z = %.2f: %s\n",
+              c.chi2_per_dof, c.dof, c.threshold, c.worst_bin.c_str(), c.worst_z, c.rate_z, c.agree ? "AGREE" : "DISAGREE");
+  std::printf("report: %s/crosscheck.json\n", dir.c_str());
+  return c.agree ? 0 : 4;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -300,6 +375,16 @@ int main(int argc, char** argv) {
 
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default");
 
+  CrosscheckOptions cc;
+  auto* cc_cmd = app.add_subcommand("crosscheck", "run a scenario on two backends and compare the outlet profiles and "
+                                                  "discharge rates statistically (exit 4 when they disagree)");
+  cc_cmd->add_option("scenario", cc.file, "scenario JSON file")->required();
+  cc_cmd->add_option("--backends", cc.backends, "two backends, e.g. native,box2d (default)");
+  cc_cmd->add_option("--set", cc.sets, "override a scenario key for both runs (repeatable)");
+  cc_cmd->add_option("--second-set", cc.second_sets, "override a key for the second run only (a variant)");
+  cc_cmd->add_option("--out", cc.out, "folder (default results/crosscheck_<name>)");
+  cc_cmd->add_option("--threads", cc.threads, "members in parallel (default: all cores)");
+
   std::string movie_dir;
   MovieOptions movie;
   auto* movie_cmd = app.add_subcommand("movie", "render DIR/dump (a run with --dump) into DIR/movie.mp4 and DIR/last_frame.png");
@@ -332,6 +417,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (verify_cmd->parsed()) return verify(file, sets, verify_backend, verify_out, verify_step);
+    if (cc_cmd->parsed()) return crosscheck(cc);
     if (movie_cmd->parsed()) {
       const MovieResult m = make_movie(movie_dir, movie);
       std::printf("movie: %s (%d frames, %dx%d, %g frames/s)\nlast frame: %s\n", m.mp4.c_str(), m.frames, m.width, m.height,

@@ -35,6 +35,8 @@ add_test(NAME cli_explicit_scenes_trajectories_and_verify
 add_test(NAME cli_dump_is_read_back_by_vtk_and_the_movie_plays
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_dump_and_movie.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_dump_is_read_back_by_vtk_and_the_movie_plays PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME cli_crosscheck_agrees_across_backends_and_catches_a_physics_change
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_crosscheck.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_validates_every_shipped_scenario
          COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do $<TARGET_FILE:silo> validate $f > /dev/null || exit 1; done")
 

@@ -8,6 +8,7 @@
 
 #include "box2d_backend/box2d_backend.h"
 #include "native_backend/native_backend.h"
+#include "src/crosscheck.h"
 #include "src/member_run.h"
 #include "src/random.h"
 #include "tests/helpers.h"
@@ -60,4 +61,25 @@ TEST_CASE("a_small_silo_runs_on_the_box2d_backend_with_every_check_passing") {
   CHECK(run.backend().name() == "box2d");
   CHECK(run.result().lost == 0);
   CHECK(run.result().total().discharged > 0);
+}
+
+TEST_CASE("the_crosscheck_criterion_accepts_noise_and_rejects_a_shift") {
+  // Two synthetic profiles of 20 bins with unit standard errors: identical, then shifted by 3 sigma.
+  std::vector<ProfileRow> a(20), b(20);
+  for (std::size_t k = 0; k < 20; ++k) {
+    a[k].vy = b[k].vy = -static_cast<double>(k), a[k].phi = b[k].phi = 0.8;
+    a[k].vy_stderr = b[k].vy_stderr = a[k].phi_stderr = b[k].phi_stderr = 1 / std::sqrt(2.0);  // combined: 1
+    a[k].xhat = b[k].xhat = 0.1 * static_cast<double>(k);
+  }
+  const MeanAndError rate{10, 0.5};
+  const Comparison same = compare_profiles(a, rate, b, rate);
+  CHECK(same.agree);
+  CHECK(same.dof == 40);
+  CHECK(same.chi2_per_dof == 0);
+  for (auto& r : b) r.vy += 3;
+  const Comparison shifted = compare_profiles(a, rate, b, rate);
+  CHECK_FALSE(shifted.agree);
+  CHECK(shifted.chi2_per_dof == doctest::Approx(4.5));  // half the values shifted by 3: 9 / 2
+  CHECK(std::fabs(shifted.worst_z) == doctest::Approx(3));
+  CHECK_FALSE(compare_profiles(a, rate, a, MeanAndError{15, 0.5}).agree);  // the discharge rates differ by 7 sigma
 }

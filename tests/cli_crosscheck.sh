@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The cross-check harness: native and box2d agree on a small silo (exit 0), and the harness
+# reports disagreement (exit 4) when the physics differs: friction 0 for the second run.
+set -u
+silo=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+echo '{"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 200}, "filling": {"max_settle_time": 1},
+       "time": {"transient": 0.5, "duration": 2}, "ensemble": {"members": 4}}' > "$tmp/small.json"
+out=$("$silo" crosscheck "$tmp/small.json" --out "$tmp/same" --threads 2 2>/dev/null); rc=$?
+[[ $rc -eq 0 ]] || fail "native vs box2d: exit $rc: $out"
+grep -q '"agree": true' "$tmp/same/crosscheck.json" || fail "report does not say agree"
+[[ -s "$tmp/same/native/profile.csv" && -s "$tmp/same/box2d/profile.csv" ]] || fail "per-backend results missing"
+grep -q '"particle_steps_per_second"' "$tmp/same/crosscheck.json" || fail "no speeds in the report"
+out=$("$silo" crosscheck "$tmp/small.json" --backends native --second-set contact.friction=0 --out "$tmp/diff" --threads 2 2>/dev/null); rc=$?
+[[ $rc -eq 4 ]] || fail "friction 0.4 vs 0 should disagree (exit 4), got $rc: $out"
+grep -q '"agree": false' "$tmp/diff/crosscheck.json" || fail "report does not say disagree"
+echo ok
