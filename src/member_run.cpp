@@ -23,8 +23,6 @@ double mean_kinetic_energy(const GrainState& s) {
 
 long steps_for(double time, double dt) { return static_cast<long>(std::llround(time / dt)); }
 
-double smallest_radius(const Scenario& s) { return s.smallest_radius; }
-
 nlohmann::json sums_to_json(const ProfileSums& b) {
   return {{"sum_vy", b.sum_vy}, {"count", b.count}, {"sum_phi", b.sum_phi}, {"snapshots", b.snapshots},
           {"discharged", b.discharged}, {"duration", b.duration}};
@@ -96,7 +94,7 @@ MemberRun::MemberRun(const Scenario& s, const std::string& backend, int member)
       backend_name_(backend),
       silo_(make_silo(s, backend, member_seed(s.ensemble.seed, member))),
       profile_(s, silo_.geometry),
-      monitor_(smallest_radius(s), s.gravity) {
+      monitor_(s.smallest_radius, s.gravity) {
   res_.member = member;
   res_.seed = member_seed(s.ensemble.seed, member);
   res_.blocks.resize(kTimeBlocks);
@@ -104,7 +102,7 @@ MemberRun::MemberRun(const Scenario& s, const std::string& backend, int member)
   snapshots_total_ = std::max(0L, steps_for(s.time.duration, s.time.dt * s.time.sample_every));
   // A filling that overlaps is relaxed first; the monitor would (rightly) call it unstable.
   const OverlapRecord deepest = silo_.backend->take_largest_overlap();
-  if (deepest.overlap > kRelaxedOverlap * smallest_radius(s)) {
+  if (deepest.overlap > kRelaxedOverlap * s.smallest_radius) {
     phase_ = Phase::Relaxing;
     silo_.events->set_speed_limit(s.filling.relax_speed);
     monitor_.set_relaxing(true);
