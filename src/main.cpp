@@ -70,6 +70,15 @@ void print_derived(const Scenario& s) {
               (s.filling.max_settle_time / s.time.dt + steps) * s.grains.count * s.ensemble.members);
 }
 
+// The output folder must be writable before any work is done; otherwise it is bad input (exit 2).
+void require_output_folder(const std::string& dir) {
+  try {
+    require_writable_folder(dir);
+  } catch (const std::exception& e) {
+    throw ScenarioError(std::string("--out: ") + e.what());
+  }
+}
+
 void print_warnings(const Scenario& s) {
   for (const auto& w : s.warnings) std::fprintf(stderr, "silo: warning: %s\n", w.c_str());
 }
@@ -122,11 +131,7 @@ int run_scene(const Scenario& s, const RunOptions& o) {
   if (!o.resume_dir.empty()) throw ScenarioError("--resume: explicit scenes are not checkpointed; run them again");
   if (o.every < 1) throw ScenarioError("--every must be >= 1, got " + std::to_string(o.every));
   const std::string dir = o.out_dir.empty() ? "results/" + s.name : o.out_dir;
-  try {
-    require_writable_folder(dir);
-  } catch (const std::exception& e) {
-    throw ScenarioError(std::string("--out: ") + e.what());
-  }
+  require_output_folder(dir);
   const TrajectoryOptions traj{o.trajectory, o.every};
   const SceneResult r = run_explicit_scene(s, o.backend, traj);
   write_file_atomically(dir + "/summary.json", scene_summary(s, o.backend, r, traj).dump(2) + "\n");
@@ -163,11 +168,7 @@ int run(RunOptions o) {
                         "member, see its summary.json and profile.csv");
   if (o.out_dir.empty()) o.out_dir = "results/" + s.name;
   if (o.threads <= 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  try {
-    require_writable_folder(o.out_dir);
-  } catch (const std::exception& e) {
-    throw ScenarioError(std::string("--out: ") + e.what());
-  }
+  require_output_folder(o.out_dir);
 
   // One folder, one run: a folder holding another run's results is never mixed or overwritten.
   const std::string run_json = (std::filesystem::path(o.out_dir) / "run.json").string();
@@ -226,11 +227,7 @@ int verify(const std::string& file, const std::vector<std::string>& sets, const 
   if (!s.scene.given || s.scene.grains.size() != 1 || s.scene.walls.empty())
     throw ScenarioError(file + ": silo verify needs an explicit scene with one grain and a wall (e.g. "
                         "scenarios/verification/oblique_impact_wall.json)");
-  try {
-    require_writable_folder(dir);
-  } catch (const std::exception& e) {
-    throw ScenarioError(std::string("--out: ") + e.what());
-  }
+  require_output_folder(dir);
   std::vector<double> angles;
   for (double a = 0; a < 89.9; a += step_deg) angles.push_back(a);
   angles.push_back(89);
@@ -292,11 +289,7 @@ int crosscheck(const CrosscheckOptions& o) {
   if (a.scene.given) throw ScenarioError(o.file + ": crosscheck compares silo runs, not explicit scenes");
   for (const auto& n : names) make_backend(n, GrainState{}, BackendConfig{}, {}, nullptr);
   const std::string dir = o.out.empty() ? "results/crosscheck_" + a.name : o.out;
-  try {
-    require_writable_folder(dir);
-  } catch (const std::exception& e) {
-    throw ScenarioError(std::string("--out: ") + e.what());
-  }
+  require_output_folder(dir);
   nlohmann::json report = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"scenario_file", o.file}};
   std::vector<std::vector<ProfileRow>> profiles;
   std::vector<MeanAndError> rates;
