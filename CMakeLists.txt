@@ -60,6 +60,7 @@ add_library(silo_core STATIC
   native_backend/cell_list.cpp
   box2d_backend/box2d_pairs.cpp
   box2d_backend/box2d_backend.cpp
+  box2d_backend/box2d_rigid_backend.cpp
 )
 target_include_directories(silo_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads box2d::box2d)

@@ -53,7 +53,7 @@ double time_once(const Row& row, long steps) {
   const Flowing& f = *row.state;
   const Effects& fx = row.effects;
   SceneEvents events(f.geometry, f.s.reinsertion.below, f.s.time.dt, f.s.gravity, 7, fx.reinsertion);
-  NativeBackend b(f.state, BackendConfig{f.s.contact, f.s.walls, fx.gravity ? f.s.gravity : 0.0, f.s.time.dt, fx},
+  NativeBackend b(f.state, BackendConfig{f.s.contact, f.s.walls, fx.gravity ? f.s.gravity : 0.0, f.s.time.dt, fx, {}},
                   f.geometry.walls(false), &events);
   const OutletProfile profile(f.s, f.geometry);
   ProfileSums sums;

@@ -11,6 +11,7 @@
 #include "src/checkpoint.h"
 #include "src/effects.h"
 #include "src/grain_state.h"
+#include "src/rigid_solver.h"
 #include "src/scene_events.h"
 #include "src/silo_geometry.h"
 
@@ -22,6 +23,7 @@ struct BackendConfig {
   double gravity = 1;     // along -y
   double dt = 1e-4;
   Effects effects;        // what the force loop computes (all on: the general law)
+  RigidSolverParams rigid;  // box2d_rigid only
 };
 
 // The deepest overlap a backend saw since it was last asked (run-time stability checks).
@@ -66,9 +68,16 @@ class Backend {
   // so that load() after save() continues bit for bit. The walls are the caller's: set them first.
   virtual void save(CheckpointWriter& w) const = 0;
   virtual void load(CheckpointReader& r) = 0;
+  // Overlap the solver leaves on purpose at rest, whatever the stiffness (a rigid solver's slop;
+  // 0 for soft spheres, whose overlap is set by k_n). Relaxation criteria allow it.
+  virtual double resting_overlap() const { return 0; }
 };
 
-// "native" (the reference soft-sphere DEM). Throws ScenarioError naming the choices otherwise.
+// Which time-step rule a backend's scenario is checked against (src/rigid_solver.h).
+Solver solver_of(const std::string& backend);
+
+// "native" (the reference soft-sphere DEM), "box2d" (the same with Box2D's broadphase) or
+// "box2d_rigid" (Box2D's own rigid-body solver). Throws ScenarioError naming the choices otherwise.
 std::unique_ptr<Backend> make_backend(const std::string& name, GrainState initial, const BackendConfig& config,
                                       const std::vector<WallSegment>& walls, SceneEvents* events);
 

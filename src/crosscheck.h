@@ -6,6 +6,10 @@
 // distribution) and |z| of the discharge rate is below 3.
 // Error bars are the ensemble's (standard error over members); with one member they come from
 // time blocks and are too small, so the harness wants at least 2 members.
+// Beside the verdict, the size of the difference in physical units: the discharge rate's
+// relative difference and the root-mean-square difference of v_y and phi over the outlet bins
+// (|xhat| <= 1). For a rigid solver against the soft-sphere reference that distance is the
+// result (they are different models; no verdict is given).
 #include <string>
 #include <vector>
 
@@ -23,6 +27,11 @@ struct Comparison {
   double rate_z = 0;
   double threshold = 0;
   bool agree = false;
+  double rate_relative_difference = 0;  // (b - a) / a
+  double vy_rms_difference = 0;         // over the outlet bins
+  double vy_rms_relative = 0;           // ... divided by the rms of a's v_y there
+  double phi_rms_difference = 0;
+  double phi_rms_relative = 0;
   nlohmann::json to_json() const;
 };
 

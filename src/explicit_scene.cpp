@@ -35,7 +35,7 @@ SceneResult run_explicit_scene(const Scenario& s, const std::string& backend_nam
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<WallSegment> walls;
   for (const auto& w : s.scene.walls) walls.push_back({{w.x0, w.y0}, {w.x1, w.y1}});
-  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects};
+  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects, s.rigid};
   std::unique_ptr<Backend> b = make_backend(backend_name, scene_grains(s), cfg, walls, nullptr);
 
   StabilityMonitor monitor(s.smallest_radius, s.gravity);

@@ -41,7 +41,7 @@ extern "C" void on_signal(int sig) {
   g_stop.store(true);
 }
 
-void print_derived(const Scenario& s) {
+void print_derived(const Scenario& s, Solver solver) {
   const TimeStepBounds b = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, s.smallest_radius));
   if (s.scene.given) {
     std::printf("explicit scene: %zu grains, %zu wall segments, gravity %g\n", s.scene.grains.size(), s.scene.walls.size(),
@@ -53,11 +53,17 @@ void print_derived(const Scenario& s) {
                 s.silo.outlet.gap_to_right_wall, s.silo.outlet.center - s.silo.outlet.width / 2,
                 s.silo.outlet.center + s.silo.outlet.width / 2);
   }
-  std::printf("contact duration of the lightest pair: %.4g (%.1f steps); against a wall: %.4g (%.1f steps)\n",
-              b.contact_duration_pair, b.contact_duration_pair / s.time.dt, b.contact_duration_wall,
-              b.contact_duration_wall / s.time.dt);
-  std::printf("time step: dt = %g; stability bound %.4g (%s); accuracy bound %.4g (%g steps per contact)\n", s.time.dt,
-              b.stability, b.stability_limited_by.c_str(), b.accuracy, kMinStepsPerContact);
+  if (solver == Solver::Rigid) {
+    std::printf("time step: dt = %g for Box2D's rigid solver (%d velocity, %d position iterations; no contact time "
+                "to resolve, the soft-contact bounds do not apply)\n",
+                s.time.dt, s.rigid.velocity_iterations, s.rigid.position_iterations);
+  } else {
+    std::printf("contact duration of the lightest pair: %.4g (%.1f steps); against a wall: %.4g (%.1f steps)\n",
+                b.contact_duration_pair, b.contact_duration_pair / s.time.dt, b.contact_duration_wall,
+                b.contact_duration_wall / s.time.dt);
+    std::printf("time step: dt = %g; stability bound %.4g (%s); accuracy bound %.4g (%g steps per contact)\n", s.time.dt,
+                b.stability, b.stability_limited_by.c_str(), b.accuracy, kMinStepsPerContact);
+  }
   std::printf("fastest grain the scene allows: %.4g (%.3g smallest radii per step)\n", s.largest_speed,
               s.largest_speed * s.time.dt / s.smallest_radius);
   if (s.scene.given) {
@@ -155,9 +161,9 @@ int run(RunOptions o) {
     if (o.file.empty()) throw ScenarioError("run: give a scenario file, or --resume DIR");
     record = {o.file, read_text(o.file), o.backend, o.sets};
   }
-  const Scenario s = parse_scenario(record.scenario_text, record.scenario_file, record.overrides);
-  print_warnings(s);
   make_backend(record.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails before any work
+  const Scenario s = parse_scenario(record.scenario_text, record.scenario_file, record.overrides, solver_of(record.backend));
+  print_warnings(s);
   if (o.dump_every < 0) throw ScenarioError("--dump must be >= 1 (steps between snapshots), got " + std::to_string(o.dump_every));
   if (s.scene.given) {
     if (o.dump_every > 0) throw ScenarioError("--dump writes silo runs; record an explicit scene with --trajectory");
@@ -174,7 +180,7 @@ int run(RunOptions o) {
   const std::string run_json = (std::filesystem::path(o.out_dir) / "run.json").string();
   if (o.resume_dir.empty() && std::filesystem::exists(run_json)) {
     const RunRecord old = RunRecord::read(o.out_dir);
-    const Scenario previous = parse_scenario(old.scenario_text, old.scenario_file, old.overrides);
+    const Scenario previous = parse_scenario(old.scenario_text, old.scenario_file, old.overrides, solver_of(old.backend));
     if (previous.resolved != s.resolved || old.backend != record.backend)
       throw ScenarioError("--out " + o.out_dir + " holds the results of a different run (" + old.scenario_file +
                           ", backend " + old.backend + "); choose another folder or remove that one");
@@ -220,7 +226,7 @@ int run(RunOptions o) {
 // gnuplot installed, a figure.
 int verify(const std::string& file, const std::vector<std::string>& sets, const std::string& backend, std::string dir,
            double step_deg) {
-  const Scenario s = load_scenario(file, sets);
+  const Scenario s = load_scenario(file, sets, solver_of(backend));
   print_warnings(s);
   if (dir.empty()) dir = "results/" + s.name;
   if (!(step_deg > 0 && step_deg <= 45)) throw ScenarioError("--step must be in (0, 45] degrees");
@@ -285,9 +291,10 @@ int crosscheck(const CrosscheckOptions& o) {
   const std::string text = read_text(o.file);
   std::vector<std::string> second = o.sets;
   second.insert(second.end(), o.second_sets.begin(), o.second_sets.end());
-  const Scenario a = parse_scenario(text, o.file, o.sets), b = parse_scenario(text, o.file, second);
-  if (a.scene.given) throw ScenarioError(o.file + ": crosscheck compares silo runs, not explicit scenes");
   for (const auto& n : names) make_backend(n, GrainState{}, BackendConfig{}, {}, nullptr);
+  const Scenario a = parse_scenario(text, o.file, o.sets, solver_of(names[0]));
+  const Scenario b = parse_scenario(text, o.file, second, solver_of(names[1]));
+  if (a.scene.given) throw ScenarioError(o.file + ": crosscheck compares silo runs, not explicit scenes");
   const std::string dir = o.out.empty() ? "results/crosscheck_" + a.name : o.out;
   require_output_folder(dir);
   nlohmann::json report = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"scenario_file", o.file}};
@@ -317,6 +324,12 @@ int crosscheck(const CrosscheckOptions& o) {
   }
   const Comparison c = compare_profiles(profiles[0], rates[0], profiles[1], rates[1]);
   report["comparison"] = c.to_json();
+  // A rigid solver is another model: how far it is from the reference is the result, not a verdict.
+  const bool rigid = solver_of(names[0]) == Solver::Rigid || solver_of(names[1]) == Solver::Rigid;
+  if (rigid) {
+    report["comparison"].erase("agree");
+    report["comparison"]["mode"] = "distance: a rigid solver against soft spheres is a different model; no verdict";
+  }
   if (a.ensemble.members < 2)
     report["warning"] = "one member: error bars from time blocks underestimate the scatter; use ensemble.members >= 2";
   write_file_atomically(dir + "/crosscheck.json", report.dump(2) + "\n");
@@ -329,9 +342,13 @@ int crosscheck(const CrosscheckOptions& o) {
                             names[1] + (o.second_sets.empty() ? "" : " (variant)") + "'\n");
   if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) (void)!std::system(("gnuplot '" + gp + "'").c_str());
   std::printf("crosscheck: chi2/dof = %.3g over %d bins (threshold %.3g), worst %s (z = %.2f), discharge rate z = %.2f: %s\n",
-              c.chi2_per_dof, c.dof, c.threshold, c.worst_bin.c_str(), c.worst_z, c.rate_z, c.agree ? "AGREE" : "DISAGREE");
+              c.chi2_per_dof, c.dof, c.threshold, c.worst_bin.c_str(), c.worst_z, c.rate_z,
+              rigid ? "DISTANCE (rigid solver: no verdict)" : c.agree ? "AGREE" : "DISAGREE");
+  std::printf("distance: discharge rate %+.1f%%, outlet v_y rms %.3g (%.1f%%), outlet phi rms %.3g (%.1f%%)\n",
+              100 * c.rate_relative_difference, c.vy_rms_difference, 100 * c.vy_rms_relative, c.phi_rms_difference,
+              100 * c.phi_rms_relative);
   std::printf("report: %s/crosscheck.json\n", dir.c_str());
-  return c.agree ? 0 : 4;
+  return rigid || c.agree ? 0 : 4;
 }
 
 }  // namespace
@@ -344,7 +361,8 @@ int main(int argc, char** argv) {
   RunOptions o;
   auto* run_cmd = app.add_subcommand("run", "run a scenario and write DIR/profile.csv and DIR/summary.json");
   run_cmd->add_option("scenario", o.file, "scenario JSON file");
-  run_cmd->add_option("--backend", o.backend, "native (the reference soft-sphere DEM)");
+  run_cmd->add_option("--backend", o.backend, "native (the reference soft-sphere DEM, default), box2d (the same law, "
+                                              "Box2D's broadphase) or box2d_rigid (Box2D's own rigid-body solver)");
   run_cmd->add_option("--set", o.sets, "override a scenario key, e.g. --set grains.count=2000 (repeatable)");
   run_cmd->add_option("--out", o.out_dir, "results folder (default: results/<scenario name>); rerunning into it "
                                           "keeps finished members and continues checkpointed ones");
@@ -365,6 +383,8 @@ int main(int argc, char** argv) {
   auto* validate_cmd = app.add_subcommand("validate", "check a scenario (and overrides) without running it");
   validate_cmd->add_option("scenario", file, "scenario JSON file")->required();
   validate_cmd->add_option("--set", sets, "override a scenario key (repeatable)");
+  std::string validate_backend = "native";
+  validate_cmd->add_option("--backend", validate_backend, "check the time step for this backend (default native)");
 
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default");
 
@@ -402,10 +422,11 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) return run(o);
     if (validate_cmd->parsed()) {
-      const silo::Scenario s = silo::load_scenario(file, sets);
+      silo::make_backend(validate_backend, silo::GrainState{}, silo::BackendConfig{}, {}, nullptr);
+      const silo::Scenario s = silo::load_scenario(file, sets, silo::solver_of(validate_backend));
       print_warnings(s);
       std::printf("%s: valid\n", file.c_str());
-      print_derived(s);
+      print_derived(s, silo::solver_of(validate_backend));
       std::printf("resolved scenario:\n%s\n", s.resolved.dump(2).c_str());
       return 0;
     }

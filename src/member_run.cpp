@@ -84,7 +84,7 @@ SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t
   GrainState grains = fill_silo(s, silo.geometry, rng);
   silo.events = std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed),
                                               s.effects.reinsertion);
-  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects};
+  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects, s.rigid};
   silo.backend = make_backend(backend, std::move(grains), cfg, silo.geometry.walls(true), silo.events.get());
   return silo;
 }
@@ -184,7 +184,9 @@ void MemberRun::end_relaxation_if_relaxed() {
   // hold is then no more than the capped motion carries, and releasing it launches nothing.
   const double r_max = s_.grains.diameter * (1 + s_.grains.polydispersity) / 2;
   const double m_max = disc_mass(s_.grains.density, r_max);
-  const double relaxed = s_.filling.relax_speed * std::sqrt(m_max / std::min(s_.contact.stiffness, s_.walls.stiffness));
+  // A rigid solver keeps its slop at rest whatever the stiffness.
+  const double relaxed = s_.filling.relax_speed * std::sqrt(m_max / std::min(s_.contact.stiffness, s_.walls.stiffness)) +
+                         2 * silo_.backend->resting_overlap();
   if (monitor_.last_deepest_overlap() < relaxed) {
     silo_.events->set_speed_limit(0);
     monitor_.set_relaxing(false);

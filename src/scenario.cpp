@@ -51,6 +51,9 @@ const std::vector<Key>& schema() {
       {"walls.restitution", Kind::OptionalNumber, nullptr, "e_n against walls (default: contact.restitution)"},
       {"walls.friction", Kind::OptionalNumber, nullptr, "mu_p against walls (default: contact.friction)"},
       {"walls.tangential_damping_ratio", Kind::OptionalNumber, nullptr, "gamma_t / gamma_n against walls (default: contact's)"},
+      {"rigid.velocity_iterations", Kind::Integer, 8, "box2d_rigid only: Box2D's velocity iterations per step"},
+      {"rigid.position_iterations", Kind::Integer, 3, "box2d_rigid only: Box2D's position iterations per step"},
+      {"rigid.restitution_threshold", Kind::Number, 1.0, "box2d_rigid only: impacts slower than this are perfectly inelastic (Box2D's default)"},
       {"gravity", Kind::Number, 1.0, "g (the unit of acceleration)"},
       {"time.dt", Kind::Number, 1e-4, "integration time step"},
       {"time.transient", Kind::Number, 50.0, "time after the outlet opens before sampling starts"},
@@ -465,7 +468,8 @@ const std::vector<KeyInfo>& scenario_keys() {
   return info;
 }
 
-Scenario parse_scenario(const std::string& text, const std::string& origin, const std::vector<std::string>& overrides) {
+Scenario parse_scenario(const std::string& text, const std::string& origin, const std::vector<std::string>& overrides,
+                        Solver solver) {
   json user = parse_json_text(text, origin);
   check_tree(user, "", origin);
   for (const auto& o : overrides) apply_override(user, o);
@@ -553,6 +557,16 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   s.gravity = number_at(r, "gravity");
   require(s.gravity >= 0, origin, "gravity", "must be >= 0 (it points down, -y), got " + num(s.gravity));
 
+  for (auto [key, field] : {std::pair{"rigid.velocity_iterations", &s.rigid.velocity_iterations},
+                             std::pair{"rigid.position_iterations", &s.rigid.position_iterations}}) {
+    const double v = number_at(r, key);
+    require(v >= 1 && v <= 1000, origin, key, "must be an integer in [1, 1000], got " + num(v));
+    *field = static_cast<int>(v);
+  }
+  s.rigid.restitution_threshold = number_at(r, "rigid.restitution_threshold");
+  require(s.rigid.restitution_threshold >= 0, origin, "rigid.restitution_threshold",
+          "must be >= 0 (a speed), got " + num(s.rigid.restitution_threshold));
+
   s.time.dt = number_at(r, "time.dt");
   require(s.time.dt > 0, origin, "time.dt", "must be > 0, got " + num(s.time.dt));
   s.time.transient = number_at(r, "time.transient");
@@ -616,21 +630,23 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     for (const auto& g : s.scene.grains) r_min = std::min(r_min, g.diameter / 2);
   }
   s.smallest_radius = r_min;
-  const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
-  require(s.time.dt < tb.stability, origin, "time.dt",
-          "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
-              tb.stability_limited_by + " (velocity-Verlet diverges there, README 'Time step'); use dt <= " +
-              num(std::min(tb.accuracy, 0.9 * tb.stability)) + " (" + num(kMinStepsPerContact) +
-              " steps per contact, and below the bound)");
-  if (s.time.dt > tb.accuracy)
-    s.warnings.push_back("time.dt = " + num(s.time.dt) + " resolves the shortest contact (t_c = " +
-                         num(tb.shortest_contact()) + ") with " + num(tb.shortest_contact() / s.time.dt) +
-                         " steps, fewer than " + num(kMinStepsPerContact) +
-                         ": the restitution that comes out may be off by more than 1.5% (README 'Time step'); "
-                         "dt <= " + num(tb.accuracy) + " avoids this");
-  else if (s.time.dt > 0.9 * tb.stability)
-    s.warnings.push_back("time.dt = " + num(s.time.dt) + " is within 10% of the stability bound " + num(tb.stability) +
-                         " (" + tb.stability_limited_by + "): a denser local packing than assumed may diverge");
+  if (solver == Solver::SoftContact) {
+    const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
+    require(s.time.dt < tb.stability, origin, "time.dt",
+            "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
+                tb.stability_limited_by + " (velocity-Verlet diverges there, README 'Time step'); use dt <= " +
+                num(std::min(tb.accuracy, 0.9 * tb.stability)) + " (" + num(kMinStepsPerContact) +
+                " steps per contact, and below the bound)");
+    if (s.time.dt > tb.accuracy)
+      s.warnings.push_back("time.dt = " + num(s.time.dt) + " resolves the shortest contact (t_c = " +
+                           num(tb.shortest_contact()) + ") with " + num(tb.shortest_contact() / s.time.dt) +
+                           " steps, fewer than " + num(kMinStepsPerContact) +
+                           ": the restitution that comes out may be off by more than 1.5% (README 'Time step'); "
+                           "dt <= " + num(tb.accuracy) + " avoids this");
+    else if (s.time.dt > 0.9 * tb.stability)
+      s.warnings.push_back("time.dt = " + num(s.time.dt) + " is within 10% of the stability bound " + num(tb.stability) +
+                           " (" + tb.stability_limited_by + "): a denser local packing than assumed may diverge");
+  }
 
   // The fastest a grain can move in this scene: free fall from the top of the initial filling to
   // the reinsertion depth. It must move a small fraction of the smallest radius per step (no
@@ -653,6 +669,17 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     v_max = std::sqrt(2 * s.gravity * (top + s.reinsertion.below));
   }
   s.largest_speed = v_max;
+  if (solver == Solver::Rigid) {
+    // A rigid solver has no contact time to resolve; what it must not do is step over a wall
+    // (continuous collision is off) or past Box2D's per-step translation clamp of 2 length units.
+    const double travel = std::min(r_min, kRigidMaxTranslation);
+    require(v_max * s.time.dt < travel, origin, "time.dt",
+            "= " + num(s.time.dt) + " lets the fastest grain (from y = " + num(top) + ") at v = " + num(v_max) +
+                " move " + num(v_max * s.time.dt) + " per step; box2d_rigid allows less than " + num(travel) +
+                " (the smallest radius, and Box2D's clamp of 2 per step): it could pass through a wall");
+    s.resolved = r;
+    return s;
+  }
   require(v_max * s.time.dt < kMaxStepTravel * r_min, origin, "time.dt",
           "= " + num(s.time.dt) + " lets the fastest grain (from y = " + num(top) +
               ") at v = " + num(v_max) + " move " + num(v_max * s.time.dt / r_min) +
@@ -670,11 +697,15 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_scenario(path, overrides, Solver::SoftContact);
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides, Solver solver) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path + ": cannot open scenario file");
   std::ostringstream buf;
   buf << in.rdbuf();
-  return parse_scenario(buf.str(), path, overrides);
+  return parse_scenario(buf.str(), path, overrides, solver);
 }
 
 }  // namespace silo

@@ -13,6 +13,7 @@
 
 #include "contact/linear_spring_dashpot.h"
 #include "src/effects.h"
+#include "src/rigid_solver.h"
 
 namespace silo {
 
@@ -62,6 +63,7 @@ struct Scenario {
 
   ContactParams contact;  // grain-grain
   ContactParams walls;    // grain-wall (defaults to contact)
+  RigidSolverParams rigid;  // the box2d_rigid backend's solver (no meaning for soft spheres)
 
   double gravity = 1;
 
@@ -110,8 +112,10 @@ inline constexpr double kSettledSolidFraction = 0.85;
 // Reads a scenario file, applies "key=value" overrides (the CLI's --set), validates everything.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 // Same from JSON text (tests, and scenarios built in code); `origin` names it in messages.
+// `solver` picks the time-step rule: the soft-contact bounds, or a rigid solver's (box2d_rigid).
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides, Solver solver);
 Scenario parse_scenario(const std::string& text, const std::string& origin,
-                        const std::vector<std::string>& overrides = {});
+                        const std::vector<std::string>& overrides = {}, Solver solver = Solver::SoftContact);
 
 // Every key the parser accepts, with its default and a one-line description (for --help and docs).
 struct KeyInfo {

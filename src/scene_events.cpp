@@ -43,7 +43,7 @@ void SceneEvents::after_drift(GrainState& s) {
   }
   if (speed_limit_ > 0) {
     const double v2max = speed_limit_ * speed_limit_;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < s.size(); ++i) {  // s.size(), not n: grains may have been removed
       const double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
       if (v2 > v2max) {
         const double f = speed_limit_ / std::sqrt(v2);

@@ -19,6 +19,7 @@ add_executable(silo_tests
   test_explicit_scene.cpp
   test_effects.cpp
   test_box2d_backend.cpp
+  test_box2d_rigid_backend.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The cross-check harness: native and box2d agree on a small silo (exit 0), and the harness
-# reports disagreement (exit 4) when the physics differs: friction 0 for the second run.
+# reports disagreement (exit 4) when the physics differs: friction 0 for the second run; against
+# Box2D's rigid solver it reports the distance without a verdict (exit 0).
 set -u
 silo=$1
 tmp=$(mktemp -d)
@@ -16,4 +17,10 @@ grep -q '"particle_steps_per_second"' "$tmp/same/crosscheck.json" || fail "no sp
 out=$("$silo" crosscheck "$tmp/small.json" --backends native --second-set contact.friction=0 --out "$tmp/diff" --threads 2 2>/dev/null); rc=$?
 [[ $rc -eq 4 ]] || fail "friction 0.4 vs 0 should disagree (exit 4), got $rc: $out"
 grep -q '"agree": false' "$tmp/diff/crosscheck.json" || fail "report does not say disagree"
+# Box2D's rigid solver is another model: the harness reports its distance and gives no verdict.
+out=$("$silo" crosscheck "$tmp/small.json" --backends native,box2d_rigid --second-set time.dt=0.005 --out "$tmp/rigid" --threads 2 2>/dev/null); rc=$?
+[[ $rc -eq 0 ]] || fail "native vs box2d_rigid: exit $rc: $out"
+grep -q '"mode": "distance' "$tmp/rigid/crosscheck.json" || fail "rigid report is not a distance"
+grep -q '"agree"' "$tmp/rigid/crosscheck.json" && fail "rigid report gives a verdict"
+grep -q '"discharge_rate_relative_difference"' "$tmp/rigid/crosscheck.json" || fail "no distance in the rigid report"
 echo ok

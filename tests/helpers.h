@@ -26,7 +26,7 @@ inline GrainState grains(const std::vector<Disc>& discs, double density = 1) {
 
 inline std::unique_ptr<NativeBackend> native(const std::vector<Disc>& discs, const ContactParams& law, double gravity,
                                              double dt, const std::vector<WallSegment>& walls = {}) {
-  return std::make_unique<NativeBackend>(grains(discs), BackendConfig{law, law, gravity, dt, Effects{}}, walls, nullptr);
+  return std::make_unique<NativeBackend>(grains(discs), BackendConfig{law, law, gravity, dt, Effects{}, {}}, walls, nullptr);
 }
 
 // Index of the grain with a given id (the backend reorders grains).

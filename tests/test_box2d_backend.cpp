@@ -42,7 +42,7 @@ TEST_CASE("box2d_broadphase_finds_exactly_the_touching_pairs_as_grains_move") {
 TEST_CASE("box2d_backend_collides_a_pair_bit_for_bit_like_the_native_backend") {
   const std::vector<test::Disc> discs = {{-0.51, 0, 0.5, 0.1, 0, 0.5}, {0.31, 0.05, -0.5, 0, 2, 0.3}};
   ContactParams p;
-  const BackendConfig cfg{p, p, 1, 1e-4, Effects{}};
+  const BackendConfig cfg{p, p, 1, 1e-4, Effects{}, {}};
   NativeBackend a(test::grains(discs), cfg, {{{-5, -1}, {5, -1}}}, nullptr);
   Box2DBackend b(test::grains(discs), cfg, {{{-5, -1}, {5, -1}}}, nullptr);
   a.advance(500), b.advance(500);

@@ -23,7 +23,7 @@ GrainState run_closed(const Scenario& s, const Effects& effects) {
   Rng rng(11);
   GrainState grains = fill_silo(s, g, rng);
   for (std::size_t i = 0; i < grains.size(); ++i) grains.omega[i] = 0.5 * rng.uniform(-1, 1);  // spins to start with
-  NativeBackend b(std::move(grains), BackendConfig{s.contact, s.walls, s.gravity, s.time.dt, effects}, g.walls(true), nullptr);
+  NativeBackend b(std::move(grains), BackendConfig{s.contact, s.walls, s.gravity, s.time.dt, effects, {}}, g.walls(true), nullptr);
   b.advance(3000);
   return b.state();
 }
@@ -82,7 +82,7 @@ TEST_CASE("a_scene_without_rotation_never_touches_angular_state") {
               "grains": [{"x": 0, "y": 0.5, "vx": 1, "omega": 3}, {"x": 1.2, "y": 2, "vx": -1, "omega": -2}]}})", "slide.json");
   REQUIRE(s.effects.friction);
   REQUIRE_FALSE(s.effects.rotation);
-  NativeBackend b(scene_grains(s), BackendConfig{s.contact, s.walls, s.gravity, s.time.dt, s.effects},
+  NativeBackend b(scene_grains(s), BackendConfig{s.contact, s.walls, s.gravity, s.time.dt, s.effects, {}},
                   {{{-5, 0}, {5, 0}}}, nullptr);
   b.advance(5000);
   CHECK(b.torque().empty());
