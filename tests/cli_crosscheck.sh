@@ -14,6 +14,14 @@ out=$("$silo" crosscheck "$tmp/small.json" --out "$tmp/same" --threads 2 2>/dev/
 grep -q '"agree": true' "$tmp/same/crosscheck.json" || fail "report does not say agree"
 [[ -s "$tmp/same/native/profile.csv" && -s "$tmp/same/box2d/profile.csv" ]] || fail "per-backend results missing"
 grep -q '"particle_steps_per_second"' "$tmp/same/crosscheck.json" || fail "no speeds in the report"
+# More small scenes through the harness: an outlet against the right wall (s = 0), and
+# monodisperse frictionless grains with elastic walls.
+for variant in "silo.outlet.gap_to_right_wall=0" "grains.polydispersity=0 contact.friction=0 walls.restitution=1"; do
+  sets=(); for kv in $variant; do sets+=(--set "$kv"); done
+  name=$(echo "$variant" | tr -c 'a-z0-9' _)
+  out=$("$silo" crosscheck "$tmp/small.json" "${sets[@]}" --out "$tmp/$name" --threads 2 2>/dev/null); rc=$?
+  [[ $rc -eq 0 ]] || fail "native vs box2d ($variant): exit $rc: $out"
+done
 out=$("$silo" crosscheck "$tmp/small.json" --backends native --second-set contact.friction=0 --out "$tmp/diff" --threads 2 2>/dev/null); rc=$?
 [[ $rc -eq 4 ]] || fail "friction 0.4 vs 0 should disagree (exit 4), got $rc: $out"
 grep -q '"agree": false' "$tmp/diff/crosscheck.json" || fail "report does not say disagree"
