@@ -13,7 +13,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 find_package(box2d REQUIRED)      # used by box2d_backend/ (its own issue)
-find_package(Eigen3 REQUIRED)     # fits (Levenberg-Marquardt) in the analysis issue
+find_package(Eigen3 REQUIRED)     # fits: Levenberg-Marquardt from Eigen's unsupported modules (src/fit.h)
 find_package(CLI11 REQUIRED)
 find_package(doctest REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -56,6 +56,11 @@ add_library(silo_core STATIC
   src/crosscheck.cpp
   src/results.cpp
   src/backend.cpp
+  src/fit.cpp
+  src/paper_fits.cpp
+  src/collapse.cpp
+  src/analysis.cpp
+  src/sweep.cpp
   native_backend/native_backend.cpp
   native_backend/cell_list.cpp
   box2d_backend/box2d_pairs.cpp
@@ -63,7 +68,7 @@ add_library(silo_core STATIC
   box2d_backend/box2d_rigid_backend.cpp
 )
 target_include_directories(silo_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads box2d::box2d)
+target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads box2d::box2d Eigen3::Eigen)
 target_compile_options(silo_core PRIVATE ${SILO_WARNINGS})
 
 add_executable(silo src/main.cpp)

@@ -74,6 +74,7 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
         c.particle_steps = &particle_steps;
         c.checkpoint_minutes = opt.checkpoint_minutes;
         c.checkpoint_steps = opt.checkpoint_steps;
+        c.settled_dir = opt.settled_dir;
         if (files && k == 0 && opt.dump_every > 0) {
           c.dump_dir = (std::filesystem::path(opt.dir) / "dump").string();
           c.dump_every = opt.dump_every;

@@ -23,6 +23,7 @@ struct EnsembleOptions {
   long checkpoint_steps = 0;       // per running member, steps (0: off)
   const std::atomic<bool>* stop = nullptr;  // SIGINT/SIGTERM: checkpoint running members, start no more
   long dump_every = 0;             // member 0 writes VTK snapshots to DIR/dump every this many steps
+  std::string settled_dir;         // "" : off; else members share their settled silo there (silo sweep)
 };
 
 struct EnsembleResult {

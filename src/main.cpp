@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "src/atomic_file.h"
+#include "src/analysis.h"
 #include "src/backend.h"
 #include "src/ensemble.h"
 #include "src/crosscheck.h"
@@ -23,6 +24,7 @@
 #include "src/movie.h"
 #include "src/results.h"
 #include "src/scenario.h"
+#include "src/sweep.h"
 #include "src/stability_monitor.h"
 #include "src/time_step.h"
 #include "src/verification.h"
@@ -130,6 +132,8 @@ struct RunOptions {
   std::string trajectory;
   long every = 1;
   long dump_every = 0;
+  std::string scenario_text;  // silo sweep: the configuration's scenario (else read from `file`)
+  std::string settled_dir;    // silo sweep: members share their settled silo there
 };
 
 // An explicit scene: short, deterministic, no members, no checkpoints.
@@ -159,7 +163,7 @@ int run(RunOptions o) {
     o.out_dir = o.resume_dir;
   } else {
     if (o.file.empty()) throw ScenarioError("run: give a scenario file, or --resume DIR");
-    record = {o.file, read_text(o.file), o.backend, o.sets};
+    record = {o.file, o.scenario_text.empty() ? read_text(o.file) : o.scenario_text, o.backend, o.sets};
   }
   make_backend(record.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails before any work
   const Scenario s = parse_scenario(record.scenario_text, record.scenario_file, record.overrides, solver_of(record.backend));
@@ -202,6 +206,8 @@ int run(RunOptions o) {
   opt.checkpoint_steps = o.checkpoint_steps;
   opt.stop = &g_stop;
   opt.dump_every = o.dump_every;
+  opt.settled_dir = o.settled_dir;
+  if (!o.settled_dir.empty()) std::filesystem::create_directories(o.settled_dir);
   const EnsembleResult e = run_ensemble(s, record.backend, opt);
   if (e.interrupted) {
     std::fprintf(stderr, "[silo] interrupted: %zu of %d members finished, the running ones are checkpointed in %s; "
@@ -351,6 +357,83 @@ int crosscheck(const CrosscheckOptions& o) {
   return rigid || c.agree ? 0 : 4;
 }
 
+// silo sweep: every configuration of a sweep, one after the other, each an ordinary run into
+// its own folder (src/sweep.h); members run in parallel within a configuration.
+struct SweepOptions {
+  std::string file, out;
+  int threads = 0;
+  bool quiet = false;
+  bool plan = false;
+};
+
+// The configurations and their cost in particle-steps (settling counted once per member: it is shared).
+int print_plan(const Sweep& sw) {
+  double total = 0, settle = 0;
+  std::printf("sweep %s: %zu configurations of %s, backend %s\n", sw.name.c_str(), sw.configs.size(), sw.base_file.c_str(),
+              sw.backend.c_str());
+  std::printf("%-10s %6s %8s %8s %8s %8s %14s\n", "folder", "D", "e", "s", "grains", "members", "particle-steps");
+  for (const auto& c : sw.configs) {
+    const Scenario s = parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
+    const double flowing = (s.time.transient + s.time.duration) / s.time.dt * s.grains.count * s.ensemble.members;
+    settle = std::max(settle, s.filling.max_settle_time / s.time.dt * s.grains.count * s.ensemble.members);
+    total += flowing;
+    std::printf("%-10s %6g %8g %8g %8d %8d %14.3g\n", c.folder.c_str(), s.silo.outlet.width, s.silo.outlet.center,
+                s.silo.outlet.gap_to_right_wall, s.grains.count, s.ensemble.members, flowing);
+  }
+  std::printf("total: %.3g particle-steps flowing + at most %.3g settling (once per member, shared)\n", total, settle);
+  return 0;
+}
+
+int sweep(const SweepOptions& o) {
+  const Sweep sw = load_sweep(o.file);
+  if (o.plan) return print_plan(sw);
+  const std::string dir = o.out.empty() ? "results/" + sw.name : o.out;
+  require_output_folder(dir);
+  const std::string record = dir + "/sweep.json";
+  nlohmann::json mine = sw.to_json();
+  if (std::filesystem::exists(record)) {
+    std::ifstream in(record);
+    nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+    for (const char* k : {"configurations", "base", "set", "backend"})
+      if (old.is_discarded() || old[k] != mine[k])
+        throw ScenarioError("--out " + dir + " holds another sweep (" + std::string(k) +
+                            " differs); choose another folder or remove that one");
+  }
+  write_file_atomically(record, mine.dump(2) + "\n");
+  int k = 0;
+  for (const auto& c : sw.configs) {
+    RunOptions r;
+    r.file = sw.base_file, r.scenario_text = c.scenario_text, r.sets = sw.sets, r.backend = sw.backend;
+    r.out_dir = dir + "/" + c.folder, r.threads = o.threads, r.quiet = o.quiet, r.settled_dir = dir + "/settled";
+    std::fprintf(stderr, "[silo] sweep %s: configuration %d of %zu: %s\n", sw.name.c_str(), ++k, sw.configs.size(), c.folder.c_str());
+    const int rc = run(r);
+    if (rc != 0) return rc;
+  }
+  std::printf("sweep: %s (%zu configurations)\nnext: silo analyze %s\n", record.c_str(), sw.configs.size(), dir.c_str());
+  return 0;
+}
+
+// silo analyze: the paper's fits and the collapse metric over a sweep (or one run).
+int analyze_command(const std::string& dir) {
+  std::vector<std::string> missing;
+  const auto members = read_results(dir, &missing);
+  if (members.empty()) throw ScenarioError(dir + ": no finished configuration to analyze");
+  nlohmann::json fits = analyze(members);
+  fits["source"] = dir;
+  fits["missing"] = missing;
+  write_file_atomically(dir + "/fits.json", fits.dump(2) + "\n");
+  std::string report = analysis_report(fits);
+  if (!missing.empty()) {
+    report += "\nNot finished yet, left out:";
+    for (const auto& m : missing) report += " " + m;
+    report += "\n";
+  }
+  write_file_atomically(dir + "/report.md", report);
+  std::printf("%s", report.c_str());
+  std::printf("\nfits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -418,6 +501,20 @@ int main(int argc, char** argv) {
   verify_cmd->add_option("--out", verify_out, "folder for oblique_impact.csv/.gp/.png (default results/<name>)");
   verify_cmd->add_option("--step", verify_step, "angle step in degrees (default 5)");
 
+  SweepOptions sweep_opt;
+  auto* sweep_cmd = app.add_subcommand("sweep", "run a base scenario over outlet widths x eccentricities (src/sweep.h), "
+                                                "one results folder per configuration; rerun to continue");
+  sweep_cmd->add_option("sweep", sweep_opt.file, "sweep JSON file, e.g. scenarios/paper/quick.json")->required();
+  sweep_cmd->add_option("--out", sweep_opt.out, "folder (default results/<sweep name>)");
+  sweep_cmd->add_option("--threads", sweep_opt.threads, "members in parallel (default: all cores)");
+  sweep_cmd->add_flag("--quiet", sweep_opt.quiet, "no progress on stderr");
+  sweep_cmd->add_flag("--plan", sweep_opt.plan, "list the configurations and their cost; run nothing");
+
+  std::string analyze_dir;
+  auto* analyze_cmd = app.add_subcommand("analyze", "fit the paper's equations (7)-(14) and the Beverloo law, measure the "
+                                                    "collapse; writes DIR/fits.json and DIR/report.md");
+  analyze_cmd->add_option("results", analyze_dir, "a sweep's folder (or one run's)")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run_cmd->parsed()) return run(o);
@@ -432,6 +529,8 @@ int main(int argc, char** argv) {
     }
     if (verify_cmd->parsed()) return verify(file, sets, verify_backend, verify_out, verify_step);
     if (cc_cmd->parsed()) return crosscheck(cc);
+    if (sweep_cmd->parsed()) return sweep(sweep_opt);
+    if (analyze_cmd->parsed()) return analyze_command(analyze_dir);
     if (movie_cmd->parsed()) {
       const MovieResult m = make_movie(movie_dir, movie);
       std::printf("movie: %s (%d frames, %dx%d, %g frames/s)\nlast frame: %s\n", m.mp4.c_str(), m.frames, m.width, m.height,

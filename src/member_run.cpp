@@ -1,9 +1,12 @@
 #include "src/member_run.h"
 
+#include <filesystem>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "src/atomic_file.h"
 #include "src/filling.h"
@@ -54,7 +57,8 @@ nlohmann::json to_json(const MemberResult& m) {
   return {{"member", m.member}, {"seed", m.seed}, {"relax_steps", m.relax_steps}, {"settle_steps", m.settle_steps},
           {"transient_steps", m.transient_steps}, {"sampling_steps", m.sampling_steps},
           {"settled_kinetic_energy", m.settled_kinetic_energy}, {"reinserted", m.reinserted}, {"lost", m.lost},
-          {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"drained", m.drained}, {"removed", m.removed}, {"wall_seconds", m.wall_seconds}, {"blocks", blocks}};
+          {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"drained", m.drained}, {"removed", m.removed}, {"wall_seconds", m.wall_seconds},
+          {"settled_shared", m.settled_shared}, {"blocks", blocks}};
 }
 
 MemberResult member_result_from_json(const nlohmann::json& j) {
@@ -71,6 +75,7 @@ MemberResult member_result_from_json(const nlohmann::json& j) {
   m.jammed = j.at("jammed").get<bool>();
   m.jam_time = j.at("jam_time").get<double>();
   m.drained = j.at("drained").get<bool>();
+  m.settled_shared = j.value("settled_shared", false);
   m.removed = j.at("removed").get<long>();
   m.wall_seconds = j.at("wall_seconds").get<double>();
   for (const auto& b : j.at("blocks")) m.blocks.push_back(sums_from_json(b));
@@ -114,6 +119,46 @@ std::string member_fingerprint(const Scenario& s, const std::string& backend, in
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(s.resolved.dump())));
   return std::string("scenario ") + hash + ", backend " + backend + ", member " + std::to_string(member) +
          ", silo-dem " + kGitDescribe;
+}
+
+std::string settled_fingerprint(const Scenario& s, const std::string& backend, int member) {
+  nlohmann::json closed = s.resolved;
+  closed["silo"].erase("outlet");
+  for (const char* k : {"transient", "duration", "sample_every", "jam_after"}) closed["time"].erase(k);
+  for (const char* k : {"name", "description", "sampling"}) closed.erase(k);
+  for (const char* k : {"outlet", "sampling"}) closed["effects"].erase(k);
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(closed.dump())));
+  return std::string("settled silo ") + hash + ", backend " + backend + ", member " + std::to_string(member) +
+         ", silo-dem " + kGitDescribe;
+}
+
+void MemberRun::save_settled(const std::string& path) const {
+  CheckpointWriter w;
+  w.i64(res_.relax_steps), w.i64(res_.settle_steps);
+  silo_.events->save(w);
+  silo_.backend->save(w);
+  w.write_file(path, settled_fingerprint(s_, backend_name_, res_.member));
+}
+
+bool MemberRun::load_settled(const std::string& path) {
+  if (!std::filesystem::exists(path)) return false;
+  try {
+    CheckpointReader r(path, settled_fingerprint(s_, backend_name_, res_.member));
+    res_.relax_steps = r.i64(), res_.settle_steps = r.i64();
+    silo_.events->load(r);
+    silo_.backend->set_walls(silo_.geometry.walls(true));
+    silo_.backend->load(r);
+    r.expect_end();
+  } catch (const std::runtime_error&) {
+    return false;  // another scenario's or program's settled state: this member settles itself and replaces it
+  }
+  silo_.events->set_speed_limit(0);
+  monitor_.set_relaxing(false);
+  from_settled_ = true;
+  res_.settled_shared = true;
+  open_outlet();
+  return true;
 }
 
 void MemberRun::save_checkpoint(const std::string& path) const {
@@ -201,6 +246,7 @@ void MemberRun::end_relaxation_if_relaxed() {
 }
 
 void MemberRun::open_outlet() {
+  if (!settled_path_.empty() && !from_settled_) save_settled(settled_path_);
   res_.settled_kinetic_energy = mean_kinetic_energy(silo_.backend->state());
   if (s_.effects.outlet) silo_.backend->set_walls(silo_.geometry.walls(false));  // off: it stays closed
   silo_.events->reinserted = 0;
@@ -275,6 +321,14 @@ bool MemberRun::run(const RunControl& control) {
   const auto n = static_cast<long>(silo_.backend->state().size());
   Backend& b = *silo_.backend;
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
+  if (!control.settled_dir.empty() && b.steps_done() == 0) {
+    // Named by the fingerprint: sweeps of different fillings can share one folder.
+    char name[48];
+    std::snprintf(name, sizeof name, "member_%04d_%016llx.ckpt", res_.member,
+                  static_cast<unsigned long long>(fnv1a(settled_fingerprint(s_, backend_name_, res_.member))));
+    settled_path_ = (std::filesystem::path(control.settled_dir) / name).string();
+    load_settled(settled_path_);
+  }
   if (monitor_.last_good_step() < 0) monitor_.check(b, silo_.events.get(), b.steps_done());  // the start is the first good state
   if (!control.dump_dir.empty() && control.dump_every > 0 && !dump_) {
     dump_ = std::make_unique<VtkDump>(control.dump_dir, s_.sampling.bin_width, -s_.reinsertion.below, kFieldTop);

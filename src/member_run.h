@@ -11,6 +11,9 @@
 //    time.duration, into kTimeBlocks blocks;
 //  - jam: once the outlet is open, no grain through it for time.jam_after ends the member,
 //    recorded as jammed with the time of the last discharge.
+// With RunControl::settled_dir, the state at the end of settling is saved there and a member of
+// another configuration with the same settled fingerprint starts from it (silo sweep); since the
+// soft-sphere state saves and loads bit for bit, the result is the one it would compute itself.
 // Steps are taken in fixed chunks counted from the start of each phase. The stability monitor
 // runs between chunks, and checkpoints are taken there, so a member stopped and resumed at any
 // chunk boundary takes exactly the steps an uninterrupted one takes: same result, bit for bit.
@@ -43,9 +46,11 @@ struct MemberResult {
   bool drained = false;               // no reinsertion: every grain has left; the member ended
   long removed = 0;                   // no reinsertion: grains that left and were removed
   double wall_seconds = 0;            // summed over the pieces of a resumed run
+  bool settled_shared = false;        // relaxing and settling were loaded from a shared settled state
   std::vector<ProfileSums> blocks;    // kTimeBlocks consecutive pieces of the sampling window
 
   long total_steps() const { return relax_steps + settle_steps + transient_steps + sampling_steps; }
+  long computed_steps() const { return settled_shared ? transient_steps + sampling_steps : total_steps(); }
   ProfileSums total() const;
 };
 
@@ -63,6 +68,11 @@ SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t
 // What a checkpoint or a finished member's file must match: scenario, backend, member, program.
 std::string member_fingerprint(const Scenario& s, const std::string& backend, int member);
 
+// What a shared settled silo must match: the scenario without what only matters once the outlet
+// opens (the outlet, the transient, the sampling), backend, member, program. The closed silo is
+// the same for every outlet, so the configurations of a sweep settle each member once.
+std::string settled_fingerprint(const Scenario& s, const std::string& backend, int member);
+
 // How a member is driven: where it writes, when it checkpoints, when it must stop.
 struct RunControl {
   std::string checkpoint_path;           // "" : no checkpoints
@@ -71,6 +81,7 @@ struct RunControl {
   long checkpoint_steps = 0;             // step cadence (0: off)
   const std::atomic<bool>* stop = nullptr;  // when set: checkpoint and return at the next chunk
   std::atomic<long>* particle_steps = nullptr;  // progress counter
+  std::string settled_dir;               // "" : off; else the settled silo is shared through this folder
   std::string dump_dir;                  // "" : no VTK snapshots (src/vtk_output.h)
   long dump_every = 0;                   // steps between snapshots
 };
@@ -101,6 +112,8 @@ class MemberRun {
   void dump_snapshot();
   void dump_walls();
   void open_outlet();
+  bool load_settled(const std::string& path);  // false: no usable file (it is then computed)
+  void save_settled(const std::string& path) const;
   void end_relaxation_if_relaxed();
   void finish();
 
@@ -116,6 +129,8 @@ class MemberRun {
   long steps_since_check_ = 0;
   std::unique_ptr<VtkDump> dump_;
   long dump_every_ = 0;
+  std::string settled_path_;  // where the settled state is shared ("" : not shared)
+  bool from_settled_ = false;
 };
 
 }  // namespace silo

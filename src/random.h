@@ -1,7 +1,9 @@
 #pragma once
 // Random numbers that are the same on every platform: std::mt19937_64 is specified bit for bit,
 // but std::uniform_real_distribution is not, so the uniform draw is written out here.
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
@@ -26,6 +28,11 @@ class Rng {
   // Uniform in [0, 1), 53 random bits.
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  // Standard normal (Box-Muller, one of the pair), portable like uniform().
+  double normal() {
+    const double u = 1 - uniform();  // (0, 1]: the log is finite
+    return std::sqrt(-2 * std::log(u)) * std::cos(2 * std::numbers::pi * uniform());
+  }
 
   // The engine's full state as text (the standard specifies the format), for checkpoints.
   std::string state() const {

@@ -92,13 +92,14 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
     steps += m.total_steps();
     reinserted += m.reinserted;
     lost += m.lost;
-    particle_steps += static_cast<double>(m.total_steps()) * s.grains.count;
+    particle_steps += static_cast<double>(m.computed_steps()) * s.grains.count;  // not the shared settling
     cpu_seconds += m.wall_seconds;
     const ProfileSums t = m.total();
     members.push_back({{"member", m.member},
                        {"seed", m.seed},
                        {"relax_steps", m.relax_steps},
                        {"settle_steps", m.settle_steps},
+                       {"settled_shared", m.settled_shared},
                        {"settle_time", static_cast<double>(m.settle_steps) * s.time.dt},
                        {"settled_kinetic_energy_per_grain", m.settled_kinetic_energy},
                        {"transient_steps", m.transient_steps},

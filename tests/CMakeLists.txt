@@ -20,6 +20,7 @@ add_executable(silo_tests
   test_effects.cpp
   test_box2d_backend.cpp
   test_box2d_rigid_backend.cpp
+  test_paper_fits.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
@@ -38,8 +39,10 @@ add_test(NAME cli_dump_is_read_back_by_vtk_and_the_movie_plays
 set_tests_properties(cli_dump_is_read_back_by_vtk_and_the_movie_plays PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli_crosscheck_agrees_across_backends_and_catches_a_physics_change
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_crosscheck.sh $<TARGET_FILE:silo>)
-add_test(NAME cli_validates_every_shipped_scenario
-         COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do $<TARGET_FILE:silo> validate $f > /dev/null || exit 1; done")
+add_test(NAME cli_sweep_analyze_and_plot_a_tiny_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_and_analyze.sh $<TARGET_FILE:silo>)
+add_test(NAME cli_validates_every_shipped_scenario_and_sweep
+         COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do case $f in *.sweep.json) $<TARGET_FILE:silo> sweep $f --plan > /dev/null || exit 1;; *) $<TARGET_FILE:silo> validate $f > /dev/null || exit 1;; esac; done")
 
 # Fuzz smoke run of the scenario loader (libFuzzer + ASan + UBSan, built with clang by the
 # script; skipped, exit 77, where clang or its fuzzer runtime is missing).

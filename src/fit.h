@@ -1,0 +1,48 @@
+#pragma once
+// Weighted nonlinear least squares: Eigen's (unsupported) Levenberg-Marquardt with a central
+// numerical Jacobian. Minimises sum ((y_i - f(x_i; p)) / sigma_i)^2.
+//
+// Parameter errors are from the covariance (J^T J)^-1 of the weighted residuals at the
+// minimum, scaled by the reduced chi^2 (gnuplot's and most fitting tools' convention): when the
+// sigma are right and the model fits, chi^2/dof ~ 1 and the scaling changes nothing; when the
+// model misses the data by more than the error bars, the errors grow to say so. R^2 is the
+// weighted coefficient of determination 1 - SS_res / SS_tot.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace silo {
+
+using Model = std::function<double(const std::vector<double>& p, double x)>;
+
+struct FitProblem {
+  std::string name;                 // e.g. "Eq. (7)"
+  std::vector<std::string> params;  // names, e.g. {"alpha1", "alpha2", "nu"}
+  std::vector<double> start;        // initial guess, one per parameter
+  Model model;
+  std::vector<double> x, y, sigma;  // data; sigma > 0
+};
+
+struct FitResult {
+  std::string name;
+  std::vector<std::string> params;
+  std::vector<double> value, error;
+  int points = 0, dof = 0;
+  double chi2 = 0, chi2_per_dof = 0, r2 = 0;
+  bool converged = false;
+  std::string status;  // why it stopped, or why it could not run
+
+  double at(const std::string& param) const;           // value; throws if absent
+  double error_of(const std::string& param) const;
+  nlohmann::json to_json() const;
+};
+
+FitResult fit(const FitProblem& problem);
+
+// Error bars for fitting: measured standard errors, floored at `floor_fraction` of their median so
+// that a bin whose error happens to be 0 (one sample) does not take the whole weight.
+std::vector<double> floored_sigmas(std::vector<double> sigma, double floor_fraction = 0.1);
+
+}  // namespace silo

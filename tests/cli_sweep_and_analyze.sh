@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# A tiny sweep end to end: silo sweep (outlet widths x e and x s, members settled once and
+# shared), silo analyze (fits.json, report.md), silo plot (the figures). A configuration run
+# from the shared settled silo equals the same configuration run alone, bit for bit; a rerun
+# after deleting one member's result recomputes only that member; bad sweep files are refused.
+set -u
+silo=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cd "$tmp"
+echo '{"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 200}, "filling": {"max_settle_time": 2},
+       "time": {"transient": 0.5, "duration": 2}, "ensemble": {"members": 2}}' > small.json
+echo '{"name": "tiny", "base": "small.json", "outlet_widths": [4, 5, 6], "e": [0, 2], "s": [0, 1, 2, 3]}' > tiny.json
+
+"$silo" sweep tiny.json --out out --threads 2 --quiet > sweep.log 2>&1 || fail "sweep: $(tail -3 sweep.log)"
+[[ $(ls -d out/D*_* | wc -l) -eq 18 ]] || fail "expected 18 configuration folders: $(ls out)"
+[[ -s out/D5_s1/profile.csv && -s out/D4_e0/summary.json && -s out/sweep.json ]] || fail "results missing"
+[[ $(ls out/settled | wc -l) -eq 2 ]] || fail "expected one settled silo per member: $(ls out/settled)"
+grep -q '"settled_shared": true' out/D6_s3/summary.json || fail "later configurations do not start from the shared settled silo"
+
+# The shared settled silo changes nothing: D5_s2 alone gives the same profile, bit for bit.
+/usr/bin/python3 -c "import json; print(json.load(open('out/D5_s2/run.json'))['scenario_text'])" > alone.json
+"$silo" run alone.json --out alone --threads 2 --quiet > /dev/null 2>&1 || fail "the configuration alone did not run"
+cmp -s alone/profile.csv out/D5_s2/profile.csv || fail "sharing the settled silo changed the result"
+
+# Rerun after deleting one member's result: only that member is computed again.
+rm out/D5_e0/members/member_0001.json
+"$silo" sweep tiny.json --out out --threads 2 --quiet > rerun.log 2>&1 || fail "rerun: $(tail -3 rerun.log)"
+grep -q '"members_reused": 1' out/D5_e0/summary.json || fail "D5_e0 should reuse 1 member"
+grep -q '"members_reused": 2' out/D6_s3/summary.json || fail "D6_s3 should reuse both members"
+
+"$silo" analyze out > analyze.log 2>&1 || fail "analyze: $(tail -3 analyze.log)"
+for p in alpha1 alpha2 nu eta beta gamma xi_s0 C_s0 beverloo_C; do
+  grep -q "\"$p\"" out/fits.json || fail "fits.json lacks $p"
+done
+grep -q '| alpha1 | Eq. (7) | 1.88 |' out/report.md || fail "report lacks the parameter table"
+grep -q '| s=0 |' out/report.md || fail "report lacks the collapse table"
+
+# Bad sweep files: a clear error naming the field, exit 2.
+echo '{"base": "small.json", "outlet_widths": [4], "e": [0], "eccentricity": [1]}' > bad1.json
+echo '{"base": "small.json", "outlet_widths": [4], "e": [9]}' > bad2.json
+echo '{"base": "nothere.json", "outlet_widths": [4], "s": [0]}' > bad3.json
+for f in bad1 bad2 bad3; do
+  out=$("$silo" sweep $f.json --out o_$f 2>&1); rc=$?
+  [[ $rc -eq 2 ]] || fail "$f: exit $rc, expected 2: $out"
+done
+"$silo" sweep bad1.json --out o 2>&1 | grep -q "unknown key 'eccentricity'" || fail "bad1 message"
+"$silo" sweep bad2.json --out o 2>&1 | grep -q "configuration D4_e9" || fail "bad2 message does not name the configuration"
+echo ok

@@ -1,0 +1,173 @@
+// The paper's fits recover known parameters from synthetic noisy profiles within their reported
+// errors (and those errors are honest: about 68% of repeated fits land within one error); the
+// scalings follow the paper (phi0 interpolated at the centre for odd D, the wall bins left out at
+// s = 0); and the collapse metric tells a collapsing family from one that does not collapse.
+#include <cmath>
+
+#include <doctest/doctest.h>
+
+#include "src/analysis.h"
+#include "src/collapse.h"
+#include "src/paper_fits.h"
+#include "src/random.h"
+
+using namespace silo;
+
+namespace {
+
+// A synthetic outlet profile over the whole silo width: bins of width 1 from the left corner,
+// vbar and phibar given by the models, noise of the given standard errors.
+ConfigResult synthetic(double D, double s, const std::vector<double>& vel, const std::vector<double>& sf, double phi0,
+                       double sigma_v, double sigma_phi, Rng& rng) {
+  ConfigResult c;
+  c.D = D, c.W = 40, c.s = s, c.e = (c.W - D) / 2 - s;
+  c.label = "synthetic";
+  const double left = c.e - D / 2;
+  for (double x = left - std::floor((left + 20) / 1); x <= 20 + 1e-9; x += 1) {
+    ProfileRow r;
+    r.x = x, r.xhat = 2 * (x - c.e) / D, r.samples = 100;
+    const double vbar = std::fabs(r.xhat) <= 1 ? eq8_eccentric_velocity(vel, r.xhat) : 0;
+    const double phibar = std::fabs(r.xhat) < 1 ? eq12_eccentric_solid_fraction(sf, r.xhat) : 0.5;
+    r.vy = -(vbar + sigma_v * rng.normal()) * std::sqrt(D);
+    r.vy_stderr = sigma_v * std::sqrt(D);
+    r.phi = phi0 * (phibar + sigma_phi * rng.normal());
+    r.phi_stderr = phi0 * sigma_phi;
+    c.profile.push_back(r);
+  }
+  return c;
+}
+
+std::vector<const ConfigResult*> pointers(const std::vector<ConfigResult>& v) {
+  std::vector<const ConfigResult*> p;
+  for (const auto& c : v) p.push_back(&c);
+  return p;
+}
+
+void check_recovered(const FitResult& f, const std::string& p, double truth) {
+  INFO(f.name << " " << p << " = " << f.at(p) << " +- " << f.error_of(p) << ", true " << truth);
+  CHECK(f.converged);
+  CHECK(std::fabs(f.at(p) - truth) < 3 * f.error_of(p));
+  CHECK(f.error_of(p) > 0);
+}
+
+}  // namespace
+
+TEST_CASE("eq7_and_eq11_recover_the_centric_parameters_from_noisy_profiles") {
+  Rng rng(11);
+  std::vector<ConfigResult> centric;
+  // Eq. (7) is Eq. (8) with alpha = 0; Eq. (11) is Eq. (12) with C = 0.
+  for (double D = 9; D <= 14; D += 1)
+    centric.push_back(synthetic(D, (40 - D) / 2, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.01, 0.005, rng));
+  const FitResult f7 = fit_eq7(pointers(centric));
+  check_recovered(f7, "alpha1", 1.88);
+  check_recovered(f7, "alpha2", 0.98);
+  check_recovered(f7, "nu", 0.49);
+  CHECK(f7.chi2_per_dof == doctest::Approx(1).epsilon(0.4));
+  CHECK(f7.r2 > 0.99);
+  const FitResult f11 = fit_eq11(pointers(centric));
+  check_recovered(f11, "eta", 0.083);
+}
+
+TEST_CASE("eq8_and_eq12_recover_the_eccentric_parameters_and_leave_out_the_wall_bins_at_s0") {
+  Rng rng(12);
+  for (double s : {0.0, 3.0}) {
+    std::vector<ConfigResult> family;
+    for (double D = 9; D <= 14; D += 1)
+      family.push_back(synthetic(D, s, {0.3, 1.86, 0.98, 0.35}, {0.09, -0.04}, 0.8, 0.01, 0.005, rng));
+    if (s == 0) {
+      // A wall bin spoiled on purpose: at s = 0 the fit must not see it.
+      for (auto& c : family)
+        for (auto& r : c.profile)
+          if (r.x > 19) r.vy *= 3, r.phi *= 3;
+      for (const auto& c : family)
+        for (double x : scaled_velocity(c).x) CHECK(x * c.D / 2 + c.e <= 19 + 1e-9);
+    }
+    const FitResult f8 = fit_eq8(pointers(family), "Eq. (8)");
+    for (auto [p, v] : {std::pair{"alpha", 0.3}, {"beta", 1.86}, {"gamma", 0.98}, {"mu", 0.35}}) check_recovered(f8, p, v);
+    const FitResult f12 = fit_eq12(pointers(family), "Eq. (12)");
+    check_recovered(f12, "xi", 0.09);
+    check_recovered(f12, "C", -0.04);
+  }
+}
+
+TEST_CASE("the_fits_across_s_and_beverloo_recover_their_parameters") {
+  Rng rng(13);
+  std::vector<double> s, alpha, mu, C, xi, err_a, err_m, err_c, err_x;
+  for (int k = 0; k <= 12; ++k) {
+    s.push_back(k);
+    alpha.push_back(eq9_alpha_of_s({0.42, 1.07, 0.046}, k) + 0.002 * rng.normal()), err_a.push_back(0.002);
+    mu.push_back(0.49 - 0.17 * std::exp(-0.59 * k) + 0.003 * rng.normal()), err_m.push_back(0.003);
+  }
+  for (int k = 1; k <= 12; ++k) {
+    C.push_back(power_law_decrease({0.025, 0.0005, 1.5}, k) + 0.0002 * rng.normal()), err_c.push_back(0.0002);
+    xi.push_back(power_law_decrease({0.17, 0.053, 0.2}, k) + 0.0005 * rng.normal()), err_x.push_back(0.0005);
+  }
+  const FitResult f9 = fit({"Eq. (9)", {"a", "b", "c"}, {0.4, 1, 0.05}, eq9_alpha_of_s, s, alpha, err_a});
+  check_recovered(f9, "a", 0.42), check_recovered(f9, "b", 1.07), check_recovered(f9, "c", 0.046);
+  const FitResult f10 = fit_eq10(s, mu, err_m, 0.49);
+  check_recovered(f10, "A", 0.17), check_recovered(f10, "B", 0.59);
+  const std::vector<double> s1(s.begin() + 1, s.end());
+  const FitResult f13 = fit({"Eq. (13)", {"c1", "d1", "lambda1"}, {0.02, 0.001, 1.3}, power_law_decrease, s1, C, err_c});
+  check_recovered(f13, "c1", 0.025), check_recovered(f13, "d1", 0.0005), check_recovered(f13, "lambda1", 1.5);
+  const FitResult f14 = fit({"Eq. (14)", {"c2", "d2", "lambda2"}, {0.15, 0.05, 0.3}, power_law_decrease, s1, xi, err_x});
+  check_recovered(f14, "c2", 0.17), check_recovered(f14, "d2", 0.053), check_recovered(f14, "lambda2", 0.2);
+
+  std::vector<ConfigResult> centric;
+  for (double D = 9; D <= 14; D += 1) {
+    ConfigResult c;
+    c.D = D;
+    c.rate.mean = beverloo_2d({1.1, 1.4}, D) * (1 + 0.01 * rng.normal());
+    c.rate.stderr_ = 0.01 * beverloo_2d({1.1, 1.4}, D);
+    centric.push_back(c);
+  }
+  const FitResult fb = fit_beverloo(pointers(centric));
+  check_recovered(fb, "C", 1.1), check_recovered(fb, "k", 1.4);
+}
+
+TEST_CASE("fit_errors_are_honest_about_68_percent_of_fits_fall_within_one_error") {
+  Rng rng(14);
+  int within = 0;
+  const int trials = 200;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<ConfigResult> centric;
+    for (double D : {10.0, 12.0})
+      centric.push_back(synthetic(D, (40 - D) / 2, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.02, 0.01, rng));
+    const FitResult f = fit_eq7(pointers(centric));
+    if (std::fabs(f.at("nu") - 0.49) < f.error_of("nu")) ++within;
+  }
+  const double fraction = static_cast<double>(within) / trials;
+  INFO("fraction within one error: " << fraction);
+  CHECK(fraction > 0.58);  // binomial(200, 0.683): 0.683 +- 0.033, so 3 sigma each side
+  CHECK(fraction < 0.78);
+}
+
+TEST_CASE("phi0_is_interpolated_at_the_centre_when_no_bin_sits_on_it") {
+  Rng rng(15);
+  // D = 9: bins at xhat = +-1/9, +-3/9, ...; a linear phi makes the interpolation exact.
+  ConfigResult c = synthetic(9, 15.5, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.01, 0.0, rng);
+  for (auto& r : c.profile) r.phi = 0.7 + 0.01 * r.xhat;
+  CHECK(centre_solid_fraction(c) == doctest::Approx(0.7).epsilon(1e-12));
+}
+
+TEST_CASE("the_collapse_metric_ranks_a_collapsing_family_above_a_non_collapsing_one") {
+  Rng rng(16);
+  auto family = [&](bool collapsing) {
+    std::vector<Curve> curves;
+    for (double D = 9; D <= 14; D += 1) {
+      Curve c;
+      const double nu = collapsing ? 0.49 : 0.3 + 0.05 * (D - 9);  // the shape changes with D
+      for (double x = -1; x <= 1 + 1e-9; x += 2 / D) {
+        c.x.push_back(x);
+        c.y.push_back(eq7_centric_velocity({1.88, 0.98, nu}, x) + 0.01 * rng.normal());
+        c.sigma.push_back(0.01);
+      }
+      curves.push_back(c);
+    }
+    return collapse_score(curves, 0.8);
+  };
+  const CollapseScore good = family(true), bad = family(false);
+  INFO("collapsing " << good.chi2_per_dof << ", not collapsing " << bad.chi2_per_dof);
+  CHECK(good.chi2_per_dof < 1 + 3 * std::sqrt(2.0 / good.dof) + 0.5);  // noise, plus a little interpolation error
+  CHECK(bad.chi2_per_dof > 10 * good.chi2_per_dof);
+  CHECK(good.curves == 6);
+}
