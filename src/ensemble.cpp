@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "src/atomic_file.h"
+#include "src/stability_monitor.h"
 
 namespace silo {
 namespace {
@@ -92,6 +93,8 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
           write_file_atomically(member_file(opt.dir, k),
                                 nlohmann::json{{"fingerprint", run.fingerprint()}, {"result", to_json(run.result())}}.dump() + "\n");
           std::filesystem::remove(c.checkpoint_path);
+          // Member 0's grains at the end, for a picture of the flow (silo plot, Fig. 1b of the paper).
+          if (k == 0) write_file_atomically((std::filesystem::path(opt.dir) / "snapshot.csv").string(), grains_csv(run.backend().state()));
         }
         done[static_cast<std::size_t>(k)] = run.result();
         ++members_done;

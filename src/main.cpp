@@ -217,6 +217,7 @@ int run(RunOptions o) {
   }
   const auto summary = make_summary(s, record.backend, e, o.threads);
   if (s.effects.sampling) write_file_atomically(o.out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
+  if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(o.out_dir + "/field.csv", field);
   write_file_atomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");
   const auto& rate = summary["discharge_rate"];
   std::fprintf(stderr, "[silo] done in %.1f s: %.3g particle-steps/s per thread, discharge rate %s +- %s grains/time%s\n",

@@ -58,7 +58,9 @@ nlohmann::json to_json(const MemberResult& m) {
           {"transient_steps", m.transient_steps}, {"sampling_steps", m.sampling_steps},
           {"settled_kinetic_energy", m.settled_kinetic_energy}, {"reinserted", m.reinserted}, {"lost", m.lost},
           {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"drained", m.drained}, {"removed", m.removed}, {"wall_seconds", m.wall_seconds},
-          {"settled_shared", m.settled_shared}, {"blocks", blocks}};
+          {"settled_shared", m.settled_shared}, {"blocks", blocks},
+          {"field", {{"snapshots", m.field.snapshots}, {"sum_w", m.field.sum_w}, {"sum_wvx", m.field.sum_wvx},
+                     {"sum_wvy", m.field.sum_wvy}, {"sum_phi", m.field.sum_phi}}}};
 }
 
 MemberResult member_result_from_json(const nlohmann::json& j) {
@@ -76,6 +78,12 @@ MemberResult member_result_from_json(const nlohmann::json& j) {
   m.jam_time = j.at("jam_time").get<double>();
   m.drained = j.at("drained").get<bool>();
   m.settled_shared = j.value("settled_shared", false);
+  if (j.contains("field")) {
+    const auto& f = j.at("field");
+    m.field.snapshots = f.at("snapshots").get<long>();
+    m.field.sum_w = f.at("sum_w").get<std::vector<double>>(), m.field.sum_wvx = f.at("sum_wvx").get<std::vector<double>>();
+    m.field.sum_wvy = f.at("sum_wvy").get<std::vector<double>>(), m.field.sum_phi = f.at("sum_phi").get<std::vector<double>>();
+  }
   m.removed = j.at("removed").get<long>();
   m.wall_seconds = j.at("wall_seconds").get<double>();
   for (const auto& b : j.at("blocks")) m.blocks.push_back(sums_from_json(b));
@@ -94,16 +102,28 @@ SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t
   return silo;
 }
 
+FieldGrid field_grid(const Scenario& s) {
+  FieldGrid g;
+  g.w = s.sampling.bin_width;
+  g.nx = static_cast<int>(std::floor(s.silo.width / g.w + 1e-9));
+  g.ny = static_cast<int>(std::floor(s.sampling.field_top / g.w + 1e-9));
+  g.x0 = -g.nx * g.w / 2;  // centred: the bins tile the silo when W / w is whole
+  g.y0 = 0;
+  return g;
+}
+
 MemberRun::MemberRun(const Scenario& s, const std::string& backend, int member)
     : s_(s),
       backend_name_(backend),
       silo_(make_silo(s, backend, member_seed(s.ensemble.seed, member))),
       profile_(s, silo_.geometry),
+      field_(field_grid(s), s.sampling.field_kernel),
       monitor_(s.smallest_radius, s.gravity) {
   res_.member = member;
   res_.seed = member_seed(s.ensemble.seed, member);
   res_.blocks.resize(kTimeBlocks);
   for (auto& b : res_.blocks) b.resize(profile_.bins().size());
+  if (s.effects.sampling) res_.field.resize(field_.grid().size());
   snapshots_total_ = std::max(0L, steps_for(s.time.duration, s.time.dt * s.time.sample_every));
   // A filling that overlaps is relaxed first; the monitor would (rightly) call it unstable.
   const OverlapRecord deepest = silo_.backend->take_largest_overlap();
@@ -300,6 +320,7 @@ long MemberRun::advance_chunk() {
       const long discharged_before = silo_.events->discharged;
       advance_steps(s_.time.sample_every);
       if (s_.effects.sampling) profile_.sample(b.state(), block);
+      if (!res_.field.sum_w.empty()) field_.sample(b.state(), res_.field);
       block.discharged += static_cast<double>(silo_.events->discharged - discharged_before);
       block.duration += s_.time.sample_every * dt;
       res_.sampling_steps += s_.time.sample_every;

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "src/backend.h"
+#include "src/coarse_graining.h"
 #include "src/outlet_profile.h"
 #include "src/scenario.h"
 #include "src/scene_events.h"
@@ -48,6 +49,7 @@ struct MemberResult {
   double wall_seconds = 0;            // summed over the pieces of a resumed run
   bool settled_shared = false;        // relaxing and settling were loaded from a shared settled state
   std::vector<ProfileSums> blocks;    // kTimeBlocks consecutive pieces of the sampling window
+  FieldSums field;                    // the 2D field over the whole sampling window (empty: off)
 
   long total_steps() const { return relax_steps + settle_steps + transient_steps + sampling_steps; }
   long computed_steps() const { return settled_shared ? transient_steps + sampling_steps : total_steps(); }
@@ -64,6 +66,10 @@ struct SiloSetup {
   std::unique_ptr<Backend> backend;
 };
 SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed);
+
+// The 2D field's grid: bins of width w tiling the silo between its walls, from y = 0 to
+// sampling.field_top (no bins when that is 0).
+FieldGrid field_grid(const Scenario& s);
 
 // What a checkpoint or a finished member's file must match: scenario, backend, member, program.
 std::string member_fingerprint(const Scenario& s, const std::string& backend, int member);
@@ -121,6 +127,7 @@ class MemberRun {
   std::string backend_name_;
   SiloSetup silo_;
   OutletProfile profile_;
+  FieldSampler field_;
   StabilityMonitor monitor_;
   MemberResult res_;
   Phase phase_ = Phase::Settling;

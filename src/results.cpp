@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "src/member_run.h"
 #include "src/silo_geometry.h"
 #include "version.h"
 
@@ -161,6 +162,37 @@ std::string profile_csv(const std::vector<ProfileRow>& rows) {
   for (const auto& r : rows)
     out << v(r.x) << ',' << v(r.xhat) << ',' << v(r.vy) << ',' << v(r.vy_stderr) << ',' << v(r.phi) << ','
         << v(r.phi_stderr) << ',' << static_cast<long long>(r.samples) << '\n';
+  return out.str();
+}
+
+}  // namespace silo
+
+namespace silo {
+
+std::string field_csv(const Scenario& s, const EnsembleResult& e) {
+  const FieldGrid g = field_grid(s);
+  if (g.size() == 0 || e.members.empty() || e.members.front().field.sum_w.size() != g.size()) return "";
+  FieldSums total;
+  total.resize(g.size());
+  for (const auto& m : e.members) total.add(m.field);
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "x,y,vx,vy,speed,phi,vy_stderr,phi_stderr,weight\n";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int iy = 0; iy < g.ny; ++iy)
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const std::size_t b = static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(ix);
+      const double w = total.sum_w[b];
+      const double vx = w > 0 ? total.sum_wvx[b] / w : nan, vy = w > 0 ? total.sum_wvy[b] / w : nan;
+      const double phi = total.snapshots > 0 ? total.sum_phi[b] / static_cast<double>(total.snapshots) : nan;
+      std::vector<double> vys, phis;  // per member, for the standard error
+      for (const auto& m : e.members) {
+        vys.push_back(m.field.sum_w[b] > 0 ? m.field.sum_wvy[b] / m.field.sum_w[b] : nan);
+        phis.push_back(m.field.snapshots > 0 ? m.field.sum_phi[b] / static_cast<double>(m.field.snapshots) : nan);
+      }
+      out << g.x(ix) << ',' << g.y(iy) << ',' << vx << ',' << vy << ',' << std::hypot(vx, vy) << ',' << phi << ','
+          << mean_and_error(vys).stderr_ << ',' << mean_and_error(phis).stderr_ << ',' << w << '\n';
+    }
   return out.str();
 }
 

@@ -40,4 +40,8 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
 
 std::string profile_csv(const std::vector<ProfileRow>& rows);
 
+// The 2D field (x, y, v_x, v_y, |v|, phi, standard errors over members, samples), pooled over
+// the members; "" when the scenario samples no field.
+std::string field_csv(const Scenario& s, const EnsembleResult& e);
+
 }  // namespace silo

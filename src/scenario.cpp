@@ -67,6 +67,8 @@ const std::vector<Key>& schema() {
       {"reinsertion.below", Kind::Number, 6.0, "h_e: grains below y = -h_e re-enter at the top"},
       {"sampling.bin_width", Kind::Number, 1.0, "w, width of the Heaviside bins"},
       {"sampling.profile_height", Kind::Number, 0.0, "y of the outlet profile"},
+      {"sampling.field_top", Kind::Number, 60.0, "the 2D field (field.csv) spans the silo from y = 0 to here; 0: no field"},
+      {"sampling.field_kernel", Kind::String, "heaviside", "coarse-graining kernel of the 2D field: heaviside (the paper's) or lucy"},
       {"ensemble.members", Kind::Integer, 50, "number of independent data sets (initial fillings)"},
       {"ensemble.seed", Kind::Integer, 1, "master seed; member k uses a seed derived from it"},
       {"effects.gravity", Kind::OptionalBool, nullptr, "effect on/off (default: inferred, on when gravity > 0)"},
@@ -602,6 +604,12 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   s.sampling.profile_height = number_at(r, "sampling.profile_height");
   require(s.sampling.profile_height > -s.reinsertion.below, origin, "sampling.profile_height",
           "must lie above the reinsertion depth -reinsertion.below");
+  s.sampling.field_top = number_at(r, "sampling.field_top");
+  require(s.sampling.field_top >= 0 && s.sampling.field_top <= 1e5, origin, "sampling.field_top",
+          "must be in [0, 1e5] (0: no field), got " + num(s.sampling.field_top));
+  s.sampling.field_kernel = r.at(pointer_of("sampling.field_kernel")).get<std::string>();
+  require(s.sampling.field_kernel == "heaviside" || s.sampling.field_kernel == "lucy", origin, "sampling.field_kernel",
+          "must be heaviside or lucy, got '" + s.sampling.field_kernel + "'");
 
   const double members = number_at(r, "ensemble.members");
   require(members >= 1 && members <= 1e6, origin, "ensemble.members", "must be an integer >= 1, got " + num(members));
