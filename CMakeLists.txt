@@ -61,6 +61,7 @@ add_library(silo_core STATIC
   src/collapse.cpp
   src/analysis.cpp
   src/sweep.cpp
+  src/figures.cpp
   native_backend/native_backend.cpp
   native_backend/cell_list.cpp
   box2d_backend/box2d_pairs.cpp

@@ -267,7 +267,13 @@ std::string analysis_report(const json& fits) {
     << "| family | outlet widths | v_y chi2/dof | collapses? | phi chi2/dof | collapses? |\n|---|---|---|---|---|---|\n";
   std::vector<double> e_scores, s_scores;
   std::vector<std::string> e_fail;
-  for (const auto& [k, c] : fits.at("collapse").items()) {
+  std::vector<std::pair<std::string, json>> rows;  // by family, then by value (not the keys' text order)
+  for (const auto& [k, c] : fits.at("collapse").items()) rows.emplace_back(k, c);
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+    return std::pair{a.second["by"].template get<std::string>(), a.second["value"].template get<double>()} <
+           std::pair{b.second["by"].template get<std::string>(), b.second["value"].template get<double>()};
+  });
+  for (const auto& [k, c] : rows) {
     const double v = c["velocity"]["chi2_per_dof"].is_null() ? NAN : c["velocity"]["chi2_per_dof"].get<double>();
     const double f = c["solid_fraction"]["chi2_per_dof"].is_null() ? NAN : c["solid_fraction"]["chi2_per_dof"].get<double>();
     r << "| " << k << " | " << c["outlet_widths"] << " | " << v << " | " << (c["velocity_collapses"].get<bool>() ? "yes" : "no")

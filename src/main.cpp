@@ -21,6 +21,7 @@
 #include "src/ensemble.h"
 #include "src/crosscheck.h"
 #include "src/explicit_scene.h"
+#include "src/figures.h"
 #include "src/movie.h"
 #include "src/results.h"
 #include "src/scenario.h"
@@ -516,6 +517,11 @@ int main(int argc, char** argv) {
                                                     "collapse; writes DIR/fits.json and DIR/report.md");
   analyze_cmd->add_option("results", analyze_dir, "a sweep's folder (or one run's)")->required();
 
+  std::string plot_dir;
+  auto* plot_cmd = app.add_subcommand("plot", "draw the paper's figures (PNG and SVG, gnuplot) into DIR/figures from a "
+                                              "sweep's results (runs silo analyze first when fits.json is missing)");
+  plot_cmd->add_option("results", plot_dir, "a sweep's folder (or one run's)")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run_cmd->parsed()) return run(o);
@@ -532,6 +538,13 @@ int main(int argc, char** argv) {
     if (cc_cmd->parsed()) return crosscheck(cc);
     if (sweep_cmd->parsed()) return sweep(sweep_opt);
     if (analyze_cmd->parsed()) return analyze_command(analyze_dir);
+    if (plot_cmd->parsed()) {
+      if (!std::filesystem::exists(plot_dir + "/fits.json")) analyze_command(plot_dir);
+      const PlotResult r = plot_results(plot_dir);
+      for (const auto& f : r.drawn) std::printf("figure: %s.png (.svg, .gp)\n", f.c_str());
+      for (const auto& f : r.skipped) std::printf("skipped %s\n", f.c_str());
+      return 0;
+    }
     if (movie_cmd->parsed()) {
       const MovieResult m = make_movie(movie_dir, movie);
       std::printf("movie: %s (%d frames, %dx%d, %g frames/s)\nlast frame: %s\n", m.mp4.c_str(), m.frames, m.width, m.height,

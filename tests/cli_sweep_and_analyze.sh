@@ -9,12 +9,12 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 cd "$tmp"
-echo '{"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 200}, "filling": {"max_settle_time": 2},
+echo '{"silo": {"width": 24, "outlet": {"width": 5}}, "grains": {"count": 300}, "filling": {"max_settle_time": 2},
        "time": {"transient": 0.5, "duration": 2}, "ensemble": {"members": 2}}' > small.json
-echo '{"name": "tiny", "base": "small.json", "outlet_widths": [4, 5, 6], "e": [0, 2], "s": [0, 1, 2, 3]}' > tiny.json
+echo '{"name": "tiny", "base": "small.json", "outlet_widths": [4, 5, 6], "e": [0, 2], "s": [0, 1, 2, 3, 12]}' > tiny.json
 
 "$silo" sweep tiny.json --out out --threads 2 --quiet > sweep.log 2>&1 || fail "sweep: $(tail -3 sweep.log)"
-[[ $(ls -d out/D*_* | wc -l) -eq 18 ]] || fail "expected 18 configuration folders: $(ls out)"
+[[ $(ls -d out/D*_* | wc -l) -eq 21 ]] || fail "expected 21 configuration folders: $(ls out)"
 [[ -s out/D5_s1/profile.csv && -s out/D4_e0/summary.json && -s out/sweep.json ]] || fail "results missing"
 [[ $(ls out/settled | wc -l) -eq 2 ]] || fail "expected one settled silo per member: $(ls out/settled)"
 grep -q '"settled_shared": true' out/D6_s3/summary.json || fail "later configurations do not start from the shared settled silo"
@@ -37,14 +37,20 @@ done
 grep -q '| alpha1 | Eq. (7) | 1.88 |' out/report.md || fail "report lacks the parameter table"
 grep -q '| s=0 |' out/report.md || fail "report lacks the collapse table"
 
+"$silo" plot out > plot.log 2>&1 || fail "plot: $(tail -3 plot.log)"
+for f in velocity_e0 velocity_s parameters_of_s solid_fraction snapshot; do
+  [[ -s out/figures/$f.png && -s out/figures/$f.svg && -s out/figures/$f.gp ]] || fail "figure $f missing"
+done
+grep -q "skipped velocity_e13" plot.log || fail "plot does not say what it skipped"
+
 # Bad sweep files: a clear error naming the field, exit 2.
 echo '{"base": "small.json", "outlet_widths": [4], "e": [0], "eccentricity": [1]}' > bad1.json
-echo '{"base": "small.json", "outlet_widths": [4], "e": [9]}' > bad2.json
+echo '{"base": "small.json", "outlet_widths": [4], "e": [11]}' > bad2.json
 echo '{"base": "nothere.json", "outlet_widths": [4], "s": [0]}' > bad3.json
 for f in bad1 bad2 bad3; do
   out=$("$silo" sweep $f.json --out o_$f 2>&1); rc=$?
   [[ $rc -eq 2 ]] || fail "$f: exit $rc, expected 2: $out"
 done
 "$silo" sweep bad1.json --out o 2>&1 | grep -q "unknown key 'eccentricity'" || fail "bad1 message"
-"$silo" sweep bad2.json --out o 2>&1 | grep -q "configuration D4_e9" || fail "bad2 message does not name the configuration"
+"$silo" sweep bad2.json --out o 2>&1 | grep -q "configuration D4_e11" || fail "bad2 message does not name the configuration"
 echo ok
