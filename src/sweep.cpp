@@ -48,11 +48,11 @@ Sweep load_sweep(const std::string& path) {
     throw ScenarioError(path + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw ScenarioError(path + ": a sweep file is a JSON object");
-  static const std::set<std::string> keys = {"name", "description", "base", "set", "outlet_widths", "e", "s", "backend"};
+  static const std::set<std::string> keys = {"name", "description", "base", "set", "outlet_widths", "e", "s", "backend", "groups"};
   for (const auto& [k, v] : j.items())
     if (!keys.count(k))
       throw ScenarioError(path + ": unknown key '" + k +
-                          "'; a sweep has name, description, base, set, outlet_widths, e, s, backend");
+                          "'; a sweep has name, description, base, set, outlet_widths, e, s, groups, backend");
   Sweep sw;
   sw.file = path;
   sw.name = j.value("name", std::filesystem::path(path).stem().string());
@@ -71,10 +71,36 @@ Sweep load_sweep(const std::string& path) {
     sw.backend = j["backend"].get<std::string>();
   }
   make_backend(sw.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // names the choices if unknown
-  const std::vector<double> widths = numbers_at(j, "outlet_widths", path);
-  if (widths.empty()) throw ScenarioError(path + ": key 'outlet_widths' (D values) is required");
-  const std::vector<double> es = numbers_at(j, "e", path), ss = numbers_at(j, "s", path);
-  if (es.empty() && ss.empty()) throw ScenarioError(path + ": give the eccentricities as 'e' (from the base centre) or 's' (gap to the right wall), or both");
+  // The grid: outlet_widths x (e, s) at the top level, or several such groups.
+  struct Group {
+    std::vector<double> widths, es, ss;
+  };
+  std::vector<Group> groups;
+  auto read_group = [&](const json& g, const std::string& where) {
+    for (const auto& [k, v] : g.items())
+      if (k != "outlet_widths" && k != "e" && k != "s")
+        throw ScenarioError(path + ": " + where + "unknown key '" + k + "'; a group has outlet_widths, e, s");
+    Group gr{numbers_at(g, "outlet_widths", path + ": " + where), numbers_at(g, "e", path + ": " + where),
+             numbers_at(g, "s", path + ": " + where)};
+    if (gr.widths.empty()) throw ScenarioError(path + ": " + where + "key 'outlet_widths' (D values) is required");
+    if (gr.es.empty() && gr.ss.empty())
+      throw ScenarioError(path + ": " + where + "give the eccentricities as 'e' (from the base centre) or 's' (gap to the right wall), or both");
+    groups.push_back(gr);
+  };
+  if (j.contains("groups")) {
+    if (j.contains("outlet_widths") || j.contains("e") || j.contains("s"))
+      throw ScenarioError(path + ": give either 'groups' or outlet_widths with e and s at the top level, not both");
+    if (!j["groups"].is_array() || j["groups"].empty()) throw ScenarioError(path + ": key 'groups' must be a non-empty array");
+    for (std::size_t k = 0; k < j["groups"].size(); ++k) {
+      if (!j["groups"][k].is_object()) throw ScenarioError(path + ": groups[" + std::to_string(k) + "] must be an object");
+      read_group(j["groups"][k], "groups[" + std::to_string(k) + "]: ");
+    }
+  } else {
+    json top = json::object();
+    for (const char* k : {"outlet_widths", "e", "s"})
+      if (j.contains(k)) top[k] = j[k];
+    read_group(top, "");
+  }
 
   std::ifstream base_in(sw.base_file, std::ios::binary);
   if (!base_in) throw ScenarioError(path + ": key 'base': cannot open " + sw.base_file);
@@ -86,31 +112,34 @@ Sweep load_sweep(const std::string& path) {
   } catch (const json::parse_error& e) {
     throw ScenarioError(sw.base_file + ": not valid JSON: " + e.what());
   }
-  for (double D : widths)
-    for (const auto& [by, values] : {std::pair{'e', es}, std::pair{'s', ss}})
-      for (double v : values) {
-        SweepConfig c;
-        c.outlet_width = D, c.by = by, c.value = v;
-        std::ostringstream folder;  // (not string +: g++ 12 warns falsely, -Wrestrict, on that chain)
-        folder << 'D' << D << '_' << by << v;
-        c.folder = folder.str();
-        json scenario = base;
-        if (scenario.contains("silo") && scenario["silo"].contains("outlet")) {
-          scenario["silo"]["outlet"].erase("center");
-          scenario["silo"]["outlet"].erase("gap_to_right_wall");
+  std::set<std::string> seen;
+  for (const auto& g : groups)
+    for (double D : g.widths)
+      for (const auto& [by, values] : {std::pair{'e', g.es}, std::pair{'s', g.ss}})
+        for (double v : values) {
+          SweepConfig c;
+          c.outlet_width = D, c.by = by, c.value = v;
+          std::ostringstream folder;  // (not string +: g++ 12 warns falsely, -Wrestrict, on that chain)
+          folder << 'D' << D << '_' << by << v;
+          c.folder = folder.str();
+          if (!seen.insert(c.folder).second) continue;  // listed by two groups: run once
+          json scenario = base;
+          if (scenario.contains("silo") && scenario["silo"].contains("outlet")) {
+            scenario["silo"]["outlet"].erase("center");
+            scenario["silo"]["outlet"].erase("gap_to_right_wall");
+          }
+          scenario["silo"]["outlet"]["width"] = D;
+          scenario["silo"]["outlet"][by == 'e' ? "center" : "gap_to_right_wall"] = v;
+          if (!scenario.contains("name") || scenario["name"].get<std::string>().empty()) scenario["name"] = sw.name + "_" + c.folder;
+          else scenario["name"] = scenario["name"].get<std::string>() + "_" + c.folder;
+          c.scenario_text = scenario.dump(2) + "\n";
+          try {
+            parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
+          } catch (const ScenarioError& e) {
+            throw ScenarioError(path + ": configuration " + c.folder + ": " + e.what());
+          }
+          sw.configs.push_back(std::move(c));
         }
-        scenario["silo"]["outlet"]["width"] = D;
-        scenario["silo"]["outlet"][by == 'e' ? "center" : "gap_to_right_wall"] = v;
-        if (!scenario.contains("name") || scenario["name"].get<std::string>().empty()) scenario["name"] = sw.name + "_" + c.folder;
-        else scenario["name"] = scenario["name"].get<std::string>() + "_" + c.folder;
-        c.scenario_text = scenario.dump(2) + "\n";
-        try {
-          parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
-        } catch (const ScenarioError& e) {
-          throw ScenarioError(path + ": configuration " + c.folder + ": " + e.what());
-        }
-        sw.configs.push_back(std::move(c));
-      }
   return sw;
 }
 
