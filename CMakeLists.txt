@@ -62,6 +62,7 @@ add_library(silo_core STATIC
   src/analysis.cpp
   src/sweep.cpp
   src/figures.cpp
+  src/time_series.cpp
   native_backend/native_backend.cpp
   native_backend/cell_list.cpp
   box2d_backend/box2d_pairs.cpp

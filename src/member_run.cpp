@@ -59,6 +59,7 @@ nlohmann::json to_json(const MemberResult& m) {
           {"settled_kinetic_energy", m.settled_kinetic_energy}, {"reinserted", m.reinserted}, {"lost", m.lost},
           {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"drained", m.drained}, {"removed", m.removed}, {"wall_seconds", m.wall_seconds},
           {"settled_shared", m.settled_shared}, {"blocks", blocks},
+          {"series_centre_vy", m.series_centre_vy}, {"series_discharged", m.series_discharged},
           {"field", {{"snapshots", m.field.snapshots}, {"sum_w", m.field.sum_w}, {"sum_wvx", m.field.sum_wvx},
                      {"sum_wvy", m.field.sum_wvy}, {"sum_phi", m.field.sum_phi}}}};
 }
@@ -78,6 +79,8 @@ MemberResult member_result_from_json(const nlohmann::json& j) {
   m.jam_time = j.at("jam_time").get<double>();
   m.drained = j.at("drained").get<bool>();
   m.settled_shared = j.value("settled_shared", false);
+  m.series_centre_vy = j.value("series_centre_vy", std::vector<double>{});
+  m.series_discharged = j.value("series_discharged", std::vector<double>{});
   if (j.contains("field")) {
     const auto& f = j.at("field");
     m.field.snapshots = f.at("snapshots").get<long>();
@@ -321,6 +324,15 @@ long MemberRun::advance_chunk() {
       advance_steps(s_.time.sample_every);
       if (s_.effects.sampling) profile_.sample(b.state(), block);
       if (!res_.field.sum_w.empty()) field_.sample(b.state(), res_.field);
+      if (s_.effects.sampling) {
+        const GrainState& st = b.state();
+        const double e = s_.silo.outlet.center, q = s_.silo.outlet.width / 4, h = s_.sampling.profile_height;
+        double sum = 0, k = 0;
+        for (std::size_t i = 0; i < st.size(); ++i)
+          if (std::fabs(st.x[i] - e) <= q && std::fabs(st.y[i] - h) <= s_.sampling.bin_width / 2) sum += st.vy[i], ++k;
+        res_.series_centre_vy.push_back(k > 0 ? sum / k : 0.0);
+        res_.series_discharged.push_back(static_cast<double>(silo_.events->discharged - discharged_before));
+      }
       block.discharged += static_cast<double>(silo_.events->discharged - discharged_before);
       block.duration += s_.time.sample_every * dt;
       res_.sampling_steps += s_.time.sample_every;

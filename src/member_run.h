@@ -50,6 +50,9 @@ struct MemberResult {
   bool settled_shared = false;        // relaxing and settling were loaded from a shared settled state
   std::vector<ProfileSums> blocks;    // kTimeBlocks consecutive pieces of the sampling window
   FieldSums field;                    // the 2D field over the whole sampling window (empty: off)
+  // Per snapshot: the mean v_y of the grains over the outlet's centre half (|xhat| <= 1/2, one bin
+  // high), and the grains discharged since the last snapshot; for autocorrelation times.
+  std::vector<double> series_centre_vy, series_discharged;
 
   long total_steps() const { return relax_steps + settle_steps + transient_steps + sampling_steps; }
   long computed_steps() const { return settled_shared ? transient_steps + sampling_steps : total_steps(); }

@@ -8,9 +8,10 @@ namespace {
 
 double xbar_of(const ConfigResult& c, const ProfileRow& r) { return 2 * (r.x - c.e) / c.D; }
 
-// s = 0: the outlet touches the right wall; the paper leaves out the bins within 1 d of it.
+// s = 0: the outlet touches the right wall; the paper leaves out the bins "up to the distance of
+// one mean particle diameter from the side wall", that one included.
 bool near_wall_excluded(const ConfigResult& c, const ProfileRow& r) {
-  return c.s < 0.5 * c.diameter && r.x > c.W / 2 - c.diameter;
+  return c.s < 0.5 * c.diameter && r.x >= c.W / 2 - c.diameter - 1e-9;
 }
 
 double positive_power(double base, double exponent) { return base > 0 ? std::pow(base, exponent) : 0.0; }

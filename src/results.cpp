@@ -9,6 +9,7 @@
 
 #include "src/member_run.h"
 #include "src/silo_geometry.h"
+#include "src/time_series.h"
 #include "version.h"
 
 namespace silo {
@@ -83,6 +84,42 @@ MeanAndError discharge_rate(const EnsembleResult& e) {
   return mean_and_error(rates);
 }
 
+nlohmann::json time_series_summary(const Scenario& s, const EnsembleResult& e) {
+  using nlohmann::json;
+  const double interval = s.time.sample_every * s.time.dt;
+  json per_member = json::array();
+  double tau = 0, var = 0, overhead = 0, sampling = 0;
+  long snapshots = 0;
+  int counted = 0;
+  for (const auto& m : e.members) {
+    if (m.series_discharged.size() < 2) continue;
+    const SeriesStatistics q = series_statistics(m.series_discharged);
+    per_member.push_back({{"member", m.member},
+                          {"outlet_centre_vy", series_statistics(m.series_centre_vy).to_json(interval)},
+                          {"discharged_per_snapshot", q.to_json(interval)}});
+    tau += q.tau, var += q.variance, snapshots += q.samples, ++counted;
+    overhead += static_cast<double>(m.relax_steps + m.settle_steps + m.transient_steps);
+    sampling += static_cast<double>(m.sampling_steps);
+  }
+  json out = {{"snapshot_interval", interval}, {"per_member", per_member}};
+  if (counted == 0) return out;
+  tau /= counted, var /= counted, overhead /= counted;
+  // The discharge rate's error against its cost (steps), two ways: these members, and one long
+  // run of the same total sampling time (one settling and transient), from the measured
+  // autocorrelation. stderr^2 x cost: lower buys more accuracy per CPU-hour.
+  const double long_stderr = std::sqrt(2 * tau * var / static_cast<double>(snapshots)) / interval;
+  const double long_cost = overhead + sampling;
+  const double members_cost = counted * overhead + sampling;
+  const auto rate = discharge_rate(e);
+  out["accuracy_per_cost"] = {
+      {"note", "discharge rate: standard error and cost in steps per grain; stderr^2 x steps is lower for the cheaper way to a given accuracy"},
+      {"members", {{"stderr", std::isfinite(rate.stderr_) ? json(rate.stderr_) : json(nullptr)}, {"steps", members_cost},
+                   {"stderr2_x_steps", std::isfinite(rate.stderr_) ? json(rate.stderr_ * rate.stderr_ * members_cost) : json(nullptr)}}},
+      {"one_long_run_estimate", {{"stderr", long_stderr}, {"steps", long_cost}, {"stderr2_x_steps", long_stderr * long_stderr * long_cost},
+                                 {"autocorrelation_time", tau * interval}}}};
+  return out;
+}
+
 nlohmann::json make_summary(const Scenario& s, const std::string& backend, const EnsembleResult& e, int threads) {
   using nlohmann::json;
   long steps = 0, reinserted = 0, lost = 0;
@@ -119,6 +156,7 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
   }
   const auto rate = discharge_rate(e);
   auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  const json series = time_series_summary(s, e);
   const double sampled_time = e.members.empty() ? 0 : static_cast<double>(e.members.front().sampling_steps) * s.time.dt;
   return {
       {"program", "silo-dem"},
@@ -141,6 +179,7 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
                           {"stderr", finite_or_null(rate.stderr_)},
                           {"unit", "grains per unit time sqrt(d/g), net through y = 0"}}},
       {"error_estimate", error_method(e).describe()},
+      {"time_series", series},
       {"jammed", jammed > 0},
       {"jammed_members", jammed},
       {"jam_rule", "a member is jammed when no grain passes the open outlet for time.jam_after; it then ends, "

@@ -22,6 +22,7 @@ add_executable(silo_tests
   test_box2d_rigid_backend.cpp
   test_paper_fits.cpp
   test_coarse_graining.cpp
+  test_time_series.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})

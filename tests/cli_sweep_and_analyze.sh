@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A tiny sweep end to end: silo sweep (outlet widths x e and x s, members settled once and
-# shared), silo analyze (fits.json, report.md), silo plot (the figures). A configuration run
+# shared), silo analyze (fits.json, report.md), silo plot (the figures); groups of grids and
+# another backend (box2d) through the same pipeline. A configuration run
 # from the shared settled silo equals the same configuration run alone, bit for bit; a rerun
 # after deleting one member's result recomputes only that member; bad sweep files are refused.
 set -u
@@ -53,4 +54,12 @@ for f in bad1 bad2 bad3; do
 done
 "$silo" sweep bad1.json --out o 2>&1 | grep -q "unknown key 'eccentricity'" || fail "bad1 message"
 "$silo" sweep bad2.json --out o 2>&1 | grep -q "configuration D4_e11" || fail "bad2 message does not name the configuration"
+# Groups (duplicates run once) and another backend: the same pipeline on box2d.
+echo '{"name": "g", "base": "small.json", "backend": "box2d", "set": ["ensemble.members=1"],
+       "groups": [{"outlet_widths": [5, 6], "e": [0]}, {"outlet_widths": [5], "e": [0], "s": [1]}]}' > groups.json
+"$silo" sweep groups.json --out g --quiet > g.log 2>&1 || fail "groups sweep: $(tail -3 g.log)"
+[[ $(ls -d g/D*_* | wc -l) -eq 3 ]] || fail "groups: expected D5_e0, D6_e0, D5_s1: $(ls g)"
+grep -q '"backend": "box2d"' g/D5_s1/summary.json || fail "the sweep's backend did not reach its runs"
+"$silo" analyze g > /dev/null 2>&1 || fail "analyze of the box2d sweep"
+grep -q '"alpha1"' g/fits.json || fail "box2d sweep: no Eq. (7) fit"
 echo ok

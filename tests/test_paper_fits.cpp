@@ -78,9 +78,9 @@ TEST_CASE("eq8_and_eq12_recover_the_eccentric_parameters_and_leave_out_the_wall_
       // A wall bin spoiled on purpose: at s = 0 the fit must not see it.
       for (auto& c : family)
         for (auto& r : c.profile)
-          if (r.x > 19) r.vy *= 3, r.phi *= 3;
+          if (r.x >= 19) r.vy *= 3, r.phi *= 3;
       for (const auto& c : family)
-        for (double x : scaled_velocity(c).x) CHECK(x * c.D / 2 + c.e <= 19 + 1e-9);
+        for (double x : scaled_velocity(c).x) CHECK(x * c.D / 2 + c.e < 19 - 1e-9);
     }
     const FitResult f8 = fit_eq8(pointers(family), "Eq. (8)");
     for (auto [p, v] : {std::pair{"alpha", 0.3}, {"beta", 1.86}, {"gamma", 0.98}, {"mu", 0.35}}) check_recovered(f8, p, v);
