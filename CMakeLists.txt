@@ -20,14 +20,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 # Program version: project version plus the git commit, so results name what produced them.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SILO_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT SILO_GIT_DESCRIBE)
-  set(SILO_GIT_DESCRIBE "unknown")
-endif()
-configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
+# Regenerated at every build (cmake/version.cmake), not just when CMake configures.
+add_custom_target(silo_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/version.h
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.h
+  COMMENT "version.h from git describe")
 
 set(SILO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -70,6 +68,7 @@ add_library(silo_core STATIC
   box2d_backend/box2d_rigid_backend.cpp
 )
 target_include_directories(silo_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(silo_core silo_version)
 target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads box2d::box2d Eigen3::Eigen)
 target_compile_options(silo_core PRIVATE ${SILO_WARNINGS})
 
