@@ -264,8 +264,9 @@ std::string analysis_report(const json& fits) {
       << number(p["beverloo_k"]["error"]) << ".\n";
 
   r << "\n## Collapse of the scaled profiles\n\n" << fits.at("collapse_criterion").get<std::string>() << ".\n\n"
-    << "| family | outlet widths | v_y chi2/dof | collapses? | phi chi2/dof | collapses? |\n|---|---|---|---|---|---|\n";
-  std::vector<double> e_scores, s_scores;
+    << "| family | outlet widths | v_y chi2/dof | collapses? | v_y rms spread | phi chi2/dof | collapses? | phi rms spread |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  std::vector<double> e_scores, s_scores, e_spread, s_spread;
   std::vector<std::string> e_fail;
   std::vector<std::pair<std::string, json>> rows;  // by family, then by value (not the keys' text order)
   for (const auto& [k, c] : fits.at("collapse").items()) rows.emplace_back(k, c);
@@ -276,9 +277,12 @@ std::string analysis_report(const json& fits) {
   for (const auto& [k, c] : rows) {
     const double v = c["velocity"]["chi2_per_dof"].is_null() ? NAN : c["velocity"]["chi2_per_dof"].get<double>();
     const double f = c["solid_fraction"]["chi2_per_dof"].is_null() ? NAN : c["solid_fraction"]["chi2_per_dof"].get<double>();
+    const double vs = number(c["velocity"]["rms_spread"]), fs = number(c["solid_fraction"]["rms_spread"]);
     r << "| " << k << " | " << c["outlet_widths"] << " | " << v << " | " << (c["velocity_collapses"].get<bool>() ? "yes" : "no")
-      << " | " << f << " | " << (c["solid_fraction_collapses"].get<bool>() ? "yes" : "no") << " |\n";
+      << " | " << 100 * vs << "% | " << f << " | " << (c["solid_fraction_collapses"].get<bool>() ? "yes" : "no") << " | "
+      << 100 * fs << "% |\n";
     (c["by"] == "e" ? e_scores : s_scores).push_back(v);
+    (c["by"] == "e" ? e_spread : s_spread).push_back(vs);
     if (c["by"] == "e" && !c["velocity_collapses"].get<bool>()) e_fail.push_back(k);
   }
   auto median = [](std::vector<double> v) -> double {
@@ -290,7 +294,8 @@ std::string analysis_report(const json& fits) {
     const double me = median(e_scores), ms = median(s_scores);
     r << "\nMedian v_y chi2/dof: " << me << " over the e family, " << ms << " over the s family: "
       << (ms < me ? "s collapses the velocity profiles better than e" : "s does not collapse the velocity profiles better than e")
-      << ".\n";
+      << ".\nMedian v_y rms spread: " << 100 * median(e_spread) << "% over the e family, " << 100 * median(s_spread)
+      << "% over the s family (no error bars involved).\n";
   }
   if (!e_fail.empty()) {
     r << "By e, the velocity profiles fail to collapse at:";

@@ -5,7 +5,8 @@
 //     chi^2 / dof = sum_k sum_D ((y_D(x_k) - ybar(x_k)) / sigma_D(x_k))^2 / sum_k (n_k - 1),
 // n_k the number of profiles that cover x_k. About 1: the profiles agree within their error bars
 // (they collapse); much more: they differ by more than the noise. Profiles only count where they
-// have data on both sides of x_k (no extrapolation).
+// have data on both sides of x_k (no extrapolation). rms_spread measures the same without error
+// bars, relative to the curve.
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,9 @@ struct CollapseScore {
   int dof = 0;
   int curves = 0;
   double worst_x = 0, worst_chi2 = 0;  // the abscissa contributing most
+  // The same spread without the error bars: rms of y_D - ybar over all points, divided by the rms
+  // of ybar (robust where the error bars themselves are uncertain, e.g. from 2 members).
+  double rms_spread = 0;
   nlohmann::json to_json() const;
 };
 

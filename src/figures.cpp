@@ -130,7 +130,7 @@ std::string streamlines(const std::string& path, double step, int max_points) {
   for (double sx = x0 + w; sx < x0 + static_cast<double>(nx - 1) * w; sx += 2 * w) {
     double x = sx, y = top - 0.5 * w;
     for (int k = 0; k < max_points; ++k) {
-      out << x << ' ' << y << '\n';
+      out << x << ',' << y << '\n';
       double u, v, u2, v2;
       if (!velocity(x, y, u, v)) break;
       const double s = step / std::hypot(u, v);  // fixed arc length per step
@@ -284,7 +284,7 @@ PlotResult plot_results(const std::string& dir) {
     const std::string s = "set datafile separator ','\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\n"
                           "set cblabel 'v = (v_x^2 + v_y^2)^{1/2}'\nset palette rgb 33,13,10\nset title '" + folder +
                           ": velocity magnitude and streamlines'\nplot '" + field + "' skip 1 using 1:2:5 with image notitle, '" +
-                          out + "/" + name + "_streamlines.dat' using 1:2 with lines lc rgb 'white' lw 1 datafile separator ' ' notitle\n";
+                          out + "/" + name + "_streamlines.dat' using 1:2 with lines lc rgb 'white' lw 1 notitle\n";
     draw(out + "/" + name, s, "700,900");
     r.drawn.push_back(out + "/" + name);
   }

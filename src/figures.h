@@ -16,7 +16,7 @@ struct PlotResult {
 PlotResult plot_results(const std::string& dir);
 
 // Streamlines of a 2D field on a regular grid (field.csv), by midpoint integration of the
-// bilinearly interpolated velocity from seeds along the top: "x y" polylines separated by blank
+// bilinearly interpolated velocity from seeds along the top: "x,y" polylines separated by blank
 // lines (gnuplot's format).
 std::string streamlines(const std::string& field_csv_path, double step = 0.25, int max_points = 2000);
 
