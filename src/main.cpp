@@ -506,7 +506,7 @@ int main(int argc, char** argv) {
   SweepOptions sweep_opt;
   auto* sweep_cmd = app.add_subcommand("sweep", "run a base scenario over outlet widths x eccentricities (src/sweep.h), "
                                                 "one results folder per configuration; rerun to continue");
-  sweep_cmd->add_option("sweep", sweep_opt.file, "sweep JSON file, e.g. scenarios/paper/quick.json")->required();
+  sweep_cmd->add_option("sweep", sweep_opt.file, "sweep JSON file, e.g. scenarios/paper/quick.sweep.json")->required();
   sweep_cmd->add_option("--out", sweep_opt.out, "folder (default results/<sweep name>)");
   sweep_cmd->add_option("--threads", sweep_opt.threads, "members in parallel (default: all cores)");
   sweep_cmd->add_flag("--quiet", sweep_opt.quiet, "no progress on stderr");
