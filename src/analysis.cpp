@@ -18,16 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
-  }
-}
-
 std::vector<ProfileRow> read_profile_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
@@ -92,8 +82,18 @@ double threshold_of(int dof) { return dof > 0 ? 1 + 3 * std::sqrt(2.0 / dof) : N
 
 }  // namespace
 
+json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
 ConfigResult read_config_result(const std::string& folder, const std::string& label) {
-  const json summary = read_json(folder + "/summary.json");
+  const json summary = read_json_file(folder + "/summary.json");
   ConfigResult c;
   c.label = label;
   const json& sc = summary.at("scenario");
@@ -120,7 +120,7 @@ std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::
     out.push_back(m);
     return out;
   }
-  const json sweep = read_json(record);
+  const json sweep = read_json_file(record);
   for (const auto& c : sweep.at("configurations")) {
     const std::string folder = dir + "/" + c.at("folder").get<std::string>();
     if (!fs::exists(folder + "/summary.json") || !fs::exists(folder + "/profile.csv")) {

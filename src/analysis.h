@@ -24,6 +24,9 @@ struct FamilyMember {
 // without results yet are skipped and named in `missing`.
 std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::string>* missing = nullptr);
 
+// A JSON file; std::runtime_error naming the file when it is missing or malformed.
+nlohmann::json read_json_file(const std::string& path);
+
 // A results folder's profile.csv and summary.json.
 ConfigResult read_config_result(const std::string& folder, const std::string& label);
 

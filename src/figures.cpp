@@ -26,12 +26,6 @@ std::string num(double v) {
   return o.str();
 }
 
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open (run silo analyze first)");
-  return json::parse(in);
-}
-
 double param(const json& fit, const std::string& p) {
   return fit.at("parameters").at(p).at("value").is_number() ? fit["parameters"][p]["value"].get<double>() : NAN;
 }
@@ -146,8 +140,8 @@ std::string streamlines(const std::string& path, double step, int max_points) {
 PlotResult plot_results(const std::string& dir) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
     throw std::runtime_error("silo plot needs gnuplot (apt-get install gnuplot-nox)");
-  const json sweep = fs::exists(dir + "/sweep.json") ? read_json(dir + "/sweep.json") : json{{"configurations", json::array()}};
-  const json fits = read_json(dir + "/fits.json");
+  const json sweep = fs::exists(dir + "/sweep.json") ? read_json_file(dir + "/sweep.json") : json{{"configurations", json::array()}};
+  const json fits = read_json_file(dir + "/fits.json");
   const std::string out = dir + "/figures";
   fs::create_directories(out);
   PlotResult r;
