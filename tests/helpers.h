@@ -1,7 +1,11 @@
 #pragma once
 // Small builders for explicit test scenes: a few grains, a few walls, the native backend.
+#include <filesystem>
 #include <memory>
+#include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "native_backend/native_backend.h"
 #include "src/filling.h"
@@ -34,6 +38,22 @@ inline std::size_t index_of(const GrainState& s, std::uint32_t id) {
   for (std::size_t i = 0; i < s.size(); ++i)
     if (s.id[i] == id) return i;
   return s.size();
+}
+
+// A path of this test process's own: ctest runs each test case as its own process, several at
+// once in one working directory, so a fixed file name there is shared by concurrent cases.
+inline std::string scratch_path(const std::string& name) {
+  struct Dir {  // removed with everything in it when the test process exits
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("silo_test_" + std::to_string(::getpid()));
+    Dir() { std::filesystem::create_directories(path); }
+    ~Dir() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Dir dir;
+  return (dir.path / name).string();
 }
 
 }  // namespace silo::test

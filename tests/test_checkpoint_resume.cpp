@@ -11,6 +11,7 @@
 #include "src/ensemble.h"
 #include "src/member_run.h"
 #include "src/results.h"
+#include "tests/helpers.h"
 
 using namespace silo;
 
@@ -52,7 +53,7 @@ int run_with_restarts(const Scenario& s, const std::string& path, MemberResult& 
 void check_resume_is_exact(const Scenario& s) {
   MemberRun straight(s, "native", 0);
   REQUIRE(straight.run(RunControl{}));
-  const std::string path = "resume_exact.ckpt.tmp";
+  const std::string path = test::scratch_path("resume_exact.ckpt");
   MemberResult resumed;
   GrainState state;
   const int restarts = run_with_restarts(s, path, resumed, state);
@@ -80,7 +81,7 @@ TEST_CASE("resume_is_exact_through_the_relaxation_of_an_overlapping_filling") {
 
 TEST_CASE("a_damaged_or_foreign_checkpoint_is_refused_with_the_reason") {
   const Scenario s = small();
-  const std::string path = "damaged.ckpt.tmp";
+  const std::string path = test::scratch_path("damaged.ckpt");
   {
     MemberRun run(s, "native", 0);
     std::atomic<bool> stop{true};
@@ -115,7 +116,7 @@ TEST_CASE("a_damaged_or_foreign_checkpoint_is_refused_with_the_reason") {
 
 TEST_CASE("an_ensemble_rerun_reuses_finished_members_and_gives_the_same_profile") {
   const Scenario s = small();
-  const std::string dir = "ensemble_rerun.tmp";
+  const std::string dir = test::scratch_path("ensemble_rerun");
   std::filesystem::remove_all(dir);
   EnsembleOptions o;
   o.threads = 2;

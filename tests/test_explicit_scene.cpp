@@ -9,6 +9,7 @@
 
 #include "src/explicit_scene.h"
 #include "src/scenario.h"
+#include "tests/helpers.h"
 
 using namespace silo;
 
@@ -93,7 +94,7 @@ TEST_CASE("the_trajectory_records_every_grain_and_every_contact_consistently") {
   j << R"({"time": {"duration": 0.01}, "scene": {"walls": [{"from": [-5, 0], "to": [5, 0]}], "grains": [)"
     << R"({"x": 0, "y": )" << y1 << R"(, "id": 10}, {"x": 0, "y": )" << y2 << R"(, "id": 20}]}})";
   const Scenario s = parse_scenario(j.str(), "stack.json");
-  const std::string path = "trajectory_rows.csv.tmp";
+  const std::string path = test::scratch_path("trajectory_rows.csv");
   run_explicit_scene(s, "native", {path, 10});
   const auto grains = lines(path), contacts = lines(path + ".contacts");
   CHECK(!std::filesystem::exists(path + ".tmp"));  // renamed into place

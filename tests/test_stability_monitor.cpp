@@ -45,7 +45,7 @@ TEST_CASE("a_healthy_run_passes_every_check") {
 TEST_CASE("a_time_step_far_above_the_bound_is_stopped_with_step_grain_and_cause") {
   Scenario s = tiny_silo();
   s.time.dt *= 30;  // what the loader would refuse: the monitor must catch it at run time
-  const std::string dir = "monitor_blowup.tmp";
+  const std::string dir = test::scratch_path("monitor_blowup");
   std::filesystem::remove_all(dir);
   RunControl c;
   c.failure_path = dir + "/last_good.csv";

@@ -13,6 +13,7 @@
 #include "src/impact_theory.h"
 #include "src/verification.h"
 #include "contact/vec2.h"
+#include "tests/helpers.h"
 #include <array>
 
 using namespace silo;
@@ -51,7 +52,7 @@ struct Recorded {
 };
 
 Recorded run_recorded(const Scenario& s, const std::string& tag) {
-  const std::string path = "verification_" + tag + ".csv.tmp";
+  const std::string path = test::scratch_path("verification_" + tag + ".csv");
   Recorded r;
   r.result = run_explicit_scene(s, "native", {path, 1});
   r.grains = read_csv(path);
