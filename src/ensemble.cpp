@@ -21,24 +21,46 @@ std::string numbered(const std::string& dir, const char* sub, int member, const 
   return (std::filesystem::path(dir) / name).string();
 }
 
-// A finished member from a previous run into the same folder, if it matches this run exactly.
-std::optional<MemberResult> finished_member(const std::string& path, const std::string& fingerprint) {
+}  // namespace
+
+std::string member_file(const std::string& dir, int member) { return numbered(dir, "members", member, ".json"); }
+std::string checkpoint_file(const std::string& dir, int member) { return numbered(dir, "checkpoints", member, ".ckpt"); }
+std::string failure_file(const std::string& dir, int member) { return numbered(dir, "failed", member, "_last_good.csv"); }
+
+std::optional<MemberResult> finished_member(const std::string& dir, const Scenario& s, const std::string& backend, int member) {
+  const std::string path = member_file(dir, member);
   std::ifstream in(path);
   if (!in) return std::nullopt;
   try {
     const auto j = nlohmann::json::parse(in);
-    if (j.at("fingerprint").get<std::string>() != fingerprint) return std::nullopt;
+    if (j.at("fingerprint").get<std::string>() != member_fingerprint(s, backend, member)) return std::nullopt;
     return member_result_from_json(j.at("result"));
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": unreadable member result (" + e.what() + "); delete it to recompute the member");
   }
 }
 
-}  // namespace
-
-std::string member_file(const std::string& dir, int member) { return numbered(dir, "members", member, ".json"); }
-std::string checkpoint_file(const std::string& dir, int member) { return numbered(dir, "checkpoints", member, ".ckpt"); }
-std::string failure_file(const std::string& dir, int member) { return numbered(dir, "failed", member, "_last_good.csv"); }
+MemberOutcome run_member_in_folder(const Scenario& s, const std::string& backend, const std::string& dir, int member,
+                                   RunControl c) {
+  MemberOutcome out;
+  MemberRun run(s, backend, member);
+  c.checkpoint_path = checkpoint_file(dir, member);
+  c.failure_path = failure_file(dir, member);
+  if (member != 0) c.dump_every = 0;
+  if (c.dump_every > 0) c.dump_dir = (std::filesystem::path(dir) / "dump").string();
+  if (std::filesystem::exists(c.checkpoint_path)) {
+    run.load_checkpoint(c.checkpoint_path);
+    out.resumed = true;
+  }
+  if (!run.run(c)) return out;  // stopped; its checkpoint is written
+  write_file_atomically(member_file(dir, member),
+                        nlohmann::json{{"fingerprint", run.fingerprint()}, {"result", to_json(run.result())}}.dump() + "\n");
+  std::filesystem::remove(c.checkpoint_path);
+  // Member 0's grains at the end, for a picture of the flow (silo plot, Fig. 1b of the paper).
+  if (member == 0) write_file_atomically((std::filesystem::path(dir) / "snapshot.csv").string(), grains_csv(run.backend().state()));
+  out.result = run.result();
+  return out;
+}
 
 EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const EnsembleOptions& opt) {
   const int m = s.ensemble.members;
@@ -56,7 +78,7 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
 
   if (files)
     for (int k = 0; k < m; ++k)
-      if (auto r = finished_member(member_file(opt.dir, k), member_fingerprint(s, backend, k))) {
+      if (auto r = finished_member(opt.dir, s, backend, k)) {
         done[static_cast<std::size_t>(k)] = std::move(r);
         ++out.reused, ++members_done;
       }
@@ -69,34 +91,24 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
       if (done[static_cast<std::size_t>(k)]) continue;
       if (stopping()) break;
       try {
-        MemberRun run(s, backend, k);
         RunControl c;
         c.stop = &member_stop;
         c.particle_steps = &particle_steps;
         c.checkpoint_minutes = opt.checkpoint_minutes;
         c.checkpoint_steps = opt.checkpoint_steps;
         c.settled_dir = opt.settled_dir;
-        if (files && k == 0 && opt.dump_every > 0) {
-          c.dump_dir = (std::filesystem::path(opt.dir) / "dump").string();
-          c.dump_every = opt.dump_every;
-        }
+        c.dump_every = opt.dump_every;
+        std::optional<MemberResult> result;
         if (files) {
-          c.checkpoint_path = checkpoint_file(opt.dir, k);
-          c.failure_path = failure_file(opt.dir, k);
-          if (std::filesystem::exists(c.checkpoint_path)) {
-            run.load_checkpoint(c.checkpoint_path);
-            ++resumed;
-          }
+          MemberOutcome o = run_member_in_folder(s, backend, opt.dir, k, c);
+          if (o.resumed) ++resumed;
+          result = std::move(o.result);
+        } else {
+          MemberRun run(s, backend, k);
+          if (run.run(c)) result = run.result();
         }
-        if (!run.run(c)) break;  // stopped; its checkpoint is written
-        if (files) {
-          write_file_atomically(member_file(opt.dir, k),
-                                nlohmann::json{{"fingerprint", run.fingerprint()}, {"result", to_json(run.result())}}.dump() + "\n");
-          std::filesystem::remove(c.checkpoint_path);
-          // Member 0's grains at the end, for a picture of the flow (silo plot, Fig. 1b of the paper).
-          if (k == 0) write_file_atomically((std::filesystem::path(opt.dir) / "snapshot.csv").string(), grains_csv(run.backend().state()));
-        }
-        done[static_cast<std::size_t>(k)] = run.result();
+        if (!result) break;  // stopped; its checkpoint is written
+        done[static_cast<std::size_t>(k)] = std::move(result);
         ++members_done;
       } catch (...) {
         std::lock_guard lock(mutex);

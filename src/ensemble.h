@@ -7,6 +7,7 @@
 // same folder reuses finished members and continues checkpointed ones: only what is missing is
 // computed, and the result is the one an uninterrupted run gives.
 #include <atomic>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,22 @@ struct EnsembleResult {
 };
 
 EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const EnsembleOptions& options);
+
+// One member into a results folder, as run_ensemble runs it and as a sweep's task does: a
+// checkpoint of it there is continued; the result is written atomically (members/member_NNNN.json,
+// member 0 also writes snapshot.csv) and the checkpoint removed. `control` gives the cadence, the
+// stop flag, the settled folder and the dump; the paths inside `dir` are set here.
+// Returns no result when stopped (its checkpoint is written).
+struct MemberOutcome {
+  std::optional<MemberResult> result;
+  bool resumed = false;  // continued from a checkpoint
+};
+MemberOutcome run_member_in_folder(const Scenario& s, const std::string& backend, const std::string& dir, int member,
+                                   RunControl control);
+
+// This member's result from a previous run into `dir`, if it is there and of exactly this
+// scenario, backend and program; throws when the file is there but unreadable.
+std::optional<MemberResult> finished_member(const std::string& dir, const Scenario& s, const std::string& backend, int member);
 
 // Paths inside a results folder.
 std::string member_file(const std::string& dir, int member);

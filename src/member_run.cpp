@@ -1,12 +1,11 @@
 #include "src/member_run.h"
 
-#include <filesystem>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 
 #include "src/atomic_file.h"
 #include "src/filling.h"
@@ -154,6 +153,13 @@ std::string settled_fingerprint(const Scenario& s, const std::string& backend, i
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(closed.dump())));
   return std::string("settled silo ") + hash + ", backend " + backend + ", member " + std::to_string(member) +
          ", silo-dem " + kGitDescribe;
+}
+
+std::string settled_file(const std::string& settled_dir, const Scenario& s, const std::string& backend, int member) {
+  char name[48];
+  std::snprintf(name, sizeof name, "member_%04d_%016llx.ckpt", member,
+                static_cast<unsigned long long>(fnv1a(settled_fingerprint(s, backend, member))));
+  return (std::filesystem::path(settled_dir) / name).string();
 }
 
 void MemberRun::save_settled(const std::string& path) const {
@@ -354,14 +360,13 @@ bool MemberRun::run(const RunControl& control) {
   const auto n = static_cast<long>(silo_.backend->state().size());
   Backend& b = *silo_.backend;
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
+  if (control.until_settled && control.settled_dir.empty())
+    throw std::logic_error("RunControl::until_settled needs a settled_dir to save the settled silo in");
   if (!control.settled_dir.empty() && b.steps_done() == 0) {
-    // Named by the fingerprint: sweeps of different fillings can share one folder.
-    char name[48];
-    std::snprintf(name, sizeof name, "member_%04d_%016llx.ckpt", res_.member,
-                  static_cast<unsigned long long>(fnv1a(settled_fingerprint(s_, backend_name_, res_.member))));
-    settled_path_ = (std::filesystem::path(control.settled_dir) / name).string();
+    settled_path_ = settled_file(control.settled_dir, s_, backend_name_, res_.member);
     load_settled(settled_path_);
   }
+  auto settled = [&] { return phase_ != Phase::Relaxing && phase_ != Phase::Settling; };
   if (monitor_.last_good_step() < 0) monitor_.check(b, silo_.events.get(), b.steps_done());  // the start is the first good state
   if (!control.dump_dir.empty() && control.dump_every > 0 && !dump_) {
     dump_ = std::make_unique<VtkDump>(control.dump_dir, s_.sampling.bin_width, -s_.reinsertion.below, kFieldTop);
@@ -377,7 +382,7 @@ bool MemberRun::run(const RunControl& control) {
     }
   }
 
-  while (phase_ != Phase::Done) {
+  while (phase_ != Phase::Done && !(control.until_settled && settled())) {
     const long k = advance_chunk();
     if (control.particle_steps) *control.particle_steps += k * n;
     steps_since_check_ += k, steps_since_checkpoint += k;

@@ -82,6 +82,10 @@ std::string member_fingerprint(const Scenario& s, const std::string& backend, in
 // the same for every outlet, so the configurations of a sweep settle each member once.
 std::string settled_fingerprint(const Scenario& s, const std::string& backend, int member);
 
+// Where a member's settled silo is shared inside `settled_dir`: named by its fingerprint, so
+// sweeps of different fillings can share one folder.
+std::string settled_file(const std::string& settled_dir, const Scenario& s, const std::string& backend, int member);
+
 // How a member is driven: where it writes, when it checkpoints, when it must stop.
 struct RunControl {
   std::string checkpoint_path;           // "" : no checkpoints
@@ -91,6 +95,7 @@ struct RunControl {
   const std::atomic<bool>* stop = nullptr;  // when set: checkpoint and return at the next chunk
   std::atomic<long>* particle_steps = nullptr;  // progress counter
   std::string settled_dir;               // "" : off; else the settled silo is shared through this folder
+  bool until_settled = false;            // stop once the settled silo is in settled_dir (a sweep's settle task)
   std::string dump_dir;                  // "" : no VTK snapshots (src/vtk_output.h)
   long dump_every = 0;                   // steps between snapshots
 };
