@@ -25,6 +25,8 @@
 #include "src/movie.h"
 #include "src/results.h"
 #include "src/scenario.h"
+#include "src/cli/sweep_commands.h"
+#include "src/run_record.h"
 #include "src/sweep.h"
 #include "src/stability_monitor.h"
 #include "src/time_step.h"
@@ -99,29 +101,6 @@ std::string read_text(const std::string& path) {
   buf << in.rdbuf();
   return buf.str();
 }
-
-// What a results folder was made by: enough to rebuild the run (--resume) or to refuse mixing
-// two different runs in one folder.
-struct RunRecord {
-  std::string scenario_file, scenario_text, backend;
-  std::vector<std::string> overrides;
-
-  nlohmann::json to_json() const {
-    return {{"scenario_file", scenario_file}, {"scenario_text", scenario_text}, {"overrides", overrides},
-            {"backend", backend}, {"program", "silo-dem"}, {"git", kGitDescribe}};
-  }
-  static RunRecord read(const std::string& dir) {
-    const std::string path = (std::filesystem::path(dir) / "run.json").string();
-    std::ifstream in(path);
-    if (!in) throw ScenarioError("--resume " + dir + ": no run.json there (not a results folder of silo run)");
-    try {
-      const auto j = nlohmann::json::parse(in);
-      return {j.at("scenario_file"), j.at("scenario_text"), j.at("backend"), j.at("overrides")};
-    } catch (const std::exception& e) {
-      throw ScenarioError(path + ": unreadable (" + std::string(e.what()) + ")");
-    }
-  }
-};
 
 struct RunOptions {
   std::string file, backend = "native", out_dir, resume_dir;
@@ -359,62 +338,6 @@ int crosscheck(const CrosscheckOptions& o) {
   return rigid || c.agree ? 0 : 4;
 }
 
-// silo sweep: every configuration of a sweep, one after the other, each an ordinary run into
-// its own folder (src/sweep.h); members run in parallel within a configuration.
-struct SweepOptions {
-  std::string file, out;
-  int threads = 0;
-  bool quiet = false;
-  bool plan = false;
-};
-
-// The configurations and their cost in particle-steps (settling counted once per member: it is shared).
-int print_plan(const Sweep& sw) {
-  double total = 0, settle = 0;
-  std::printf("sweep %s: %zu configurations of %s, backend %s\n", sw.name.c_str(), sw.configs.size(), sw.base_file.c_str(),
-              sw.backend.c_str());
-  std::printf("%-10s %6s %8s %8s %8s %8s %14s\n", "folder", "D", "e", "s", "grains", "members", "particle-steps");
-  for (const auto& c : sw.configs) {
-    const Scenario s = parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
-    const double flowing = (s.time.transient + s.time.duration) / s.time.dt * s.grains.count * s.ensemble.members;
-    settle = std::max(settle, s.filling.max_settle_time / s.time.dt * s.grains.count * s.ensemble.members);
-    total += flowing;
-    std::printf("%-10s %6g %8g %8g %8d %8d %14.3g\n", c.folder.c_str(), s.silo.outlet.width, s.silo.outlet.center,
-                s.silo.outlet.gap_to_right_wall, s.grains.count, s.ensemble.members, flowing);
-  }
-  std::printf("total: %.3g particle-steps flowing + at most %.3g settling (once per member, shared)\n", total, settle);
-  return 0;
-}
-
-int sweep(const SweepOptions& o) {
-  const Sweep sw = load_sweep(o.file);
-  if (o.plan) return print_plan(sw);
-  const std::string dir = o.out.empty() ? "results/" + sw.name : o.out;
-  require_output_folder(dir);
-  const std::string record = dir + "/sweep.json";
-  nlohmann::json mine = sw.to_json();
-  if (std::filesystem::exists(record)) {
-    std::ifstream in(record);
-    nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
-    for (const char* k : {"configurations", "base", "set", "backend"})
-      if (old.is_discarded() || old[k] != mine[k])
-        throw ScenarioError("--out " + dir + " holds another sweep (" + std::string(k) +
-                            " differs); choose another folder or remove that one");
-  }
-  write_file_atomically(record, mine.dump(2) + "\n");
-  int k = 0;
-  for (const auto& c : sw.configs) {
-    RunOptions r;
-    r.file = sw.base_file, r.scenario_text = c.scenario_text, r.sets = sw.sets, r.backend = sw.backend;
-    r.out_dir = dir + "/" + c.folder, r.threads = o.threads, r.quiet = o.quiet, r.settled_dir = dir + "/settled";
-    std::fprintf(stderr, "[silo] sweep %s: configuration %d of %zu: %s\n", sw.name.c_str(), ++k, sw.configs.size(), c.folder.c_str());
-    const int rc = run(r);
-    if (rc != 0) return rc;
-  }
-  std::printf("sweep: %s (%zu configurations)\nnext: silo analyze %s\n", record.c_str(), sw.configs.size(), dir.c_str());
-  return 0;
-}
-
 // silo analyze: the paper's fits and the collapse metric over a sweep (or one run).
 int analyze_command(const std::string& dir) {
   std::vector<std::string> missing;
@@ -503,14 +426,8 @@ int main(int argc, char** argv) {
   verify_cmd->add_option("--out", verify_out, "folder for oblique_impact.csv/.gp/.png (default results/<name>)");
   verify_cmd->add_option("--step", verify_step, "angle step in degrees (default 5)");
 
-  SweepOptions sweep_opt;
-  auto* sweep_cmd = app.add_subcommand("sweep", "run a base scenario over outlet widths x eccentricities (src/sweep.h), "
-                                                "one results folder per configuration; rerun to continue");
-  sweep_cmd->add_option("sweep", sweep_opt.file, "sweep JSON file, e.g. scenarios/paper/quick.sweep.json")->required();
-  sweep_cmd->add_option("--out", sweep_opt.out, "folder (default results/<sweep name>)");
-  sweep_cmd->add_option("--threads", sweep_opt.threads, "members in parallel (default: all cores)");
-  sweep_cmd->add_flag("--quiet", sweep_opt.quiet, "no progress on stderr");
-  sweep_cmd->add_flag("--plan", sweep_opt.plan, "list the configurations and their cost; run nothing");
+  cli::SweepCommandOptions sweep_opt;
+  const cli::SweepCommands sweep_cmds = cli::add_sweep_commands(app, sweep_opt);
 
   std::string analyze_dir;
   auto* analyze_cmd = app.add_subcommand("analyze", "fit the paper's equations (7)-(14) and the Beverloo law, measure the "
@@ -536,7 +453,13 @@ int main(int argc, char** argv) {
     }
     if (verify_cmd->parsed()) return verify(file, sets, verify_backend, verify_out, verify_step);
     if (cc_cmd->parsed()) return crosscheck(cc);
-    if (sweep_cmd->parsed()) return sweep(sweep_opt);
+    if (sweep_cmds.sweep->parsed() || sweep_cmds.task->parsed()) {
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      const int rc = sweep_cmds.sweep->parsed() ? cli::sweep_command(sweep_opt, g_stop) : cli::task_command(sweep_opt, g_stop);
+      return rc == 130 && g_signal == SIGTERM ? 143 : rc;
+    }
+    if (sweep_cmds.reduce->parsed()) return cli::reduce_command(sweep_opt);
     if (analyze_cmd->parsed()) return analyze_command(analyze_dir);
     if (plot_cmd->parsed()) {
       if (!std::filesystem::exists(plot_dir + "/fits.json")) analyze_command(plot_dir);

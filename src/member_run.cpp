@@ -362,9 +362,10 @@ bool MemberRun::run(const RunControl& control) {
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   if (control.until_settled && control.settled_dir.empty())
     throw std::logic_error("RunControl::until_settled needs a settled_dir to save the settled silo in");
-  if (!control.settled_dir.empty() && b.steps_done() == 0) {
+  if (!control.settled_dir.empty()) {
+    // A member resumed while settling still shares its settled silo when it gets there.
     settled_path_ = settled_file(control.settled_dir, s_, backend_name_, res_.member);
-    load_settled(settled_path_);
+    if (b.steps_done() == 0) load_settled(settled_path_);
   }
   auto settled = [&] { return phase_ != Phase::Relaxing && phase_ != Phase::Settling; };
   if (monitor_.last_good_step() < 0) monitor_.check(b, silo_.events.get(), b.steps_done());  // the start is the first good state

@@ -45,7 +45,7 @@ add_test(NAME cli_crosscheck_agrees_across_backends_and_catches_a_physics_change
 add_test(NAME cli_sweep_analyze_and_plot_a_tiny_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_and_analyze.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_validates_every_shipped_scenario_and_sweep
-         COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do case $f in *.sweep.json) $<TARGET_FILE:silo> sweep $f --plan > /dev/null || exit 1;; *) $<TARGET_FILE:silo> validate $f > /dev/null || exit 1;; esac; done")
+         COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do case $f in *.sweep.json) $<TARGET_FILE:silo> sweep $f --plan --speed 2e7 > /dev/null || exit 1;; *) $<TARGET_FILE:silo> validate $f > /dev/null || exit 1;; esac; done")
 
 # Fuzz smoke run of the scenario loader (libFuzzer + ASan + UBSan, built with clang by the
 # script; skipped, exit 77, where clang or its fuzzer runtime is missing).

@@ -28,8 +28,8 @@ cmp -s alone/profile.csv out/D5_s2/profile.csv || fail "sharing the settled silo
 # Rerun after deleting one member's result: only that member is computed again.
 rm out/D5_e0/members/member_0001.json
 "$silo" sweep tiny.json --out out --threads 2 --quiet > rerun.log 2>&1 || fail "rerun: $(tail -3 rerun.log)"
-grep -q '"members_reused": 1' out/D5_e0/summary.json || fail "D5_e0 should reuse 1 member"
-grep -q '"members_reused": 2' out/D6_s3/summary.json || fail "D6_s3 should reuse both members"
+grep -q '^tasks: 1 run, 43 already done$' rerun.log || fail "the rerun should compute 1 task of 44: $(grep tasks: rerun.log)"
+cmp -s alone/profile.csv out/D5_s2/profile.csv || fail "the rerun changed another configuration's profile"
 
 "$silo" analyze out > analyze.log 2>&1 || fail "analyze: $(tail -3 analyze.log)"
 for p in alpha1 alpha2 nu eta beta gamma xi_s0 C_s0 beverloo_C; do
