@@ -9,7 +9,8 @@ cd "$(dirname "$0")"
 packages=(build-essential cmake git libbox2d-dev libeigen3-dev libcli11-dev doctest-dev nlohmann-json3-dev
           clang libclang-rt-14-dev  # clang: the fuzz smoke test (libFuzzer)
           gnuplot-nox               # figures (silo verify)
-          python3-vtk9 ffmpeg)      # the VTK read-back test and silo movie
+          python3-vtk9 ffmpeg       # the VTK read-back test and silo movie
+          slurm-wlm munge)          # the cluster test: a single-node Slurm (tests/slurm/)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -33,7 +33,9 @@ json Sweep::to_json() const {
   json c = json::array();
   for (const auto& k : configs)
     c.push_back({{"folder", k.folder}, {"outlet_width", k.outlet_width}, {"by", std::string(1, k.by)}, {"value", k.value}});
-  return {{"sweep_file", file}, {"name", name},    {"description", description}, {"base", base_file},
+  std::error_code ec;
+  const std::string base_path = std::filesystem::weakly_canonical(base_file, ec).string();
+  return {{"sweep_file", file}, {"name", name},    {"description", description}, {"base", base_file}, {"base_path", base_path},
           {"set", sets},        {"backend", backend}, {"program", "silo-dem"},     {"git", kGitDescribe},
           {"configurations", c}};
 }

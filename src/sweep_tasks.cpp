@@ -63,7 +63,10 @@ void claim_sweep_folder(const Sweep& sw, const std::string& out) {
   if (fs::exists(record)) {
     std::ifstream in(record);
     const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
-    for (const char* k : {"configurations", "base", "set", "backend"})
+    // The base file by its canonical path: the same sweep may be named relative to another folder
+    // (a Slurm job passes absolute paths). Records written before base_path compare "base".
+    const char* base = !old.is_discarded() && old.contains("base_path") ? "base_path" : "base";
+    for (const char* k : {"configurations", base, "set", "backend"})
       if (old.is_discarded() || !old.contains(k) || old[k] != mine[k])
         throw ScenarioError("--out " + out + " holds another sweep (" + std::string(k) +
                             " differs); choose another folder or remove that one");
@@ -86,10 +89,12 @@ TaskOutcome run_sweep_task(const Sweep& sw, const std::string& out, const SweepT
     c.checkpoint_path = settling_checkpoint(settled);
     c.until_settled = true;
     MemberRun run(s, sw.backend, task.member);
-    if (fs::exists(c.checkpoint_path)) run.load_checkpoint(c.checkpoint_path);
+    const bool resumed = fs::exists(c.checkpoint_path);
+    if (resumed) run.load_checkpoint(c.checkpoint_path);
     if (!run.run(c)) return TaskOutcome::Stopped;
     fs::remove(c.checkpoint_path);
-    return run.result().settled_shared ? TaskOutcome::AlreadyDone : TaskOutcome::Done;
+    if (run.result().settled_shared) return TaskOutcome::AlreadyDone;
+    return resumed ? TaskOutcome::Continued : TaskOutcome::Done;
   }
 
   const SweepConfig& config = sw.configs.at(static_cast<std::size_t>(task.config));
@@ -98,7 +103,9 @@ TaskOutcome run_sweep_task(const Sweep& sw, const std::string& out, const SweepT
   // What the folder was made by, as silo run writes it (every task writes the same text).
   write_file_atomically((fs::path(dir) / "run.json").string(),
                         RunRecord{sw.base_file, config.scenario_text, sw.backend, sw.sets}.to_json().dump(2) + "\n");
-  return run_member_in_folder(s, sw.backend, dir, task.member, c).result ? TaskOutcome::Done : TaskOutcome::Stopped;
+  const MemberOutcome m = run_member_in_folder(s, sw.backend, dir, task.member, c);
+  if (!m.result) return TaskOutcome::Stopped;
+  return m.resumed ? TaskOutcome::Continued : TaskOutcome::Done;
 }
 
 bool task_finished(const Sweep& sw, const std::string& out, const SweepTask& task) {

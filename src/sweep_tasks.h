@@ -42,7 +42,12 @@ struct TaskControl {
   std::atomic<long>* particle_steps = nullptr;  // progress counter
 };
 
-enum class TaskOutcome { Done, AlreadyDone, Stopped };
+enum class TaskOutcome {
+  Done,
+  Continued,    // done, continued from its checkpoint (a stopped, preempted or requeued task)
+  AlreadyDone,  // its result was on disk
+  Stopped       // checkpointed on control.stop
+};
 
 TaskOutcome run_sweep_task(const Sweep& sw, const std::string& out, const SweepTask& task, const TaskControl& control);
 

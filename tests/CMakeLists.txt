@@ -46,6 +46,11 @@ add_test(NAME cli_sweep_analyze_and_plot_a_tiny_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_and_analyze.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_validates_every_shipped_scenario_and_sweep
          COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do case $f in *.sweep.json) $<TARGET_FILE:silo> sweep $f --plan --speed 2e7 > /dev/null || exit 1;; *) $<TARGET_FILE:silo> validate $f > /dev/null || exit 1;; esac; done")
+# A real single-node Slurm (tests/slurm/start_slurm.sh): submit, cancel, requeue, reduce.
+add_test(NAME cli_slurm_sweep_cancelled_and_requeued_task_gives_the_local_results
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_slurm_sweep.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_slurm_sweep_cancelled_and_requeued_task_gives_the_local_results
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
 
 # Fuzz smoke run of the scenario loader (libFuzzer + ASan + UBSan, built with clang by the
 # script; skipped, exit 77, where clang or its fuzzer runtime is missing).

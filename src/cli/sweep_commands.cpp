@@ -181,7 +181,10 @@ int task_command(const SweepCommandOptions& o, const std::atomic<bool>& stop) {
     std::printf("task %ld (%s): stopped, checkpointed; run it again to continue\n", o.index, t.describe(sw).c_str());
     return 130;
   }
-  std::printf("task %ld (%s): %s\n", o.index, t.describe(sw).c_str(), r == TaskOutcome::Done ? "done" : "was already done");
+  std::printf("task %ld (%s): %s\n", o.index, t.describe(sw).c_str(),
+              r == TaskOutcome::Done        ? "done"
+              : r == TaskOutcome::Continued ? "done, continued from its checkpoint"
+                                            : "was already done");
   return 0;
 }
 

@@ -24,14 +24,15 @@ if ! munge -n > /dev/null 2>&1; then
 fi
 
 node=$(hostname -s)
+port=${SLURM_TEST_PORT:-$((20000 + $$ % 20000))}  # its own ports: another test Slurm may be running
 cpus=$(nproc)
 mem=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 / 2 ))
 cat > "$state/slurm.conf" <<CONF
 ClusterName=silotest
 SlurmctldHost=$node(127.0.0.1)
 SlurmUser=root
-SlurmctldPort=16817
-SlurmdPort=16818
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
 AuthType=auth/munge
 StateSaveLocation=$state/ctld
 SlurmdSpoolDir=$state/spool
