@@ -54,6 +54,19 @@ for f in bad1 bad2 bad3; do
 done
 "$silo" sweep bad1.json --out o 2>&1 | grep -q "unknown key 'eccentricity'" || fail "bad1 message"
 "$silo" sweep bad2.json --out o 2>&1 | grep -q "configuration D4_e11" || fail "bad2 message does not name the configuration"
+# Bad task, reduce and slurm options: the option and the reason, exit 2.
+out=$("$silo" task tiny.json --out out --index 44 2>&1); rc=$?
+[[ $rc -eq 2 && $out == *"--index 44: sweep tiny has 44 tasks, 0 to 43"* ]] || fail "task index out of range: rc $rc: $out"
+out=$("$silo" reduce tiny.json --out nothing_ran_here 2>&1); rc=$?
+[[ $rc -eq 2 && $out == *"no sweep.json there"* ]] || fail "reduce of an empty folder: rc $rc: $out"
+out=$("$silo" reduce groups_not_written.json --out out 2>&1); rc=$?
+[[ $rc -eq 2 && $out == *"cannot open sweep file"* ]] || fail "reduce of a missing sweep file: rc $rc: $out"
+out=$("$silo" sweep tiny.json --out out --submit 2>&1); rc=$?
+[[ $rc -eq 2 && $out == *"--submit goes with --slurm"* ]] || fail "--submit alone: rc $rc: $out"
+out=$("$silo" sweep tiny.json --out out --slurm --speed 1e7 --max-running 0 2>&1); rc=$?
+[[ $rc -eq 2 && $out == *"--max-running must be >= 1"* ]] || fail "--max-running 0: rc $rc: $out"
+"$silo" reduce tiny.json --out out > reduce.log || fail "reduce of the finished sweep: $(cat reduce.log)"
+cmp -s alone/profile.csv out/D5_s2/profile.csv || fail "reduce changed a profile"
 # Groups (duplicates run once) and another backend: the same pipeline on box2d.
 echo '{"name": "g", "base": "small.json", "backend": "box2d", "set": ["ensemble.members=1"],
        "groups": [{"outlet_widths": [5, 6], "e": [0]}, {"outlet_widths": [5], "e": [0], "s": [1]}]}' > groups.json

@@ -1,0 +1,131 @@
+// A sweep's tasks are independent: run one by one in any order (flow tasks before the settle
+// tasks they would have used, one of them twice), they reduce to exactly what the local sweep
+// writes; a finished task is recognised and left out of the Slurm arrays.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <doctest/doctest.h>
+
+#include "src/slurm.h"
+#include "src/sweep_tasks.h"
+#include "tests/helpers.h"
+
+using namespace silo;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A sweep of 2 configurations x 2 members of a tiny silo, in a scratch folder of its own.
+Sweep tiny_sweep(const std::string& name) {
+  const std::string dir = test::scratch_path(name);
+  fs::create_directories(dir);
+  std::ofstream(dir + "/base.json") << R"({"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 120},
+      "filling": {"max_settle_time": 0.5}, "time": {"transient": 0.2, "duration": 0.5, "sample_every": 50},
+      "ensemble": {"members": 2}})";
+  std::ofstream(dir + "/tiny.sweep.json") << R"({"name": "tiny", "base": "base.json", "outlet_widths": [3, 4], "e": [0]})";
+  return load_sweep(dir + "/tiny.sweep.json");
+}
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+}  // namespace
+
+TEST_CASE("a_sweep_lists_its_settle_tasks_first_then_configuration_by_member") {
+  const Sweep sw = tiny_sweep("order");
+  const auto tasks = sweep_tasks(sw);
+  REQUIRE(tasks.size() == 6);
+  CHECK(tasks[0].kind == SweepTask::Kind::Settle);
+  CHECK(tasks[1].kind == SweepTask::Kind::Settle);
+  CHECK(tasks[1].member == 1);
+  CHECK(tasks[2].describe(sw) == "D3_e0 member 0");
+  CHECK(tasks[5].describe(sw) == "D4_e0 member 1");
+  CHECK(tasks[0].particle_steps == doctest::Approx(0.5 / 1e-4 * 120));
+  CHECK(tasks[2].particle_steps == doctest::Approx(0.7 / 1e-4 * 120));
+}
+
+TEST_CASE("tasks_run_in_any_order_reduce_to_the_local_sweep_results_bit_for_bit") {
+  const Sweep sw = tiny_sweep("any_order");
+  const std::string local = test::scratch_path("any_order/local"), tasks_out = test::scratch_path("any_order/tasks");
+  claim_sweep_folder(sw, local);
+  const LocalSweep l = run_sweep_locally(sw, local, 2, TaskControl{}, false);
+  CHECK(l.complete);
+  CHECK(l.ran == 6);
+  reduce_sweep(sw, local);
+
+  claim_sweep_folder(sw, tasks_out);
+  const auto tasks = sweep_tasks(sw);
+  // Flow tasks first (each settles its member itself), then the settle tasks (already done).
+  for (int i : {5, 2, 4, 3}) CHECK(run_sweep_task(sw, tasks_out, tasks[static_cast<std::size_t>(i)], {}) == TaskOutcome::Done);
+  CHECK(run_sweep_task(sw, tasks_out, tasks[2], {}) == TaskOutcome::AlreadyDone);
+  CHECK(run_sweep_task(sw, tasks_out, tasks[0], {}) == TaskOutcome::AlreadyDone);
+  const auto report = reduce_sweep(sw, tasks_out);
+  for (const auto& r : report) {
+    CHECK(r.written);
+    CHECK(r.missing.empty());
+    CHECK(text_of(tasks_out + "/" + r.folder + "/profile.csv") == text_of(local + "/" + r.folder + "/profile.csv"));
+    CHECK(text_of(tasks_out + "/" + r.folder + "/field.csv") == text_of(local + "/" + r.folder + "/field.csv"));
+  }
+}
+
+TEST_CASE("a_stopped_task_continues_from_its_checkpoint_to_the_uninterrupted_result") {
+  const Sweep sw = tiny_sweep("stopped");
+  const std::string a = test::scratch_path("stopped/a"), b = test::scratch_path("stopped/b");
+  const auto tasks = sweep_tasks(sw);
+  std::atomic<bool> stop{true};  // stops at the first chunk boundary, after a checkpoint
+  TaskControl stopping;
+  stopping.stop = &stop;
+  CHECK(run_sweep_task(sw, a, tasks[3], stopping) == TaskOutcome::Stopped);
+  CHECK(fs::exists(a + "/D3_e0/checkpoints/member_0001.ckpt"));
+  CHECK(run_sweep_task(sw, a, tasks[3], {}) == TaskOutcome::Continued);
+  CHECK(run_sweep_task(sw, b, tasks[3], {}) == TaskOutcome::Done);
+  CHECK(!fs::exists(a + "/D3_e0/checkpoints/member_0001.ckpt"));
+  reduce_sweep(sw, a), reduce_sweep(sw, b);
+  CHECK(text_of(a + "/D3_e0/profile.csv") == text_of(b + "/D3_e0/profile.csv"));
+}
+
+TEST_CASE("a_partial_sweep_reduces_what_finished_and_names_the_missing_members") {
+  const Sweep sw = tiny_sweep("partial");
+  const std::string out = test::scratch_path("partial/out");
+  const auto tasks = sweep_tasks(sw);
+  run_sweep_task(sw, out, tasks[2], {});  // D3_e0 member 0 only
+  const auto report = reduce_sweep(sw, out);
+  REQUIRE(report.size() == 2);
+  CHECK(report[0].written);
+  CHECK(report[0].missing == std::vector<int>{1});
+  CHECK_FALSE(report[1].written);
+  CHECK(report[1].missing == std::vector<int>{0, 1});
+  CHECK(text_of(out + "/D3_e0/summary.json").find("\"complete\": false") != std::string::npos);
+
+  // Slurm arrays hold only what is unfinished: settle member 0 is done too (task 2 settled it).
+  Calibration speed{1e7, "given"};
+  SlurmOptions o;
+  o.silo = "/usr/bin/silo";
+  const SlurmPlan p = write_slurm_jobs(sw, out, tasks, speed, o);
+  CHECK(p.settle_tasks == 1);
+  CHECK(p.flow_tasks == 3);
+  CHECK(text_of(out + "/slurm/settle.sbatch").find("#SBATCH --array=1%100") != std::string::npos);
+  CHECK(text_of(out + "/slurm/flow.sbatch").find("#SBATCH --array=3-5%100") != std::string::npos);
+  // The flow limit: 2 x 0.7/1e-4 x 120 particle-steps at 1e7 per second, + 5 minutes.
+  CHECK(p.flow_limit_s == 301);
+}
+
+TEST_CASE("another_sweep_in_the_same_folder_is_refused") {
+  const Sweep sw = tiny_sweep("claim");
+  const std::string out = test::scratch_path("claim/out");
+  claim_sweep_folder(sw, out);
+  Sweep other = sw;
+  other.sets.push_back("contact.friction=0.2");
+  CHECK_THROWS_WITH_AS(claim_sweep_folder(other, out), doctest::Contains("holds another sweep (set differs)"), ScenarioError);
+}
+
+TEST_CASE("slurm_array_and_time_formats") {
+  CHECK(array_spec({0, 1, 2, 5, 7, 8}) == "0-2,5,7-8");
+  CHECK(array_spec({4}) == "4");
+  CHECK(slurm_time(3725) == "0-01:02:05");
+  CHECK(slurm_time(2 * 86400 + 61) == "2-00:01:01");
+  CHECK(slurm_time(5) == "0-00:01:00");  // Slurm's resolution is a minute
+}
