@@ -74,7 +74,7 @@ add_dependencies(silo_core silo_version)
 target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads box2d::box2d Eigen3::Eigen)
 target_compile_options(silo_core PRIVATE ${SILO_WARNINGS})
 
-add_executable(silo src/main.cpp src/cli/sweep_commands.cpp)
+add_executable(silo src/main.cpp src/cli/sweep_commands.cpp src/cli/bench_command.cpp)
 target_link_libraries(silo PRIVATE silo_core CLI11::CLI11)
 target_compile_options(silo PRIVATE ${SILO_WARNINGS})
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <box2d/b2_broad_phase.h>
+#include <box2d/b2_dynamic_tree.h>
 
 namespace silo {
 
@@ -46,6 +47,14 @@ class Box2DPairs {
   void AddPair(void* a, void* b);
 
   std::size_t pair_count() const { return pairs_.size(); }
+
+  // The pair set and the proxies, and Box2D's tree estimated as 2 nodes per proxy (it keeps its
+  // node capacity private).
+  std::size_t memory_bytes() const {
+    return proxy_.capacity() * sizeof(std::int32_t) + (last_x_.capacity() + last_y_.capacity()) * sizeof(double) +
+           pairs_.capacity() * sizeof(pairs_[0]) + known_.bucket_count() * sizeof(void*) +
+           known_.size() * (sizeof(std::uint64_t) + 2 * sizeof(void*)) + 2 * proxy_.size() * sizeof(b2TreeNode);
+  }
 
  private:
   void reset(const double* x, const double* y, std::size_t n);

@@ -40,6 +40,10 @@ class CellList {
     }
   }
 
+  std::size_t memory_bytes() const {
+    return (start_.capacity() + sorted_.capacity() + cell_.capacity() + scratch_.capacity()) * sizeof(std::uint32_t);
+  }
+
   // Grain indices in cell order (row by row): a good memory order for the grains.
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
 

@@ -14,6 +14,7 @@
 // State is double precision and structure-of-arrays. Every 100 steps the grains are reordered
 // along the cell list (row by row) so that neighbours sit close in memory; ids travel along.
 #include <array>
+#include <chrono>
 #include <utility>
 #include <vector>
 
@@ -42,6 +43,12 @@ class SoftSphereBackend final : public Backend {
   void save(CheckpointWriter& w) const override;
   void load(CheckpointReader& r) override;
 
+  void set_phase_timing(bool on) override { timing_ = on, times_ = {}; }
+  PhaseTimes phase_times() const override { return times_; }
+  long contact_count() const override { return pair_contacts_ + wall_contacts_; }
+  long wall_contact_count() const override { return wall_contacts_; }
+  std::size_t memory_bytes() const override;
+
   // Torques of the last evaluation; empty when rotation is off (tests).
   const std::vector<double>& torque() const { return torque_; }
   const std::vector<double>& force_x() const { return fx_; }
@@ -57,6 +64,7 @@ class SoftSphereBackend final : public Backend {
   template <bool kGravity, bool kRotation>
   void advance_impl(long steps);
   void reorder_by_cell();
+  void lap(double& phase);  // with phase timing on: adds the time since the last lap to `phase`
   void refresh_derived();
 
   GrainState s_;
@@ -81,6 +89,10 @@ class SoftSphereBackend final : public Backend {
   double elastic_energy_ = 0;
   bool record_ = false;
   std::vector<ContactRecord> contacts_;
+  long pair_contacts_ = 0, wall_contacts_ = 0;
+  bool timing_ = false;
+  PhaseTimes times_;
+  std::chrono::steady_clock::time_point lap_;
 };
 
 // The reference backend: candidate pairs from the cell list.

@@ -120,6 +120,7 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
       for (std::size_t i = 0; i < n; ++i) w[i] += h * torque_[i] * inv_inertia_[i];
     }
   };
+  if (timing_) lap_ = std::chrono::steady_clock::now();
   for (long step = 0; step < steps; ++step) {
     half_kick();
     const std::size_t n = s_.size();
@@ -131,13 +132,17 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];
     }
+    lap(times_.integration);
     if (events_) {
       events_->after_drift(s_);
       if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion)
     }
+    lap(times_.scene_events);
     if ((steps_ + 1) % 100 == 0) reorder_by_cell();  // swaps the arrays
+    lap(times_.integration);
     compute_forces();
     half_kick();
+    lap(times_.integration);
     ++steps_;
   }
 }
@@ -162,6 +167,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
 
   // Grain-grain contacts. n points from i to j; the law returns the force on i.
   cells_.build(x, y, n, cell_size_, x_min_, x_max_);
+  lap(times_.neighbour_search);
+  long pair_contacts = 0, wall_contacts = 0;
   const LinearSpringDashpotT<kDamping, kFriction> law(grain_params_), wall_law(wall_params_);
   const Uniform uni = uniform_;
   const double pair_gamma = law.damping(uni.pair_mass), wall_gamma = wall_law.damping(uni.wall_mass);
@@ -180,6 +187,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       if constexpr (kRotation) u = u + perp(r[i] * w[i] + r[j] * w[j], nrm);
     }
     const double overlap = reach - dist;
+    ++pair_contacts;
     if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], static_cast<long>(s_.id[j])};
     pair_overlap2 += overlap * overlap;
     const double gamma = kPoly ? law.damping(m[i] * m[j] / (m[i] + m[j])) : pair_gamma;
@@ -197,6 +205,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       tq[j] += r[j] * t;
     }
   });
+
+  lap(times_.pair_forces);
 
   // Grain-wall contacts: the closest point of each segment (an end point is a corner).
   for (std::size_t k = 0; k < walls_.size(); ++k) {
@@ -218,6 +228,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         if constexpr (kRotation) u = u + perp(r[i] * w[i], nrm);
       }
       const double overlap = r[i] - dist;
+      ++wall_contacts;
       if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], -1};
       wall_overlap2 += overlap * overlap;
       const ContactForce f = wall_law.evaluate_with_damping(overlap, nrm, u, kPoly ? wall_law.damping(m[i]) : wall_gamma);
@@ -230,6 +241,25 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     }
   }
   elastic_energy_ = 0.5 * (law.stiffness() * pair_overlap2 + wall_law.stiffness() * wall_overlap2);
+  pair_contacts_ = pair_contacts, wall_contacts_ = wall_contacts;
+  lap(times_.wall_forces);
+}
+
+template <class P>
+void SoftSphereBackend<P>::lap(double& phase) {
+  if (!timing_) return;
+  const auto now = std::chrono::steady_clock::now();
+  phase += std::chrono::duration<double>(now - lap_).count();
+  lap_ = now;
+}
+
+template <class P>
+std::size_t SoftSphereBackend<P>::memory_bytes() const {
+  std::size_t bytes = s_.id.capacity() * sizeof(std::uint32_t) + scratch_id_.capacity() * sizeof(std::uint32_t);
+  for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx_, &fy_, &torque_, &inv_mass_,
+                        &inv_inertia_, &scratch_})
+    bytes += v->capacity() * sizeof(double);
+  return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord);
 }
 
 template <class P>

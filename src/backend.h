@@ -44,6 +44,16 @@ struct ContactRecord {
   double nx = 0, ny = 0;        // unit normal from `grain` towards the partner
 };
 
+// Where a step's time goes (silo bench): seconds summed since phase timing was switched on.
+struct PhaseTimes {
+  double neighbour_search = 0;  // cell list (native) or Box2D's broadphase (box2d)
+  double pair_forces = 0;       // grain-grain contact law
+  double wall_forces = 0;       // grain-wall contact law
+  double integration = 0;       // velocity-Verlet kicks and drift, reordering
+  double scene_events = 0;      // reinsertion, discharge count, loss check
+  double total() const { return neighbour_search + pair_forces + wall_forces + integration + scene_events; }
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -71,6 +81,14 @@ class Backend {
   // Overlap the solver leaves on purpose at rest, whatever the stiffness (a rigid solver's slop;
   // 0 for soft spheres, whose overlap is set by k_n). Relaxation criteria allow it.
   virtual double resting_overlap() const { return 0; }
+  // Phase timing (a clock read between phases, off by default); backends without it report zeros.
+  virtual void set_phase_timing(bool /*on*/) {}
+  virtual PhaseTimes phase_times() const { return {}; }
+  // Contacts, grain-grain and grain-wall, at the last force evaluation (-1: not known).
+  virtual long contact_count() const { return -1; }
+  virtual long wall_contact_count() const { return -1; }
+  // Bytes this backend holds for its grains: state, forces, neighbour search.
+  virtual std::size_t memory_bytes() const { return 0; }
 };
 
 // Which time-step rule a backend's scenario is checked against (src/rigid_solver.h).

@@ -383,7 +383,8 @@ bool MemberRun::run(const RunControl& control) {
     }
   }
 
-  while (phase_ != Phase::Done && !(control.until_settled && settled())) {
+  while (phase_ != Phase::Done && !(control.until_settled && settled()) &&
+         !(control.until_flowing && phase_ == Phase::Sampling)) {
     const long k = advance_chunk();
     if (control.particle_steps) *control.particle_steps += k * n;
     steps_since_check_ += k, steps_since_checkpoint += k;

@@ -96,6 +96,7 @@ struct RunControl {
   std::atomic<long>* particle_steps = nullptr;  // progress counter
   std::string settled_dir;               // "" : off; else the settled silo is shared through this folder
   bool until_settled = false;            // stop once the settled silo is in settled_dir (a sweep's settle task)
+  bool until_flowing = false;            // stop when the transient is over and sampling would begin (silo bench)
   std::string dump_dir;                  // "" : no VTK snapshots (src/vtk_output.h)
   long dump_every = 0;                   // steps between snapshots
 };

@@ -1,0 +1,224 @@
+#include "src/cli/bench_command.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <sys/resource.h>
+
+#include <nlohmann/json.hpp>
+
+#include "src/atomic_file.h"
+#include "src/backend.h"
+#include "src/checkpoint.h"
+#include "src/coarse_graining.h"
+#include "src/member_run.h"
+#include "src/outlet_profile.h"
+#include "src/scenario.h"
+#include "src/silo_geometry.h"
+#include "src/stability_monitor.h"
+#include "version.h"
+
+namespace silo::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using clock_type = std::chrono::steady_clock;
+using nlohmann::json;
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+struct Repetition {
+  double seconds = 0, sampling_seconds = 0;
+  PhaseTimes phases;
+  long contacts = -1, wall_contacts = -1;
+  std::size_t backend_bytes = 0;
+  std::size_t grains = 0;
+};
+
+// One repetition: the cached flowing state, `steps` steps with the run's sampling.
+Repetition time_steps(const Scenario& s, const std::string& backend, const std::string& cache, long steps, bool phases) {
+  MemberRun run(s, backend, 0);
+  run.load_checkpoint(cache);
+  Backend& b = run.backend();
+  const OutletProfile profile(s, SiloGeometry::from(s));
+  ProfileSums sums;
+  sums.resize(profile.bins().size());
+  const FieldSampler field(field_grid(s), s.sampling.field_kernel);
+  FieldSums field_sums;
+  if (s.effects.sampling) field_sums.resize(field.grid().size());
+  b.set_phase_timing(phases);
+  Repetition r;
+  const auto t0 = clock_type::now();
+  for (long done = 0; done < steps;) {
+    const long k = std::min<long>(s.time.sample_every, steps - done);
+    b.advance(k);
+    done += k;
+    if (!s.effects.sampling) continue;
+    const auto ts = clock_type::now();
+    profile.sample(b.state(), sums);
+    if (!field_sums.sum_w.empty()) field.sample(b.state(), field_sums);
+    r.sampling_seconds += std::chrono::duration<double>(clock_type::now() - ts).count();
+  }
+  r.seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
+  r.phases = b.phase_times();
+  r.contacts = b.contact_count();
+  r.wall_contacts = b.wall_contact_count();
+  r.backend_bytes = b.memory_bytes();
+  r.grains = b.state().size();
+  return r;
+}
+
+// `threads` repetitions at once, one per thread.
+std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend, const std::string& cache, long steps,
+                                   int threads, bool phases) {
+  std::vector<Repetition> out(static_cast<std::size_t>(threads));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, cache, steps, phases); });
+  for (auto& th : pool) th.join();
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
+  auto* c = app.add_subcommand("bench", "time steady discharge: particle-steps/s (median, min, max), the time per step "
+                                        "by phase, contacts and memory per grain");
+  c->add_option("scenario", o.file, "scenario JSON file, e.g. scenarios/paper/centric_D10.json")->required();
+  c->add_option("--backend", o.backend, "native (default), box2d or box2d_rigid");
+  c->add_option("--set", o.sets, "override a scenario key (repeatable), e.g. --set grains.count=100000");
+  c->add_option("--steps", o.steps, "steps timed per repetition (default 2000)")->check(CLI::PositiveNumber);
+  c->add_option("--repeats", o.repeats, "repetitions (default 5); the median is reported")->check(CLI::PositiveNumber);
+  c->add_option("--threads", o.threads, "copies run at once, one per thread (default 1)")->check(CLI::PositiveNumber);
+  c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
+  c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
+  c->add_flag("--json", o.json, "print one JSON object (particle_steps_per_second: the median)");
+  return c;
+}
+
+int bench_command(const BenchOptions& o) {
+  make_backend(o.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails first
+  const Scenario s = load_scenario(o.file, o.sets, solver_of(o.backend));
+  if (s.scene.given) throw ScenarioError(o.file + ": silo bench times a silo; this is an explicit scene");
+  fs::create_directories(o.cache);
+  char name[64];
+  std::snprintf(name, sizeof name, "%016llx.ckpt",
+                static_cast<unsigned long long>(fnv1a(member_fingerprint(s, o.backend, 0))));
+  const std::string cache = (fs::path(o.cache) / (s.name + "_" + o.backend + "_" + name)).string();
+
+  json prepared;
+  if (fs::exists(cache)) {
+    prepared = {{"path", cache}, {"loaded", true}};
+  } else {
+    // Filling, settling and the transient of member 0: the state every repetition starts from.
+    if (!o.json) std::fprintf(stderr, "[silo] bench: preparing the flowing state of %s (cached in %s)\n", s.name.c_str(), cache.c_str());
+    const auto t0 = clock_type::now();
+    MemberRun run(s, o.backend, 0);
+    RunControl c;
+    c.until_flowing = true;
+    run.run(c);
+    if (run.phase() != MemberRun::Phase::Sampling)
+      throw ScenarioError(o.file + ": the silo did not reach steady discharge (it jammed or drained); nothing to time");
+    run.save_checkpoint(cache);
+    prepared = {{"path", cache}, {"loaded", false},
+                {"seconds", std::chrono::duration<double>(clock_type::now() - t0).count()}};
+  }
+
+  if (!o.write_state.empty()) {
+    MemberRun run(s, o.backend, 0);
+    run.load_checkpoint(cache);
+    write_file_atomically(o.write_state, grains_csv(run.backend().state()));
+  }
+
+  std::vector<double> speeds;  // per thread, particle-steps per second
+  Repetition last;
+  for (int k = 0; k < o.repeats; ++k) {
+    const auto reps = concurrent(s, o.backend, cache, o.steps, o.threads, false);
+    for (const auto& r : reps) speeds.push_back(static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds);
+    last = reps.front();
+  }
+  const Repetition timed = concurrent(s, o.backend, cache, o.steps, o.threads, true).front();
+  const double n = static_cast<double>(last.grains);
+  const double med = median(speeds);
+  const double steps = static_cast<double>(o.steps);
+  const double timed_speed = n * steps / timed.seconds;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double peak_rss = static_cast<double>(usage.ru_maxrss) * 1024;
+
+  const PhaseTimes& p = timed.phases;
+  const std::vector<std::pair<const char*, double>> phases = {
+      {"neighbour_search", p.neighbour_search}, {"pair_forces", p.pair_forces},   {"wall_forces", p.wall_forces},
+      {"integration", p.integration},           {"scene_events", p.scene_events}, {"sampling", timed.sampling_seconds}};
+  json phase_json = json::object();
+  const bool split = p.total() > 0;
+  for (const auto& [k, v] : phases) phase_json[k] = {{"seconds_per_step", v / steps}, {"fraction", v / timed.seconds}};
+  const json out = {
+      {"program", "silo-dem"},
+      {"version", kVersion},
+      {"git", kGitDescribe},
+      {"scenario_file", o.file},
+      {"scenario", s.resolved},
+      {"overrides", o.sets},
+      {"backend", o.backend},
+      {"grains", last.grains},
+      {"steps", o.steps},
+      {"repeats", o.repeats},
+      {"threads", o.threads},
+      {"machine", {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}, {"compiler", __VERSION__}}},
+      {"particle_steps_per_second", med},
+      {"particle_steps_per_second_min", *std::min_element(speeds.begin(), speeds.end())},
+      {"particle_steps_per_second_max", *std::max_element(speeds.begin(), speeds.end())},
+      {"particle_steps_per_second_all", speeds},
+      {"particle_steps_per_second_note", "per thread; with --threads T, T copies ran at once"},
+      {"seconds_per_step", n / med},
+      {"phases", split ? phase_json : json(nullptr)},
+      {"phase_timing_overhead", split ? med / timed_speed - 1 : 0.0},
+      {"contacts_per_grain", last.contacts >= 0 ? json(static_cast<double>(last.contacts) / n) : json(nullptr)},
+      {"wall_contacts_per_grain", last.wall_contacts >= 0 ? json(static_cast<double>(last.wall_contacts) / n) : json(nullptr)},
+      {"backend_bytes_per_grain", static_cast<double>(last.backend_bytes) / n},
+      {"peak_rss_bytes", peak_rss},
+      {"flowing_state", prepared},
+  };
+  if (o.json) {
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  std::printf("bench: %s, %zu grains, backend %s, %ld steps x %d repetitions, %d thread(s) at once\n", s.name.c_str(),
+              last.grains, o.backend.c_str(), o.steps, o.repeats, o.threads);
+  std::printf("machine: %s, %u hardware threads, g++ %s\n", cpu_model().c_str(), std::thread::hardware_concurrency(), __VERSION__);
+  std::printf("flowing state: %s (%s)\n", cache.c_str(),
+              prepared["loaded"].get<bool>() ? "loaded" : ("prepared in " + std::to_string(static_cast<int>(prepared["seconds"].get<double>())) + " s").c_str());
+  std::printf("particle-steps/s per thread: median %.3g (min %.3g, max %.3g)\n", med, out["particle_steps_per_second_min"].get<double>(),
+              out["particle_steps_per_second_max"].get<double>());
+  std::printf("time per step: %.3g ms", 1e3 * n / med);
+  if (split) {
+    std::printf("; by phase (one repetition with the phase clock, %.1f%% slower):\n", 100 * (med / timed_speed - 1));
+    for (const auto& [k, v] : phases) std::printf("  %-17s %8.3f ms  %5.1f%%\n", k, 1e3 * v / steps, 100 * v / timed.seconds);
+  } else {
+    std::printf(" (this backend has no phase clock; sampling %.1f%%)\n", 100 * timed.sampling_seconds / timed.seconds);
+  }
+  if (last.contacts >= 0)
+    std::printf("contacts per grain: %.3f (of which walls %.3f)\n", static_cast<double>(last.contacts) / n,
+                static_cast<double>(last.wall_contacts) / n);
+  std::printf("memory: %.0f bytes per grain in the backend; peak resident %.1f MiB (%.0f bytes per grain, all included)\n",
+              static_cast<double>(last.backend_bytes) / n, peak_rss / (1 << 20), peak_rss / n);
+  return 0;
+}
+
+}  // namespace silo::cli

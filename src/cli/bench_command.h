@@ -1,0 +1,32 @@
+#pragma once
+// silo bench SCENARIO: the speed of steady discharge.
+//  - The flowing state (filling, settling, the transient of member 0) is prepared once and cached
+//    as a checkpoint (--cache, default results/bench_cache/), named by the scenario's fingerprint,
+//    so repeated benchmarks skip it.
+//  - Each repetition loads that state and times --steps steps, sampling the outlet profile (and
+//    the field) every time.sample_every steps as a run does; the headline is the median
+//    particle-steps per second over --repeats repetitions, min and max beside it.
+//  - One further repetition with the phase clock on splits a step into neighbour search, pair
+//    forces, walls, integration, scene events and sampling (its overhead is reported).
+//  - --threads T runs T copies at once, one per thread, as a sweep's members run: the speed per
+//    thread under that load. (A member itself runs on one thread.)
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace silo::cli {
+
+struct BenchOptions {
+  std::string file, backend = "native", cache = "results/bench_cache";
+  std::string write_state;  // the flowing state's grains as CSV (bench/lammps_compare.sh starts LAMMPS from it)
+  std::vector<std::string> sets;
+  long steps = 2000;
+  int repeats = 5, threads = 1;
+  bool json = false;
+};
+
+CLI::App* add_bench_command(CLI::App& app, BenchOptions& o);
+int bench_command(const BenchOptions& o);
+
+}  // namespace silo::cli
