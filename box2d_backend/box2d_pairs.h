@@ -40,6 +40,12 @@ class Box2DPairs {
     for (const auto& [i, j] : pairs_) f(i, j);
   }
 
+  // Every grain (the broadphase is not asked for the grains near a wall: there are few walls).
+  template <class F>
+  void for_each_grain_near(double, double, double, double, F&& f) const {
+    for (std::uint32_t i = 0; i < last_x_.size(); ++i) f(i);
+  }
+
   // No reordering: the proxies' user data are grain indices.
   const std::vector<std::uint32_t>& cell_order() const { return no_order_; }
 

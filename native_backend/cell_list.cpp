@@ -12,6 +12,7 @@ void CellList::build(const double* x, const double* y, std::size_t n, double cel
     for (std::size_t i = 1; i < n; ++i) y_min = std::min(y_min, y[i]), y_max = std::max(y_max, y[i]);
   }
   const double inv = 1.0 / cell_size;
+  x_min_ = x_min, y_min_ = y_min, inv_ = inv;
   nx_ = std::max(1, static_cast<int>(std::ceil((x_max - x_min) * inv)));
   // A grain thrown far away (a blow-up) must not make the grid huge: cap the rows and clamp the
   // rest into the top row. Clamping preserves adjacency, so no pair is missed, only slower.

@@ -4,6 +4,8 @@
 // (own cell, right, and the three cells above), so each candidate pair is seen exactly once.
 // The grid spans whatever y range the grains occupy; x spans the given range (grains beyond it
 // are clamped into the border cells, which keeps the search exact).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -44,11 +46,25 @@ class CellList {
     return (start_.capacity() + sorted_.capacity() + cell_.capacity() + scratch_.capacity()) * sizeof(std::uint32_t);
   }
 
+  // Calls f(i) for every grain in the cells that overlap the box [x0, x1] x [y0, y1]: every grain
+  // whose centre lies in the box, and some others. The box is clamped into the grid exactly as
+  // build() clamps the grains, so none is missed. Each grain at most once.
+  template <class F>
+  void for_each_grain_near(double x0, double x1, double y0, double y1, F&& f) const {
+    if (nx_ == 0) return;
+    auto col = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - x_min_) * inv_)), 0, nx_ - 1); };
+    auto row = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - y_min_) * inv_)), 0, ny_ - 1); };
+    const int cx0 = col(x0), cx1 = col(x1), cy0 = row(y0), cy1 = row(y1);
+    for (int cy = cy0; cy <= cy1; ++cy)
+      for (std::uint32_t a = start_[cy * nx_ + cx0], e = start_[cy * nx_ + cx1 + 1]; a < e; ++a) f(sorted_[a]);
+  }
+
   // Grain indices in cell order (row by row): a good memory order for the grains.
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
 
  private:
   int nx_ = 0, ny_ = 0;
+  double x_min_ = 0, y_min_ = 0, inv_ = 1;  // the grid of the last build()
   std::vector<std::uint32_t> start_;   // size cells + 1
   std::vector<std::uint32_t> sorted_;  // grain indices grouped by cell
   std::vector<std::uint32_t> cell_;    // cell of each grain

@@ -214,12 +214,18 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     const Vec2 ab = wall.b - wall.a;
     const double len2 = dot(ab, ab);
     const double inv_len2 = len2 > 0 ? 1 / len2 : 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    // Only grains within r_max of the segment's box can touch it: those in the cells around it.
+    // Each grain gets at most one force per wall, added in wall order, whatever order the grains
+    // are visited in: the same sums as a loop over every grain.
+    const double reach = cell_size_ / 2;
+    cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
+                               std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach,
+                               [&](std::uint32_t i) {
       const Vec2 p{x[i], y[i]};
       const double t = std::clamp(dot(p - wall.a, ab) * inv_len2, 0.0, 1.0);
       const Vec2 d = (wall.a + t * ab) - p;
       const double d2 = dot(d, d);
-      if (d2 >= r[i] * r[i] || d2 == 0) continue;
+      if (d2 >= r[i] * r[i] || d2 == 0) return;
       const double dist = std::sqrt(d2);
       const Vec2 nrm = (1 / dist) * d;
       Vec2 u{0, 0};
@@ -238,7 +244,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       fx[i] += f.normal.x + f.tangential.x;
       fy[i] += f.normal.y + f.tangential.y;
       if constexpr (kRotation && kFriction) tq[i] += r[i] * cross(nrm, f.tangential);
-    }
+    });
   }
   elastic_energy_ = 0.5 * (law.stiffness() * pair_overlap2 + wall_law.stiffness() * wall_overlap2);
   pair_contacts_ = pair_contacts, wall_contacts_ = wall_contacts;

@@ -1,6 +1,8 @@
 #include "src/cli/bench_command.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +19,8 @@
 #include "src/coarse_graining.h"
 #include "src/member_run.h"
 #include "src/outlet_profile.h"
+#include "src/random.h"
+#include "src/scene_events.h"
 #include "src/scenario.h"
 #include "src/silo_geometry.h"
 #include "src/stability_monitor.h"
@@ -36,6 +40,43 @@ std::string cpu_model() {
   return "unknown";
 }
 
+// The cached flowing state: the grains at full precision (17 digits: doubles round-trip exactly).
+// A text file of grains, not a checkpoint, so that another version of the program times the very
+// same state (a checkpoint is refused by any other version).
+GrainState read_grains_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != "id,x,y,vx,vy,omega,radius,mass")
+    throw std::runtime_error(path + ": not a grains file of silo bench; delete it to prepare the state again");
+  GrainState g;
+  while (std::getline(in, line)) {
+    double v[8];
+    char* p = line.data();
+    for (int k = 0; k < 8; ++k) {
+      char* end = nullptr;
+      v[k] = std::strtod(p, &end);
+      if (end == p) throw std::runtime_error(path + ": unreadable line '" + line + "'");
+      p = *end == ',' ? end + 1 : end;
+    }
+    g.id.push_back(static_cast<std::uint32_t>(v[0]));
+    g.x.push_back(v[1]), g.y.push_back(v[2]), g.vx.push_back(v[3]), g.vy.push_back(v[4]);
+    g.omega.push_back(v[5]), g.radius.push_back(v[6]), g.mass.push_back(v[7]);
+  }
+  return g;
+}
+
+// The silo of the scenario holding these grains, outlet open: where every repetition starts.
+SiloSetup flowing_silo(const Scenario& s, const std::string& backend, const GrainState& grains) {
+  SiloSetup silo;
+  silo.geometry = SiloGeometry::from(s);
+  const std::uint64_t seed = member_seed(s.ensemble.seed, 0);
+  silo.events = std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed),
+                                              s.effects.reinsertion);
+  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects, s.rigid};
+  silo.backend = make_backend(backend, grains, cfg, silo.geometry.walls(!s.effects.outlet), silo.events.get());
+  return silo;
+}
+
 struct Repetition {
   double seconds = 0, sampling_seconds = 0;
   PhaseTimes phases;
@@ -45,10 +86,9 @@ struct Repetition {
 };
 
 // One repetition: the cached flowing state, `steps` steps with the run's sampling.
-Repetition time_steps(const Scenario& s, const std::string& backend, const std::string& cache, long steps, bool phases) {
-  MemberRun run(s, backend, 0);
-  run.load_checkpoint(cache);
-  Backend& b = run.backend();
+Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, bool phases) {
+  SiloSetup silo = flowing_silo(s, backend, grains);
+  Backend& b = *silo.backend;
   const OutletProfile profile(s, SiloGeometry::from(s));
   ProfileSums sums;
   sums.resize(profile.bins().size());
@@ -78,12 +118,12 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const std::
 }
 
 // `threads` repetitions at once, one per thread.
-std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend, const std::string& cache, long steps,
+std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend, const GrainState& grains, long steps,
                                    int threads, bool phases) {
   std::vector<Repetition> out(static_cast<std::size_t>(threads));
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, cache, steps, phases); });
+    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, phases); });
   for (auto& th : pool) th.join();
   return out;
 }
@@ -116,9 +156,9 @@ int bench_command(const BenchOptions& o) {
   const Scenario s = load_scenario(o.file, o.sets, solver_of(o.backend));
   if (s.scene.given) throw ScenarioError(o.file + ": silo bench times a silo; this is an explicit scene");
   fs::create_directories(o.cache);
+  // Named by the scenario and backend, not the program version: versions are compared on one state.
   char name[64];
-  std::snprintf(name, sizeof name, "%016llx.ckpt",
-                static_cast<unsigned long long>(fnv1a(member_fingerprint(s, o.backend, 0))));
+  std::snprintf(name, sizeof name, "%016llx.csv", static_cast<unsigned long long>(fnv1a(s.resolved.dump() + o.backend)));
   const std::string cache = (fs::path(o.cache) / (s.name + "_" + o.backend + "_" + name)).string();
 
   json prepared;
@@ -134,25 +174,22 @@ int bench_command(const BenchOptions& o) {
     run.run(c);
     if (run.phase() != MemberRun::Phase::Sampling)
       throw ScenarioError(o.file + ": the silo did not reach steady discharge (it jammed or drained); nothing to time");
-    run.save_checkpoint(cache);
+    write_file_atomically(cache, grains_csv(run.backend().state()));
     prepared = {{"path", cache}, {"loaded", false},
                 {"seconds", std::chrono::duration<double>(clock_type::now() - t0).count()}};
   }
 
-  if (!o.write_state.empty()) {
-    MemberRun run(s, o.backend, 0);
-    run.load_checkpoint(cache);
-    write_file_atomically(o.write_state, grains_csv(run.backend().state()));
-  }
+  const GrainState grains = read_grains_csv(cache);
+  if (!o.write_state.empty()) write_file_atomically(o.write_state, grains_csv(grains));
 
   std::vector<double> speeds;  // per thread, particle-steps per second
   Repetition last;
   for (int k = 0; k < o.repeats; ++k) {
-    const auto reps = concurrent(s, o.backend, cache, o.steps, o.threads, false);
+    const auto reps = concurrent(s, o.backend, grains, o.steps, o.threads, false);
     for (const auto& r : reps) speeds.push_back(static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds);
     last = reps.front();
   }
-  const Repetition timed = concurrent(s, o.backend, cache, o.steps, o.threads, true).front();
+  const Repetition timed = concurrent(s, o.backend, grains, o.steps, o.threads, true).front();
   const double n = static_cast<double>(last.grains);
   const double med = median(speeds);
   const double steps = static_cast<double>(o.steps);

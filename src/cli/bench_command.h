@@ -1,9 +1,9 @@
 #pragma once
 // silo bench SCENARIO: the speed of steady discharge.
 //  - The flowing state (filling, settling, the transient of member 0) is prepared once and cached
-//    as a checkpoint (--cache, default results/bench_cache/), named by the scenario's fingerprint,
-//    so repeated benchmarks skip it.
-//  - Each repetition loads that state and times --steps steps, sampling the outlet profile (and
+//    as its grains (--cache, default results/bench_cache/), named by the scenario and backend, so
+//    repeated benchmarks skip it and other versions of the program time the very same state.
+//  - Each repetition builds the silo around those grains, outlet open, and times --steps steps, sampling the outlet profile (and
 //    the field) every time.sample_every steps as a run does; the headline is the median
 //    particle-steps per second over --repeats repetitions, min and max beside it.
 //  - One further repetition with the phase clock on splits a step into neighbour search, pair
