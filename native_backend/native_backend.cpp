@@ -1,10 +1,10 @@
-// The native backend: the soft-sphere step instantiated with the cell list.
+// The native backend: the soft-sphere step instantiated with the Verlet list.
 #include "native_backend/native_backend.h"
 
 #include "native_backend/soft_sphere_backend_impl.h"
 
 namespace silo {
 
-template class SoftSphereBackend<CellList>;
+template class SoftSphereBackend<VerletList>;
 
 }  // namespace silo

@@ -1,5 +1,5 @@
 #pragma once
-// The soft-sphere DEM backend (the native backend is SoftSphereBackend<CellList>).
+// The soft-sphere DEM backend (the native backend is SoftSphereBackend<VerletList>).
 //
 // Data flow of one step (velocity-Verlet, "kick-drift-kick"):
 //   v += a dt/2, w += alpha dt/2          half kick with the forces of the previous step
@@ -13,6 +13,8 @@
 //
 // State is double precision and structure-of-arrays. Every 100 steps the grains are reordered
 // along the cell list (row by row) so that neighbours sit close in memory; ids travel along.
+// A pair finder that keeps pairs between steps (the Verlet list) is told when the grains were
+// reordered or moved from outside (invalidate), and saves what rebuilds it exactly (save/load).
 #include <array>
 #include <chrono>
 #include <utility>
@@ -20,6 +22,7 @@
 
 #include "contact/linear_spring_dashpot.h"
 #include "native_backend/cell_list.h"
+#include "native_backend/verlet_list.h"
 #include "src/backend.h"
 
 namespace silo {
@@ -95,8 +98,8 @@ class SoftSphereBackend final : public Backend {
   std::chrono::steady_clock::time_point lap_;
 };
 
-// The reference backend: candidate pairs from the cell list.
-using NativeBackend = SoftSphereBackend<CellList>;
-extern template class SoftSphereBackend<CellList>;
+// The reference backend: candidate pairs from a Verlet list over the cell list.
+using NativeBackend = SoftSphereBackend<VerletList>;
+extern template class SoftSphereBackend<VerletList>;
 
 }  // namespace silo

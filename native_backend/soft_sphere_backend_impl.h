@@ -82,8 +82,17 @@ void SoftSphereBackend<P>::refresh_derived() {
   if (x_min_ > x_max_) x_min_ = 0, x_max_ = 1;
 }
 
+// Pair finders that keep pairs between steps are told when the grains changed under them.
+template <class P>
+concept KeepsPairs = requires(P p, CheckpointWriter& w, CheckpointReader& r) {
+  p.invalidate();
+  p.save(w);
+  p.load(r);
+};
+
 template <class P>
 void SoftSphereBackend<P>::state_changed() {
+  if constexpr (KeepsPairs<P>) cells_.invalidate();
   refresh_derived();
   compute_forces();
 }
@@ -284,6 +293,7 @@ void SoftSphereBackend<P>::save(CheckpointWriter& w) const {
   // the pairs differently and change the sums in the last bits.
   w.f64(cell_size_), w.f64(x_min_), w.f64(x_max_);
   w.f64(elastic_energy_);
+  if constexpr (KeepsPairs<P>) cells_.save(w);
 }
 
 template <class P>
@@ -301,8 +311,10 @@ void SoftSphereBackend<P>::load(CheckpointReader& r) {
   if (tq.size() != torque_.size()) throw std::runtime_error("checkpoint: written with another rotation effect");
   if (s_.id.size() != s_.size()) throw std::runtime_error("checkpoint: grain ids do not match the grain count");
   fx_ = std::move(fx), fy_ = std::move(fy), torque_ = std::move(tq);
-  // The cell list of the last force evaluation: reorder_by_cell() uses it at the next multiple of 100.
-  cells_.build(s_.x.data(), s_.y.data(), s_.size(), cell_size_, x_min_, x_max_);
+  // The pair finder of the last force evaluation: reorder_by_cell() uses its cell order at the
+  // next multiple of 100, and a Verlet list is rebuilt from its saved reference positions.
+  if constexpr (KeepsPairs<P>) cells_.load(r);
+  else cells_.build(s_.x.data(), s_.y.data(), s_.size(), cell_size_, x_min_, x_max_);
 }
 
 template <class P>
@@ -324,6 +336,7 @@ void SoftSphereBackend<P>::reorder_by_cell() {
   scratch_id_.resize(n);
   for (std::size_t k = 0; k < n; ++k) scratch_id_[k] = s_.id[order[k]];
   s_.id.swap(scratch_id_);
+  if constexpr (KeepsPairs<P>) cells_.invalidate();  // the indices it holds are stale
 }
 
 }  // namespace silo

@@ -1,0 +1,102 @@
+#pragma once
+// Verlet list over the cell list: the candidate pairs within 2 r_max + skin, kept until some
+// grain has moved more than skin / 2 since they were listed (then no pair can have come within
+// reach unlisted), or the grains were reordered, or the state was changed from outside.
+// Between rebuilds a step visits only the listed pairs (about 3 per grain in a dense packing,
+// against about 6 in the cell stencil) and builds nothing.
+//
+// The list is a deterministic function of the positions it was built from and the grain order,
+// so a checkpoint saves those reference positions and a resumed run rebuilds the identical list:
+// it takes exactly the steps an uninterrupted run takes, bit for bit.
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "native_backend/cell_list.h"
+#include "src/checkpoint.h"
+
+namespace silo {
+
+class VerletList {
+ public:
+  static constexpr const char* kName = "native";
+  static constexpr double kSkin = 0.2;  // in d: rebuilds about every 100-200 steps in a flowing silo
+
+  // Same signature as CellList::build; rebuilds only when needed.
+  void build(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max) {
+    if (!valid_ || n != ref_x_.size() || cell_size != cell_size_ || x_min != x_min_ || x_max != x_max_ ||
+        moved_too_far(x, y, n))
+      rebuild(x, y, n, cell_size, x_min, x_max);
+  }
+
+  template <class F>
+  void for_each_candidate_pair(F&& f) const {
+    for (const auto& [i, j] : pairs_) f(i, j);
+  }
+
+  // The grains near a box: the cells hold the grains where they were at the last rebuild, at most
+  // skin / 2 from where they are now.
+  template <class F>
+  void for_each_grain_near(double x0, double x1, double y0, double y1, F&& f) const {
+    const double h = kSkin / 2;
+    cells_.for_each_grain_near(x0 - h, x1 + h, y0 - h, y1 + h, f);
+  }
+
+  const std::vector<std::uint32_t>& cell_order() const { return cells_.cell_order(); }
+  void invalidate() { valid_ = false; }  // the grains were reordered or moved from outside
+
+  // The reference positions (and grid) the list was built from, for an exact resume.
+  void save(CheckpointWriter& w) const {
+    w.i64(valid_ ? 1 : 0);
+    w.doubles(ref_x_), w.doubles(ref_y_);
+    w.f64(cell_size_), w.f64(x_min_), w.f64(x_max_);
+  }
+  void load(CheckpointReader& r) {
+    valid_ = r.i64() != 0;
+    ref_x_ = r.doubles(), ref_y_ = r.doubles();
+    cell_size_ = r.f64(), x_min_ = r.f64(), x_max_ = r.f64();
+    if (valid_) rebuild(ref_x_.data(), ref_y_.data(), ref_x_.size(), cell_size_, x_min_, x_max_);
+  }
+
+  std::size_t memory_bytes() const {
+    return cells_.memory_bytes() + pairs_.capacity() * sizeof(pairs_[0]) + (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double);
+  }
+  std::size_t pair_count() const { return pairs_.size(); }
+  long rebuilds() const { return rebuilds_; }
+
+ private:
+  bool moved_too_far(const double* x, const double* y, std::size_t n) const {
+    const double limit2 = (kSkin / 2) * (kSkin / 2);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = x[i] - ref_x_[i], dy = y[i] - ref_y_[i];
+      if (dx * dx + dy * dy > limit2) return true;
+    }
+    return false;
+  }
+
+  void rebuild(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max) {
+    // Cells one listing range wide: every pair within it is in neighbouring cells.
+    const double range = cell_size + kSkin;
+    cells_.build(x, y, n, range, x_min, x_max);
+    pairs_.clear();
+    const double range2 = range * range;
+    cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
+      const double dx = x[j] - x[i], dy = y[j] - y[i];
+      if (dx * dx + dy * dy < range2) pairs_.emplace_back(i, j);
+    });
+    ref_x_.assign(x, x + n), ref_y_.assign(y, y + n);
+    cell_size_ = cell_size, x_min_ = x_min, x_max_ = x_max;
+    valid_ = true;
+    ++rebuilds_;
+  }
+
+  CellList cells_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
+  std::vector<double> ref_x_, ref_y_;
+  double cell_size_ = 0, x_min_ = 0, x_max_ = 0;
+  bool valid_ = false;
+  long rebuilds_ = 0;
+};
+
+}  // namespace silo
