@@ -24,7 +24,7 @@ for ((k = 0; k < repeats; ++k)); do
   silo_speeds+=("$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_second'])" "$tmp/silo_$k.json")")
   lmp -in "$tmp/in.silo" -log "$tmp/lammps_$k.log" -screen none
   # "Loop time of T on 1 procs for S steps with N atoms"
-  lammps_speeds+=("$(awk '/^Loop time of/ {print $10 * $6 / $4}' "$tmp/lammps_$k.log")")
+  lammps_speeds+=("$(awk '/^Loop time of/ {print $12 * $9 / $4}' "$tmp/lammps_$k.log")")
 done
 
 /usr/bin/python3 - "$tmp" "$steps" "${silo_speeds[*]}" "${lammps_speeds[*]}" << 'PY'
