@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# silo bench: a median speed, a phase split that accounts for the step, contacts and memory per
+# grain; the flowing state is prepared once, cached, and loaded the second time; --write-state
+# writes every grain; bad input is refused with the reason.
+set -u
+silo=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cd "$tmp"
+echo '{"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 300}, "filling": {"max_settle_time": 10},
+       "time": {"transient": 1}}' > small.json
+"$silo" bench small.json --steps 300 --repeats 3 --json --cache cache > first.json 2> first.log || fail "bench: $(cat first.log)"
+"$silo" bench small.json --steps 300 --repeats 3 --json --cache cache --write-state state.csv > second.json || fail "second bench"
+/usr/bin/python3 - first.json second.json << 'PY' || fail "bench report"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["flowing_state"]["loaded"] is False and a["flowing_state"]["seconds"] > 0, a["flowing_state"]
+assert b["flowing_state"]["loaded"] is True, "the cached state was prepared again"
+for r in (a, b):
+    v = r["particle_steps_per_second"]
+    assert r["particle_steps_per_second_min"] <= v <= r["particle_steps_per_second_max"], "median outside min..max"
+    assert len(r["particle_steps_per_second_all"]) == 3
+    share = sum(p["fraction"] for p in r["phases"].values())
+    assert 0.9 < share <= 1.0001, f"the phases account for {share} of the step"
+    assert r["contacts_per_grain"] > 0.5, r["contacts_per_grain"]  # a dense, flowing packing
+    assert 50 < r["backend_bytes_per_grain"] < 1000, r["backend_bytes_per_grain"]
+    assert r["grains"] == 300 and r["scenario"]["grains"]["count"] == 300
+PY
+[[ $(wc -l < state.csv) -eq 301 ]] || fail "--write-state: expected 300 grains and a header"
+"$silo" bench small.json --steps 100 --repeats 1 --cache cache | grep -q "^particle-steps/s per thread: median" || fail "text report"
+out=$("$silo" bench small.json --backend nonsense 2>&1); rc=$?
+[[ $rc -eq 2 && $out == *"unknown backend"* ]] || fail "unknown backend: rc $rc: $out"
+echo '{"scene": {"grains": [{"x": 0, "y": 1}]}, "time": {"duration": 0.01}}' > scene.json
+out=$("$silo" bench scene.json 2>&1); rc=$?
+[[ $rc -eq 2 && $out == *"explicit scene"* ]] || fail "explicit scene: rc $rc: $out"
+echo ok
