@@ -26,6 +26,7 @@
 #include "src/results.h"
 #include "src/scenario.h"
 #include "src/cli/bench_command.h"
+#include "src/cli/output_folder.h"
 #include "src/cli/sweep_commands.h"
 #include "src/run_record.h"
 #include "src/sweep.h"
@@ -37,6 +38,7 @@
 namespace {
 
 using namespace silo;
+using silo::cli::require_output_folder;
 
 std::atomic<bool> g_stop{false};
 volatile std::sig_atomic_t g_signal = 0;
@@ -80,15 +82,6 @@ void print_derived(const Scenario& s, Solver solver) {
   std::printf("per member: up to %.3g settling + %.3g flowing steps; %d members: up to %.3g particle-steps\n",
               s.filling.max_settle_time / s.time.dt, steps, s.ensemble.members,
               (s.filling.max_settle_time / s.time.dt + steps) * s.grains.count * s.ensemble.members);
-}
-
-// The output folder must be writable before any work is done; otherwise it is bad input (exit 2).
-void require_output_folder(const std::string& dir) {
-  try {
-    require_writable_folder(dir);
-  } catch (const std::exception& e) {
-    throw ScenarioError(std::string("--out: ") + e.what());
-  }
 }
 
 void print_warnings(const Scenario& s) {
@@ -171,7 +164,7 @@ int run(RunOptions o) {
                           ", backend " + old.backend + "); choose another folder or remove that one");
     if (!o.quiet) std::fprintf(stderr, "[silo] %s already holds this run: finished members are kept, the rest continues\n", o.out_dir.c_str());
   }
-  write_file_atomically(run_json, record.to_json().dump(2) + "\n");
+  record.write(o.out_dir);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

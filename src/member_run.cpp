@@ -92,16 +92,20 @@ MemberResult member_result_from_json(const nlohmann::json& j) {
   return m;
 }
 
-SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed) {
+SiloSetup silo_around(const Scenario& s, const std::string& backend, std::uint64_t seed, GrainState grains,
+                      bool outlet_closed) {
   SiloSetup silo;
   silo.geometry = SiloGeometry::from(s);
-  Rng rng(seed);
-  GrainState grains = fill_silo(s, silo.geometry, rng);
   silo.events = std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed),
                                               s.effects.reinsertion);
   const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects, s.rigid};
-  silo.backend = make_backend(backend, std::move(grains), cfg, silo.geometry.walls(true), silo.events.get());
+  silo.backend = make_backend(backend, std::move(grains), cfg, silo.geometry.walls(outlet_closed), silo.events.get());
   return silo;
+}
+
+SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed) {
+  Rng rng(seed);
+  return silo_around(s, backend, seed, fill_silo(s, SiloGeometry::from(s), rng), true);
 }
 
 FieldGrid field_grid(const Scenario& s) {

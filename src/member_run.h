@@ -70,6 +70,11 @@ struct SiloSetup {
 };
 SiloSetup make_silo(const Scenario& s, const std::string& backend, std::uint64_t seed);
 
+// The silo of the scenario around given grains (silo bench: a cached flowing state), the
+// outlet closed or open; `seed` is the member seed, as for make_silo.
+SiloSetup silo_around(const Scenario& s, const std::string& backend, std::uint64_t seed, GrainState grains,
+                      bool outlet_closed);
+
 // The 2D field's grid: bins of width w tiling the silo between its walls, from y = 0 to
 // sampling.field_top (no bins when that is 0).
 FieldGrid field_grid(const Scenario& s);

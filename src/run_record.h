@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/atomic_file.h"
 #include "src/scenario.h"
 #include "version.h"
 
@@ -20,6 +21,10 @@ struct RunRecord {
   nlohmann::json to_json() const {
     return {{"scenario_file", scenario_file}, {"scenario_text", scenario_text}, {"overrides", overrides},
             {"backend", backend}, {"program", "silo-dem"}, {"git", kGitDescribe}};
+  }
+  // DIR/run.json, atomically.
+  void write(const std::string& dir) const {
+    write_file_atomically((std::filesystem::path(dir) / "run.json").string(), to_json().dump(2) + "\n");
   }
   static RunRecord read(const std::string& dir) {
     const std::string path = (std::filesystem::path(dir) / "run.json").string();

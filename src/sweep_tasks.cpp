@@ -29,6 +29,9 @@ Scenario config_scenario(const Sweep& sw, int config) {
 std::string config_dir(const std::string& out, const SweepConfig& c) { return (fs::path(out) / c.folder).string(); }
 std::string settled_dir(const std::string& out) { return (fs::path(out) / "settled").string(); }
 
+// A configuration's run.json, as silo run writes it: silo run --resume continues the folder.
+RunRecord run_record(const Sweep& sw, const SweepConfig& c) { return {sw.base_file, c.scenario_text, sw.backend, sw.sets}; }
+
 // The settle task's own checkpoint, beside the settled silo it is making.
 std::string settling_checkpoint(const std::string& settled_path) {
   return settled_path.substr(0, settled_path.size() - std::string(".ckpt").size()) + ".settling.ckpt";
@@ -100,9 +103,7 @@ TaskOutcome run_sweep_task(const Sweep& sw, const std::string& out, const SweepT
   const SweepConfig& config = sw.configs.at(static_cast<std::size_t>(task.config));
   const std::string dir = config_dir(out, config);
   if (finished_member(dir, s, sw.backend, task.member)) return TaskOutcome::AlreadyDone;
-  // What the folder was made by, as silo run writes it (every task writes the same text).
-  write_file_atomically((fs::path(dir) / "run.json").string(),
-                        RunRecord{sw.base_file, config.scenario_text, sw.backend, sw.sets}.to_json().dump(2) + "\n");
+  run_record(sw, config).write(dir);  // what the folder was made by (every task writes the same text)
   const MemberOutcome m = run_member_in_folder(s, sw.backend, dir, task.member, c);
   if (!m.result) return TaskOutcome::Stopped;
   return m.resumed ? TaskOutcome::Continued : TaskOutcome::Done;
@@ -193,8 +194,7 @@ std::vector<ConfigReduction> reduce_sweep(const Sweep& sw, const std::string& ou
       summary["complete"] = r.missing.empty();
       summary.erase("members_reused");  // of one silo run's process; a reduction reads every member from its file
       summary.erase("members_resumed_from_checkpoint");
-      write_file_atomically((fs::path(dir) / "run.json").string(),
-                            RunRecord{sw.base_file, config.scenario_text, sw.backend, sw.sets}.to_json().dump(2) + "\n");
+      run_record(sw, config).write(dir);
       if (s.effects.sampling) write_file_atomically(dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
       if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(dir + "/field.csv", field);
       write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");

@@ -20,7 +20,6 @@
 #include "src/member_run.h"
 #include "src/outlet_profile.h"
 #include "src/random.h"
-#include "src/scene_events.h"
 #include "src/scenario.h"
 #include "src/silo_geometry.h"
 #include "src/stability_monitor.h"
@@ -65,18 +64,6 @@ GrainState read_grains_csv(const std::string& path) {
   return g;
 }
 
-// The silo of the scenario holding these grains, outlet open: where every repetition starts.
-SiloSetup flowing_silo(const Scenario& s, const std::string& backend, const GrainState& grains) {
-  SiloSetup silo;
-  silo.geometry = SiloGeometry::from(s);
-  const std::uint64_t seed = member_seed(s.ensemble.seed, 0);
-  silo.events = std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed),
-                                              s.effects.reinsertion);
-  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects, s.rigid};
-  silo.backend = make_backend(backend, grains, cfg, silo.geometry.walls(!s.effects.outlet), silo.events.get());
-  return silo;
-}
-
 struct Repetition {
   double seconds = 0, sampling_seconds = 0;
   PhaseTimes phases;
@@ -87,7 +74,7 @@ struct Repetition {
 
 // One repetition: the cached flowing state, `steps` steps with the run's sampling.
 Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, bool phases) {
-  SiloSetup silo = flowing_silo(s, backend, grains);
+  SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, !s.effects.outlet);
   Backend& b = *silo.backend;
   const OutletProfile profile(s, SiloGeometry::from(s));
   ProfileSums sums;

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "src/atomic_file.h"
+#include "src/cli/output_folder.h"
 #include "src/scenario.h"
 #include "src/sweep_tasks.h"
 
@@ -15,14 +15,6 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string out_dir(const Sweep& sw, const SweepCommandOptions& o) { return o.out.empty() ? "results/" + sw.name : o.out; }
-
-void require_output_folder(const std::string& dir) {
-  try {
-    require_writable_folder(dir);
-  } catch (const std::exception& e) {
-    throw ScenarioError(std::string("--out: ") + e.what());
-  }
-}
 
 Calibration speed_of(const Sweep& sw, const SweepCommandOptions& o) {
   if (o.speed < 0) throw ScenarioError("--speed must be > 0 particle-steps per second per core");
