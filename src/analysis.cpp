@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "src/collapse.h"
+#include "src/csv_numbers.h"
 #include "src/scenario.h"
 #include "version.h"
 
@@ -28,15 +29,8 @@ std::vector<ProfileRow> read_profile_csv(const std::string& path) {
   std::vector<ProfileRow> rows;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    // strtod, not operator>>: it reads the "nan" of a bin without error bars.
     double v[7];
-    const char* p = line.c_str();
-    for (int k = 0; k < 7; ++k) {
-      char* end;
-      v[k] = std::strtod(p, &end);
-      if (end == p || (k < 6 && *end != ',')) throw std::runtime_error(path + ": unreadable row '" + line + "'");
-      p = end + 1;
-    }
+    if (!read_csv_numbers(line, v, 7)) throw std::runtime_error(path + ": unreadable row '" + line + "'");
     rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6]});
   }
   return rows;

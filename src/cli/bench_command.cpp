@@ -1,7 +1,6 @@
 #include "src/cli/bench_command.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <stdexcept>
 #include <chrono>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include "src/backend.h"
 #include "src/checkpoint.h"
 #include "src/coarse_graining.h"
+#include "src/csv_numbers.h"
 #include "src/member_run.h"
 #include "src/outlet_profile.h"
 #include "src/random.h"
@@ -50,13 +50,7 @@ GrainState read_grains_csv(const std::string& path) {
   GrainState g;
   while (std::getline(in, line)) {
     double v[8];
-    char* p = line.data();
-    for (int k = 0; k < 8; ++k) {
-      char* end = nullptr;
-      v[k] = std::strtod(p, &end);
-      if (end == p) throw std::runtime_error(path + ": unreadable line '" + line + "'");
-      p = *end == ',' ? end + 1 : end;
-    }
+    if (!read_csv_numbers(line, v, 8)) throw std::runtime_error(path + ": unreadable line '" + line + "'");
     g.id.push_back(static_cast<std::uint32_t>(v[0]));
     g.x.push_back(v[1]), g.y.push_back(v[2]), g.vx.push_back(v[3]), g.vy.push_back(v[4]);
     g.omega.push_back(v[5]), g.radius.push_back(v[6]), g.mass.push_back(v[7]);
