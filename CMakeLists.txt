@@ -18,6 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(doctest REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED)   # threads inside one member (src/parallel_for.h); libgomp comes with g++
 
 # Program version: project version plus the git commit, so results name what produced them.
 # Regenerated at every build (cmake/version.cmake), not just when CMake configures.
@@ -71,7 +72,7 @@ add_library(silo_core STATIC
 )
 target_include_directories(silo_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(silo_core silo_version)
-target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads box2d::box2d Eigen3::Eigen)
+target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads OpenMP::OpenMP_CXX box2d::box2d Eigen3::Eigen)
 target_compile_options(silo_core PRIVATE ${SILO_WARNINGS})
 
 add_executable(silo src/main.cpp src/cli/sweep_commands.cpp src/cli/bench_command.cpp)

@@ -11,6 +11,9 @@
 // the half-step velocities v(t + dt/2), as LAMMPS and most DEM codes do: exact for the springs,
 // first order in dt for the dissipative part (measured: tests/test_binary_collision.cpp).
 //
+// With set_threads(T > 1) the loops over grains and pairs are cut among T threads so that every
+// sum is taken in the order one thread takes it: results are the same bits for any T (tested).
+//
 // State is double precision and structure-of-arrays. Every 100 steps the grains are reordered
 // along the cell list (row by row) so that neighbours sit close in memory; ids travel along.
 // A pair finder that keeps pairs between steps (the Verlet list) is told when the grains were
@@ -51,11 +54,13 @@ class SoftSphereBackend final : public Backend {
   long contact_count() const override { return pair_contacts_ + wall_contacts_; }
   long wall_contact_count() const override { return wall_contacts_; }
   std::size_t memory_bytes() const override;
+  void set_threads(int threads) override;
 
   // Torques of the last evaluation; empty when rotation is off (tests).
   const std::vector<double>& torque() const { return torque_; }
   const std::vector<double>& force_x() const { return fx_; }
   const std::vector<double>& force_y() const { return fy_; }
+  const PairFinder& pair_finder() const { return cells_; }
 
  private:
   using ForceLoop = void (SoftSphereBackend::*)();
@@ -93,6 +98,27 @@ class SoftSphereBackend final : public Backend {
   bool record_ = false;
   std::vector<ContactRecord> contacts_;
   long pair_contacts_ = 0, wall_contacts_ = 0;
+  // Threads (src/parallel_for.h): the native backend's force loop then computes each pair into
+  // its own slot and every grain sums its own pairs; partial sums go by fixed blocks of pairs.
+  static constexpr std::size_t kPairBlock = 1024;
+  static constexpr std::size_t kMaxPieces = 254;  // threads that share one force loop (254, 255: marks)
+  static constexpr std::size_t kGrainBlock = 256;  // grains per block of the walls' energy sum
+  struct PairBlock {
+    long contacts = 0;
+    double overlap2 = 0;
+    OverlapRecord deepest;
+  };
+  int threads_ = 1;
+  std::vector<double> pair_fx_, pair_fy_, pair_torque_;
+  std::vector<PairBlock> blocks_;
+  std::vector<PairBlock> thread_walls_;  // contacts and deepest overlap of each thread's walls
+  std::vector<double> wall_blocks_;      // the walls' delta^2, per block of kGrainBlock grains
+  std::vector<std::uint8_t> owner_;      // the thread that sums each grain's pair forces
+  std::vector<std::vector<std::uint32_t>> straddlers_;  // per thread: its grains owned by none
+  std::vector<std::size_t> block_cut_;  // thread k computes the pair blocks [cut[k], cut[k + 1])
+  static constexpr double kContactCost = 6;
+  long owner_rebuild_ = -1;              // the list rebuild and team size owner_ was found for
+  std::size_t owner_team_ = 0;
   bool timing_ = false;
   PhaseTimes times_;
   std::chrono::steady_clock::time_point lap_;

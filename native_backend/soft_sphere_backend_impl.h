@@ -11,6 +11,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <omp.h>
+
+#include "src/parallel_for.h"
+
 namespace silo {
 
 template <class P>
@@ -111,36 +115,41 @@ void SoftSphereBackend<P>::advance(long steps) {
   else w ? this->template advance_impl<false, true>(steps) : this->template advance_impl<false, false>(steps);
 }
 
+// kKicks half kicks in a row (the second half kick of one step, then the first of the next, with
+// the same forces), then the drift if kDrift: one pass over the grains [i0, i1), each grain's
+// arithmetic exactly that of separate passes. The arrays do not overlap (__restrict): without it
+// the compiler must assume a store to a velocity may change a force, and does not vectorise.
+template <int kKicks, bool kDrift, bool kGravity, bool kRotation>
+void kick_drift_range(std::size_t i0, std::size_t i1, double* __restrict x, double* __restrict y, double* __restrict vx,
+                      double* __restrict vy, double* __restrict w, const double* __restrict fx, const double* __restrict fy,
+                      const double* __restrict tq, const double* __restrict im, const double* __restrict ii, double h,
+                      double g, double dt) {
+  for (std::size_t i = i0; i < i1; ++i) {
+    for (int k = 0; k < kKicks; ++k) {
+      vx[i] += h * fx[i] * im[i];
+      if constexpr (kGravity) vy[i] += h * (fy[i] * im[i] - g);
+      else vy[i] += h * (fy[i] * im[i]);  // the same rounding as with g = 0 above
+      if constexpr (kRotation) w[i] += h * tq[i] * ii[i];
+    }
+    if constexpr (kDrift) x[i] += dt * vx[i], y[i] += dt * vy[i];
+  }
+}
+
 template <class P>
 template <bool kGravity, bool kRotation>
 void SoftSphereBackend<P>::advance_impl(long steps) {
   const double dt = cfg_.dt, h = dt / 2, g = cfg_.gravity;
-  auto half_kick = [&] {
-    const std::size_t n = s_.size();
-    double* vx = s_.vx.data();
-    double* vy = s_.vy.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      vx[i] += h * fx_[i] * inv_mass_[i];
-      if constexpr (kGravity) vy[i] += h * (fy_[i] * inv_mass_[i] - g);
-      else vy[i] += h * (fy_[i] * inv_mass_[i]);  // the same rounding as with g = 0 above
-    }
-    if constexpr (kRotation) {
-      double* w = s_.omega.data();
-      for (std::size_t i = 0; i < n; ++i) w[i] += h * torque_[i] * inv_inertia_[i];
-    }
+  auto kick_drift = [&]<int kKicks, bool kDrift>() {
+    parallel_for(threads_, s_.size(), [&](std::size_t i0, std::size_t i1) {
+      kick_drift_range<kKicks, kDrift, kGravity, kRotation>(i0, i1, s_.x.data(), s_.y.data(), s_.vx.data(), s_.vy.data(),
+                                                            s_.omega.data(), fx_.data(), fy_.data(), torque_.data(),
+                                                            inv_mass_.data(), inv_inertia_.data(), h, g, dt);
+    });
   };
   if (timing_) lap_ = std::chrono::steady_clock::now();
   for (long step = 0; step < steps; ++step) {
-    half_kick();
+    if (step == 0) kick_drift.template operator()<1, true>();  // later steps had theirs at the end of the one before
     const std::size_t n = s_.size();
-    double* x = s_.x.data();
-    double* y = s_.y.data();
-    const double* vx = s_.vx.data();
-    const double* vy = s_.vy.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      x[i] += dt * vx[i];
-      y[i] += dt * vy[i];
-    }
     lap(times_.integration);
     if (events_) {
       events_->after_drift(s_);
@@ -150,19 +159,26 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
     if ((steps_ + 1) % 100 == 0) reorder_by_cell();  // swaps the arrays
     lap(times_.integration);
     compute_forces();
-    half_kick();
+    if (step + 1 < steps) kick_drift.template operator()<2, true>();  // this step's last half kick, the next one's first
+    else kick_drift.template operator()<1, false>();
     lap(times_.integration);
     ++steps_;
   }
 }
 
+// Pair finders that hand out their pair list and each grain's pairs (the Verlet list) can run the
+// force loop on several threads.
+template <class P>
+concept ListsPairs = requires(const P p) {
+  p.pairs();
+  p.incidence();
+  p.incidence_start();
+};
+
 template <class P>
 template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord>
 void SoftSphereBackend<P>::compute_forces_impl() {
   const std::size_t n = s_.size();
-  std::fill(fx_.begin(), fx_.end(), 0.0);
-  std::fill(fy_.begin(), fy_.end(), 0.0);
-  if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
   const double* x = s_.x.data();
   const double* y = s_.y.data();
   const double* vx = s_.vx.data();
@@ -183,81 +199,283 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   const double pair_gamma = law.damping(uni.pair_mass), wall_gamma = wall_law.damping(uni.wall_mass);
   double pair_overlap2 = 0, wall_overlap2 = 0;  // sums of delta^2, for the elastic energy
   if constexpr (kRecord) contacts_.clear();
-  cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
+
+  // One pair: false when i and j do not touch.
+  struct Hit {
+    double overlap;
+    Vec2 nrm, total;  // total: normal + tangential force on i
+    ContactForce f;
+    double torque;    // n x F_t: the torque on each grain is its radius times this
+  };
+  // Captured by value: inside a loop the compiler then knows that no store to a force changes them.
+  auto touch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma](std::uint32_t i, std::uint32_t j, Hit& h) {
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double reach = kPoly ? r[i] + r[j] : uni.reach;
     const double d2 = dx * dx + dy * dy;
-    if (d2 >= reach * reach || d2 == 0) return;
+    if (d2 >= reach * reach || d2 == 0) return false;
     const double dist = std::sqrt(d2);
-    const Vec2 nrm{dx / dist, dy / dist};
+    h.nrm = Vec2{dx / dist, dy / dist};
     Vec2 u{0, 0};  // relative velocity at the contact, only where a dashpot needs it
     if constexpr (kDamping) {
       u = Vec2{vx[i] - vx[j], vy[i] - vy[j]};
-      if constexpr (kRotation) u = u + perp(r[i] * w[i] + r[j] * w[j], nrm);
+      if constexpr (kRotation) u = u + perp(r[i] * w[i] + r[j] * w[j], h.nrm);
     }
-    const double overlap = reach - dist;
-    ++pair_contacts;
-    if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], static_cast<long>(s_.id[j])};
-    pair_overlap2 += overlap * overlap;
+    h.overlap = reach - dist;
     const double gamma = kPoly ? law.damping(m[i] * m[j] / (m[i] + m[j])) : pair_gamma;
-    const ContactForce f = law.evaluate_with_damping(overlap, nrm, u, gamma);
-    const Vec2 total = f.normal + f.tangential;
-    if constexpr (kRecord)
-      contacts_.push_back({s_.id[i], static_cast<long>(s_.id[j]), -1, overlap, -dot(f.normal, nrm),
-                           dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
-    fx[i] += total.x, fy[i] += total.y;
-    fx[j] -= total.x, fy[j] -= total.y;
-    if constexpr (kRotation && kFriction) {
-      // Torque about each centre from the tangential force at the contact point (arm R n).
-      const double t = cross(nrm, f.tangential);
-      tq[i] += r[i] * t;
-      tq[j] += r[j] * t;
+    h.f = law.evaluate_with_damping(h.overlap, h.nrm, u, gamma);
+    h.total = h.f.normal + h.f.tangential;
+    // Torque about each centre from the tangential force at the contact point (arm R n).
+    if constexpr (kRotation && kFriction) h.torque = cross(h.nrm, h.f.tangential);
+    return true;
+  };
+
+  // Grain-wall contacts of the grains [i0, i1): the closest point of each segment (an end point
+  // is a corner). Only grains within r_max of a segment's box can touch it: those in the cells
+  // around it. Each grain gets at most one force per wall, added in wall order: the same sums in
+  // whatever order, or on whichever thread, the grains are visited. delta^2 goes to the sum of the
+  // grain's block of kGrainBlock grains.
+  auto walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest) {
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      const WallSegment& wall = walls_[k];
+      const Vec2 ab = wall.b - wall.a;
+      const double len2 = dot(ab, ab);
+      const double inv_len2 = len2 > 0 ? 1 / len2 : 0;
+      const double reach = cell_size_ / 2;
+      cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
+                                 std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach,
+                                 [&](std::uint32_t i) {
+        if (i < i0 || i >= i1) return;
+        const Vec2 p{x[i], y[i]};
+        const double t = std::clamp(dot(p - wall.a, ab) * inv_len2, 0.0, 1.0);
+        const Vec2 d = (wall.a + t * ab) - p;
+        const double d2 = dot(d, d);
+        if (d2 >= r[i] * r[i] || d2 == 0) return;
+        const double dist = std::sqrt(d2);
+        const Vec2 nrm = (1 / dist) * d;
+        Vec2 u{0, 0};
+        if constexpr (kDamping) {
+          u = Vec2{vx[i], vy[i]};
+          if constexpr (kRotation) u = u + perp(r[i] * w[i], nrm);
+        }
+        const double overlap = r[i] - dist;
+        ++contacts;
+        deepest = deeper(deepest, {overlap, s_.id[i], -1});
+        wall_blocks_[i / kGrainBlock] += overlap * overlap;
+        const ContactForce f = wall_law.evaluate_with_damping(overlap, nrm, u, kPoly ? wall_law.damping(m[i]) : wall_gamma);
+        if constexpr (kRecord)
+          contacts_.push_back({s_.id[i], -1, static_cast<long>(k), overlap, -dot(f.normal, nrm),
+                               dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
+        fx[i] += f.normal.x + f.tangential.x;
+        fy[i] += f.normal.y + f.tangential.y;
+        if constexpr (kRotation && kFriction) tq[i] += r[i] * cross(nrm, f.tangential);
+      });
     }
-  });
+  };
+  wall_blocks_.assign((n + kGrainBlock - 1) / kGrainBlock, 0.0);
 
-  lap(times_.pair_forces);
-
-  // Grain-wall contacts: the closest point of each segment (an end point is a corner).
-  for (std::size_t k = 0; k < walls_.size(); ++k) {
-    const WallSegment& wall = walls_[k];
-    const Vec2 ab = wall.b - wall.a;
-    const double len2 = dot(ab, ab);
-    const double inv_len2 = len2 > 0 ? 1 / len2 : 0;
-    // Only grains within r_max of the segment's box can touch it: those in the cells around it.
-    // Each grain gets at most one force per wall, added in wall order, whatever order the grains
-    // are visited in: the same sums as a loop over every grain.
-    const double reach = cell_size_ / 2;
-    cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
-                               std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach,
-                               [&](std::uint32_t i) {
-      const Vec2 p{x[i], y[i]};
-      const double t = std::clamp(dot(p - wall.a, ab) * inv_len2, 0.0, 1.0);
-      const Vec2 d = (wall.a + t * ab) - p;
-      const double d2 = dot(d, d);
-      if (d2 >= r[i] * r[i] || d2 == 0) return;
-      const double dist = std::sqrt(d2);
-      const Vec2 nrm = (1 / dist) * d;
-      Vec2 u{0, 0};
-      if constexpr (kDamping) {
-        u = Vec2{vx[i], vy[i]};
-        if constexpr (kRotation) u = u + perp(r[i] * w[i], nrm);
+  // The elastic energy's sums of delta^2 are taken in blocks (of kPairBlock listed pairs, of
+  // kGrainBlock grains for the walls), the blocks summed in order: the threaded loop adds the
+  // same numbers in the same order. The deepest overlap is a maximum with ties broken by grain
+  // ids (deeper()), which does not depend on the order either.
+  bool threaded = false;
+  if constexpr (ListsPairs<P> && !kRecord) threaded = threads_ > 1;
+  if (!threaded) {
+    std::fill(fx_.begin(), fx_.end(), 0.0);
+    std::fill(fy_.begin(), fy_.end(), 0.0);
+    if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
+    double block = 0;
+    std::size_t in_block = 0;
+    OverlapRecord deepest = deepest_;
+    // A local copy of the kernel: read through a reference, its constants are reloaded after
+    // every store to a force (they are doubles too); measured 1.6x slower.
+    const auto touch_here = touch;
+    cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
+      Hit h;
+      if (touch_here(i, j, h)) {
+        ++pair_contacts;
+        deepest = deeper(deepest, {h.overlap, s_.id[i], static_cast<long>(s_.id[j])});
+        block += h.overlap * h.overlap;
+        if constexpr (kRecord)
+          contacts_.push_back({s_.id[i], static_cast<long>(s_.id[j]), -1, h.overlap, -dot(h.f.normal, h.nrm),
+                               dot(h.f.tangential, perp(1, h.nrm)), h.nrm.x, h.nrm.y});
+        fx[i] += h.total.x, fy[i] += h.total.y;
+        fx[j] -= h.total.x, fy[j] -= h.total.y;
+        if constexpr (kRotation && kFriction) tq[i] += r[i] * h.torque, tq[j] += r[j] * h.torque;
       }
-      const double overlap = r[i] - dist;
-      ++wall_contacts;
-      if (overlap > deepest_.overlap) deepest_ = {overlap, s_.id[i], -1};
-      wall_overlap2 += overlap * overlap;
-      const ContactForce f = wall_law.evaluate_with_damping(overlap, nrm, u, kPoly ? wall_law.damping(m[i]) : wall_gamma);
-      if constexpr (kRecord)
-        contacts_.push_back({s_.id[i], -1, static_cast<long>(k), overlap, -dot(f.normal, nrm),
-                             dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
-      fx[i] += f.normal.x + f.tangential.x;
-      fy[i] += f.normal.y + f.tangential.y;
-      if constexpr (kRotation && kFriction) tq[i] += r[i] * cross(nrm, f.tangential);
+      if (++in_block == kPairBlock) pair_overlap2 += block, block = 0, in_block = 0;
     });
+    pair_overlap2 += block;
+    lap(times_.pair_forces);
+    walls_of(0, n, wall_contacts, deepest);
+    deepest_ = deepest;
   }
+  if constexpr (ListsPairs<P> && !kRecord) {
+    if (threaded) {
+      // One team for the whole evaluation. Each thread owns a contiguous range of pairs (by
+      // blocks) and one of grains (by grain blocks). A grain whose pairs all lie in one pair range
+      // (most: the list runs in cell order) gets its force summed there, as the serial loop sums
+      // it. A grain whose pairs straddle ranges gets each pair's force from a slot of its own,
+      // summed afterwards over its pairs in list order: again the serial loop's additions. Then
+      // each thread adds the walls' forces to its own grains. The bits do not depend on the
+      // number of threads.
+      const auto& pairs = cells_.pairs();
+      const std::uint32_t* first = cells_.first_pair().data();
+      const std::uint32_t* last = cells_.last_pair().data();
+      constexpr std::uint8_t kStraddles = 255, kNoPairs = 254;
+      constexpr std::size_t kLine = 64 / sizeof(double);
+      const std::uint32_t* start = cells_.incidence_start().data();
+      const std::uint32_t* inc = cells_.incidence().data();
+      constexpr std::uint32_t kSecond = P::kSecond;
+      const std::size_t np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock, ngb = wall_blocks_.size();
+      pair_fx_.resize(np), pair_fy_.resize(np);
+      if constexpr (kRotation && kFriction) pair_torque_.resize(np);
+      // The cut of the pair blocks among the threads, fixed from one rebuild of the list to the
+      // next: equal work by the last evaluation's contacts per block (a touching pair costs
+      // about kContactCost untouching ones; the bottom of a silo is denser than its top). Where
+      // the cut falls changes no result, only the balance.
+      const bool stale = owner_rebuild_ != cells_.rebuilds() || owner_.size() != n;
+      if (stale) {
+        std::vector<double> weight(nb, static_cast<double>(kPairBlock));
+        if (blocks_.size() == nb)
+          for (std::size_t b = 0; b < nb; ++b) weight[b] += kContactCost * static_cast<double>(blocks_[b].contacts);
+        const auto T = static_cast<std::size_t>(threads_);
+        double total = 0;
+        for (double v : weight) total += v;
+        block_cut_.assign(T + 1, nb);
+        block_cut_[0] = 0;
+        double sum = 0;
+        for (std::size_t b = 0, k = 1; b < nb && k < T; ++b) {
+          sum += weight[b];
+          while (k < T && sum >= total * static_cast<double>(k) / static_cast<double>(T)) block_cut_[k++] = b + 1;
+        }
+      }
+      blocks_.assign(nb, PairBlock{});
+      thread_walls_.assign(static_cast<std::size_t>(threads_), PairBlock{});
+      double* pfx = pair_fx_.data();
+      double* pfy = pair_fy_.data();
+      double* ptq = pair_torque_.data();
+      const std::pair<std::uint32_t, std::uint32_t>* pair = pairs.data();
+      const std::uint32_t* ids = s_.id.data();
+      PairBlock* block_out = blocks_.data();
+      PairBlock* wall_out = thread_walls_.data();
+      // Which thread owns each grain's force (kStraddles: none) depends on the list and the team:
+      // found again after a rebuild of the list, by each thread for its own grains.
+      if (stale) owner_.resize(n);
+      straddlers_.resize(static_cast<std::size_t>(threads_));
+      std::uint8_t* owner = owner_.data();
+      std::size_t team_used = 0;
+#pragma omp parallel num_threads(threads_)
+      {
+        const auto me = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
+        const std::size_t g0 = std::min(n, piece_begin(ngb, me, team) * kGrainBlock);
+        const std::size_t g1 = std::min(n, piece_begin(ngb, me + 1, team) * kGrainBlock);
+        std::fill(fx + g0, fx + g1, 0.0), std::fill(fy + g0, fy + g1, 0.0);
+        if constexpr (kRotation) std::fill(tq + g0, tq + g1, 0.0);
+        std::vector<std::uint32_t>& straddlers = straddlers_[me];
+        // The team may be smaller than asked (OMP_THREAD_LIMIT): then equal numbers of blocks.
+        const bool balanced = team + 1 == block_cut_.size();
+        auto block_begin = [&](std::size_t k) { return balanced ? block_cut_[k] : piece_begin(nb, k, team); };
+        if (stale || team != owner_team_) {
+          std::size_t cut[kMaxPieces + 1];
+          for (std::size_t k = 0; k <= team; ++k) cut[k] = std::min(np, block_begin(k) * kPairBlock);
+          straddlers.clear();
+          // By groups of kLine grains (a cache line of forces): a group that two threads would
+          // write in the pair phase is summed from the slots instead, so no line is written by two
+          // cores at once. Grains without pairs are written by nobody and do not count.
+          for (std::size_t i0 = g0; i0 < g1; i0 += kLine) {
+            const std::size_t i1 = std::min(g1, i0 + kLine);
+            std::uint8_t group = kNoPairs;
+            for (std::size_t i = i0; i < i1; ++i) {
+              if (first[i] > last[i]) {
+                owner[i] = kNoPairs;
+                continue;
+              }
+              std::size_t k = 0;  // the pair range of the grain's first pair
+              while (k + 1 < team && cut[k + 1] <= first[i]) ++k;
+              owner[i] = last[i] < cut[k + 1] ? static_cast<std::uint8_t>(k) : kStraddles;
+              group = group == kNoPairs || group == owner[i] ? owner[i] : kStraddles;
+            }
+            for (std::size_t i = i0; i < i1; ++i)
+              if (owner[i] != kNoPairs && group == kStraddles) owner[i] = kStraddles, straddlers.push_back(static_cast<std::uint32_t>(i));
+          }
+        }
+        if (me == 0) team_used = team;
+#pragma omp barrier
+        const std::size_t b0 = block_begin(me), b1 = block_begin(me + 1);
+        const auto mine = static_cast<std::uint8_t>(me);
+        const auto touch_here = touch;  // this thread's copy, on its own stack
+        for (std::size_t b = b0; b < b1; ++b) {
+          PairBlock acc;
+          for (std::size_t p = b * kPairBlock, e = std::min(np, p + kPairBlock); p < e; ++p) {
+            const auto [i, j] = pair[p];
+            const bool own_i = owner[i] == mine, own_j = owner[j] == mine;
+            Hit h;
+            if (!touch_here(i, j, h)) {
+              // Adding a zero leaves a sum unchanged (a sum from +0 is never -0).
+              if (!own_i || !own_j) {
+                pfx[p] = 0, pfy[p] = 0;
+                if constexpr (kRotation && kFriction) ptq[p] = 0;
+              }
+              continue;
+            }
+            ++acc.contacts;
+            acc.deepest = deeper(acc.deepest, {h.overlap, ids[i], static_cast<long>(ids[j])});
+            acc.overlap2 += h.overlap * h.overlap;
+            if (own_i) {
+              fx[i] += h.total.x, fy[i] += h.total.y;
+              if constexpr (kRotation && kFriction) tq[i] += r[i] * h.torque;
+            }
+            if (own_j) {
+              fx[j] -= h.total.x, fy[j] -= h.total.y;
+              if constexpr (kRotation && kFriction) tq[j] += r[j] * h.torque;
+            }
+            if (!own_i || !own_j) {
+              pfx[p] = h.total.x, pfy[p] = h.total.y;
+              if constexpr (kRotation && kFriction) ptq[p] = h.torque;
+            }
+          }
+          block_out[b] = acc;
+        }
+#pragma omp barrier
+        // This thread's straddling grains: each pair's force from its slot, in list order.
+        for (const std::uint32_t i : straddlers) {
+          double sx = 0, sy = 0, st = 0;
+          for (std::uint32_t k = start[i], e = start[i + 1]; k < e; ++k) {
+            const std::uint32_t p = inc[k] & ~kSecond;
+            if (inc[k] & kSecond) sx -= pfx[p], sy -= pfy[p];
+            else sx += pfx[p], sy += pfy[p];
+            if constexpr (kRotation && kFriction) st += r[i] * ptq[p];
+          }
+          fx[i] = sx, fy[i] = sy;
+          if constexpr (kRotation) tq[i] = st;
+        }
+        walls_of(g0, g1, wall_out[me].contacts, wall_out[me].deepest);
+      }
+      owner_rebuild_ = cells_.rebuilds(), owner_team_ = team_used;
+      OverlapRecord deepest = deepest_;
+      for (const PairBlock& acc : blocks_) {
+        pair_contacts += acc.contacts;
+        pair_overlap2 += acc.overlap2;
+        deepest = deeper(deepest, acc.deepest);
+      }
+      for (const PairBlock& acc : thread_walls_) wall_contacts += acc.contacts, deepest = deeper(deepest, acc.deepest);
+      deepest_ = deepest;
+      lap(times_.pair_forces);  // walls included
+    }
+  }
+  for (double b : wall_blocks_) wall_overlap2 += b;
   elastic_energy_ = 0.5 * (law.stiffness() * pair_overlap2 + wall_law.stiffness() * wall_overlap2);
   pair_contacts_ = pair_contacts, wall_contacts_ = wall_contacts;
   lap(times_.wall_forces);
+}
+
+template <class P>
+void SoftSphereBackend<P>::set_threads(int threads) {
+  threads_ = std::clamp(threads, 1, static_cast<int>(kMaxPieces));
+  owner_rebuild_ = -1;  // a new cut of the pairs at the next evaluation
+  if constexpr (requires { cells_.set_threads(threads_); }) cells_.set_threads(threads_);
+  if (events_) events_->set_threads(threads_);
+  if (threads_ == 1) pair_fx_ = {}, pair_fy_ = {}, pair_torque_ = {}, blocks_ = {};
 }
 
 template <class P>
@@ -272,9 +490,10 @@ template <class P>
 std::size_t SoftSphereBackend<P>::memory_bytes() const {
   std::size_t bytes = s_.id.capacity() * sizeof(std::uint32_t) + scratch_id_.capacity() * sizeof(std::uint32_t);
   for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx_, &fy_, &torque_, &inv_mass_,
-                        &inv_inertia_, &scratch_})
+                        &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_})
     bytes += v->capacity() * sizeof(double);
-  return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord);
+  return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
+         owner_.capacity();
 }
 
 template <class P>
@@ -326,7 +545,9 @@ void SoftSphereBackend<P>::reorder_by_cell() {
   if (order.size() != n) return;
   scratch_.resize(n);
   auto permute = [&](std::vector<double>& v) {
-    for (std::size_t k = 0; k < n; ++k) scratch_[k] = v[order[k]];
+    parallel_for(threads_, n, [&](std::size_t k0, std::size_t k1) {
+      for (std::size_t k = k0; k < k1; ++k) scratch_[k] = v[order[k]];
+    });
     v.swap(scratch_);
   };
   // Forces are not permuted: compute_forces() overwrites them next.

@@ -8,13 +8,16 @@
 // The list is a deterministic function of the positions it was built from and the grain order,
 // so a checkpoint saves those reference positions and a resumed run rebuilds the identical list:
 // it takes exactly the steps an uninterrupted run takes, bit for bit.
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
 #include "native_backend/cell_list.h"
 #include "src/checkpoint.h"
+#include "src/parallel_for.h"
 
 namespace silo {
 
@@ -34,6 +37,29 @@ class VerletList {
   void for_each_candidate_pair(F&& f) const {
     for (const auto& [i, j] : pairs_) f(i, j);
   }
+
+  // The listed pairs, in the order for_each_candidate_pair visits them.
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
+
+  // For a force loop that runs on several threads (each pair's force computed once, then every
+  // grain sums its own pairs): grain i's pairs are incidence()[incidence_start()[i] ..
+  // incidence_start()[i + 1]), in list order, each the pair's index with kSecond set when i is
+  // the pair's second grain. Summed in that order, a grain's force is the serial loop's sum.
+  static constexpr std::uint32_t kSecond = 0x80000000u;
+  // Kept while threads > 1, which also checks the displacements in parallel. Switching never
+  // rebuilds the list itself: that would change the pairs' order, and so the sums, from what a
+  // run on one thread computes.
+  void set_threads(int threads) {
+    threads_ = threads;
+    keep_incidence_ = threads > 1;
+    if (!keep_incidence_) incidence_start_ = {}, incidence_ = {}, cursor_ = {}, first_pair_ = {}, last_pair_ = {};
+    else if (valid_) build_incidence(ref_x_.size());
+  }
+  const std::vector<std::uint32_t>& incidence_start() const { return incidence_start_; }
+  const std::vector<std::uint32_t>& incidence() const { return incidence_; }
+  // The first and last pair index of each grain (first > last: the grain has no pairs).
+  const std::vector<std::uint32_t>& first_pair() const { return first_pair_; }
+  const std::vector<std::uint32_t>& last_pair() const { return last_pair_; }
 
   // The grains near a box: the cells hold the grains where they were at the last rebuild, at most
   // skin / 2 from where they are now.
@@ -60,7 +86,9 @@ class VerletList {
   }
 
   std::size_t memory_bytes() const {
-    return cells_.memory_bytes() + pairs_.capacity() * sizeof(pairs_[0]) + (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double);
+    return cells_.memory_bytes() + pairs_.capacity() * sizeof(pairs_[0]) + (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double) +
+           (incidence_start_.capacity() + incidence_.capacity() + cursor_.capacity() + first_pair_.capacity() +
+            last_pair_.capacity()) * sizeof(std::uint32_t);
   }
   std::size_t pair_count() const { return pairs_.size(); }
   long rebuilds() const { return rebuilds_; }
@@ -68,11 +96,17 @@ class VerletList {
  private:
   bool moved_too_far(const double* x, const double* y, std::size_t n) const {
     const double limit2 = (kSkin / 2) * (kSkin / 2);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = x[i] - ref_x_[i], dy = y[i] - ref_y_[i];
-      if (dx * dx + dy * dy > limit2) return true;
-    }
-    return false;
+    std::atomic<bool> moved{false};
+    parallel_for(threads_, n, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const double dx = x[i] - ref_x_[i], dy = y[i] - ref_y_[i];
+        if (dx * dx + dy * dy > limit2) {
+          moved.store(true, std::memory_order_relaxed);
+          return;
+        }
+      }
+    });
+    return moved.load();
   }
 
   void rebuild(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max) {
@@ -87,11 +121,32 @@ class VerletList {
     });
     ref_x_.assign(x, x + n), ref_y_.assign(y, y + n);
     cell_size_ = cell_size, x_min_ = x_min, x_max_ = x_max;
+    if (keep_incidence_) build_incidence(n);
     valid_ = true;
     ++rebuilds_;
   }
 
+  void build_incidence(std::size_t n) {
+    if (pairs_.size() >= kSecond) throw std::length_error("Verlet list: too many pairs for 31-bit indices");
+    incidence_start_.assign(n + 1, 0);
+    for (const auto& [i, j] : pairs_) ++incidence_start_[i + 1], ++incidence_start_[j + 1];
+    for (std::size_t k = 0; k < n; ++k) incidence_start_[k + 1] += incidence_start_[k];
+    incidence_.resize(2 * pairs_.size());
+    cursor_.assign(incidence_start_.begin(), incidence_start_.end() - 1);
+    for (std::uint32_t p = 0; p < pairs_.size(); ++p) {
+      incidence_[cursor_[pairs_[p].first]++] = p;
+      incidence_[cursor_[pairs_[p].second]++] = p | kSecond;
+    }
+    first_pair_.assign(n, 0xffffffffu), last_pair_.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (incidence_start_[i] < incidence_start_[i + 1])
+        first_pair_[i] = incidence_[incidence_start_[i]] & ~kSecond, last_pair_[i] = incidence_[incidence_start_[i + 1] - 1] & ~kSecond;
+  }
+
   CellList cells_;
+  std::vector<std::uint32_t> incidence_start_, incidence_, cursor_, first_pair_, last_pair_;
+  bool keep_incidence_ = false;
+  int threads_ = 1;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
   std::vector<double> ref_x_, ref_y_;
   double cell_size_ = 0, x_min_ = 0, x_max_ = 0;

@@ -33,6 +33,14 @@ struct OverlapRecord {
   long partner = -1;  // id of the other grain, or -1 for a wall
 };
 
+// The deeper of two records; equal overlaps go to the smaller (grain, partner), so a maximum over
+// many contacts does not depend on the order they are visited in.
+inline OverlapRecord deeper(const OverlapRecord& a, const OverlapRecord& b) {
+  if (a.overlap != b.overlap) return a.overlap > b.overlap ? a : b;
+  if (a.grain != b.grain) return a.grain < b.grain ? a : b;
+  return a.partner <= b.partner ? a : b;
+}
+
 // One contact of a force evaluation, for trajectories (recording is off in production runs).
 struct ContactRecord {
   std::uint32_t grain = 0;
@@ -89,6 +97,9 @@ class Backend {
   virtual long wall_contact_count() const { return -1; }
   // Bytes this backend holds for its grains: state, forces, neighbour search.
   virtual std::size_t memory_bytes() const { return 0; }
+  // Threads advance() may use inside this one system; the results are the same bits for any
+  // count. Backends that do not thread ignore it.
+  virtual void set_threads(int /*threads*/) {}
 };
 
 // Which time-step rule a backend's scenario is checked against (src/rigid_solver.h).

@@ -64,7 +64,8 @@ MemberOutcome run_member_in_folder(const Scenario& s, const std::string& backend
 
 EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const EnsembleOptions& opt) {
   const int m = s.ensemble.members;
-  const int threads = std::max(1, std::min(opt.threads, m));
+  const int threads = members_at_once(opt.threads, m);
+  const int member_threads = threads_per_member(opt.threads, m);  // e.g. one member on every core
   const bool files = !opt.dir.empty();
   EnsembleResult out;
   std::vector<std::optional<MemberResult>> done(static_cast<std::size_t>(m));
@@ -98,6 +99,7 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
         c.checkpoint_steps = opt.checkpoint_steps;
         c.settled_dir = opt.settled_dir;
         c.dump_every = opt.dump_every;
+        c.threads = member_threads;
         std::optional<MemberResult> result;
         if (files) {
           MemberOutcome o = run_member_in_folder(s, backend, opt.dir, k, c);

@@ -6,6 +6,7 @@
 // atomically), running members checkpoint (checkpoints/member_NNNN.ckpt), and a rerun into the
 // same folder reuses finished members and continues checkpointed ones: only what is missing is
 // computed, and the result is the one an uninterrupted run gives.
+#include <algorithm>
 #include <atomic>
 #include <optional>
 #include <string>
@@ -17,7 +18,7 @@
 namespace silo {
 
 struct EnsembleOptions {
-  int threads = 1;
+  int threads = 1;  // members run in parallel; threads left over go inside the members (fewer members than threads)
   bool verbose = false;            // progress on stderr
   std::string dir;                 // "" : nothing is written (tests)
   double checkpoint_minutes = 10;  // per running member, wall clock (0: off)
@@ -36,6 +37,10 @@ struct EnsembleResult {
 };
 
 EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const EnsembleOptions& options);
+
+// How run_ensemble shares `threads` among `members`: members at once, and threads inside each.
+inline int members_at_once(int threads, int members) { return std::max(1, std::min(threads, members)); }
+inline int threads_per_member(int threads, int members) { return std::max(1, threads / members_at_once(threads, members)); }
 
 // One member into a results folder, as run_ensemble runs it and as a sweep's task does: a
 // checkpoint of it there is continued; the result is written atomically (members/member_NNNN.json,

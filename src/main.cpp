@@ -194,7 +194,7 @@ int run(RunOptions o) {
   if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(o.out_dir + "/field.csv", field);
   write_file_atomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");
   const auto& rate = summary["discharge_rate"];
-  std::fprintf(stderr, "[silo] done in %.1f s: %.3g particle-steps/s per thread, discharge rate %s +- %s grains/time%s\n",
+  std::fprintf(stderr, "[silo] done in %.1f s: %.3g particle-steps/s per member, discharge rate %s +- %s grains/time%s\n",
                e.wall_seconds, summary["particle_steps_per_second"].get<double>(), rate["value"].dump().c_str(),
                rate["stderr"].dump().c_str(), summary["jammed"].get<bool>() ? ", JAMMED (see summary.json)" : "");
   std::fprintf(stderr, "[silo] error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
@@ -369,7 +369,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", o.out_dir, "results folder (default: results/<scenario name>); rerunning into it "
                                           "keeps finished members and continues checkpointed ones");
   run_cmd->add_option("--resume", o.resume_dir, "continue the interrupted run in this results folder");
-  run_cmd->add_option("--threads", o.threads, "ensemble members run in parallel (default: all cores)");
+  run_cmd->add_option("--threads", o.threads, "threads (default: all cores): members run in parallel, and with fewer members than threads the rest go inside the members (the same results for any count)");
   run_cmd->add_option("--checkpoint-minutes", o.checkpoint_minutes, "checkpoint each running member this often (0: off)")
       ->default_val(10)->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--checkpoint-steps", o.checkpoint_steps, "also checkpoint every N steps (0: off)")

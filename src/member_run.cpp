@@ -363,6 +363,7 @@ bool MemberRun::run(const RunControl& control) {
   const double wall_before = res_.wall_seconds;
   const auto n = static_cast<long>(silo_.backend->state().size());
   Backend& b = *silo_.backend;
+  b.set_threads(control.threads);
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   if (control.until_settled && control.settled_dir.empty())
     throw std::logic_error("RunControl::until_settled needs a settled_dir to save the settled silo in");

@@ -104,6 +104,7 @@ struct RunControl {
   bool until_flowing = false;            // stop when the transient is over and sampling would begin (silo bench)
   std::string dump_dir;                  // "" : no VTK snapshots (src/vtk_output.h)
   long dump_every = 0;                   // steps between snapshots
+  int threads = 1;                       // threads inside the member; the results are the same bits for any count
 };
 
 class MemberRun {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "src/ensemble.h"
 #include "src/member_run.h"
 #include "src/silo_geometry.h"
 #include "src/time_series.h"
@@ -167,6 +168,7 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
       {"scenario", s.resolved},
       {"seeds", {{"ensemble_seed", s.ensemble.seed}, {"member_seed", "splitmix64(splitmix64(ensemble_seed) ^ member)"}}},
       {"threads", threads},
+      {"threads_per_member", threads_per_member(threads, s.ensemble.members)},
       {"machine_threads", std::thread::hardware_concurrency()},
       {"members", e.members.size()},
       {"steps", steps},
@@ -174,7 +176,7 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
       {"sampled_time_per_member", sampled_time},
       {"wall_seconds", e.wall_seconds},
       {"particle_steps_per_second", cpu_seconds > 0 ? particle_steps / cpu_seconds : 0.0},
-      {"particle_steps_per_second_note", "per thread: grain count x steps / wall seconds of each member, summed over members"},
+      {"particle_steps_per_second_note", "per member: grain count x steps / wall seconds of each member, summed over members (each member on threads_per_member threads)"},
       {"discharge_rate", {{"value", finite_or_null(rate.mean)},
                           {"stderr", finite_or_null(rate.stderr_)},
                           {"unit", "grains per unit time sqrt(d/g), net through y = 0"}}},

@@ -3,27 +3,50 @@
 #include <algorithm>
 #include <cmath>
 
+#include "src/parallel_for.h"
+
 namespace silo {
 
-void SceneEvents::after_drift(GrainState& s) {
+// Where the grain was before this step's drift: x_old = x - dt v_half, exact to round-off.
+bool SceneEvents::needs_handling(const GrainState& s, std::size_t i) const {
   const double left = -geom_.width / 2, right = geom_.width / 2;
+  const double y = s.y[i], x = s.x[i];
+  const double y_old = y - dt_ * s.vy[i], x_old = x - dt_ * s.vx[i];
+  return (y_old >= 0) != (y >= 0) || (y > 0 && ((x_old >= left) != (x >= left) || (x_old <= right) != (x <= right))) ||
+         y < -reinsert_below_;
+}
+
+void SceneEvents::handle(GrainState& s, std::size_t i) {
+  const double left = -geom_.width / 2, right = geom_.width / 2;
+  const double y = s.y[i], x = s.x[i];
+  const double y_old = y - dt_ * s.vy[i], x_old = x - dt_ * s.vx[i];
+  if ((y_old >= 0) != (y >= 0)) {
+    const double x_cross = x_old + (x - x_old) * (y_old / (y_old - y));
+    if (geom_.over_outlet(x_cross)) discharged += (y < 0) ? 1 : -1;
+    else record_loss(s, i, "the base");
+  }
+  if (y > 0 && (x_old >= left) != (x >= left)) record_loss(s, i, "the left wall");
+  if (y > 0 && (x_old <= right) != (x <= right)) record_loss(s, i, "the right wall");
+  if (y < -reinsert_below_) {
+    if (reinsert_) reinsert(s, i);
+    else leaving_.push_back(i);
+  }
+}
+
+void SceneEvents::after_drift(GrainState& s) {
   const std::size_t n = s.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double y = s.y[i], x = s.x[i];
-    // Where the grain was before this step's drift (x_old = x - dt v_half, exact to round-off).
-    const double y_old = y - dt_ * s.vy[i];
-    const double x_old = x - dt_ * s.vx[i];
-    if ((y_old >= 0) != (y >= 0)) {
-      const double x_cross = x_old + (x - x_old) * (y_old / (y_old - y));
-      if (geom_.over_outlet(x_cross)) discharged += (y < 0) ? 1 : -1;
-      else record_loss(s, i, "the base");
-    }
-    if (y > 0 && (x_old >= left) != (x >= left)) record_loss(s, i, "the left wall");
-    if (y > 0 && (x_old <= right) != (x <= right)) record_loss(s, i, "the right wall");
-    if (y < -reinsert_below_) {
-      if (reinsert_) reinsert(s, i);
-      else leaving_.push_back(i);
-    }
+  // Handling a grain changes only that grain, and whether a grain needs it depends only on its
+  // own state: the threaded scan flags the same grains, handled in the same order.
+  if (threads_ <= 1) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (needs_handling(s, i)) handle(s, i);
+  } else {
+    flagged_.resize(n);
+    parallel_for(threads_, n, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) flagged_[i] = needs_handling(s, i) ? 1 : 0;
+    });
+    for (std::size_t i = 0; i < n; ++i)
+      if (flagged_[i]) handle(s, i);
   }
   if (!leaving_.empty()) {  // keep the order of the others; the backend sees the new size
     std::size_t out = 0, next = 0;

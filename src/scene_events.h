@@ -34,6 +34,10 @@ class SceneEvents {
 
   void after_drift(GrainState& s);
 
+  // Threads for the scan over the grains (the events themselves are handled in grain order, on
+  // one thread: the same results for any count).
+  void set_threads(int threads) { threads_ = threads; }
+
   // Speeds (of the half-step velocities) are clipped to this after each drift; 0: no limit.
   void set_speed_limit(double v) { speed_limit_ = v; }
 
@@ -48,6 +52,8 @@ class SceneEvents {
   void load(CheckpointReader& r);
 
  private:
+  bool needs_handling(const GrainState& s, std::size_t i) const;
+  void handle(GrainState& s, std::size_t i);
   void reinsert(GrainState& s, std::size_t i);
   void record_loss(const GrainState& s, std::size_t i, const char* through);
 
@@ -58,6 +64,8 @@ class SceneEvents {
   bool reinsert_;
   double speed_limit_ = 0;
   std::vector<std::size_t> leaving_;  // scratch: grains to remove this step
+  std::vector<std::uint8_t> flagged_; // scratch of the threaded scan: needs_handling per grain
+  int threads_ = 1;
   Rng rng_;
 };
 

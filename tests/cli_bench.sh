@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # silo bench: a median speed, a phase split that accounts for the step, contacts and memory per
-# grain; the flowing state is prepared once, cached, and loaded the second time; --write-state
+# grain; --threads reports the speed-up over one thread; the flowing state is prepared once, cached, and loaded the second time; --write-state
 # writes every grain; bad input is refused with the reason.
 set -u
 silo=$1
@@ -28,7 +28,13 @@ for r in (a, b):
     assert r["grains"] == 300 and r["scenario"]["grains"]["count"] == 300
 PY
 [[ $(wc -l < state.csv) -eq 301 ]] || fail "--write-state: expected 300 grains and a header"
-"$silo" bench small.json --steps 100 --repeats 1 --cache cache | grep -q "^particle-steps/s per thread: median" || fail "text report"
+"$silo" bench small.json --steps 100 --repeats 1 --cache cache | grep -q "^particle-steps/s per copy: median" || fail "text report"
+# --threads 2: one-thread repetitions alternate with the two-thread ones, and the ratio is reported.
+"$silo" bench small.json --steps 100 --repeats 2 --threads 2 --json --cache cache > threads.json || fail "--threads 2"
+/usr/bin/python3 -c "
+import json; r = json.load(open('threads.json'))
+assert r['threads'] == 2 and len(r['speedup_over_one_thread_all']) == 2, r
+assert r['speedup_over_one_thread'] > 0, r" || fail "--threads 2: no speed-up reported"
 out=$("$silo" bench small.json --backend nonsense 2>&1); rc=$?
 [[ $rc -eq 2 && $out == *"unknown backend"* ]] || fail "unknown backend: rc $rc: $out"
 echo '{"scene": {"grains": [{"x": 0, "y": 1}]}, "time": {"duration": 0.01}}' > scene.json

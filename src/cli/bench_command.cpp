@@ -67,9 +67,11 @@ struct Repetition {
 };
 
 // One repetition: the cached flowing state, `steps` steps with the run's sampling.
-Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, bool phases) {
+Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, int threads,
+                      bool phases) {
   SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, !s.effects.outlet);
   Backend& b = *silo.backend;
+  b.set_threads(threads);
   const OutletProfile profile(s, SiloGeometry::from(s));
   ProfileSums sums;
   sums.resize(profile.bins().size());
@@ -98,13 +100,13 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
   return r;
 }
 
-// `threads` repetitions at once, one per thread.
+// `copies` repetitions at once, each on `threads` threads.
 std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend, const GrainState& grains, long steps,
-                                   int threads, bool phases) {
-  std::vector<Repetition> out(static_cast<std::size_t>(threads));
+                                   int copies, int threads, bool phases) {
+  std::vector<Repetition> out(static_cast<std::size_t>(copies));
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, phases); });
+  for (int t = 0; t < copies; ++t)
+    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, phases); });
   for (auto& th : pool) th.join();
   return out;
 }
@@ -125,7 +127,9 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--set", o.sets, "override a scenario key (repeatable), e.g. --set grains.count=100000");
   c->add_option("--steps", o.steps, "steps timed per repetition (default 2000)")->check(CLI::PositiveNumber);
   c->add_option("--repeats", o.repeats, "repetitions (default 5); the median is reported")->check(CLI::PositiveNumber);
-  c->add_option("--threads", o.threads, "copies run at once, one per thread (default 1)")->check(CLI::PositiveNumber);
+  c->add_option("--threads", o.threads, "threads inside the one silo (default 1); above 1, one-thread repetitions "
+                                        "alternate with them and the speed-up is reported")->check(CLI::PositiveNumber);
+  c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
   c->add_flag("--json", o.json, "print one JSON object (particle_steps_per_second: the median)");
@@ -163,14 +167,19 @@ int bench_command(const BenchOptions& o) {
   const GrainState grains = read_grains_csv(cache);
   if (!o.write_state.empty()) write_file_atomically(o.write_state, grains_csv(grains));
 
-  std::vector<double> speeds;  // per thread, particle-steps per second
+  std::vector<double> speeds;   // per copy, particle-steps per second
+  std::vector<double> speedups; // --threads T > 1: against the one-thread repetition just before
   Repetition last;
+  auto speed = [&](const Repetition& r) { return static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds; };
   for (int k = 0; k < o.repeats; ++k) {
-    const auto reps = concurrent(s, o.backend, grains, o.steps, o.threads, false);
-    for (const auto& r : reps) speeds.push_back(static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds);
+    double one_thread = 0;
+    if (o.threads > 1) one_thread = speed(concurrent(s, o.backend, grains, o.steps, o.copies, 1, false).front());
+    const auto reps = concurrent(s, o.backend, grains, o.steps, o.copies, o.threads, false);
+    for (const auto& r : reps) speeds.push_back(speed(r));
+    if (o.threads > 1) speedups.push_back(speed(reps.front()) / one_thread);
     last = reps.front();
   }
-  const Repetition timed = concurrent(s, o.backend, grains, o.steps, o.threads, true).front();
+  const Repetition timed = concurrent(s, o.backend, grains, o.steps, o.copies, o.threads, true).front();
   const double n = static_cast<double>(last.grains);
   const double med = median(speeds);
   const double steps = static_cast<double>(o.steps);
@@ -198,12 +207,15 @@ int bench_command(const BenchOptions& o) {
       {"steps", o.steps},
       {"repeats", o.repeats},
       {"threads", o.threads},
+      {"copies", o.copies},
+      {"speedup_over_one_thread", speedups.empty() ? json(nullptr) : json(median(speedups))},
+      {"speedup_over_one_thread_all", speedups},
       {"machine", {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}, {"compiler", __VERSION__}}},
       {"particle_steps_per_second", med},
       {"particle_steps_per_second_min", *std::min_element(speeds.begin(), speeds.end())},
       {"particle_steps_per_second_max", *std::max_element(speeds.begin(), speeds.end())},
       {"particle_steps_per_second_all", speeds},
-      {"particle_steps_per_second_note", "per thread; with --threads T, T copies ran at once"},
+      {"particle_steps_per_second_note", "per copy (one silo on --threads threads); with --copies C, C ran at once"},
       {"seconds_per_step", n / med},
       {"phases", split ? phase_json : json(nullptr)},
       {"phase_timing_overhead", split ? med / timed_speed - 1 : 0.0},
@@ -217,13 +229,17 @@ int bench_command(const BenchOptions& o) {
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::printf("bench: %s, %zu grains, backend %s, %ld steps x %d repetitions, %d thread(s) at once\n", s.name.c_str(),
-              last.grains, o.backend.c_str(), o.steps, o.repeats, o.threads);
+  std::printf("bench: %s, %zu grains, backend %s, %ld steps x %d repetitions, %d thread(s) per silo, %d cop%s at once\n",
+              s.name.c_str(), last.grains, o.backend.c_str(), o.steps, o.repeats, o.threads, o.copies, o.copies == 1 ? "y" : "ies");
   std::printf("machine: %s, %u hardware threads, g++ %s\n", cpu_model().c_str(), std::thread::hardware_concurrency(), __VERSION__);
   std::printf("flowing state: %s (%s)\n", cache.c_str(),
               prepared["loaded"].get<bool>() ? "loaded" : ("prepared in " + std::to_string(static_cast<int>(prepared["seconds"].get<double>())) + " s").c_str());
-  std::printf("particle-steps/s per thread: median %.3g (min %.3g, max %.3g)\n", med, out["particle_steps_per_second_min"].get<double>(),
+  std::printf("particle-steps/s per copy: median %.3g (min %.3g, max %.3g)\n", med, out["particle_steps_per_second_min"].get<double>(),
               out["particle_steps_per_second_max"].get<double>());
+  if (!speedups.empty())
+    std::printf("speed-up on %d threads over one: median %.2fx (min %.2f, max %.2f; one-thread repetitions alternated)\n",
+                o.threads, median(speedups), *std::min_element(speedups.begin(), speedups.end()),
+                *std::max_element(speedups.begin(), speedups.end()));
   std::printf("time per step: %.3g ms", 1e3 * n / med);
   if (split) {
     std::printf("; by phase (one repetition with the phase clock, %.1f%% slower):\n", 100 * (med / timed_speed - 1));

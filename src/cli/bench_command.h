@@ -8,8 +8,10 @@
 //    particle-steps per second over --repeats repetitions, min and max beside it.
 //  - One further repetition with the phase clock on splits a step into neighbour search, pair
 //    forces, walls, integration, scene events and sampling (its overhead is reported).
-//  - --threads T runs T copies at once, one per thread, as a sweep's members run: the speed per
-//    thread under that load. (A member itself runs on one thread.)
+//  - --threads T runs the one silo on T threads (the same bits as on one); the repetitions then
+//    alternate with repetitions on one thread, and the median ratio is the speed-up.
+//  - --copies C runs C copies at once, as a sweep's members run: the speed per copy under that
+//    load.
 #include <string>
 #include <vector>
 
@@ -22,7 +24,7 @@ struct BenchOptions {
   std::string write_state;  // the flowing state's grains as CSV (bench/lammps_compare.sh starts LAMMPS from it)
   std::vector<std::string> sets;
   long steps = 2000;
-  int repeats = 5, threads = 1;
+  int repeats = 5, threads = 1, copies = 1;
   bool json = false;
 };
 

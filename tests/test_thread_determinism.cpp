@@ -1,0 +1,126 @@
+// One silo on any number of threads takes the same steps, bit for bit: every grain's position,
+// velocity and spin, the forces, the elastic energy, the contact counts, the deepest overlap and
+// the scene's counts are those of one thread, after settling and after discharge with
+// reinsertion (the Verlet list rebuilt and the grains reordered many times). So is a run whose
+// thread count changes on the way, and one saved on two threads and resumed on three.
+#include <cstring>
+
+#include <doctest/doctest.h>
+
+#include "helpers.h"
+#include "native_backend/native_backend.h"
+#include "src/checkpoint.h"
+#include "src/member_run.h"
+#include "src/scenario.h"
+
+using namespace silo;
+
+namespace {
+
+// Large enough for several blocks of pairs per thread, and for grains whose pairs straddle the
+// threads' shares; all effects on (polydisperse discs, friction, rotation). Softer grains and a
+// longer step (the same steps per contact) and a shallow reinsertion depth, so that grains are
+// reinserted within seconds of test time.
+Scenario flowing_silo() {
+  return parse_scenario("{}", "threads.json",
+                        {"silo.width=30", "silo.outlet.width=8", "grains.count=3200", "reinsertion.below=1",
+                         "contact.stiffness=1e5", "time.dt=3e-4"});
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+struct Outcome {
+  GrainState grains;
+  std::vector<double> fx, fy, torque;
+  double elastic_energy = 0;
+  long contacts = 0, wall_contacts = 0;
+  OverlapRecord deepest;
+  long reinserted = 0, discharged = 0;
+  std::size_t listed_pairs = 0;
+};
+
+Outcome outcome_of(SiloSetup& silo) {
+  auto& b = dynamic_cast<NativeBackend&>(*silo.backend);
+  return {b.state(), b.force_x(), b.force_y(), b.torque(), b.elastic_energy(), b.contact_count(), b.wall_contact_count(),
+          b.take_largest_overlap(), silo.events->reinserted, silo.events->discharged, b.pair_finder().pair_count()};
+}
+
+void check_same(const Outcome& a, const Outcome& b) {
+  CHECK(same_bits(a.grains.x, b.grains.x));
+  CHECK(same_bits(a.grains.y, b.grains.y));
+  CHECK(same_bits(a.grains.vx, b.grains.vx));
+  CHECK(same_bits(a.grains.vy, b.grains.vy));
+  CHECK(same_bits(a.grains.omega, b.grains.omega));
+  CHECK(a.grains.id == b.grains.id);
+  CHECK(same_bits(a.fx, b.fx));
+  CHECK(same_bits(a.fy, b.fy));
+  CHECK(same_bits(a.torque, b.torque));
+  CHECK(std::memcmp(&a.elastic_energy, &b.elastic_energy, sizeof(double)) == 0);
+  CHECK(a.contacts == b.contacts);
+  CHECK(a.wall_contacts == b.wall_contacts);
+  CHECK(a.deepest.overlap == b.deepest.overlap);
+  CHECK(a.deepest.grain == b.deepest.grain);
+  CHECK(a.deepest.partner == b.deepest.partner);
+  CHECK(a.reinserted == b.reinserted);
+  CHECK(a.discharged == b.discharged);
+}
+
+constexpr long kSettle = 4000, kFlow = 8000;
+
+// Settles with the outlet closed, opens it, discharges; `threads` for each half of each phase.
+Outcome run_on(const Scenario& s, std::initializer_list<int> threads) {
+  SiloSetup silo = make_silo(s, "native", 11);
+  auto it = threads.begin();
+  silo.backend->set_threads(*it++);
+  silo.backend->advance(kSettle / 2);
+  silo.backend->set_threads(*it++);
+  silo.backend->advance(kSettle / 2);
+  silo.backend->set_walls(silo.geometry.walls(false));
+  silo.backend->set_threads(*it++);
+  silo.backend->advance(kFlow / 2);
+  silo.backend->set_threads(*it++);
+  silo.backend->advance(kFlow / 2);
+  return outcome_of(silo);
+}
+
+}  // namespace
+
+TEST_CASE("a_silo_on_any_number_of_threads_takes_the_same_steps_bit_for_bit") {
+  const Scenario s = flowing_silo();
+  const Outcome one = run_on(s, {1, 1, 1, 1});
+  REQUIRE(one.reinserted > 20);  // the discharge and the reinsertion were exercised
+  MESSAGE("listed pairs ", one.listed_pairs, ", contacts ", one.contacts);
+  REQUIRE(one.listed_pairs > 8 * 1024);  // two blocks of pairs or more for each of up to 4 threads
+  for (int t : {2, 3, 4}) {
+    CAPTURE(t);
+    check_same(one, run_on(s, {t, t, t, t}));
+  }
+  SUBCASE("the thread count changed on the way") { check_same(one, run_on(s, {2, 1, 3, 2})); }
+}
+
+TEST_CASE("a_silo_saved_on_two_threads_resumes_on_three_bit_for_bit") {
+  const Scenario s = flowing_silo();
+  const Outcome one = run_on(s, {1, 1, 1, 1});
+  const std::string path = test::scratch_path("threads.ckpt");
+  {
+    SiloSetup silo = make_silo(s, "native", 11);
+    silo.backend->set_threads(2);
+    silo.backend->advance(kSettle);
+    silo.backend->set_walls(silo.geometry.walls(false));
+    silo.backend->advance(kFlow / 2 + 37);  // not at a reordering
+    CheckpointWriter w;
+    silo.backend->save(w);
+    silo.events->save(w);
+    w.write_file(path, "threads");
+  }
+  SiloSetup silo = make_silo(s, "native", 11);
+  silo.backend->set_walls(silo.geometry.walls(false));
+  CheckpointReader r(path, "threads");
+  silo.backend->load(r);
+  silo.events->load(r);
+  silo.backend->set_threads(3);
+  silo.backend->advance(kFlow / 2 - 37);
+  check_same(one, outcome_of(silo));
+}
