@@ -4,13 +4,16 @@
 # silo bench times STEPS steps of steady discharge (median of REPEATS); LAMMPS (Debian's lmp,
 # pair_style granular) starts from the very same grains (bench/lammps_silo.py, which states
 # every difference between the two models) and runs STEPS steps REPEATS times, alternating
-# with silo-dem so a slow spell of the machine hits both. Prints both speeds and the ratio.
+# with silo-dem so a slow spell of the machine hits both. Both are pinned to one core (taskset,
+# core $PIN_CPU, default 0): unpinned, a process that migrates between cores loses its caches and
+# runs up to 1.5x slower at random on this machine. Prints both speeds and the ratio.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 silo=${SILO:-$here/../build/silo}
 scenario=${1:-$here/../scenarios/paper/centric_D10.json}
 steps=${2:-2000}
 repeats=${3:-5}
+pin=(taskset -c "${PIN_CPU:-0}")
 command -v lmp > /dev/null || { echo "lammps_compare: needs LAMMPS (apt-get install lammps)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -20,9 +23,9 @@ trap 'rm -rf "$tmp"' EXIT
 
 silo_speeds=() lammps_speeds=()
 for ((k = 0; k < repeats; ++k)); do
-  "$silo" bench "$scenario" --steps "$steps" --repeats 1 --json > "$tmp/silo_$k.json"
+  "${pin[@]}" "$silo" bench "$scenario" --steps "$steps" --repeats 1 --json > "$tmp/silo_$k.json"
   silo_speeds+=("$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_second'])" "$tmp/silo_$k.json")")
-  lmp -in "$tmp/in.silo" -log "$tmp/lammps_$k.log" -screen none
+  "${pin[@]}" lmp -in "$tmp/in.silo" -log "$tmp/lammps_$k.log" -screen none
   # "Loop time of T on 1 procs for S steps with N atoms"
   lammps_speeds+=("$(awk '/^Loop time of/ {print $12 * $9 / $4}' "$tmp/lammps_$k.log")")
 done

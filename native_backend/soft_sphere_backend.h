@@ -117,6 +117,8 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::vector<std::uint32_t>> straddlers_;  // per thread: its grains owned by none
   std::vector<std::size_t> block_cut_;  // thread k computes the pair blocks [cut[k], cut[k + 1])
   static constexpr double kContactCost = 6;
+  std::vector<double> listed_gamma_;     // gamma_n per listed pair (polydisperse grains)
+  long gamma_rebuild_ = -1;              // the list rebuild listed_gamma_ was found for
   long owner_rebuild_ = -1;              // the list rebuild and team size owner_ was found for
   std::size_t owner_team_ = 0;
   bool timing_ = false;

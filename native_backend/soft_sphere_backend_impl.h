@@ -208,7 +208,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     double torque;    // n x F_t: the torque on each grain is its radius times this
   };
   // Captured by value: inside a loop the compiler then knows that no store to a force changes them.
-  auto touch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma](std::uint32_t i, std::uint32_t j, Hit& h) {
+  // gamma: gamma_n of Eq. (4) for this pair, when it is known (kPoly, a listed pair); else < 0.
+  auto touch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma](std::uint32_t i, std::uint32_t j, double listed_gamma, Hit& h) {
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double reach = kPoly ? r[i] + r[j] : uni.reach;
     const double d2 = dx * dx + dy * dy;
@@ -221,7 +222,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       if constexpr (kRotation) u = u + perp(r[i] * w[i] + r[j] * w[j], h.nrm);
     }
     h.overlap = reach - dist;
-    const double gamma = kPoly ? law.damping(m[i] * m[j] / (m[i] + m[j])) : pair_gamma;
+    const double gamma = !kPoly ? pair_gamma : listed_gamma >= 0 ? listed_gamma : law.damping(m[i] * m[j] / (m[i] + m[j]));
     h.f = law.evaluate_with_damping(h.overlap, h.nrm, u, gamma);
     h.total = h.f.normal + h.f.tangential;
     // Torque about each centre from the tangential force at the contact point (arm R n).
@@ -279,6 +280,26 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // ids (deeper()), which does not depend on the order either.
   bool threaded = false;
   if constexpr (ListsPairs<P> && !kRecord) threaded = threads_ > 1;
+
+  // gamma_n of each listed pair of unequal grains, found once per rebuild of the list (the masses
+  // do not change in between): a sqrt and a division less per contact (7% of a step). The same
+  // arithmetic as computing it per step, so the same bits.
+  std::vector<double>& listed_gamma = listed_gamma_;
+  if constexpr (ListsPairs<P>) {
+    const auto& pairs = cells_.pairs();
+    if (!kPoly) {
+      listed_gamma.resize(pairs.size());  // not read: equal grains share pair_gamma
+    } else if (gamma_rebuild_ != cells_.rebuilds() || listed_gamma.size() != pairs.size()) {
+      listed_gamma.resize(pairs.size());
+      parallel_for(threads_, pairs.size(), [&, law](std::size_t p0, std::size_t p1) {
+        for (std::size_t p = p0; p < p1; ++p) {
+          const auto [i, j] = pairs[p];
+          listed_gamma[p] = law.damping(m[i] * m[j] / (m[i] + m[j]));
+        }
+      });
+      gamma_rebuild_ = cells_.rebuilds();
+    }
+  }
   if (!threaded) {
     std::fill(fx_.begin(), fx_.end(), 0.0);
     std::fill(fy_.begin(), fy_.end(), 0.0);
@@ -289,9 +310,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     // A local copy of the kernel: read through a reference, its constants are reloaded after
     // every store to a force (they are doubles too); measured 1.6x slower.
     const auto touch_here = touch;
-    cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
+    auto one_pair = [&](std::uint32_t i, std::uint32_t j, double gamma_ij) {
       Hit h;
-      if (touch_here(i, j, h)) {
+      if (touch_here(i, j, gamma_ij, h)) {
         ++pair_contacts;
         deepest = deeper(deepest, {h.overlap, s_.id[i], static_cast<long>(s_.id[j])});
         block += h.overlap * h.overlap;
@@ -303,7 +324,14 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         if constexpr (kRotation && kFriction) tq[i] += r[i] * h.torque, tq[j] += r[j] * h.torque;
       }
       if (++in_block == kPairBlock) pair_overlap2 += block, block = 0, in_block = 0;
-    });
+    };
+    if constexpr (ListsPairs<P>) {
+      const auto* pair = cells_.pairs().data();
+      const double* gamma = listed_gamma.data();
+      for (std::size_t p = 0, np = cells_.pairs().size(); p < np; ++p) one_pair(pair[p].first, pair[p].second, gamma[p]);
+    } else {
+      cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) { one_pair(i, j, -1); });
+    }
     pair_overlap2 += block;
     lap(times_.pair_forces);
     walls_of(0, n, wall_contacts, deepest);
@@ -404,13 +432,14 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         const std::size_t b0 = block_begin(me), b1 = block_begin(me + 1);
         const auto mine = static_cast<std::uint8_t>(me);
         const auto touch_here = touch;  // this thread's copy, on its own stack
+        const double* gamma = listed_gamma.data();
         for (std::size_t b = b0; b < b1; ++b) {
           PairBlock acc;
           for (std::size_t p = b * kPairBlock, e = std::min(np, p + kPairBlock); p < e; ++p) {
             const auto [i, j] = pair[p];
             const bool own_i = owner[i] == mine, own_j = owner[j] == mine;
             Hit h;
-            if (!touch_here(i, j, h)) {
+            if (!touch_here(i, j, gamma[p], h)) {
               // Adding a zero leaves a sum unchanged (a sum from +0 is never -0).
               if (!own_i || !own_j) {
                 pfx[p] = 0, pfy[p] = 0;
