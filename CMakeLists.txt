@@ -64,6 +64,7 @@ add_library(silo_core STATIC
   src/slurm.cpp
   src/figures.cpp
   src/time_series.cpp
+  src/accuracy_study.cpp
   native_backend/native_backend.cpp
   native_backend/cell_list.cpp
   box2d_backend/box2d_pairs.cpp
@@ -75,7 +76,7 @@ add_dependencies(silo_core silo_version)
 target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads OpenMP::OpenMP_CXX box2d::box2d Eigen3::Eigen)
 target_compile_options(silo_core PRIVATE ${SILO_WARNINGS})
 
-add_executable(silo src/main.cpp src/cli/sweep_commands.cpp src/cli/bench_command.cpp)
+add_executable(silo src/main.cpp src/cli/sweep_commands.cpp src/cli/bench_command.cpp src/cli/study_command.cpp)
 target_link_libraries(silo PRIVATE silo_core CLI11::CLI11)
 target_compile_options(silo PRIVATE ${SILO_WARNINGS})
 

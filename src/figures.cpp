@@ -30,15 +30,7 @@ double param(const json& fit, const std::string& p) {
   return fit.at("parameters").at(p).at("value").is_number() ? fit["parameters"][p]["value"].get<double>() : NAN;
 }
 
-// Draws `script` (no terminal set) twice: PNG and SVG.
-void draw(const std::string& base, const std::string& script, const std::string& size) {
-  write_file_atomically(base + ".gp", script);
-  for (const auto& [term, ext] : {std::pair{"pngcairo size " + size + " font ',10'", ".png"},
-                                  std::pair{"svg size " + size + " font 'Sans,10'", ".svg"}}) {
-    const std::string cmd = "gnuplot -e \"set terminal " + term + "; set output '" + base + ext + "'\" '" + base + ".gp'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + base + ".gp");
-  }
-}
+void draw(const std::string& base, const std::string& script, const std::string& size) { draw_gnuplot(base, script, size); }
 
 struct Config {
   std::string folder;
@@ -135,6 +127,16 @@ std::string streamlines(const std::string& path, double step, int max_points) {
     out << "\n\n";
   }
   return out.str();
+}
+
+// Draws `script` (no terminal set) twice: PNG and SVG.
+void draw_gnuplot(const std::string& base, const std::string& script, const std::string& size) {
+  write_file_atomically(base + ".gp", script);
+  for (const auto& [term, ext] : {std::pair{"pngcairo size " + size + " font ',10'", ".png"},
+                                  std::pair{"svg size " + size + " font 'Sans,10'", ".svg"}}) {
+    const std::string cmd = "gnuplot -e \"set terminal " + term + "; set output '" + base + ext + "'\" '" + base + ".gp'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + base + ".gp");
+  }
 }
 
 PlotResult plot_results(const std::string& dir) {

@@ -15,6 +15,10 @@ struct PlotResult {
 
 PlotResult plot_results(const std::string& dir);
 
+// Writes `script` (no terminal set) to base.gp and draws it as base.png and base.svg (gnuplot
+// on the PATH, else it throws).
+void draw_gnuplot(const std::string& base, const std::string& script, const std::string& size);
+
 // Streamlines of a 2D field on a regular grid (field.csv), by midpoint integration of the
 // bilinearly interpolated velocity from seeds along the top: "x,y" polylines separated by blank
 // lines (gnuplot's format).

@@ -26,6 +26,7 @@
 #include "src/results.h"
 #include "src/scenario.h"
 #include "src/cli/bench_command.h"
+#include "src/cli/study_command.h"
 #include "src/cli/output_folder.h"
 #include "src/cli/sweep_commands.h"
 #include "src/run_record.h"
@@ -424,6 +425,8 @@ int main(int argc, char** argv) {
   const cli::SweepCommands sweep_cmds = cli::add_sweep_commands(app, sweep_opt);
   cli::BenchOptions bench_opt;
   auto* bench_cmd = cli::add_bench_command(app, bench_opt);
+  cli::StudyCommandOptions study_opt;
+  auto* study_cmd = cli::add_study_command(app, study_opt);
 
   std::string analyze_dir;
   auto* analyze_cmd = app.add_subcommand("analyze", "fit the paper's equations (7)-(14) and the Beverloo law, measure the "
@@ -457,6 +460,7 @@ int main(int argc, char** argv) {
     }
     if (sweep_cmds.reduce->parsed()) return cli::reduce_command(sweep_opt);
     if (bench_cmd->parsed()) return cli::bench_command(bench_opt);
+    if (study_cmd->parsed()) return cli::study_command(study_opt);
     if (analyze_cmd->parsed()) return analyze_command(analyze_dir);
     if (plot_cmd->parsed()) {
       if (!std::filesystem::exists(plot_dir + "/fits.json")) analyze_command(plot_dir);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -68,8 +69,8 @@ struct Repetition {
 
 // One repetition: the cached flowing state, `steps` steps with the run's sampling.
 Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, int threads,
-                      bool phases) {
-  SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, !s.effects.outlet);
+                      bool phases, bool closed) {
+  SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, closed || !s.effects.outlet);
   Backend& b = *silo.backend;
   b.set_threads(threads);
   const OutletProfile profile(s, SiloGeometry::from(s));
@@ -102,12 +103,28 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
 
 // `copies` repetitions at once, each on `threads` threads.
 std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend, const GrainState& grains, long steps,
-                                   int copies, int threads, bool phases) {
+                                   int copies, int threads, bool phases, bool closed) {
   std::vector<Repetition> out(static_cast<std::size_t>(copies));
   std::vector<std::thread> pool;
   for (int t = 0; t < copies; ++t)
-    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, phases); });
+    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, phases, closed); });
   for (auto& th : pool) th.join();
+  return out;
+}
+
+// K copies of the flowing state side by side, in a silo K times as wide (the scaling table): ids
+// stay distinct, each copy is shifted by a whole silo width.
+GrainState tiled(const GrainState& g, double width, int k) {
+  GrainState out;
+  const auto n = static_cast<std::uint32_t>(g.size());
+  for (int t = 0; t < k; ++t) {
+    const double shift = (t - 0.5 * (k - 1)) * width;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      out.id.push_back(g.id[i] + static_cast<std::uint32_t>(t) * n);
+      out.x.push_back(g.x[i] + shift), out.y.push_back(g.y[i]), out.vx.push_back(g.vx[i]), out.vy.push_back(g.vy[i]);
+      out.omega.push_back(g.omega[i]), out.radius.push_back(g.radius[i]), out.mass.push_back(g.mass[i]);
+    }
+  }
   return out;
 }
 
@@ -130,6 +147,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--threads", o.threads, "threads inside the one silo (default 1); above 1, one-thread repetitions "
                                         "alternate with them and the speed-up is reported")->check(CLI::PositiveNumber);
   c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(CLI::PositiveNumber);
+  c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo, outlet closed "
+                                  "(the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
   c->add_flag("--json", o.json, "print one JSON object (particle_steps_per_second: the median)");
@@ -164,8 +183,20 @@ int bench_command(const BenchOptions& o) {
                 {"seconds", std::chrono::duration<double>(clock_type::now() - t0).count()}};
   }
 
-  const GrainState grains = read_grains_csv(cache);
+  GrainState grains = read_grains_csv(cache);
   if (!o.write_state.empty()) write_file_atomically(o.write_state, grains_csv(grains));
+  // --tile K: the same scenario K times as wide, the grains K times over, the outlet closed (the
+  // copies' outlets are gone; for the few hundred steps timed, the packing stays that of the
+  // flowing state, which contacts_per_grain shows).
+  Scenario timed_scenario = s;
+  if (o.tile > 1) {
+    std::vector<std::string> sets = o.sets;
+    sets.push_back("silo.width=" + std::to_string(s.silo.width * o.tile));
+    sets.push_back("grains.count=" + std::to_string(static_cast<long>(grains.size()) * o.tile));
+    timed_scenario = load_scenario(o.file, sets, solver_of(o.backend));
+    grains = tiled(grains, s.silo.width, o.tile);
+  }
+  const bool closed = o.tile > 1;
 
   std::vector<double> speeds;   // per copy, particle-steps per second
   std::vector<double> speedups; // --threads T > 1: against the one-thread repetition just before
@@ -173,13 +204,13 @@ int bench_command(const BenchOptions& o) {
   auto speed = [&](const Repetition& r) { return static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds; };
   for (int k = 0; k < o.repeats; ++k) {
     double one_thread = 0;
-    if (o.threads > 1) one_thread = speed(concurrent(s, o.backend, grains, o.steps, o.copies, 1, false).front());
-    const auto reps = concurrent(s, o.backend, grains, o.steps, o.copies, o.threads, false);
+    if (o.threads > 1) one_thread = speed(concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, 1, false, closed).front());
+    const auto reps = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, false, closed);
     for (const auto& r : reps) speeds.push_back(speed(r));
     if (o.threads > 1) speedups.push_back(speed(reps.front()) / one_thread);
     last = reps.front();
   }
-  const Repetition timed = concurrent(s, o.backend, grains, o.steps, o.copies, o.threads, true).front();
+  const Repetition timed = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, true, closed).front();
   const double n = static_cast<double>(last.grains);
   const double med = median(speeds);
   const double steps = static_cast<double>(o.steps);
@@ -200,7 +231,7 @@ int bench_command(const BenchOptions& o) {
       {"version", kVersion},
       {"git", kGitDescribe},
       {"scenario_file", o.file},
-      {"scenario", s.resolved},
+      {"scenario", timed_scenario.resolved},
       {"overrides", o.sets},
       {"backend", o.backend},
       {"grains", last.grains},
@@ -208,9 +239,11 @@ int bench_command(const BenchOptions& o) {
       {"repeats", o.repeats},
       {"threads", o.threads},
       {"copies", o.copies},
+      {"tile", o.tile},
       {"speedup_over_one_thread", speedups.empty() ? json(nullptr) : json(median(speedups))},
       {"speedup_over_one_thread_all", speedups},
-      {"machine", {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}, {"compiler", __VERSION__}}},
+      {"machine", {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}, {"compiler", __VERSION__},
+                   {"omp_proc_bind", std::getenv("OMP_PROC_BIND") ? std::getenv("OMP_PROC_BIND") : ""}}},
       {"particle_steps_per_second", med},
       {"particle_steps_per_second_min", *std::min_element(speeds.begin(), speeds.end())},
       {"particle_steps_per_second_max", *std::max_element(speeds.begin(), speeds.end())},

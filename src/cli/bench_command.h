@@ -10,6 +10,8 @@
 //    forces, walls, integration, scene events and sampling (its overhead is reported).
 //  - --threads T runs the one silo on T threads (the same bits as on one); the repetitions then
 //    alternate with repetitions on one thread, and the median ratio is the speed-up.
+//  - --tile K times K copies of the flowing state side by side in a K times wider silo, outlet
+//    closed: the cost per particle-step from 1e4 to 1e6 grains (README, scaling).
 //  - --copies C runs C copies at once, as a sweep's members run: the speed per copy under that
 //    load.
 #include <string>
@@ -24,7 +26,7 @@ struct BenchOptions {
   std::string write_state;  // the flowing state's grains as CSV (bench/lammps_compare.sh starts LAMMPS from it)
   std::vector<std::string> sets;
   long steps = 2000;
-  int repeats = 5, threads = 1, copies = 1;
+  int repeats = 5, threads = 1, copies = 1, tile = 1;
   bool json = false;
 };
 

@@ -1,0 +1,85 @@
+#include "src/cli/study_command.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "src/accuracy_study.h"
+#include "src/atomic_file.h"
+#include "src/cli/output_folder.h"
+#include "src/figures.h"
+#include "src/scenario.h"
+#include "version.h"
+
+namespace silo::cli {
+
+CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
+  auto* c = app.add_subcommand("study", "studies; 'study accuracy SCENARIO': how the outlet profile, the fitted alpha1 and nu and the "
+                                        "discharge rate change with the time step, the stiffness, the backend and the averaging, "
+                                        "against a fine reference, and what each costs");
+  c->add_option("kind", o.kind, "accuracy")->required()->check(CLI::IsMember({"accuracy"}));
+  c->add_option("scenario", o.file, "scenario JSON file (a silo), e.g. scenarios/demo.json")->required();
+  c->add_option("--set", o.sets, "override a scenario key for every run (repeatable), e.g. --set ensemble.members=4");
+  c->add_option("--only", o.only, "only these groups: time, stiffness, backend (repeatable; default all)")
+      ->check(CLI::IsMember({"time", "stiffness", "backend"}));
+  c->add_option("--out", o.out, "folder (default results/study_accuracy_<name>)");
+  c->add_option("--threads", o.threads, "threads (default: all cores)");
+  c->add_flag("--plan", o.plan, "list the runs and stop");
+  c->add_flag("--quiet", o.quiet, "no progress on stderr");
+  return c;
+}
+
+int study_command(const StudyCommandOptions& o) {
+  const StudyPlan plan = accuracy_plan(o.file, o.sets, o.only);
+  const Scenario base = load_scenario(o.file, o.sets);
+  if (o.plan) {
+    for (const auto& v : plan.variants) {
+      std::printf("%-12s %-28s %-12s", v.group.c_str(), v.label.c_str(), v.backend.c_str());
+      for (const auto& x : v.sets) std::printf(" --set %s", x.c_str());
+      std::printf("\n");
+    }
+    for (const auto& r : plan.refused) std::printf("refused: %s\n", r.c_str());
+    return 0;
+  }
+  const std::string out = o.out.empty() ? "results/study_accuracy_" + base.name : o.out;
+  require_output_folder(out);
+  StudyOptions so;
+  so.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  so.verbose = !o.quiet;
+  const StudyResult r = run_accuracy_study(o.file, o.sets, plan, so);
+  nlohmann::json points = nlohmann::json::array(), effort = nlohmann::json::array();
+  for (const auto& p : r.points) points.push_back(p.to_json());
+  for (const auto& p : r.effort) effort.push_back(p.to_json());
+  const nlohmann::json j = {{"program", "silo-dem"},
+                            {"version", kVersion},
+                            {"git", kGitDescribe},
+                            {"study", "accuracy"},
+                            {"scenario_file", o.file},
+                            {"overrides", o.sets},
+                            {"scenario", base.resolved},
+                            {"threads", so.threads},
+                            {"machine_threads", std::thread::hardware_concurrency()},
+                            {"fit_parameters", {r.p1_name, r.p2_name}},
+                            {"reference", "the first point: the native backend at dt / 4"},
+                            {"points", points},
+                            {"averaging_effort", effort},
+                            {"refused", r.refused}};
+  const std::string md = accuracy_markdown(r);
+  write_file_atomically(out + "/accuracy.json", j.dump(2) + "\n");
+  write_file_atomically(out + "/accuracy.csv", accuracy_csv(r));
+  write_file_atomically(out + "/accuracy.md", md);
+  write_file_atomically(out + "/accuracy_plot.dat", accuracy_plot_data(r));
+  std::string figure = " (no gnuplot: accuracy_plot.dat only)";
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    const std::string figure_base = out + "/accuracy_plot";
+    draw_gnuplot(figure_base, accuracy_plot_script(r, figure_base + ".dat"), "1100,800");
+    figure = ", accuracy_plot.{png,svg,gp}";
+  }
+  std::printf("%s\nwritten: %s/accuracy.{json,csv,md}%s\n", md.c_str(), out.c_str(), figure.c_str());
+  return 0;
+}
+
+}  // namespace silo::cli
