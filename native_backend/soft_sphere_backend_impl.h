@@ -208,7 +208,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     double torque;    // n x F_t: the torque on each grain is its radius times this
   };
   // Captured by value: inside a loop the compiler then knows that no store to a force changes them.
-  // gamma: gamma_n of Eq. (4) for this pair, when it is known (kPoly, a listed pair); else < 0.
+  // listed_gamma: gamma_n of Eq. (4) for this pair where it was found beforehand (a listed pair
+  // of unequal grains); < 0: compute it here.
   auto touch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma](std::uint32_t i, std::uint32_t j, double listed_gamma, Hit& h) {
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double reach = kPoly ? r[i] + r[j] : uni.reach;

@@ -298,6 +298,7 @@ std::string accuracy_plot_data(const StudyResult& r) {
 std::string accuracy_plot_script(const StudyResult& r, const std::string& data_file) {
   std::ostringstream o;
   o << "# silo study accuracy: differences from the reference (dt / 4) against cost\n"
+    << "set termoption noenhanced\n"  // labels such as box2d_rigid stay as written
     << "set multiplot layout 2,2\nset logscale x\nset xlabel 'CPU seconds'\nset key off\nset grid\n";
   const std::string names[3] = {"|Q - Q_ref| (grains per unit time)", "|" + r.p1_name + " - ref|", "|" + r.p2_name + " - ref|"};
   for (int q = 0; q < 3; ++q)

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Cost per particle-step from 1e3 to 1e6 grains, one core:   bench/scaling.sh [ROUNDS] (default 3)
+# Sizes: a 1000-grain silo (W = 12, D = 4) flowing; the paper silo (13200 grains) flowing; and
+# K = 8, 24, 80 copies of the paper silo's flowing state side by side in a K times wider silo,
+# outlet closed (silo bench --tile). Each size is timed once per round, the rounds interleaved so
+# that a slow spell of the machine hits every size; the median over rounds of each size's median
+# is printed with contacts per grain (the packing stays dense) and memory. Pinned to core
+# $PIN_CPU (default 0): unpinned timings on this machine vary by up to 1.5x.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+silo=${SILO:-$here/../build/silo}
+paper=$here/../scenarios/paper/centric_D10.json
+rounds=${1:-3}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pin=(taskset -c "${PIN_CPU:-0}")
+sizes=("small:--set grains.count=1000 --set silo.width=12 --set silo.outlet.width=4 --steps 1000"
+       "paper:--steps 200" "tile8:--tile 8 --steps 100" "tile24:--tile 24 --steps 100" "tile80:--tile 80 --steps 100")
+for ((r = 0; r < rounds; ++r)); do
+  for entry in "${sizes[@]}"; do
+    name=${entry%%:*} args=${entry#*:}
+    # shellcheck disable=SC2086
+    "${pin[@]}" "$silo" bench "$paper" $args --repeats 3 --json > "$tmp/${name}_$r.json"
+  done
+done
+/usr/bin/python3 - "$tmp" "$rounds" << 'PY'
+import json, statistics, sys
+tmp, rounds = sys.argv[1], int(sys.argv[2])
+print(f"{'grains':>9} {'particle-steps/s':>17} {'min':>9} {'max':>9} {'contacts/grain':>15} {'bytes/grain':>12} {'peak RSS MiB':>13}  state")
+for name, what in [("small", "own flowing state"), ("paper", "flowing"), ("tile8", "8 copies, outlet closed"),
+                   ("tile24", "24 copies, outlet closed"), ("tile80", "80 copies, outlet closed")]:
+    runs = [json.load(open(f"{tmp}/{name}_{r}.json")) for r in range(rounds)]
+    speeds = [x["particle_steps_per_second"] for x in runs]
+    allv = [v for x in runs for v in x["particle_steps_per_second_all"]]
+    j = runs[-1]
+    print(f"{j['grains']:>9} {statistics.median(speeds):>17.3g} {min(allv):>9.3g} {max(allv):>9.3g} {j['contacts_per_grain']:>15.2f}"
+          f" {j['backend_bytes_per_grain']:>12.0f} {j['peak_rss_bytes'] / 2**20:>13.0f}  {what}")
+print(f"machine: {j['machine']['cpu']}, {j['machine']['hardware_threads']} hardware threads; {rounds} rounds x 3 repetitions")
+PY
