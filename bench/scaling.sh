@@ -4,7 +4,8 @@
 # K = 8, 24, 80 copies of the paper silo's flowing state side by side in a K times wider silo,
 # outlet closed (silo bench --tile). Each size is timed once per round, the rounds interleaved so
 # that a slow spell of the machine hits every size; the median over rounds of each size's median
-# is printed with contacts per grain (the packing stays dense) and memory. Pinned to core
+# is printed with contacts per grain (the packing stays dense), the Verlet list's rebuilds and
+# memory. Pinned to core
 # $PIN_CPU (default 0): unpinned timings on this machine vary by up to 1.5x.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -26,14 +27,17 @@ done
 /usr/bin/python3 - "$tmp" "$rounds" << 'PY'
 import json, statistics, sys
 tmp, rounds = sys.argv[1], int(sys.argv[2])
-print(f"{'grains':>9} {'particle-steps/s':>17} {'min':>9} {'max':>9} {'contacts/grain':>15} {'bytes/grain':>12} {'peak RSS MiB':>13}  state")
+print(f"{'grains':>9} {'particle-steps/s':>17} {'min':>9} {'max':>9} {'ns/particle-step':>17} {'of it neighbours':>17} {'contacts/grain':>15} {'rebuilds/100 steps':>19} {'bytes/grain':>12} {'peak RSS MiB':>13}  state")
 for name, what in [("small", "own flowing state"), ("paper", "flowing"), ("tile8", "8 copies, outlet closed"),
                    ("tile24", "24 copies, outlet closed"), ("tile80", "80 copies, outlet closed")]:
     runs = [json.load(open(f"{tmp}/{name}_{r}.json")) for r in range(rounds)]
     speeds = [x["particle_steps_per_second"] for x in runs]
     allv = [v for x in runs for v in x["particle_steps_per_second_all"]]
     j = runs[-1]
-    print(f"{j['grains']:>9} {statistics.median(speeds):>17.3g} {min(allv):>9.3g} {max(allv):>9.3g} {j['contacts_per_grain']:>15.2f}"
-          f" {j['backend_bytes_per_grain']:>12.0f} {j['peak_rss_bytes'] / 2**20:>13.0f}  {what}")
+    # The phase-clocked repetition of each round: nanoseconds per particle-step, all and in the neighbour search.
+    total = statistics.median([sum(p["seconds_per_step"] for p in x["phases"].values()) / x["grains"] * 1e9 for x in runs])
+    neigh = statistics.median([x["phases"]["neighbour_search"]["seconds_per_step"] / x["grains"] * 1e9 for x in runs])
+    print(f"{j['grains']:>9} {statistics.median(speeds):>17.3g} {min(allv):>9.3g} {max(allv):>9.3g} {total:>17.1f} {neigh:>17.1f} {j['contacts_per_grain']:>15.2f}"
+          f" {j['neighbour_rebuilds_per_100_steps']:>19.1f} {j['backend_bytes_per_grain']:>12.0f} {j['peak_rss_bytes'] / 2**20:>13.0f}  {what}")
 print(f"machine: {j['machine']['cpu']}, {j['machine']['hardware_threads']} hardware threads; {rounds} rounds x 3 repetitions")
 PY

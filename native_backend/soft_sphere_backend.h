@@ -55,6 +55,7 @@ class SoftSphereBackend final : public Backend {
   long wall_contact_count() const override { return wall_contacts_; }
   std::size_t memory_bytes() const override;
   void set_threads(int threads) override;
+  long neighbour_rebuilds() const override;
 
   // Torques of the last evaluation; empty when rotation is off (tests).
   const std::vector<double>& torque() const { return torque_; }

@@ -509,6 +509,12 @@ void SoftSphereBackend<P>::set_threads(int threads) {
 }
 
 template <class P>
+long SoftSphereBackend<P>::neighbour_rebuilds() const {
+  if constexpr (KeepsPairs<P>) return cells_.rebuilds();
+  else return -1;
+}
+
+template <class P>
 void SoftSphereBackend<P>::lap(double& phase) {
   if (!timing_) return;
   const auto now = std::chrono::steady_clock::now();

@@ -97,6 +97,8 @@ class Backend {
   virtual long wall_contact_count() const { return -1; }
   // Bytes this backend holds for its grains: state, forces, neighbour search.
   virtual std::size_t memory_bytes() const { return 0; }
+  // Rebuilds of a neighbour list kept between steps, since the backend was made (-1: none kept).
+  virtual long neighbour_rebuilds() const { return -1; }
   // Threads advance() may use inside this one system; the results are the same bits for any
   // count. Backends that do not thread ignore it.
   virtual void set_threads(int /*threads*/) {}

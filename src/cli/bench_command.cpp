@@ -63,6 +63,7 @@ struct Repetition {
   double seconds = 0, sampling_seconds = 0;
   PhaseTimes phases;
   long contacts = -1, wall_contacts = -1;
+  long rebuilds = -1;  // of the neighbour list during the timed steps
   std::size_t backend_bytes = 0;
   std::size_t grains = 0;
 };
@@ -81,6 +82,7 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
   if (s.effects.sampling) field_sums.resize(field.grid().size());
   b.set_phase_timing(phases);
   Repetition r;
+  const long rebuilds0 = b.neighbour_rebuilds();
   const auto t0 = clock_type::now();
   for (long done = 0; done < steps;) {
     const long k = std::min<long>(s.time.sample_every, steps - done);
@@ -95,6 +97,7 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
   r.seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
   r.phases = b.phase_times();
   r.contacts = b.contact_count();
+  if (rebuilds0 >= 0) r.rebuilds = b.neighbour_rebuilds() - rebuilds0;
   r.wall_contacts = b.wall_contact_count();
   r.backend_bytes = b.memory_bytes();
   r.grains = b.state().size();
@@ -255,6 +258,7 @@ int bench_command(const BenchOptions& o) {
       {"contacts_per_grain", last.contacts >= 0 ? json(static_cast<double>(last.contacts) / n) : json(nullptr)},
       {"wall_contacts_per_grain", last.wall_contacts >= 0 ? json(static_cast<double>(last.wall_contacts) / n) : json(nullptr)},
       {"backend_bytes_per_grain", static_cast<double>(last.backend_bytes) / n},
+      {"neighbour_rebuilds_per_100_steps", last.rebuilds >= 0 ? json(100.0 * static_cast<double>(last.rebuilds) / steps) : json(nullptr)},
       {"peak_rss_bytes", peak_rss},
       {"flowing_state", prepared},
   };
@@ -283,6 +287,7 @@ int bench_command(const BenchOptions& o) {
   if (last.contacts >= 0)
     std::printf("contacts per grain: %.3f (of which walls %.3f)\n", static_cast<double>(last.contacts) / n,
                 static_cast<double>(last.wall_contacts) / n);
+  if (last.rebuilds >= 0) std::printf("neighbour list rebuilds: %.1f per 100 steps\n", 100.0 * static_cast<double>(last.rebuilds) / steps);
   std::printf("memory: %.0f bytes per grain in the backend; peak resident %.1f MiB (%.0f bytes per grain, all included)\n",
               static_cast<double>(last.backend_bytes) / n, peak_rss / (1 << 20), peak_rss / n);
   return 0;
