@@ -7,6 +7,8 @@
 //   SceneEvents::after_drift              reinsertion, discharge count, loss check
 //   cell list -> pair forces, wall forces contact law (contact/) at the new positions
 //   v += a dt/2, w += alpha dt/2          second half kick
+// Within one advance() the second half kick of a step, the first of the next and its drift are
+// one pass over the grains (the same arithmetic per grain as three passes).
 // The velocity-dependent forces (dashpots, Coulomb-capped tangential force) are evaluated with
 // the half-step velocities v(t + dt/2), as LAMMPS and most DEM codes do: exact for the springs,
 // first order in dt for the dissipative part (measured: tests/test_binary_collision.cpp).
@@ -99,8 +101,9 @@ class SoftSphereBackend final : public Backend {
   bool record_ = false;
   std::vector<ContactRecord> contacts_;
   long pair_contacts_ = 0, wall_contacts_ = 0;
-  // Threads (src/parallel_for.h): the native backend's force loop then computes each pair into
-  // its own slot and every grain sums its own pairs; partial sums go by fixed blocks of pairs.
+  // Threads (src/parallel_for.h, compute_forces_impl): each thread computes a range of pair
+  // blocks (block_cut_), sums the grains it owns in place, and leaves the pairs of grains that
+  // straddle two ranges in slots (pair_fx_...), summed afterwards in list order.
   static constexpr std::size_t kPairBlock = 1024;
   static constexpr std::size_t kMaxPieces = 254;  // threads that share one force loop (254, 255: marks)
   static constexpr std::size_t kGrainBlock = 256;  // grains per block of the walls' energy sum

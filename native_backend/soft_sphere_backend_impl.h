@@ -279,8 +279,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // kGrainBlock grains for the walls), the blocks summed in order: the threaded loop adds the
   // same numbers in the same order. The deepest overlap is a maximum with ties broken by grain
   // ids (deeper()), which does not depend on the order either.
+  // Threads only where there is work for them (a few hundred grains each): the bits are the same.
   bool threaded = false;
-  if constexpr (ListsPairs<P> && !kRecord) threaded = threads_ > 1;
+  if constexpr (ListsPairs<P> && !kRecord) threaded = threads_ > 1 && n >= 2 * kMinItemsPerThread;
 
   // gamma_n of each listed pair of unequal grains, found once per rebuild of the list (the masses
   // do not change in between): a sqrt and a division less per contact (7% of a step). The same

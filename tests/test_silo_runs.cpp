@@ -117,6 +117,23 @@ TEST_CASE("grains_are_conserved_through_reinsertion_and_never_leave_through_a_wa
   CHECK(std::abs(events.discharged - events.reinserted) < 40);
 }
 
+// With fewer members than threads the rest go inside the members: one member on two threads
+// gives the one-thread profile and summary, byte for byte.
+TEST_CASE("one_member_on_two_threads_gives_the_one_thread_results") {
+  const Scenario s = small_silo({"grains.count=1500", "silo.width=20", "ensemble.members=1", "filling.max_settle_time=2",
+                                 "time.transient=0.5", "time.duration=0.5"});
+  REQUIRE(threads_per_member(2, 1) == 2);
+  const EnsembleResult one = run_ensemble(s, "native", threads(1));
+  const EnsembleResult two = run_ensemble(s, "native", threads(2));
+  CHECK(profile_csv(ensemble_profile(s, one)) == profile_csv(ensemble_profile(s, two)));
+  auto strip = [](nlohmann::json j) {  // timings and thread counts legitimately differ
+    for (const char* k : {"wall_seconds", "particle_steps_per_second", "threads", "threads_per_member"}) j.erase(k);
+    for (auto& m : j["per_member"]) m.erase("wall_seconds");
+    return j;
+  };
+  CHECK(strip(make_summary(s, "native", one, 1)) == strip(make_summary(s, "native", two, 2)));
+}
+
 TEST_CASE("same_seed_gives_identical_results_for_any_thread_count") {
   const Scenario s = small_silo({"grains.count=300", "ensemble.members=3", "filling.max_settle_time=2",
                                  "time.transient=1", "time.duration=1"});
@@ -127,7 +144,7 @@ TEST_CASE("same_seed_gives_identical_results_for_any_thread_count") {
   CHECK(csv == profile_csv(ensemble_profile(s, two)));
   CHECK(csv == profile_csv(ensemble_profile(s, again)));
   auto strip = [](nlohmann::json j) {  // timings and thread counts legitimately differ
-    for (const char* k : {"wall_seconds", "particle_steps_per_second", "threads"}) j.erase(k);
+    for (const char* k : {"wall_seconds", "particle_steps_per_second", "threads", "threads_per_member"}) j.erase(k);
     for (auto& m : j["per_member"]) m.erase("wall_seconds");
     return j;
   };
