@@ -527,7 +527,7 @@ template <class P>
 std::size_t SoftSphereBackend<P>::memory_bytes() const {
   std::size_t bytes = s_.id.capacity() * sizeof(std::uint32_t) + scratch_id_.capacity() * sizeof(std::uint32_t);
   for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx_, &fy_, &torque_, &inv_mass_,
-                        &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_})
+                        &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_, &listed_gamma_, &wall_blocks_})
     bytes += v->capacity() * sizeof(double);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
          owner_.capacity();
