@@ -316,7 +316,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       Hit h;
       if (touch_here(i, j, gamma_ij, h)) {
         ++pair_contacts;
-        deepest = deeper(deepest, {h.overlap, s_.id[i], static_cast<long>(s_.id[j])});
+        // A contact can only be the deepest when at least as deep: this saves loading two ids.
+        if (h.overlap >= deepest.overlap) deepest = deeper(deepest, {h.overlap, s_.id[i], static_cast<long>(s_.id[j])});
         block += h.overlap * h.overlap;
         if constexpr (kRecord)
           contacts_.push_back({s_.id[i], static_cast<long>(s_.id[j]), -1, h.overlap, -dot(h.f.normal, h.nrm),
@@ -450,7 +451,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
               continue;
             }
             ++acc.contacts;
-            acc.deepest = deeper(acc.deepest, {h.overlap, ids[i], static_cast<long>(ids[j])});
+            if (h.overlap >= acc.deepest.overlap) acc.deepest = deeper(acc.deepest, {h.overlap, ids[i], static_cast<long>(ids[j])});
             acc.overlap2 += h.overlap * h.overlap;
             if (own_i) {
               fx[i] += h.total.x, fy[i] += h.total.y;

@@ -16,6 +16,30 @@ bool SceneEvents::needs_handling(const GrainState& s, std::size_t i) const {
          y < -reinsert_below_;
 }
 
+// A superset test, from three extremes of the block (vectorised min and max reductions):
+//  - reinsertion: the lowest y is below the reinsertion level;
+//  - the base: a grain crosses y = 0 only where |y| <= |dt v_y| (y_old = y - dt v_y changes
+//    sign), so the smallest |y| - |dt v_y| is <= 0;
+//  - a side wall: a grain crosses x = +-W/2 only where |x| + |dt v_x| >= W/2.
+// The margins (1e-9 relative) cover the round-off of y_old and x_old, even contracted to an FMA.
+bool SceneEvents::any_needs_handling(const GrainState& s, std::size_t i0, std::size_t i1) const {
+  const double right = geom_.width / 2, dt = dt_, below = -reinsert_below_;
+  const double* __restrict xs = s.x.data();
+  const double* __restrict ys = s.y.data();
+  const double* __restrict vxs = s.vx.data();
+  const double* __restrict vys = s.vy.data();
+  double lowest = INFINITY, nearest_base = INFINITY, outermost = -INFINITY;
+#pragma omp simd reduction(min : lowest, nearest_base) reduction(max : outermost)
+  for (std::size_t i = i0; i < i1; ++i) {
+    lowest = std::min(lowest, ys[i]);
+    nearest_base = std::min(nearest_base, std::fabs(ys[i]) - (1 + 1e-9) * std::fabs(dt * vys[i]));
+    outermost = std::max(outermost, std::fabs(xs[i]) + (1 + 1e-9) * std::fabs(dt * vxs[i]));
+  }
+  // (A NaN grain never needs handling, every comparison with it being false; the stability
+  // monitor stops such a run.)
+  return !(lowest >= below) || !(nearest_base > 0) || !(outermost < (1 - 1e-9) * right);
+}
+
 void SceneEvents::handle(GrainState& s, std::size_t i) {
   const double left = -geom_.width / 2, right = geom_.width / 2;
   const double y = s.y[i], x = s.x[i];
@@ -37,16 +61,22 @@ void SceneEvents::after_drift(GrainState& s) {
   const std::size_t n = s.size();
   // Handling a grain changes only that grain, and whether a grain needs it depends only on its
   // own state: the threaded scan flags the same grains, handled in the same order.
-  if (threads_ <= 1) {
-    for (std::size_t i = 0; i < n; ++i)
+  // By blocks: a block in which no grain needs handling (nearly all) is passed over.
+  const std::size_t blocks = (n + kScanBlock - 1) / kScanBlock;
+  auto handle_block = [&](std::size_t b) {
+    for (std::size_t i = b * kScanBlock, e = std::min(n, i + kScanBlock); i < e; ++i)
       if (needs_handling(s, i)) handle(s, i);
+  };
+  if (threads_ <= 1) {
+    for (std::size_t b = 0; b < blocks; ++b)
+      if (any_needs_handling(s, b * kScanBlock, std::min(n, (b + 1) * kScanBlock))) handle_block(b);
   } else {
-    flagged_.resize(n);
-    parallel_for(threads_, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) flagged_[i] = needs_handling(s, i) ? 1 : 0;
+    flagged_.resize(blocks);
+    parallel_for(threads_, blocks, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t b = b0; b < b1; ++b) flagged_[b] = any_needs_handling(s, b * kScanBlock, std::min(n, (b + 1) * kScanBlock)) ? 1 : 0;
     });
-    for (std::size_t i = 0; i < n; ++i)
-      if (flagged_[i]) handle(s, i);
+    for (std::size_t b = 0; b < blocks; ++b)
+      if (flagged_[b]) handle_block(b);
   }
   if (!leaving_.empty()) {  // keep the order of the others; the backend sees the new size
     std::size_t out = 0, next = 0;

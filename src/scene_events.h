@@ -53,6 +53,10 @@ class SceneEvents {
 
  private:
   bool needs_handling(const GrainState& s, std::size_t i) const;
+  // Whether any grain of [i0, i1) needs handling: needs_handling without branches, so that the
+  // scan vectorises (the scan of every grain each step was 7% of a paper-silo step).
+  bool any_needs_handling(const GrainState& s, std::size_t i0, std::size_t i1) const;
+  static constexpr std::size_t kScanBlock = 256;  // grains per block of the scan
   void handle(GrainState& s, std::size_t i);
   void reinsert(GrainState& s, std::size_t i);
   void record_loss(const GrainState& s, std::size_t i, const char* through);
@@ -64,7 +68,7 @@ class SceneEvents {
   bool reinsert_;
   double speed_limit_ = 0;
   std::vector<std::size_t> leaving_;  // scratch: grains to remove this step
-  std::vector<std::uint8_t> flagged_; // scratch of the threaded scan: needs_handling per grain
+  std::vector<std::uint8_t> flagged_; // scratch of the threaded scan: any_needs_handling per block
   int threads_ = 1;
   Rng rng_;
 };
