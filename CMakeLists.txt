@@ -11,6 +11,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 # No -march=native and no -ffast-math: results must be bit-identical on every x86-64 machine
 # that runs the same binary, and the tests compare bits.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# sqrt need not set errno, and floating-point exceptions are never trapped (nothing here enables
+# them): sqrt is one instruction, and the force loop, which selects Coulomb or not without a
+# branch, vectorises. The values are the same.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 
 find_package(box2d REQUIRED)      # used by box2d_backend/ (its own issue)
 find_package(Eigen3 REQUIRED)     # fits: Levenberg-Marquardt from Eigen's unsupported modules (src/fit.h)

@@ -82,8 +82,11 @@ class LinearSpringDashpotT {
       const double gamma_t = tangential_ratio_ * gamma_n;
       const double cap = friction_ * std::fabs(fn);
       const double ut2 = dot(u_t, u_t);
-      double scale = gamma_t;  // F_t = -scale * u_t
-      if (gamma_t * gamma_t * ut2 > cap * cap) scale = cap / std::sqrt(ut2);  // Coulomb: ut2 > 0 here
+      // F_t = -scale * u_t. Both candidates are computed and one is selected, with no branch: the
+      // force loop then vectorises, and a random slip-or-stick branch is not mispredicted. Where
+      // Coulomb is not selected ut2 may be 0 and the quotient inf or NaN; it is discarded.
+      const double coulomb = cap / std::sqrt(ut2);
+      const double scale = gamma_t * gamma_t * ut2 > cap * cap ? coulomb : gamma_t;
       return {fn * n, -scale * u_t};
     } else {
       return {fn * n, Vec2{0, 0}};

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "contact/linear_spring_dashpot.h"
+#include "native_backend/contact_batch.h"
 #include "native_backend/cell_list.h"
 #include "native_backend/verlet_list.h"
 #include "src/backend.h"
@@ -119,8 +120,10 @@ class SoftSphereBackend final : public Backend {
   std::vector<double> wall_blocks_;      // the walls' delta^2, per block of kGrainBlock grains
   std::vector<std::uint8_t> owner_;      // the thread that sums each grain's pair forces
   std::vector<std::vector<std::uint32_t>> straddlers_;  // per thread: its grains owned by none
+  std::vector<std::vector<std::uint32_t>> shared_pairs_;  // per thread: its pairs with a grain it does not own
   std::vector<std::size_t> block_cut_;  // thread k computes the pair blocks [cut[k], cut[k + 1])
   static constexpr double kContactCost = 6;
+  std::vector<ContactBatch> batches_ = std::vector<ContactBatch>(1);  // scratch of each thread's force loop
   std::vector<double> listed_gamma_;     // gamma_n per listed pair (polydisperse grains)
   long gamma_rebuild_ = -1;              // the list rebuild listed_gamma_ was found for
   long owner_rebuild_ = -1;              // the list rebuild and team size owner_ was found for

@@ -231,6 +231,51 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     return true;
   };
 
+  // The contacts among the listed pairs [p0, p1) (at most ContactBatch::kSize) and their forces,
+  // in list order: the arithmetic of touch(), in branch-free passes (native_backend/contact_batch.h).
+  // listed: gamma_n per listed pair, or null (compute it).
+  auto evaluate_batch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma](const std::pair<std::uint32_t, std::uint32_t>* pair,
+                                                                     const double* listed, std::size_t p0, std::size_t p1,
+                                                                     ContactBatch& b) {
+    std::size_t k = 0;
+    for (std::size_t p = p0; p < p1; ++p) {  // every pair is written, only a touching one is kept
+      const auto [i, j] = pair[p];
+      const double dx = x[j] - x[i], dy = y[j] - y[i];
+      const double reach = kPoly ? r[i] + r[j] : uni.reach;
+      const double d2 = dx * dx + dy * dy;
+      b.pair[k] = static_cast<std::uint32_t>(p), b.dx[k] = dx, b.dy[k] = dy, b.d2[k] = d2, b.reach[k] = reach;
+      k += (d2 < reach * reach) & (d2 != 0);
+    }
+    b.count = k;
+    for (k = 0; k < b.count; ++k) {
+      const auto [i, j] = pair[b.pair[k]];
+      if constexpr (kDamping) {
+        b.ux[k] = vx[i] - vx[j], b.uy[k] = vy[i] - vy[j];
+        if constexpr (kRotation) b.rw[k] = r[i] * w[i] + r[j] * w[j];
+      }
+      b.gamma[k] = !kPoly ? pair_gamma : listed ? listed[b.pair[k]] : law.damping(m[i] * m[j] / (m[i] + m[j]));
+    }
+    const std::size_t count = b.count;
+    double* __restrict out_x = b.fx;
+    double* __restrict out_y = b.fy;
+    double* __restrict out_torque = b.torque;
+    double* __restrict out_overlap = b.overlap;
+    for (k = 0; k < count; ++k) {  // contiguous and branch-free: vectorised
+      const double dist = std::sqrt(b.d2[k]);
+      const Vec2 nrm{b.dx[k] / dist, b.dy[k] / dist};
+      Vec2 u{0, 0};
+      if constexpr (kDamping) {
+        u = Vec2{b.ux[k], b.uy[k]};
+        if constexpr (kRotation) u = u + perp(b.rw[k], nrm);
+      }
+      const double overlap = b.reach[k] - dist;
+      const ContactForce f = law.evaluate_with_damping(overlap, nrm, u, b.gamma[k]);
+      const Vec2 total = f.normal + f.tangential;
+      out_x[k] = total.x, out_y[k] = total.y, out_overlap[k] = overlap;
+      if constexpr (kRotation && kFriction) out_torque[k] = cross(nrm, f.tangential);
+    }
+  };
+
   // Grain-wall contacts of the grains [i0, i1): the closest point of each segment (an end point
   // is a corner). Only grains within r_max of a segment's box can touch it: those in the cells
   // around it. Each grain gets at most one force per wall, added in wall order: the same sums in
@@ -328,7 +373,28 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       }
       if (++in_block == kPairBlock) pair_overlap2 += block, block = 0, in_block = 0;
     };
-    if constexpr (ListsPairs<P>) {
+    if constexpr (ListsPairs<P> && !kRecord) {
+      // By batches of listed pairs; the forces are added in list order, as one_pair adds them.
+      const auto* pair = cells_.pairs().data();
+      const double* gamma = kPoly ? listed_gamma.data() : nullptr;
+      ContactBatch& batch = batches_.at(0);
+      const std::uint32_t* ids = s_.id.data();
+      for (std::size_t p0 = 0, np = cells_.pairs().size(); p0 < np; p0 += ContactBatch::kSize) {
+        const std::size_t p1 = std::min(np, p0 + ContactBatch::kSize);
+        evaluate_batch(pair, gamma, p0, p1, batch);
+        for (std::size_t k = 0; k < batch.count; ++k) {
+          const auto [i, j] = pair[batch.pair[k]];
+          const double overlap = batch.overlap[k], tx = batch.fx[k], ty = batch.fy[k];
+          if (overlap >= deepest.overlap) deepest = deeper(deepest, {overlap, ids[i], static_cast<long>(ids[j])});
+          block += overlap * overlap;
+          fx[i] += tx, fy[i] += ty;
+          fx[j] -= tx, fy[j] -= ty;
+          if constexpr (kRotation && kFriction) tq[i] += r[i] * batch.torque[k], tq[j] += r[j] * batch.torque[k];
+        }
+        pair_contacts += static_cast<long>(batch.count);
+        if (p1 % kPairBlock == 0) pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
+      }
+    } else if constexpr (ListsPairs<P>) {
       const auto* pair = cells_.pairs().data();
       const double* gamma = listed_gamma.data();
       for (std::size_t p = 0, np = cells_.pairs().size(); p < np; ++p) one_pair(pair[p].first, pair[p].second, gamma[p]);
@@ -393,6 +459,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       // found again after a rebuild of the list, by each thread for its own grains.
       if (stale) owner_.resize(n);
       straddlers_.resize(static_cast<std::size_t>(threads_));
+      shared_pairs_.resize(static_cast<std::size_t>(threads_));
       std::uint8_t* owner = owner_.data();
       std::size_t team_used = 0;
 #pragma omp parallel num_threads(threads_)
@@ -406,7 +473,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         // The team may be smaller than asked (OMP_THREAD_LIMIT): then equal numbers of blocks.
         const bool balanced = team + 1 == block_cut_.size();
         auto block_begin = [&](std::size_t k) { return balanced ? block_cut_[k] : piece_begin(nb, k, team); };
-        if (stale || team != owner_team_) {
+        const bool recut = stale || team != owner_team_;
+        if (recut) {
           std::size_t cut[kMaxPieces + 1];
           for (std::size_t k = 0; k <= team; ++k) cut[k] = std::min(np, block_begin(k) * kPairBlock);
           straddlers.clear();
@@ -434,37 +502,51 @@ void SoftSphereBackend<P>::compute_forces_impl() {
 #pragma omp barrier
         const std::size_t b0 = block_begin(me), b1 = block_begin(me + 1);
         const auto mine = static_cast<std::uint8_t>(me);
-        const auto touch_here = touch;  // this thread's copy, on its own stack
-        const double* gamma = listed_gamma.data();
+        // The pairs of this thread's range with a grain it does not own: their forces go to slots.
+        std::vector<std::uint32_t>& shared = shared_pairs_[me];
+        if (recut) {
+          shared.clear();
+          for (std::size_t p = b0 * kPairBlock, e = std::min(np, b1 * kPairBlock); p < e; ++p)
+            if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
+        }
+        std::size_t next_shared = 0;
+        const double* gamma = kPoly ? listed_gamma.data() : nullptr;
+        ContactBatch& batch = batches_[me];
         for (std::size_t b = b0; b < b1; ++b) {
           PairBlock acc;
-          for (std::size_t p = b * kPairBlock, e = std::min(np, p + kPairBlock); p < e; ++p) {
-            const auto [i, j] = pair[p];
-            const bool own_i = owner[i] == mine, own_j = owner[j] == mine;
-            Hit h;
-            if (!touch_here(i, j, gamma[p], h)) {
-              // Adding a zero leaves a sum unchanged (a sum from +0 is never -0).
-              if (!own_i || !own_j) {
-                pfx[p] = 0, pfy[p] = 0;
-                if constexpr (kRotation && kFriction) ptq[p] = 0;
+          const std::size_t e = std::min(np, (b + 1) * kPairBlock);
+          for (std::size_t q0 = b * kPairBlock; q0 < e; q0 += ContactBatch::kSize) {
+            const std::size_t q1 = std::min(e, q0 + ContactBatch::kSize);
+            // The slot of a pair with a grain this thread does not own holds its force, or zero
+            // where the pair does not touch (adding a zero leaves a sum unchanged: a sum from +0 is
+            // never -0).
+            for (; next_shared < shared.size() && shared[next_shared] < q1; ++next_shared) {
+              const std::uint32_t p = shared[next_shared];
+              pfx[p] = 0, pfy[p] = 0;
+              if constexpr (kRotation && kFriction) ptq[p] = 0;
+            }
+            evaluate_batch(pair, gamma, q0, q1, batch);
+            for (std::size_t k = 0; k < batch.count; ++k) {
+              const std::uint32_t p = batch.pair[k];
+              const auto [i, j] = pair[p];
+              const bool own_i = owner[i] == mine, own_j = owner[j] == mine;
+              const double overlap = batch.overlap[k], tx = batch.fx[k], ty = batch.fy[k];
+              if (overlap >= acc.deepest.overlap) acc.deepest = deeper(acc.deepest, {overlap, ids[i], static_cast<long>(ids[j])});
+              acc.overlap2 += overlap * overlap;
+              if (own_i) {
+                fx[i] += tx, fy[i] += ty;
+                if constexpr (kRotation && kFriction) tq[i] += r[i] * batch.torque[k];
               }
-              continue;
+              if (own_j) {
+                fx[j] -= tx, fy[j] -= ty;
+                if constexpr (kRotation && kFriction) tq[j] += r[j] * batch.torque[k];
+              }
+              if (!own_i || !own_j) {
+                pfx[p] = tx, pfy[p] = ty;
+                if constexpr (kRotation && kFriction) ptq[p] = batch.torque[k];
+              }
             }
-            ++acc.contacts;
-            if (h.overlap >= acc.deepest.overlap) acc.deepest = deeper(acc.deepest, {h.overlap, ids[i], static_cast<long>(ids[j])});
-            acc.overlap2 += h.overlap * h.overlap;
-            if (own_i) {
-              fx[i] += h.total.x, fy[i] += h.total.y;
-              if constexpr (kRotation && kFriction) tq[i] += r[i] * h.torque;
-            }
-            if (own_j) {
-              fx[j] -= h.total.x, fy[j] -= h.total.y;
-              if constexpr (kRotation && kFriction) tq[j] += r[j] * h.torque;
-            }
-            if (!own_i || !own_j) {
-              pfx[p] = h.total.x, pfy[p] = h.total.y;
-              if constexpr (kRotation && kFriction) ptq[p] = h.torque;
-            }
+            acc.contacts += static_cast<long>(batch.count);
           }
           block_out[b] = acc;
         }
@@ -505,6 +587,7 @@ template <class P>
 void SoftSphereBackend<P>::set_threads(int threads) {
   threads_ = std::clamp(threads, 1, static_cast<int>(kMaxPieces));
   owner_rebuild_ = -1;  // a new cut of the pairs at the next evaluation
+  batches_.resize(static_cast<std::size_t>(threads_));
   if constexpr (requires { cells_.set_threads(threads_); }) cells_.set_threads(threads_);
   if (events_) events_->set_threads(threads_);
   if (threads_ == 1) pair_fx_ = {}, pair_fy_ = {}, pair_torque_ = {}, blocks_ = {};
@@ -531,7 +614,7 @@ std::size_t SoftSphereBackend<P>::memory_bytes() const {
                         &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_, &listed_gamma_, &wall_blocks_})
     bytes += v->capacity() * sizeof(double);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
-         owner_.capacity();
+         owner_.capacity() + batches_.capacity() * sizeof(ContactBatch);
 }
 
 template <class P>

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "src/parallel_for.h"
 
 namespace silo {
@@ -61,23 +63,22 @@ void SceneEvents::after_drift(GrainState& s) {
   const std::size_t n = s.size();
   // Handling a grain changes only that grain, and whether a grain needs it depends only on its
   // own state: the threaded scan flags the same grains, handled in the same order.
-  // By blocks: a block in which no grain needs handling (nearly all) is passed over.
-  const std::size_t blocks = (n + kScanBlock - 1) / kScanBlock;
-  auto handle_block = [&](std::size_t b) {
-    for (std::size_t i = b * kScanBlock, e = std::min(n, i + kScanBlock); i < e; ++i)
-      if (needs_handling(s, i)) handle(s, i);
-  };
-  if (threads_ <= 1) {
-    for (std::size_t b = 0; b < blocks; ++b)
-      if (any_needs_handling(s, b * kScanBlock, std::min(n, (b + 1) * kScanBlock))) handle_block(b);
-  } else {
-    flagged_.resize(blocks);
-    parallel_for(threads_, blocks, [&](std::size_t b0, std::size_t b1) {
-      for (std::size_t b = b0; b < b1; ++b) flagged_[b] = any_needs_handling(s, b * kScanBlock, std::min(n, (b + 1) * kScanBlock)) ? 1 : 0;
-    });
-    for (std::size_t b = 0; b < blocks; ++b)
-      if (flagged_[b]) handle_block(b);
-  }
+  // By blocks of kScanBlock grains: a block in which no grain can need handling (nearly all) is
+  // passed over. Each thread lists the grains of its piece that need it, in order; they are
+  // handled in grain order, on one thread.
+  found_.resize(static_cast<std::size_t>(std::max(threads_, 1)));
+  for (auto& f : found_) f.clear();
+  parallel_for(threads_, n, [&](std::size_t i0, std::size_t i1) {
+    std::vector<std::size_t>& found = found_[static_cast<std::size_t>(omp_get_thread_num())];
+    for (std::size_t b = i0; b < i1; b += kScanBlock) {
+      const std::size_t e = std::min(i1, b + kScanBlock);
+      if (any_needs_handling(s, b, e))
+        for (std::size_t i = b; i < e; ++i)
+          if (needs_handling(s, i)) found.push_back(i);
+    }
+  });
+  for (const auto& found : found_)
+    for (const std::size_t i : found) handle(s, i);
   if (!leaving_.empty()) {  // keep the order of the others; the backend sees the new size
     std::size_t out = 0, next = 0;
     for (std::size_t i = 0; i < n; ++i) {

@@ -68,7 +68,7 @@ class SceneEvents {
   bool reinsert_;
   double speed_limit_ = 0;
   std::vector<std::size_t> leaving_;  // scratch: grains to remove this step
-  std::vector<std::uint8_t> flagged_; // scratch of the threaded scan: any_needs_handling per block
+  std::vector<std::vector<std::size_t>> found_;  // scratch: per thread, the grains to handle
   int threads_ = 1;
   Rng rng_;
 };
