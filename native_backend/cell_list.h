@@ -21,7 +21,14 @@ class CellList {
   // Calls f(i, j) for every candidate pair (i != j) in neighbouring cells, each pair once.
   template <class F>
   void for_each_candidate_pair(F&& f) const {
-    for (int cy = 0; cy < ny_; ++cy) {
+    for_each_candidate_pair_in_rows(0, ny_, f);
+  }
+
+  // The same for the pairs whose first grain lies in rows [cy0, cy1): the rows in order make up
+  // for_each_candidate_pair's sequence.
+  template <class F>
+  void for_each_candidate_pair_in_rows(int cy0, int cy1, F&& f) const {
+    for (int cy = cy0; cy < cy1; ++cy) {
       for (int cx = 0; cx < nx_; ++cx) {
         const int c = cy * nx_ + cx;
         const std::uint32_t begin = start_[c], end = start_[c + 1];
@@ -57,6 +64,18 @@ class CellList {
     const int cx0 = col(x0), cx1 = col(x1), cy0 = row(y0), cy1 = row(y1);
     for (int cy = cy0; cy <= cy1; ++cy)
       for (std::uint32_t a = start_[cy * nx_ + cx0], e = start_[cy * nx_ + cx1 + 1]; a < e; ++a) f(sorted_[a]);
+  }
+
+  int rows() const { return ny_; }
+  // The first row at or above which `grains` grains of the cell order lie (rows() if none is).
+  int row_with_grains_below(std::size_t grains) const {
+    int lo = 0, hi = ny_;  // start_[cy * nx_]: the grains below row cy, non-decreasing in cy
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (start_[static_cast<std::size_t>(mid) * static_cast<std::size_t>(nx_)] < grains) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
   }
 
   // Grain indices in cell order (row by row): a good memory order for the grains.

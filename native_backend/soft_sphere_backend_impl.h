@@ -512,6 +512,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         std::size_t next_shared = 0;
         const double* gamma = kPoly ? listed_gamma.data() : nullptr;
         ContactBatch& batch = batches_[me];
+        const auto evaluate_here = evaluate_batch;  // this thread's copy: its constants in registers
         for (std::size_t b = b0; b < b1; ++b) {
           PairBlock acc;
           const std::size_t e = std::min(np, (b + 1) * kPairBlock);
@@ -525,7 +526,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
               pfx[p] = 0, pfy[p] = 0;
               if constexpr (kRotation && kFriction) ptq[p] = 0;
             }
-            evaluate_batch(pair, gamma, q0, q1, batch);
+            evaluate_here(pair, gamma, q0, q1, batch);
             for (std::size_t k = 0; k < batch.count; ++k) {
               const std::uint32_t p = batch.pair[k];
               const auto [i, j] = pair[p];

@@ -8,6 +8,7 @@
 // The list is a deterministic function of the positions it was built from and the grain order,
 // so a checkpoint saves those reference positions and a resumed run rebuilds the identical list:
 // it takes exactly the steps an uninterrupted run takes, bit for bit.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -15,8 +16,11 @@
 #include <utility>
 #include <vector>
 
+#include <omp.h>
+
 #include "native_backend/cell_list.h"
 #include "src/checkpoint.h"
+#include "src/lane_extremes.h"
 #include "src/parallel_for.h"
 
 namespace silo {
@@ -86,7 +90,9 @@ class VerletList {
   }
 
   std::size_t memory_bytes() const {
-    return cells_.memory_bytes() + pairs_.capacity() * sizeof(pairs_[0]) + (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double) +
+    std::size_t piece_bytes = 0;
+    for (const auto& piece : pieces_) piece_bytes += piece.capacity() * sizeof(piece[0]);
+    return cells_.memory_bytes() + piece_bytes + pairs_.capacity() * sizeof(pairs_[0]) + (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double) +
            (incidence_start_.capacity() + incidence_.capacity() + cursor_.capacity() + first_pair_.capacity() +
             last_pair_.capacity()) * sizeof(std::uint32_t);
   }
@@ -97,14 +103,25 @@ class VerletList {
   bool moved_too_far(const double* x, const double* y, std::size_t n) const {
     const double limit2 = (kSkin / 2) * (kSkin / 2);
     std::atomic<bool> moved{false};
+    const double* __restrict x0 = ref_x_.data();
+    const double* __restrict y0 = ref_y_.data();
     parallel_for(threads_, n, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i) {
-        const double dx = x[i] - ref_x_[i], dy = y[i] - ref_y_[i];
-        if (dx * dx + dy * dy > limit2) {
-          moved.store(true, std::memory_order_relaxed);
-          return;
+      // The largest displacement, without an early exit: nearly every step every grain has to be
+      // visited anyway. Four grains an iteration (src/lane_extremes.h).
+      Lanes largest[2] = {Lanes::all(0), Lanes::all(0)};
+      std::size_t i = begin;
+      for (; i + 4 <= end; i += 4)
+        for (std::size_t l = 0; l < 2; ++l) {
+          const Lanes dx = Lanes::load(x + i + 2 * l) - Lanes::load(x0 + i + 2 * l);
+          const Lanes dy = Lanes::load(y + i + 2 * l) - Lanes::load(y0 + i + 2 * l);
+          largest[l] = max(largest[l], dx * dx + dy * dy);
         }
+      double largest2 = max(largest[0], largest[1]).highest();
+      for (; i < end; ++i) {
+        const double dx = x[i] - x0[i], dy = y[i] - y0[i];
+        largest2 = std::max(largest2, dx * dx + dy * dy);
       }
+      if (largest2 > limit2) moved.store(true, std::memory_order_relaxed);
     });
     return moved.load();
   }
@@ -113,12 +130,41 @@ class VerletList {
     // Cells one listing range wide: every pair within it is in neighbouring cells.
     const double range = cell_size + kSkin;
     cells_.build(x, y, n, range, x_min, x_max);
-    pairs_.clear();
     const double range2 = range * range;
-    cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
-      const double dx = x[j] - x[i], dy = y[j] - y[i];
-      if (dx * dx + dy * dy < range2) pairs_.emplace_back(i, j);
-    });
+    // Rows of cells cut among the threads by grains; each lists its rows' pairs, and the pieces
+    // are joined in row order: the list is the same, pair for pair, on any number of threads.
+    // A pair is written, and kept only if in range: no branch to mispredict.
+    auto list_rows = [&](int cy0, int cy1, std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+      std::size_t k = 0;
+      cells_.for_each_candidate_pair_in_rows(cy0, cy1, [&](std::uint32_t i, std::uint32_t j) {
+        if (k == out.size()) out.resize(out.size() + out.size() / 4 + 1024);
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        out[k] = {i, j};
+        k += dx * dx + dy * dy < range2;
+      });
+      return k;
+    };
+    if (threads_ <= 1 || n < 2 * kMinItemsPerThread) {
+      pairs_.resize(list_rows(0, cells_.rows(), pairs_));
+    } else {
+      pieces_.resize(static_cast<std::size_t>(threads_));
+      std::vector<std::size_t> count(pieces_.size() + 1, 0);
+#pragma omp parallel num_threads(threads_)
+      {
+        const auto t = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
+        const int cy0 = t == 0 ? 0 : cells_.row_with_grains_below(piece_begin(n, t, team));
+        const int cy1 = t + 1 == team ? cells_.rows() : cells_.row_with_grains_below(piece_begin(n, t + 1, team));
+        count[t + 1] = list_rows(cy0, std::max(cy0, cy1), pieces_[t]);
+#pragma omp barrier
+#pragma omp single
+        {
+          for (std::size_t k = 0; k < team; ++k) count[k + 1] += count[k];
+          pairs_.resize(count[team]);
+        }
+        std::copy(pieces_[t].begin(), pieces_[t].begin() + static_cast<std::ptrdiff_t>(count[t + 1] - count[t]),
+                  pairs_.begin() + static_cast<std::ptrdiff_t>(count[t]));
+      }
+    }
     ref_x_.assign(x, x + n), ref_y_.assign(y, y + n);
     cell_size_ = cell_size, x_min_ = x_min, x_max_ = x_max;
     if (keep_incidence_) build_incidence(n);
@@ -148,6 +194,7 @@ class VerletList {
   bool keep_incidence_ = false;
   int threads_ = 1;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> pieces_;  // each thread's rows' pairs
   std::vector<double> ref_x_, ref_y_;
   double cell_size_ = 0, x_min_ = 0, x_max_ = 0;
   bool valid_ = false;

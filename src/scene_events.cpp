@@ -5,6 +5,7 @@
 
 #include <omp.h>
 
+#include "src/lane_extremes.h"
 #include "src/parallel_for.h"
 
 namespace silo {
@@ -18,7 +19,7 @@ bool SceneEvents::needs_handling(const GrainState& s, std::size_t i) const {
          y < -reinsert_below_;
 }
 
-// A superset test, from three extremes of the block (vectorised min and max reductions):
+// A superset test, from three extremes of the block (two lanes at a time):
 //  - reinsertion: the lowest y is below the reinsertion level;
 //  - the base: a grain crosses y = 0 only where |y| <= |dt v_y| (y_old = y - dt v_y changes
 //    sign), so the smallest |y| - |dt v_y| is <= 0;
@@ -30,16 +31,29 @@ bool SceneEvents::any_needs_handling(const GrainState& s, std::size_t i0, std::s
   const double* __restrict ys = s.y.data();
   const double* __restrict vxs = s.vx.data();
   const double* __restrict vys = s.vy.data();
-  double lowest = INFINITY, nearest_base = INFINITY, outermost = -INFINITY;
-#pragma omp simd reduction(min : lowest, nearest_base) reduction(max : outermost)
-  for (std::size_t i = i0; i < i1; ++i) {
-    lowest = std::min(lowest, ys[i]);
-    nearest_base = std::min(nearest_base, std::fabs(ys[i]) - (1 + 1e-9) * std::fabs(dt * vys[i]));
-    outermost = std::max(outermost, std::fabs(xs[i]) + (1 + 1e-9) * std::fabs(dt * vxs[i]));
+  const double k = 1 + 1e-9;
+  // Four grains an iteration, in two independent pairs of lanes (src/lane_extremes.h).
+  Lanes lowest[2] = {Lanes::all(INFINITY), Lanes::all(INFINITY)}, nearest[2] = {lowest[0], lowest[0]};
+  Lanes outer[2] = {Lanes::all(-INFINITY), Lanes::all(-INFINITY)};
+  const Lanes k2 = Lanes::all(k), dt2 = Lanes::all(dt);
+  std::size_t i = i0;
+  for (; i + 4 <= i1; i += 4)
+    for (std::size_t l = 0; l < 2; ++l) {
+      const Lanes y = Lanes::load(ys + i + 2 * l);
+      lowest[l] = min(lowest[l], y);
+      nearest[l] = min(nearest[l], abs(y) - k2 * abs(dt2 * Lanes::load(vys + i + 2 * l)));
+      outer[l] = max(outer[l], abs(Lanes::load(xs + i + 2 * l)) + k2 * abs(dt2 * Lanes::load(vxs + i + 2 * l)));
+    }
+  double low = min(lowest[0], lowest[1]).lowest(), nearest_base = min(nearest[0], nearest[1]).lowest();
+  double outermost = max(outer[0], outer[1]).highest();
+  for (; i < i1; ++i) {
+    low = std::min(low, ys[i]);
+    nearest_base = std::min(nearest_base, std::fabs(ys[i]) - k * std::fabs(dt * vys[i]));
+    outermost = std::max(outermost, std::fabs(xs[i]) + k * std::fabs(dt * vxs[i]));
   }
   // (A NaN grain never needs handling, every comparison with it being false; the stability
   // monitor stops such a run.)
-  return !(lowest >= below) || !(nearest_base > 0) || !(outermost < (1 - 1e-9) * right);
+  return !(low >= below) || !(nearest_base > 0) || !(outermost < (1 - 1e-9) * right);
 }
 
 void SceneEvents::handle(GrainState& s, std::size_t i) {

@@ -1,0 +1,48 @@
+#pragma once
+// Running minima and maxima over arrays of doubles, two lanes at a time with SSE2 (part of every
+// x86-64; plain scalar code elsewhere). For the scans that decide, each step, whether anything
+// needs doing at all: the scene's events (src/scene_events.cpp) and the Verlet list's
+// displacement check. GCC 12 does not vectorise a min or max reduction of doubles without
+// -ffinite-math-only, and the scalar chain of minsd costs ~1 ns per grain.
+//
+// A NaN lane makes the result unspecified: callers recheck exactly what the extremes flag.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace silo {
+
+// Two lanes of doubles, and the few operations the scans use.
+struct Lanes {
+#if defined(__SSE2__)
+  __m128d v;
+  static Lanes load(const double* p) { return {_mm_loadu_pd(p)}; }
+  static Lanes all(double a) { return {_mm_set1_pd(a)}; }
+  friend Lanes operator+(Lanes a, Lanes b) { return {_mm_add_pd(a.v, b.v)}; }
+  friend Lanes operator-(Lanes a, Lanes b) { return {_mm_sub_pd(a.v, b.v)}; }
+  friend Lanes operator*(Lanes a, Lanes b) { return {_mm_mul_pd(a.v, b.v)}; }
+  friend Lanes min(Lanes a, Lanes b) { return {_mm_min_pd(a.v, b.v)}; }
+  friend Lanes max(Lanes a, Lanes b) { return {_mm_max_pd(a.v, b.v)}; }
+  friend Lanes abs(Lanes a) { return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)}; }
+  double lowest() const { return std::min(_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))); }
+  double highest() const { return std::max(_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))); }
+#else
+  double v[2];
+  static Lanes load(const double* p) { return {{p[0], p[1]}}; }
+  static Lanes all(double a) { return {{a, a}}; }
+  friend Lanes operator+(Lanes a, Lanes b) { return {{a.v[0] + b.v[0], a.v[1] + b.v[1]}}; }
+  friend Lanes operator-(Lanes a, Lanes b) { return {{a.v[0] - b.v[0], a.v[1] - b.v[1]}}; }
+  friend Lanes operator*(Lanes a, Lanes b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1]}}; }
+  friend Lanes min(Lanes a, Lanes b) { return {{std::min(a.v[0], b.v[0]), std::min(a.v[1], b.v[1])}}; }
+  friend Lanes max(Lanes a, Lanes b) { return {{std::max(a.v[0], b.v[0]), std::max(a.v[1], b.v[1])}}; }
+  friend Lanes abs(Lanes a) { return {{std::fabs(a.v[0]), std::fabs(a.v[1])}}; }
+  double lowest() const { return std::min(v[0], v[1]); }
+  double highest() const { return std::max(v[0], v[1]); }
+#endif
+};
+
+}  // namespace silo
