@@ -26,7 +26,7 @@ void CellList::build(const double* x, const double* y, std::size_t n, double cel
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = std::clamp(static_cast<int>(std::floor((x[i] - x_min) * inv)), 0, nx_ - 1);
     const int cy = std::clamp(static_cast<int>((y[i] - y_min) * inv), 0, ny_ - 1);
-    cell_[i] = static_cast<std::uint32_t>(cy * nx_ + cx);
+    cell_[i] = static_cast<std::uint32_t>(index(cx, cy));
     ++start_[cell_[i] + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];

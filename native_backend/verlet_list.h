@@ -131,12 +131,12 @@ class VerletList {
     const double range = cell_size + kSkin;
     cells_.build(x, y, n, range, x_min, x_max);
     const double range2 = range * range;
-    // Rows of cells cut among the threads by grains; each lists its rows' pairs, and the pieces
-    // are joined in row order: the list is the same, pair for pair, on any number of threads.
+    // The cells cut among the threads by grains; each lists its cells' pairs, and the pieces are
+    // joined in cell order: the list is the same, pair for pair, on any number of threads.
     // A pair is written, and kept only if in range: no branch to mispredict.
-    auto list_rows = [&](int cy0, int cy1, std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+    auto list_cells = [&](std::size_t c0, std::size_t c1, std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
       std::size_t k = 0;
-      cells_.for_each_candidate_pair_in_rows(cy0, cy1, [&](std::uint32_t i, std::uint32_t j) {
+      cells_.for_each_candidate_pair_in_cells(c0, c1, [&](std::uint32_t i, std::uint32_t j) {
         if (k == out.size()) out.resize(out.size() + out.size() / 4 + 1024);
         const double dx = x[j] - x[i], dy = y[j] - y[i];
         out[k] = {i, j};
@@ -145,16 +145,16 @@ class VerletList {
       return k;
     };
     if (threads_ <= 1 || n < 2 * kMinItemsPerThread) {
-      pairs_.resize(list_rows(0, cells_.rows(), pairs_));
+      pairs_.resize(list_cells(0, cells_.cells(), pairs_));
     } else {
       pieces_.resize(static_cast<std::size_t>(threads_));
       std::vector<std::size_t> count(pieces_.size() + 1, 0);
 #pragma omp parallel num_threads(threads_)
       {
         const auto t = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
-        const int cy0 = t == 0 ? 0 : cells_.row_with_grains_below(piece_begin(n, t, team));
-        const int cy1 = t + 1 == team ? cells_.rows() : cells_.row_with_grains_below(piece_begin(n, t + 1, team));
-        count[t + 1] = list_rows(cy0, std::max(cy0, cy1), pieces_[t]);
+        const std::size_t c0 = t == 0 ? 0 : cells_.cell_with_grains_below(piece_begin(n, t, team));
+        const std::size_t c1 = t + 1 == team ? cells_.cells() : cells_.cell_with_grains_below(piece_begin(n, t + 1, team));
+        count[t + 1] = list_cells(c0, std::max(c0, c1), pieces_[t]);
 #pragma omp barrier
 #pragma omp single
         {

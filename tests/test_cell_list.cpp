@@ -64,3 +64,54 @@ TEST_CASE("cell_list_finds_exactly_the_brute_force_pairs") {
     CHECK(cell_list(x, y, r, -side / 2, side / 2) == brute_force(x, y, r));
   }
 }
+
+// Wider than CellList::kStrip columns, the cells are numbered in strips; the search must be as
+// exact across the strips' borders as within them.
+TEST_CASE("cell_list_in_strips_finds_exactly_the_brute_force_pairs_of_a_wide_box") {
+  Rng rng(12);
+  const std::size_t n = 3000;
+  std::vector<double> x(n), y(n), r(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = rng.uniform(-150, 150);  // ~200 cells of 1.5: four strips, the last narrower
+    y[i] = rng.uniform(-2, 12);
+    r[i] = 0.5 * (1 + 0.5 * rng.uniform(-1, 1));
+  }
+  CHECK(cell_list(x, y, r, -150, 150) == brute_force(x, y, r));
+}
+
+TEST_CASE("cell_list_in_strips_visits_every_grain_near_a_box_once_and_cuts_its_pairs_into_ordered_pieces") {
+  Rng rng(13);
+  const std::size_t n = 3000;
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = rng.uniform(-150, 150), y[i] = rng.uniform(0, 20);
+  CellList cl;
+  cl.build(x.data(), y.data(), n, 1.5, -150, 150);
+  for (int trial = 0; trial < 50; ++trial) {
+    CAPTURE(trial);
+    const double x0 = rng.uniform(-160, 140), x1 = x0 + rng.uniform(0, 120), y0 = rng.uniform(-2, 18), y1 = y0 + rng.uniform(0, 6);
+    std::vector<int> seen(n, 0);
+    cl.for_each_grain_near(x0, x1, y0, y1, [&](std::uint32_t i) { ++seen[i]; });
+    for (std::size_t i = 0; i < n; ++i) {
+      CHECK(seen[i] <= 1);
+      if (x[i] >= x0 && x[i] <= x1 && y[i] >= y0 && y[i] <= y1) CHECK(seen[i] == 1);
+    }
+  }
+  // Cut at cell_with_grains_below, the pieces' pairs in order are the whole sequence.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> whole, pieces;
+  cl.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) { whole.emplace_back(i, j); });
+  std::size_t c0 = 0;
+  for (const std::size_t grains : {std::size_t{500}, std::size_t{1200}, std::size_t{2999}, n}) {
+    const std::size_t c1 = grains == n ? cl.cells() : cl.cell_with_grains_below(grains);
+    cl.for_each_candidate_pair_in_cells(c0, c1, [&](std::uint32_t i, std::uint32_t j) { pieces.emplace_back(i, j); });
+    c0 = c1;
+  }
+  CHECK(pieces == whole);
+  // Grains in cell order are grouped by strip: every grain of the first strip (x < -150 + 64 x 1.5)
+  // comes before every grain of the others.
+  const auto& order = cl.cell_order();
+  bool in_first = true;
+  for (const std::uint32_t i : order) {
+    if (x[i] >= -150 + CellList::kStrip * 1.5) in_first = false;
+    else CHECK(in_first);
+  }
+}

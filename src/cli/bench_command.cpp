@@ -68,11 +68,17 @@ struct Repetition {
   std::size_t grains = 0;
 };
 
-// One repetition: the cached flowing state, `steps` steps with the run's sampling.
+// One repetition: the cached flowing state, `steps` steps with the run's sampling. `walls`, where
+// not empty, are added to the silo's (--tile).
 Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, int threads,
-                      bool phases, bool closed) {
-  SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, closed || !s.effects.outlet);
+                      bool phases, const std::vector<WallSegment>& walls) {
+  SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, !s.effects.outlet);
   Backend& b = *silo.backend;
+  if (!walls.empty()) {
+    std::vector<WallSegment> all = silo.geometry.walls(!s.effects.outlet);
+    all.insert(all.end(), walls.begin(), walls.end());
+    b.set_walls(all);
+  }
   b.set_threads(threads);
   const OutletProfile profile(s, SiloGeometry::from(s));
   ProfileSums sums;
@@ -106,27 +112,43 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
 
 // `copies` repetitions at once, each on `threads` threads.
 std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend, const GrainState& grains, long steps,
-                                   int copies, int threads, bool phases, bool closed) {
+                                   int copies, int threads, bool phases, const std::vector<WallSegment>& walls) {
   std::vector<Repetition> out(static_cast<std::size_t>(copies));
   std::vector<std::thread> pool;
   for (int t = 0; t < copies; ++t)
-    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, phases, closed); });
+    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, phases, walls); });
   for (auto& th : pool) th.join();
   return out;
 }
 
-// K copies of the flowing state side by side, in a silo K times as wide (the scaling table): ids
-// stay distinct, each copy is shifted by a whole silo width.
+// K copies of the flowing state side by side, in a silo K times as wide (the scaling table), K
+// odd: the middle copy sits over the wide silo's one outlet and flows on. The others now rest on a
+// closed base: their grains below it (in their outlets and jets) are left out. A wall stands
+// between neighbours (copy_walls), where each copy had its side walls: without them the packing
+// unloads sideways, and a third of its contacts open within 300 steps. Ids stay distinct, each
+// copy is shifted by a whole silo width.
 GrainState tiled(const GrainState& g, double width, int k) {
   GrainState out;
   const auto n = static_cast<std::uint32_t>(g.size());
   for (int t = 0; t < k; ++t) {
     const double shift = (t - 0.5 * (k - 1)) * width;
     for (std::size_t i = 0; i < g.size(); ++i) {
+      if (2 * t + 1 != k && g.y[i] < g.radius[i]) continue;
       out.id.push_back(g.id[i] + static_cast<std::uint32_t>(t) * n);
       out.x.push_back(g.x[i] + shift), out.y.push_back(g.y[i]), out.vx.push_back(g.vx[i]), out.vy.push_back(g.vy[i]);
       out.omega.push_back(g.omega[i]), out.radius.push_back(g.radius[i]), out.mass.push_back(g.mass[i]);
     }
+  }
+  return out;
+}
+
+// The walls between the K copies of tiled().
+std::vector<WallSegment> copy_walls(const Scenario& s, int k) {
+  const SiloGeometry g = SiloGeometry::from(s);
+  std::vector<WallSegment> out;
+  for (int t = 1; t < k; ++t) {
+    const double x = (t - 0.5 * k) * g.width;
+    out.push_back({{x, 0}, {x, g.wall_top}});
   }
   return out;
 }
@@ -150,7 +172,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--threads", o.threads, "threads inside the one silo (default 1); above 1, one-thread repetitions "
                                         "alternate with them and the speed-up is reported")->check(CLI::PositiveNumber);
   c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(CLI::PositiveNumber);
-  c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo, outlet closed "
+  c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo (K odd), the middle one flowing through its outlet "
                                   "(the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
@@ -160,6 +182,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
 
 int bench_command(const BenchOptions& o) {
   make_backend(o.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails first
+  if (o.tile % 2 == 0) throw std::invalid_argument("--tile: K must be odd (the middle copy flows through the outlet), got " + std::to_string(o.tile));
   const Scenario s = load_scenario(o.file, o.sets, solver_of(o.backend));
   if (s.scene.given) throw ScenarioError(o.file + ": silo bench times a silo; this is an explicit scene");
   fs::create_directories(o.cache);
@@ -188,18 +211,20 @@ int bench_command(const BenchOptions& o) {
 
   GrainState grains = read_grains_csv(cache);
   if (!o.write_state.empty()) write_file_atomically(o.write_state, grains_csv(grains));
-  // --tile K: the same scenario K times as wide, the grains K times over, the outlet closed (the
-  // copies' outlets are gone; for the few hundred steps timed, the packing stays that of the
-  // flowing state, which contacts_per_grain shows).
+  // --tile K: K copies of the flowing state side by side (tiled()): one wide silo, its middle copy
+  // flowing through the one outlet, the others over a closed base, their grains still moving as
+  // they flowed. The scenario is K times as wide, with the grains K times over (less those left
+  // out), so that reinsertion spans the whole width.
   Scenario timed_scenario = s;
+  std::vector<WallSegment> walls;
   if (o.tile > 1) {
+    walls = copy_walls(s, o.tile);
+    grains = tiled(grains, s.silo.width, o.tile);
     std::vector<std::string> sets = o.sets;
     sets.push_back("silo.width=" + std::to_string(s.silo.width * o.tile));
-    sets.push_back("grains.count=" + std::to_string(static_cast<long>(grains.size()) * o.tile));
+    sets.push_back("grains.count=" + std::to_string(grains.size()));
     timed_scenario = load_scenario(o.file, sets, solver_of(o.backend));
-    grains = tiled(grains, s.silo.width, o.tile);
   }
-  const bool closed = o.tile > 1;
 
   std::vector<double> speeds;   // per copy, particle-steps per second
   std::vector<double> speedups; // --threads T > 1: against the one-thread repetition just before
@@ -207,13 +232,13 @@ int bench_command(const BenchOptions& o) {
   auto speed = [&](const Repetition& r) { return static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds; };
   for (int k = 0; k < o.repeats; ++k) {
     double one_thread = 0;
-    if (o.threads > 1) one_thread = speed(concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, 1, false, closed).front());
-    const auto reps = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, false, closed);
+    if (o.threads > 1) one_thread = speed(concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, 1, false, walls).front());
+    const auto reps = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, false, walls);
     for (const auto& r : reps) speeds.push_back(speed(r));
     if (o.threads > 1) speedups.push_back(speed(reps.front()) / one_thread);
     last = reps.front();
   }
-  const Repetition timed = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, true, closed).front();
+  const Repetition timed = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, true, walls).front();
   const double n = static_cast<double>(last.grains);
   const double med = median(speeds);
   const double steps = static_cast<double>(o.steps);

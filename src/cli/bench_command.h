@@ -10,8 +10,9 @@
 //    forces, walls, integration, scene events and sampling (its overhead is reported).
 //  - --threads T runs the one silo on T threads (the same bits as on one); the repetitions then
 //    alternate with repetitions on one thread, and the median ratio is the speed-up.
-//  - --tile K times K copies of the flowing state side by side in a K times wider silo, outlet
-//    closed: the cost per particle-step from 1e4 to 1e6 grains (README, scaling).
+//  - --tile K times K copies of the flowing state side by side in a K times wider silo (K odd):
+//    the middle copy flows through the outlet, the others rest on the closed base. The cost per
+//    particle-step from 1e4 to 1e6 grains (README, scaling).
 //  - --copies C runs C copies at once, as a sweep's members run: the speed per copy under that
 //    load.
 #include <string>
