@@ -2,7 +2,10 @@
 // flowing) with all effects on and with each switched off in turn, every row timed from the same
 // flowing state. The repetitions go round the rows (a slow spell of this noisy machine hits every
 // row alike); median of 7 repetitions of 2000 steps, min and max beside it.
-//   ./build/bench/silo_bench_effects [--steps N] [--repeats R]
+//   ./build/bench/silo_bench_effects --state FILE --equal-state FILE [--steps N] [--repeats R]
+// The states are silo bench's flowing states (filling, settling, 50 time units of transient):
+//   ./build/silo bench scenarios/paper/centric_D10.json --steps 10 --repeats 1 --write-state FILE
+//   ... the same with --set grains.polydispersity=0 for --equal-state
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,10 +15,10 @@
 #include <vector>
 
 #include "native_backend/native_backend.h"
-#include "src/member_run.h"
 #include "src/outlet_profile.h"
-#include "src/random.h"
+#include "src/scene_events.h"
 #include "src/scenario.h"
+#include "src/stability_monitor.h"
 
 using namespace silo;
 
@@ -27,16 +30,11 @@ struct Flowing {
   GrainState state;
 };
 
-// Fill, settle 2 time units closed, open, flow 1 time unit: a flowing state (not the paper's
-// settled one, which takes ~25 time units; the cost per step depends on the contacts, not on that).
-Flowing prepare(const std::vector<std::string>& sets) {
+// A flowing state of silo bench (--write-state), in the paper silo with `sets`.
+Flowing load(const std::string& path, const std::vector<std::string>& sets) {
   Flowing f{parse_scenario("{}", "paper_D10.json", sets), {}, {}};
-  SiloSetup silo = make_silo(f.s, "native", member_seed(f.s.ensemble.seed, 0));
-  silo.backend->advance(20000);
-  silo.backend->set_walls(silo.geometry.walls(false));
-  silo.backend->advance(10000);
-  f.geometry = silo.geometry;
-  f.state = silo.backend->state();
+  f.geometry = SiloGeometry::from(f.s);
+  f.state = read_grains_csv(path);
   return f;
 }
 
@@ -46,10 +44,11 @@ struct Row {
   Effects effects;
   bool sample;
   std::vector<double> rates;
+  double contacts_per_grain = 0;  // at the end of the last repetition
   double median() const { return rates[rates.size() / 2]; }
 };
 
-double time_once(const Row& row, long steps) {
+double time_once(Row& row, long steps) {
   const Flowing& f = *row.state;
   const Effects& fx = row.effects;
   SceneEvents events(f.geometry, f.s.reinsertion.below, f.s.time.dt, f.s.gravity, 7, fx.reinsertion);
@@ -64,6 +63,7 @@ double time_once(const Row& row, long steps) {
     if (row.sample) profile.sample(b.state(), sums);
   }
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.contacts_per_grain = static_cast<double>(b.contact_count()) / static_cast<double>(b.state().size());
   return static_cast<double>(f.state.size()) * static_cast<double>(steps) / sec;
 }
 
@@ -72,13 +72,23 @@ double time_once(const Row& row, long steps) {
 int main(int argc, char** argv) {
   long steps = 2000;
   int repeats = 7;
+  std::string state, equal_state;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--steps")) steps = std::stol(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--repeats")) repeats = std::stoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--repeats")) repeats = std::stoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--state")) state = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--equal-state")) equal_state = argv[i + 1];
+    else {
+      std::fprintf(stderr, "silo_bench_effects: unknown option %s\n", argv[i]);
+      return 2;
+    }
   }
-  std::printf("preparing the flowing paper silo (13200 grains, D = 10) ...\n");
-  const Flowing poly = prepare({});
-  const Flowing mono = prepare({"grains.polydispersity=0"});
+  if (state.empty() || equal_state.empty()) {
+    std::fprintf(stderr, "silo_bench_effects: needs --state FILE and --equal-state FILE (see the head of bench/bench_effects.cpp)\n");
+    return 2;
+  }
+  const Flowing poly = load(state, {});
+  const Flowing mono = load(equal_state, {"grains.polydispersity=0"});
   const Effects on;
   auto off = [&](auto change) {
     Effects e = on;
@@ -102,11 +112,11 @@ int main(int argc, char** argv) {
   for (auto& r : rows) std::sort(r.rates.begin(), r.rates.end());
   std::printf("\nmachine: %u hardware threads, 1 thread used; %ld steps x %d repetitions per row, interleaved\n",
               std::thread::hardware_concurrency(), steps, repeats);
-  std::printf("| effects | particle-steps/s (median) | min | max | vs all on |\n|---|---|---|---|---|\n");
+  std::printf("| effects | particle-steps/s (median) | min | max | vs all on | contacts/grain |\n|---|---|---|---|---|---|\n");
   for (const auto& r : rows) {
     const double ref = r.state == &mono ? rows[7].median() : rows[0].median();
-    std::printf("| %s | %.3g | %.3g | %.3g | %.2fx |\n", r.name.c_str(), r.median(), r.rates.front(), r.rates.back(),
-                r.median() / ref);
+    std::printf("| %s | %.3g | %.3g | %.3g | %.2fx | %.2f |\n", r.name.c_str(), r.median(), r.rates.front(), r.rates.back(),
+                r.median() / ref, r.contacts_per_grain);
   }
   return 0;
 }

@@ -1,7 +1,10 @@
 #include "src/stability_monitor.h"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
+
+#include "src/csv_numbers.h"
 
 namespace silo {
 namespace {
@@ -83,6 +86,22 @@ std::string grains_csv(const GrainState& s) {
     out << s.id[i] << ',' << s.x[i] << ',' << s.y[i] << ',' << s.vx[i] << ',' << s.vy[i] << ',' << s.omega[i] << ','
         << s.radius[i] << ',' << s.mass[i] << '\n';
   return out.str();
+}
+
+GrainState read_grains_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != "id,x,y,vx,vy,omega,radius,mass")
+    throw std::runtime_error(path + ": not a grains file of silo bench; delete it to prepare the state again");
+  GrainState g;
+  while (std::getline(in, line)) {
+    double v[8];
+    if (!read_csv_numbers(line, v, 8)) throw std::runtime_error(path + ": unreadable line '" + line + "'");
+    g.id.push_back(static_cast<std::uint32_t>(v[0]));
+    g.x.push_back(v[1]), g.y.push_back(v[2]), g.vx.push_back(v[3]), g.vy.push_back(v[4]);
+    g.omega.push_back(v[5]), g.radius.push_back(v[6]), g.mass.push_back(v[7]);
+  }
+  return g;
 }
 
 }  // namespace silo

@@ -63,7 +63,10 @@ class StabilityMonitor {
   long last_good_step_ = -1;
 };
 
-// The grains as CSV (id, x, y, vx, vy, omega, radius, mass), full precision: for a diagnostic.
+// The grains as CSV (id, x, y, vx, vy, omega, radius, mass), full precision (17 digits: doubles
+// round-trip exactly): for a diagnostic, and silo bench's cached flowing states.
 std::string grains_csv(const GrainState& s);
+// The grains of such a file (silo bench's cache, --write-state); throws naming the file and line.
+GrainState read_grains_csv(const std::string& path);
 
 }  // namespace silo

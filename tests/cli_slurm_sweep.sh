@@ -28,7 +28,7 @@ export SLURM_CONF=$conf
 trap '"$src/tests/slurm/stop_slurm.sh" "$state"; rm -rf "$tmp"' EXIT
 cd "$tmp"
 echo '{"silo": {"width": 24, "outlet": {"width": 5}}, "grains": {"count": 300}, "filling": {"max_settle_time": 2},
-       "time": {"transient": 0.5, "duration": 40}, "ensemble": {"members": 2}}' > small.json
+       "time": {"transient": 0.5, "duration": 120}, "ensemble": {"members": 2}}' > small.json
 echo '{"name": "tiny", "base": "small.json", "outlet_widths": [4, 5], "e": [0]}' > tiny.json
 
 # The plan: 2 settle tasks, then 4 flow tasks, with the cost.
@@ -45,7 +45,9 @@ reduce=$(awk '$1 == "reduce" {print $2}' cluster/slurm/jobs.txt)
 [[ -n $flow && -n $reduce ]] || fail "job ids missing: $(cat cluster/slurm/jobs.txt)"
 state_of() { scontrol show job "$1" 2> /dev/null | grep -o 'JobState=[A-Z_]*' | head -1 | cut -d= -f2; }
 
-# Cancel task 2 (D4_e0 member 0) midway: it must leave a checkpoint.
+# Cancel task 2 (D4_e0 member 0) midway: it must leave a checkpoint. A flow task runs 120 time
+# units (about 7 s here) so that 2 s is midway: at 40 it finished in under 2 s once the force
+# loop was 1.5x faster, and the cancel came too late.
 for _ in $(seq 600); do [[ $(state_of "${flow}_2") == RUNNING ]] && break; sleep 0.1; done
 [[ $(state_of "${flow}_2") == RUNNING ]] || fail "task 2 never ran (state $(state_of "${flow}_2"))"
 sleep 2

@@ -40,25 +40,6 @@ std::string cpu_model() {
   return "unknown";
 }
 
-// The cached flowing state: the grains at full precision (17 digits: doubles round-trip exactly).
-// A text file of grains, not a checkpoint, so that another version of the program times the very
-// same state (a checkpoint is refused by any other version).
-GrainState read_grains_csv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  if (!in || !std::getline(in, line) || line != "id,x,y,vx,vy,omega,radius,mass")
-    throw std::runtime_error(path + ": not a grains file of silo bench; delete it to prepare the state again");
-  GrainState g;
-  while (std::getline(in, line)) {
-    double v[8];
-    if (!read_csv_numbers(line, v, 8)) throw std::runtime_error(path + ": unreadable line '" + line + "'");
-    g.id.push_back(static_cast<std::uint32_t>(v[0]));
-    g.x.push_back(v[1]), g.y.push_back(v[2]), g.vx.push_back(v[3]), g.vy.push_back(v[4]);
-    g.omega.push_back(v[5]), g.radius.push_back(v[6]), g.mass.push_back(v[7]);
-  }
-  return g;
-}
-
 struct Repetition {
   double seconds = 0, sampling_seconds = 0;
   PhaseTimes phases;
