@@ -135,24 +135,38 @@ std::string slurm_time(long seconds) {
 
 Calibration calibrate_speed(const Sweep& sw, double seconds) {
   const SweepConfig& c = sw.configs.at(0);
-  const Scenario s = parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
-  SiloSetup silo = make_silo(s, sw.backend, member_seed(s.ensemble.seed, 0));
+  // A flowing silo, not a fresh filling: a filling has almost no contacts, and with the batched
+  // force loop it ran 2.6x faster than the flowing paper silo (1.06e8 against 4.05e7), which made
+  // the time limits too short. The first configuration with at most 5000 grains (the paper
+  // sweep's then flows with 1.5 contacts per grain, against 1.68 with 13200), settled, and flowing
+  // for 2 time units (about 15 s here), then timed.
+  const Scenario full = parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
+  std::vector<std::string> sets = sw.sets;
+  sets.push_back("grains.count=" + std::to_string(std::min(full.grains.count, 5000)));
+  sets.push_back("time.transient=2");
+  const Scenario s = parse_scenario(c.scenario_text, sw.base_file, sets, solver_of(sw.backend));
+  MemberRun run(s, sw.backend, 0);
+  RunControl control;
+  control.until_flowing = true;
+  run.run(control);  // jammed or drained: its grains are timed all the same
+  Backend& b = run.backend();
   using clock = std::chrono::steady_clock;
-  silo.backend->advance(20);  // warm the caches and the neighbour lists
+  b.advance(20);  // warm the caches and the neighbour lists
   const auto t0 = clock::now();
   long steps = 0;
   double elapsed = 0;
   while (elapsed < seconds) {
-    silo.backend->advance(20);
+    b.advance(20);
     steps += 20;
     elapsed = std::chrono::duration<double>(clock::now() - t0).count();
   }
-  const double grains = static_cast<double>(silo.backend->state().size());
+  const double grains = static_cast<double>(b.state().size());
   Calibration cal;
   cal.particle_steps_per_second = grains * static_cast<double>(steps) / elapsed;
-  char how[160];
-  std::snprintf(how, sizeof how, "measured here: %ld steps of %s member 0's filling, %.0f grains, backend %s", steps,
-                c.folder.c_str(), grains, sw.backend.c_str());
+  cal.contacts_per_grain = static_cast<double>(b.contact_count()) / grains;
+  char how[200];
+  std::snprintf(how, sizeof how, "measured here: %ld steps of %s member 0 flowing, %.0f grains, %.2f contacts per grain, backend %s",
+                steps, c.folder.c_str(), grains, cal.contacts_per_grain, sw.backend.c_str());
   cal.how = how;
   return cal;
 }

@@ -23,11 +23,13 @@ namespace silo {
 struct Calibration {
   double particle_steps_per_second = 0;  // per core
   std::string how;                       // what was measured, or "given"
+  double contacts_per_grain = -1;        // of the silo timed (-1: given)
 };
 
-// Times the first steps of member 0's filling of the first configuration, on one thread, for
-// about `seconds`. A fresh filling has fewer contacts than a flowing silo; the measured speed is
-// within ~30% of the flowing one on the paper silo (the safety factor covers it).
+// Times member 0 of the first configuration, with at most 5000 grains, settled and flowing, on
+// one thread, for about `seconds` (the settling before it takes some seconds more). Its contacts
+// are those of a discharge, so its speed is near a flow task's: 4.6e7 for the paper sweep here,
+// against 4.05e7 for the flowing paper silo by silo bench (the safety factor covers the rest).
 Calibration calibrate_speed(const Sweep& sw, double seconds);
 
 struct SlurmOptions {

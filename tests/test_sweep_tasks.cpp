@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "src/member_run.h"
+#include "src/scenario.h"
 #include "src/slurm.h"
 #include "src/sweep_tasks.h"
 #include "tests/helpers.h"
@@ -128,4 +130,23 @@ TEST_CASE("slurm_array_and_time_formats") {
   CHECK(slurm_time(3725) == "0-01:02:05");
   CHECK(slurm_time(2 * 86400 + 61) == "2-00:01:01");
   CHECK(slurm_time(5) == "0-00:01:00");  // Slurm's resolution is a minute
+}
+
+TEST_CASE("the_speed_calibration_times_a_settled_flowing_silo_not_a_fresh_filling") {
+  // The time limits of a cluster sweep come from this speed. A fresh filling has almost no
+  // contacts, and the force loop runs it 2.6x faster than a flowing silo (the paper silo).
+  const std::string dir = test::scratch_path("calibration");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/base.json") << R"({"silo": {"width": 20, "outlet": {"width": 6}}, "grains": {"count": 600},
+      "filling": {"max_settle_time": 8}})";
+  std::ofstream(dir + "/cal.sweep.json") << R"({"name": "cal", "base": "base.json", "outlet_widths": [6], "e": [0]})";
+  const Sweep sw = load_sweep(dir + "/cal.sweep.json");
+  const Calibration cal = calibrate_speed(sw, 0.3);
+  SiloSetup fresh = make_silo(parse_scenario(sw.configs.at(0).scenario_text, sw.base_file, sw.sets), "native", 1);
+  fresh.backend->advance(1000);
+  const double fresh_contacts = static_cast<double>(fresh.backend->contact_count()) / 600;
+  MESSAGE(cal.how << "; a fresh filling: " << fresh_contacts << " contacts per grain");
+  CHECK(cal.particle_steps_per_second > 0);
+  CHECK(cal.contacts_per_grain > 0.3);
+  CHECK(cal.contacts_per_grain > 5 * fresh_contacts);
 }

@@ -19,7 +19,7 @@ std::string out_dir(const Sweep& sw, const SweepCommandOptions& o) { return o.ou
 Calibration speed_of(const Sweep& sw, const SweepCommandOptions& o) {
   if (o.speed < 0) throw ScenarioError("--speed must be > 0 particle-steps per second per core");
   if (o.speed > 0) return {o.speed, "given with --speed"};
-  std::fprintf(stderr, "[silo] calibrating the speed on %s (2 s; --speed S skips it)\n", sw.configs.at(0).folder.c_str());
+  std::fprintf(stderr, "[silo] calibrating the speed on %s (a silo of at most 5000 grains settled and flowing, ~15 s; --speed S skips it)\n", sw.configs.at(0).folder.c_str());
   return calibrate_speed(sw, 2.0);
 }
 
