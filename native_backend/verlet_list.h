@@ -28,7 +28,7 @@ namespace silo {
 class VerletList {
  public:
   static constexpr const char* kName = "native";
-  static constexpr double kSkin = 0.2;  // in d; 0.05 to 0.15 are ~6% faster on the paper silo (see README)
+  static constexpr double kSkin = 0.2;  // in d; 0.1 was 6% faster with the pair-by-pair loop, and is no faster with the batched one
 
   // Same signature as CellList::build; rebuilds only when needed.
   void build(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max) {

@@ -47,9 +47,14 @@ EnsembleOptions threads(int n) {
 
 // The paper's tangential force is a capped dashpot with no spring: at zero slip it vanishes, so
 // the model has no static friction and a pile under shear stress can only come to rest where
-// normal forces alone balance it. A settled pile therefore keeps compacting, very slowly. What
-// must hold: the mechanical energy (kinetic + gravitational + springs) never increases, the grains
-// stay nearly at rest, and the column sinks by a tiny amount (measured: ~0.001 d per time unit).
+// normal forces alone balance it. A settled pile therefore keeps compacting, very slowly, by
+// slips. What must hold: the mechanical energy (kinetic + gravitational + springs) never
+// increases, the grains stay nearly at rest, and the column sinks by a small fraction of a
+// diameter. The bounds come from 16 realisations (stop 15: seeds 5 to 12, each also with the
+// pair order reversed): the largest kinetic energy per grain 1.1e-5 to 2.8e-4 (speeds of 3% of
+// sqrt(g d) at most), the sinking 0.004 to 0.031 d in 5 time units. Bounds set on the one
+// realisation of seed 5 (1e-4 and 0.02) failed for 6 and 3 of them. (With a skin of 0.1 d,
+// seed 5 gives 2.0e-4 and 0.027.)
 TEST_CASE("settled_pile_never_gains_energy_and_only_compacts_slowly") {
   const Scenario s = small_silo();
   SiloSetup silo = make_silo(s, "native", 5);
@@ -74,9 +79,9 @@ TEST_CASE("settled_pile_never_gains_energy_and_only_compacts_slowly") {
   }
   const double sink = y0 - centre_of_mass_height();
   MESSAGE("after settling: largest kinetic energy per grain " << ke_max << ", centre of mass sank " << sink);
-  CHECK(ke_max < 1e-4);   // speeds ~1% of sqrt(g d) at most
+  CHECK(ke_max < 1e-3);   // speeds of 5% of sqrt(g d) at most (a flowing silo: ~0.5)
   CHECK(sink >= 0);       // compaction only: the pile never rises
-  CHECK(sink < 0.02);     // < 1/50 of a diameter in 5 time units
+  CHECK(sink < 0.06);     // < 6% of a diameter in 5 time units
   CHECK(events.lost == 0);
 }
 
