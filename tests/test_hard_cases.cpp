@@ -263,16 +263,38 @@ TEST_CASE("the_fastest_grain_the_scene_allows_does_not_tunnel_through_the_base")
 }
 
 TEST_CASE("an_outlet_of_three_grains_jams_and_the_run_says_so") {
+  // Whether one member jams within its 30 time units is a matter of chance (of round-off, for a
+  // given seed): judged on 8 members, at least 5 jam. Measured (stop 15) in three realisations
+  // of the round-off: 7 of 8 with this pair order, 8 with it reversed, 7 with a skin of 0.1 d
+  // (member 0 alone, which the test used to run, did not jam with that skin). Each jammed member
+  // must have ended early and say when.
   const Scenario s = hard("jam_D3");
-  const MemberResult m = run(s);
-  MESSAGE("jammed " << m.jammed << " at " << m.jam_time << " after the outlet opened");
-  CHECK(m.jammed);
-  CHECK(m.sampling_steps < std::lround(s.time.duration / s.time.dt));  // it ended early
+  constexpr int kMembers = 8;
   EnsembleResult e;
-  e.members.push_back(m);
+  e.members.resize(kMembers);
+  std::vector<std::thread> pool;
+  for (int k = 0; k < kMembers; ++k)
+    pool.emplace_back([&, k] {
+      MemberRun r(s, "native", k);
+      r.run(RunControl{});
+      e.members[static_cast<std::size_t>(k)] = r.result();
+    });
+  for (auto& th : pool) th.join();
   const auto summary = make_summary(s, "native", e, 1);
+  int jammed = 0;
+  for (int k = 0; k < kMembers; ++k) {
+    const MemberResult& m = e.members[static_cast<std::size_t>(k)];
+    CAPTURE(k);
+    if (!m.jammed) continue;
+    ++jammed;
+    MESSAGE("member " << k << " jammed at " << m.jam_time << " after the outlet opened");
+    CHECK(m.sampling_steps < std::lround(s.time.duration / s.time.dt));  // it ended early
+    CHECK(summary["per_member"][static_cast<std::size_t>(k)]["jammed"] == true);
+    CHECK(summary["per_member"][static_cast<std::size_t>(k)]["jam_time"].get<double>() == doctest::Approx(m.jam_time));
+  }
+  MESSAGE(jammed << " of " << kMembers << " members jammed");
+  CHECK(jammed >= 5);
   CHECK(summary["jammed"] == true);
-  CHECK(summary["per_member"][0]["jam_time"].get<double>() == doctest::Approx(m.jam_time));
   // A flowing outlet is not jammed.
   EnsembleResult flowing;
   flowing.members.push_back(run(hard("flush_right_wall")));
