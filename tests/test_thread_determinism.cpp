@@ -2,7 +2,8 @@
 // velocity and spin, the forces, the elastic energy, the contact counts, the deepest overlap and
 // the scene's counts are those of one thread, after settling and after discharge with
 // reinsertion (the Verlet list rebuilt and the grains reordered many times). So is a run whose
-// thread count changes on the way, and one saved on two threads and resumed on three.
+// thread count changes on the way, and one saved on two threads and resumed on three. And a run
+// that records its contacts (the pair-by-pair kernel) takes the steps of one that does not.
 #include <cstring>
 
 #include <doctest/doctest.h>
@@ -123,4 +124,19 @@ TEST_CASE("a_silo_saved_on_two_threads_resumes_on_three_bit_for_bit") {
   silo.backend->set_threads(3);
   silo.backend->advance(kFlow / 2 - 37);
   check_same(one, outcome_of(silo));
+}
+
+// Recording the contacts (trajectories of explicit scenes) runs the pair-by-pair kernel, and
+// production runs the batched one (native_backend/contact_batch.h): the same arithmetic, so a
+// recorded run takes the same steps, bit for bit.
+TEST_CASE("recording_the_contacts_changes_no_bit_of_the_run") {
+  const Scenario s = flowing_silo();
+  const Outcome plain = run_on(s, {1, 1, 1, 1});
+  SiloSetup silo = make_silo(s, "native", 11);
+  silo.backend->set_contact_recording(true);
+  silo.backend->advance(kSettle);
+  silo.backend->set_walls(silo.geometry.walls(false));
+  silo.backend->advance(kFlow);
+  REQUIRE(!silo.backend->recorded_contacts().empty());
+  check_same(plain, outcome_of(silo));
 }
