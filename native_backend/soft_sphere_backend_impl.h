@@ -375,6 +375,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     };
     if constexpr (ListsPairs<P> && !kRecord) {
       // By batches of listed pairs; the forces are added in list order, as one_pair adds them.
+      static_assert(kPairBlock % ContactBatch::kSize == 0, "the energy's blocks end at batch ends");
       const auto* pair = cells_.pairs().data();
       const double* gamma = kPoly ? listed_gamma.data() : nullptr;
       ContactBatch& batch = batches_.at(0);

@@ -148,7 +148,8 @@ class VerletList {
       pairs_.resize(list_cells(0, cells_.cells(), pairs_));
     } else {
       pieces_.resize(static_cast<std::size_t>(threads_));
-      std::vector<std::size_t> count(pieces_.size() + 1, 0);
+      std::vector<std::size_t>& count = piece_count_;
+      count.assign(pieces_.size() + 1, 0);
 #pragma omp parallel num_threads(threads_)
       {
         const auto t = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
@@ -194,7 +195,8 @@ class VerletList {
   bool keep_incidence_ = false;
   int threads_ = 1;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
-  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> pieces_;  // each thread's rows' pairs
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> pieces_;  // each thread's cells' pairs
+  std::vector<std::size_t> piece_count_;  // where each piece goes in pairs_
   std::vector<double> ref_x_, ref_y_;
   double cell_size_ = 0, x_min_ = 0, x_max_ = 0;
   bool valid_ = false;
