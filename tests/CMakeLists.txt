@@ -32,7 +32,11 @@ add_executable(silo_tests
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
 target_compile_definitions(silo_tests PRIVATE SILO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-doctest_discover_tests(silo_tests)
+# Threads wait passively in the tests: ctest -j2 runs two tests with OpenMP teams on two cores,
+# and spinning teams that share cores slow each other down by 10x (the determinism test and a
+# two-thread member test together: 170 s spinning, 13 s passive). The bits do not depend on it.
+set(SILO_TEST_ENVIRONMENT "OMP_WAIT_POLICY=passive")
+doctest_discover_tests(silo_tests PROPERTIES ENVIRONMENT "${SILO_TEST_ENVIRONMENT}")
 
 # The command line: bad input exits non-zero with a message naming the key.
 add_test(NAME cli_rejects_bad_input
@@ -65,3 +69,7 @@ set_tests_properties(cli_slurm_sweep_cancelled_and_requeued_task_gives_the_local
 add_test(NAME fuzz_smoke_scenario_loader_never_crashes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz_smoke.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} 20)
 set_tests_properties(fuzz_smoke_scenario_loader_never_crashes PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The same waiting for the command-line tests.
+get_property(silo_cli_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${silo_cli_tests} PROPERTIES ENVIRONMENT "${SILO_TEST_ENVIRONMENT}")
