@@ -326,7 +326,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // ids (deeper()), which does not depend on the order either.
   // Threads only where there is work for them (a few hundred grains each): the bits are the same.
   bool threaded = false;
-  if constexpr (ListsPairs<P> && !kRecord) threaded = threads_ > 1 && n >= 2 * kMinItemsPerThread;
+  if constexpr (ListsPairs<P> && !kRecord) threaded = worth_threads(threads_, n);
 
   // gamma_n of each listed pair of unequal grains, found once per rebuild of the list (the masses
   // do not change in between): a sqrt and a division less per contact (7% of a step). The same

@@ -144,7 +144,7 @@ class VerletList {
       });
       return k;
     };
-    if (threads_ <= 1 || n < 2 * kMinItemsPerThread) {
+    if (!worth_threads(threads_, n)) {
       pairs_.resize(list_cells(0, cells_.cells(), pairs_));
     } else {
       pieces_.resize(static_cast<std::size_t>(threads_));

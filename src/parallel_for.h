@@ -19,9 +19,12 @@ inline std::size_t piece_begin(std::size_t n, std::size_t t, std::size_t pieces)
 // Calls body(begin, end) on disjoint pieces covering [0, n), in parallel when threads > 1 and
 // there are at least kMinItemsPerThread items for each of two threads. The team may be smaller
 // than asked (OMP_THREAD_LIMIT): the pieces follow the team.
+// Whether n items are worth a team of `threads`: at least kMinItemsPerThread for each of two.
+inline bool worth_threads(int threads, std::size_t n) { return threads > 1 && n >= 2 * kMinItemsPerThread; }
+
 template <class Body>
 void parallel_for(int threads, std::size_t n, Body&& body) {
-  if (threads <= 1 || n < 2 * kMinItemsPerThread) {
+  if (!worth_threads(threads, n)) {
     body(std::size_t{0}, n);
     return;
   }

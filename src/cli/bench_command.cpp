@@ -17,7 +17,6 @@
 #include "src/backend.h"
 #include "src/checkpoint.h"
 #include "src/coarse_graining.h"
-#include "src/csv_numbers.h"
 #include "src/member_run.h"
 #include "src/outlet_profile.h"
 #include "src/random.h"
@@ -190,6 +189,8 @@ int bench_command(const BenchOptions& o) {
                 {"seconds", std::chrono::duration<double>(clock_type::now() - t0).count()}};
   }
 
+  // The cache is a text file of grains, not a checkpoint: another version of the program (which
+  // refuses a checkpoint) times the very same state.
   GrainState grains = read_grains_csv(cache);
   if (!o.write_state.empty()) write_file_atomically(o.write_state, grains_csv(grains));
   // --tile K: K copies of the flowing state side by side (tiled()): one wide silo, its middle copy
