@@ -70,9 +70,14 @@ class SoftSphereBackend final : public Backend {
   using ForceLoop = void (SoftSphereBackend::*)();
   template <std::size_t... I>
   static constexpr std::array<ForceLoop, sizeof...(I)> force_loops(std::index_sequence<I...>);
-  void compute_forces();  // one indirect call per step into the loop of the active effects
-  template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord>
+  // One indirect call per step into the loop of the active effects. kick: advance()'s fused step,
+  // in which each grain completes its step as soon as its forces are complete (complete, in the
+  // loop): see advance_impl.
+  void compute_forces(bool kick = false);
+  template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord, bool kKick>
   void compute_forces_impl();
+  void find_wall_candidates();
+  void find_ready();
   template <bool kGravity, bool kRotation>
   void advance_impl(long steps);
   void reorder_by_cell();
@@ -128,6 +133,30 @@ class SoftSphereBackend final : public Backend {
   long gamma_rebuild_ = -1;              // the list rebuild listed_gamma_ was found for
   long owner_rebuild_ = -1;              // the list rebuild and team size owner_ was found for
   std::size_t owner_team_ = 0;
+  // The grains near each wall, found once per rebuild of the Verlet list, in grain order then wall
+  // order, and each candidate's delta^2 of the last evaluation (the walls' elastic energy).
+  std::vector<std::uint32_t> wall_grain_, wall_index_;
+  std::vector<double> wall_delta2_;
+  long wall_rebuild_ = -1;
+  // The fused step (advance_impl). One thread: after pair block b the grains [0, ready_[b]) have
+  // all their pairs done. Threads: each thread's runs of grains, [begin, end) waiting for the
+  // thread's pairs below `after`.
+  std::vector<std::uint32_t> ready_, last_pair_;
+  long ready_rebuild_ = -1;
+  struct Run {
+    std::uint32_t begin, end, after;
+  };
+  static constexpr std::size_t kRunLength = 256;  // grains per run at most
+  std::vector<std::vector<Run>> runs_;
+  struct Kick {
+    double h = 0, g = 0, dt = 0;
+    bool gravity = false;
+  } kick_;
+  bool forces_zeroed_ = false;                  // the last fused step left every force zero
+  int known_moved_ = -1;                        // the fused step's displacement check, for build()
+  std::vector<std::vector<std::size_t>> found_;  // per thread: the grains the scene must handle
+  std::vector<std::size_t> found_all_;
+  std::vector<char> moved_;                      // per thread: a grain moved more than skin / 2
   bool timing_ = false;
   PhaseTimes times_;
   std::chrono::steady_clock::time_point lap_;

@@ -30,20 +30,21 @@ SoftSphereBackend<P>::SoftSphereBackend(GrainState initial, const BackendConfig&
 }
 
 // The force loop compiled for each active set of effects: bit k of the index is damping,
-// friction, rotation, polydispersity, recording (friction implies damping in this law).
+// friction, rotation, polydispersity, recording, then (32 + effects) the fused step (friction
+// implies damping in this law; the fused step never records).
 template <class P>
 template <std::size_t... I>
 constexpr std::array<typename SoftSphereBackend<P>::ForceLoop, sizeof...(I)> SoftSphereBackend<P>::force_loops(std::index_sequence<I...>) {
   return {&SoftSphereBackend::template compute_forces_impl<(I & 1) != 0, (I & 2) != 0 && (I & 1) != 0, (I & 4) != 0, (I & 8) != 0,
-                                              (I & 16) != 0>...};
+                                                           (I & 16) != 0 && I < 32, I >= 32>...};
 }
 
 template <class P>
-void SoftSphereBackend<P>::compute_forces() {
-  static constexpr auto loops = force_loops(std::make_index_sequence<32>{});
+void SoftSphereBackend<P>::compute_forces(bool kick) {
+  static constexpr auto loops = force_loops(std::make_index_sequence<48>{});
   const Effects& e = cfg_.effects;
   const std::size_t index = (e.normal_damping ? 1 : 0) | (e.friction ? 2 : 0) | (e.rotation ? 4 : 0) |
-                            (e.polydispersity ? 8 : 0) | (record_ ? 16 : 0);
+                            (e.polydispersity ? 8 : 0) | (kick ? 32 : record_ ? 16 : 0);
   (this->*loops[index])();
 }
 
@@ -51,6 +52,7 @@ template <class P>
 void SoftSphereBackend<P>::refresh_derived() {
   const std::size_t n = s_.size();
   const bool rotation = cfg_.effects.rotation;
+  wall_rebuild_ = -1, ready_rebuild_ = -1, known_moved_ = -1;  // the walls or the grains changed
   fx_.assign(n, 0);
   fy_.assign(n, 0);
   torque_.assign(rotation ? n : 0, 0);  // no rotation: no torque array at all
@@ -86,6 +88,15 @@ void SoftSphereBackend<P>::refresh_derived() {
   if (x_min_ > x_max_) x_min_ = 0, x_max_ = 1;
 }
 
+// Pair finders that hand out their pair list and each grain's pairs (the Verlet list) can run the
+// force loop on several threads.
+template <class P>
+concept ListsPairs = requires(const P p) {
+  p.pairs();
+  p.incidence();
+  p.incidence_start();
+};
+
 // Pair finders that keep pairs between steps are told when the grains changed under them.
 template <class P>
 concept KeepsPairs = requires(P p, CheckpointWriter& w, CheckpointReader& r) {
@@ -119,10 +130,11 @@ void SoftSphereBackend<P>::advance(long steps) {
 // the same forces), then the drift if kDrift: one pass over the grains [i0, i1), each grain's
 // arithmetic exactly that of separate passes. The arrays do not overlap (__restrict): without it
 // the compiler must assume a store to a velocity may change a force, and does not vectorise.
-template <int kKicks, bool kDrift, bool kGravity, bool kRotation>
+// kZero: the forces are then set to zero, for the next evaluation to add to.
+template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero = false>
 void kick_drift_range(std::size_t i0, std::size_t i1, double* __restrict x, double* __restrict y, double* __restrict vx,
-                      double* __restrict vy, double* __restrict w, const double* __restrict fx, const double* __restrict fy,
-                      const double* __restrict tq, const double* __restrict im, const double* __restrict ii, double h,
+                      double* __restrict vy, double* __restrict w, double* __restrict fx, double* __restrict fy,
+                      double* __restrict tq, const double* __restrict im, const double* __restrict ii, double h,
                       double g, double dt) {
   for (std::size_t i = i0; i < i1; ++i) {
     for (int k = 0; k < kKicks; ++k) {
@@ -132,6 +144,10 @@ void kick_drift_range(std::size_t i0, std::size_t i1, double* __restrict x, doub
       if constexpr (kRotation) w[i] += h * tq[i] * ii[i];
     }
     if constexpr (kDrift) x[i] += dt * vx[i], y[i] += dt * vy[i];
+    if constexpr (kZero) {
+      fx[i] = 0, fy[i] = 0;
+      if constexpr (kRotation) tq[i] = 0;
+    }
   }
 }
 
@@ -146,37 +162,81 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
                                                             inv_mass_.data(), inv_inertia_.data(), h, g, dt);
     });
   };
-  if (timing_) lap_ = std::chrono::steady_clock::now();
-  for (long step = 0; step < steps; ++step) {
-    if (step == 0) kick_drift.template operator()<1, true>();  // later steps had theirs at the end of the one before
+  auto after_drift = [&] {
     const std::size_t n = s_.size();
-    lap(times_.integration);
-    if (events_) {
-      events_->after_drift(s_);
-      if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion)
+    events_->after_drift(s_);
+    if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion)
+  };
+  // The fused step: one pass over the grains per step instead of five (forces, walls, kicks and
+  // drift, the scene's scan, the displacement check), each grain finishing its step while it is
+  // in cache (complete, in compute_forces_impl): the same arithmetic in the same order, so the
+  // same bits. Not with a pair finder that keeps no list (Box2D), while recording contacts, or
+  // with a speed limit (it changes the velocities between the scene's scan and its handling).
+  const bool fused = ListsPairs<P> && !record_ && !(events_ && events_->limits_speed());
+  if (timing_) lap_ = std::chrono::steady_clock::now();
+  if (!fused) {
+    for (long step = 0; step < steps; ++step) {
+      if (step == 0) kick_drift.template operator()<1, true>();  // later steps had theirs at the end of the one before
+      lap(times_.integration);
+      if (events_) after_drift();
+      lap(times_.scene_events);
+      if ((steps_ + 1) % 100 == 0) reorder_by_cell();  // swaps the arrays
+      lap(times_.integration);
+      compute_forces();
+      if (step + 1 < steps) kick_drift.template operator()<2, true>();  // this step's last half kick, the next one's first
+      else kick_drift.template operator()<1, false>();
+      lap(times_.integration);
+      ++steps_;
     }
-    lap(times_.scene_events);
-    if ((steps_ + 1) % 100 == 0) reorder_by_cell();  // swaps the arrays
+    return;
+  }
+  kick_ = {h, kGravity ? g : 0, dt, kGravity};
+  const auto team = static_cast<std::size_t>(threads_);
+  found_.resize(team), moved_.resize(team);
+  forces_zeroed_ = false;
+  for (long step = 0; step < steps; ++step) {
+    if (step == 0) {
+      kick_drift.template operator()<1, true>();
+      lap(times_.integration);
+      if (events_) after_drift();
+      lap(times_.scene_events);
+    }
+    if ((steps_ + 1) % 100 == 0) reorder_by_cell();
     lap(times_.integration);
-    compute_forces();
-    if (step + 1 < steps) kick_drift.template operator()<2, true>();  // this step's last half kick, the next one's first
-    else kick_drift.template operator()<1, false>();
-    lap(times_.integration);
+    if (step + 1 == steps) {  // the last step ends on its second half kick, without a drift
+      compute_forces();
+      kick_drift.template operator()<1, false>();
+      lap(times_.integration);
+      forces_zeroed_ = false;
+      ++steps_;
+      break;
+    }
+    for (auto& f : found_) f.clear();
+    std::fill(moved_.begin(), moved_.end(), 0);
+    compute_forces(true);
+    forces_zeroed_ = true;
+    bool moved = false;
+    for (char m : moved_) moved = moved || m != 0;
+    if (events_) {
+      // The scene's grains in grain order: each thread found those of its runs in order.
+      found_all_.clear();
+      for (const auto& f : found_) found_all_.insert(found_all_.end(), f.begin(), f.end());
+      std::sort(found_all_.begin(), found_all_.end());
+      const std::size_t n = s_.size();
+      events_->handle_found(s_, found_all_);
+      if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion); the list is rebuilt
+      else if constexpr (KeepsPairs<P>)
+        for (const std::size_t i : found_all_)  // a reinserted grain moved after the check
+          moved = moved || cells_.largest_displacement2(s_.x.data(), s_.y.data(), i, i + 1) > P::kMoveLimit2;
+      lap(times_.scene_events);
+    }
+    known_moved_ = moved ? 1 : 0;
     ++steps_;
   }
 }
 
-// Pair finders that hand out their pair list and each grain's pairs (the Verlet list) can run the
-// force loop on several threads.
 template <class P>
-concept ListsPairs = requires(const P p) {
-  p.pairs();
-  p.incidence();
-  p.incidence_start();
-};
-
-template <class P>
-template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord>
+template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord, bool kKick>
 void SoftSphereBackend<P>::compute_forces_impl() {
   const std::size_t n = s_.size();
   const double* x = s_.x.data();
@@ -191,7 +251,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   double* tq = torque_.data();
 
   // Grain-grain contacts. n points from i to j; the law returns the force on i.
-  cells_.build(x, y, n, cell_size_, x_min_, x_max_);
+  if constexpr (KeepsPairs<P>) cells_.build(x, y, n, cell_size_, x_min_, x_max_, known_moved_);
+  else cells_.build(x, y, n, cell_size_, x_min_, x_max_);
+  known_moved_ = -1;
   lap(times_.neighbour_search);
   long pair_contacts = 0, wall_contacts = 0;
   const LinearSpringDashpotT<kDamping, kFriction> law(grain_params_), wall_law(wall_params_);
@@ -276,57 +338,106 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     }
   };
 
-  // Grain-wall contacts of the grains [i0, i1): the closest point of each segment (an end point
-  // is a corner). Only grains within r_max of a segment's box can touch it: those in the cells
-  // around it. Each grain gets at most one force per wall, added in wall order: the same sums in
-  // whatever order, or on whichever thread, the grains are visited. delta^2 goes to the sum of the
-  // grain's block of kGrainBlock grains.
+  bool threaded = false;
+  if constexpr (ListsPairs<P> && !kRecord) threaded = worth_threads(threads_, n);
+
+  // One grain-wall contact: the closest point of segment k (an end point is a corner). Returns
+  // delta^2 (0 where the grain does not touch), for the elastic energy.
+  auto wall_contact = [&](std::uint32_t i, std::size_t k, long& contacts, OverlapRecord& deepest) {
+    const WallSegment& wall = walls_[k];
+    const Vec2 ab = wall.b - wall.a;
+    const double len2 = dot(ab, ab);
+    const double inv_len2 = len2 > 0 ? 1 / len2 : 0;
+    const Vec2 p{x[i], y[i]};
+    const double t = std::clamp(dot(p - wall.a, ab) * inv_len2, 0.0, 1.0);
+    const Vec2 d = (wall.a + t * ab) - p;
+    const double d2 = dot(d, d);
+    if (d2 >= r[i] * r[i] || d2 == 0) return 0.0;
+    const double dist = std::sqrt(d2);
+    const Vec2 nrm = (1 / dist) * d;
+    Vec2 u{0, 0};
+    if constexpr (kDamping) {
+      u = Vec2{vx[i], vy[i]};
+      if constexpr (kRotation) u = u + perp(r[i] * w[i], nrm);
+    }
+    const double overlap = r[i] - dist;
+    ++contacts;
+    deepest = deeper(deepest, {overlap, s_.id[i], -1});
+    const ContactForce f = wall_law.evaluate_with_damping(overlap, nrm, u, kPoly ? wall_law.damping(m[i]) : wall_gamma);
+    if constexpr (kRecord)
+      contacts_.push_back({s_.id[i], -1, static_cast<long>(k), overlap, -dot(f.normal, nrm),
+                           dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
+    fx[i] += f.normal.x + f.tangential.x;
+    fy[i] += f.normal.y + f.tangential.y;
+    if constexpr (kRotation && kFriction) tq[i] += r[i] * cross(nrm, f.tangential);
+    return overlap * overlap;
+  };
+
+  // Grain-wall contacts of the grains [i0, i1), pair finders without a list (Box2D): only grains
+  // within r_max of a segment's box can touch it, those in the cells around it. Each grain gets at
+  // most one force per wall, added in wall order. delta^2 goes to the sum of the grain's block of
+  // kGrainBlock grains.
   auto walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest) {
+    const double reach = cell_size_ / 2;
     for (std::size_t k = 0; k < walls_.size(); ++k) {
       const WallSegment& wall = walls_[k];
-      const Vec2 ab = wall.b - wall.a;
-      const double len2 = dot(ab, ab);
-      const double inv_len2 = len2 > 0 ? 1 / len2 : 0;
-      const double reach = cell_size_ / 2;
       cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
                                  std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach,
                                  [&](std::uint32_t i) {
-        if (i < i0 || i >= i1) return;
-        const Vec2 p{x[i], y[i]};
-        const double t = std::clamp(dot(p - wall.a, ab) * inv_len2, 0.0, 1.0);
-        const Vec2 d = (wall.a + t * ab) - p;
-        const double d2 = dot(d, d);
-        if (d2 >= r[i] * r[i] || d2 == 0) return;
-        const double dist = std::sqrt(d2);
-        const Vec2 nrm = (1 / dist) * d;
-        Vec2 u{0, 0};
-        if constexpr (kDamping) {
-          u = Vec2{vx[i], vy[i]};
-          if constexpr (kRotation) u = u + perp(r[i] * w[i], nrm);
-        }
-        const double overlap = r[i] - dist;
-        ++contacts;
-        deepest = deeper(deepest, {overlap, s_.id[i], -1});
-        wall_blocks_[i / kGrainBlock] += overlap * overlap;
-        const ContactForce f = wall_law.evaluate_with_damping(overlap, nrm, u, kPoly ? wall_law.damping(m[i]) : wall_gamma);
-        if constexpr (kRecord)
-          contacts_.push_back({s_.id[i], -1, static_cast<long>(k), overlap, -dot(f.normal, nrm),
-                               dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
-        fx[i] += f.normal.x + f.tangential.x;
-        fy[i] += f.normal.y + f.tangential.y;
-        if constexpr (kRotation && kFriction) tq[i] += r[i] * cross(nrm, f.tangential);
+        if (i >= i0 && i < i1) wall_blocks_[i / kGrainBlock] += wall_contact(i, k, contacts, deepest);
       });
     }
   };
-  wall_blocks_.assign((n + kGrainBlock - 1) / kGrainBlock, 0.0);
+  if constexpr (!ListsPairs<P>) wall_blocks_.assign((n + kGrainBlock - 1) / kGrainBlock, 0.0);
 
-  // The elastic energy's sums of delta^2 are taken in blocks (of kPairBlock listed pairs, of
-  // kGrainBlock grains for the walls), the blocks summed in order: the threaded loop adds the
-  // same numbers in the same order. The deepest overlap is a maximum with ties broken by grain
-  // ids (deeper()), which does not depend on the order either.
+  // With a list: the grains near each wall are the same from one rebuild to the next (the cells
+  // hold the grains where they were at the rebuild), listed once in grain order, then wall order
+  // (find_wall_candidates). The grains [i0, i1) meet their walls in that order: each grain's
+  // forces are added in wall order, as walls_of adds them, and each candidate keeps its delta^2.
+  auto listed_walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest) {
+    const std::uint32_t* grain = wall_grain_.data();
+    const std::size_t nc = wall_grain_.size();
+    std::size_t c = static_cast<std::size_t>(std::lower_bound(grain, grain + nc, static_cast<std::uint32_t>(i0)) - grain);
+    for (; c < nc && grain[c] < i1; ++c) wall_delta2_[c] = wall_contact(grain[c], wall_index_[c], contacts, deepest);
+  };
+  if constexpr (ListsPairs<P>)
+    if (wall_rebuild_ != cells_.rebuilds()) find_wall_candidates();
+
+  // The grains [i0, i1), whose forces are complete: their walls, then (kKick, advance()'s fused
+  // step) the rest of their step while they are in cache: the second half kick, the next step's
+  // first half kick and drift (kick_drift_range, the same arithmetic), forces set to zero for the
+  // next evaluation, the scene's test of who crossed what, and the Verlet list's displacement
+  // check. `me`: the calling thread.
+  auto complete = [&](std::size_t i0, std::size_t i1, std::size_t me, long& contacts, OverlapRecord& deepest) {
+    if (i0 >= i1) return;
+    listed_walls_of(i0, i1, contacts, deepest);
+    if constexpr (kKick) {
+      if (me == 0 && !threaded) lap(times_.wall_forces);
+      double* sx = s_.x.data();
+      double* sy = s_.y.data();
+      if (kick_.gravity)
+        kick_drift_range<2, true, true, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
+                                                         tq, inv_mass_.data(), inv_inertia_.data(), kick_.h, kick_.g, kick_.dt);
+      else
+        kick_drift_range<2, true, false, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
+                                                          tq, inv_mass_.data(), inv_inertia_.data(), kick_.h, kick_.g, kick_.dt);
+      if (me == 0 && !threaded) lap(times_.integration);
+      if (events_ && events_->any_needs_handling(s_, i0, i1))
+        for (std::size_t i = i0; i < i1; ++i)
+          if (events_->needs_handling(s_, i)) found_[me].push_back(i);
+      if (me == 0 && !threaded) lap(times_.scene_events);
+      if constexpr (ListsPairs<P>)
+        if (cells_.largest_displacement2(x, y, i0, i1) > P::kMoveLimit2) moved_[me] = 1;
+      if (me == 0 && !threaded) lap(times_.neighbour_search);
+    }
+  };
+
+  // The elastic energy's sums of delta^2 are taken in blocks (of kPairBlock listed pairs; the
+  // walls' per candidate, or per block of kGrainBlock grains without a list), the blocks summed
+  // in order: the threaded loop adds the same numbers in the same order. The deepest overlap is
+  // a maximum with ties broken by grain ids (deeper()), which does not depend on the order either.
   // Threads only where there is work for them (a few hundred grains each): the bits are the same.
-  bool threaded = false;
-  if constexpr (ListsPairs<P> && !kRecord) threaded = worth_threads(threads_, n);
+  // (`threaded` is found above, before `complete`.)
 
   // gamma_n of each listed pair of unequal grains, found once per rebuild of the list (the masses
   // do not change in between): a sqrt and a division less per contact (7% of a step). The same
@@ -348,9 +459,11 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     }
   }
   if (!threaded) {
-    std::fill(fx_.begin(), fx_.end(), 0.0);
-    std::fill(fy_.begin(), fy_.end(), 0.0);
-    if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
+    if (!kKick || !forces_zeroed_) {  // a fused step leaves them zero (complete)
+      std::fill(fx_.begin(), fx_.end(), 0.0);
+      std::fill(fy_.begin(), fy_.end(), 0.0);
+      if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
+    }
     double block = 0;
     std::size_t in_block = 0;
     OverlapRecord deepest = deepest_;
@@ -380,6 +493,10 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       const double* gamma = kPoly ? listed_gamma.data() : nullptr;
       ContactBatch& batch = batches_.at(0);
       const std::uint32_t* ids = s_.id.data();
+      // Fused (kKick): after each block of pairs, the grains whose pairs are all done complete their
+      // step (find_ready): about one row of cells behind the pairs, so still in cache.
+      if (kKick && ready_rebuild_ != cells_.rebuilds()) find_ready();
+      std::size_t done = 0;
       for (std::size_t p0 = 0, np = cells_.pairs().size(); p0 < np; p0 += ContactBatch::kSize) {
         const std::size_t p1 = std::min(np, p0 + ContactBatch::kSize);
         evaluate_batch(pair, gamma, p0, p1, batch);
@@ -393,18 +510,32 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           if constexpr (kRotation && kFriction) tq[i] += r[i] * batch.torque[k], tq[j] += r[j] * batch.torque[k];
         }
         pair_contacts += static_cast<long>(batch.count);
-        if (p1 % kPairBlock == 0) pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
+        if (p1 % kPairBlock == 0) {
+          pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
+          if constexpr (kKick) {
+            lap(times_.pair_forces);
+            const std::size_t ready = ready_[p1 / kPairBlock - 1];
+            complete(done, ready, 0, wall_contacts, deepest);
+            done = std::max(done, ready);
+          }
+        }
       }
+      pair_overlap2 += block;
+      lap(times_.pair_forces);
+      complete(done, n, 0, wall_contacts, deepest);
     } else if constexpr (ListsPairs<P>) {
       const auto* pair = cells_.pairs().data();
       const double* gamma = listed_gamma.data();
       for (std::size_t p = 0, np = cells_.pairs().size(); p < np; ++p) one_pair(pair[p].first, pair[p].second, gamma[p]);
+      pair_overlap2 += block;
+      lap(times_.pair_forces);
+      complete(0, n, 0, wall_contacts, deepest);
     } else {
       cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) { one_pair(i, j, -1); });
+      pair_overlap2 += block;
+      lap(times_.pair_forces);
+      walls_of(0, n, wall_contacts, deepest);
     }
-    pair_overlap2 += block;
-    lap(times_.pair_forces);
-    walls_of(0, n, wall_contacts, deepest);
     deepest_ = deepest;
   }
   if constexpr (ListsPairs<P> && !kRecord) {
@@ -424,7 +555,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       const std::uint32_t* start = cells_.incidence_start().data();
       const std::uint32_t* inc = cells_.incidence().data();
       constexpr std::uint32_t kSecond = P::kSecond;
-      const std::size_t np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock, ngb = wall_blocks_.size();
+      const std::size_t np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock, ngb = (n + kGrainBlock - 1) / kGrainBlock;
       pair_fx_.resize(np), pair_fy_.resize(np);
       if constexpr (kRotation && kFriction) pair_torque_.resize(np);
       // The cut of the pair blocks among the threads, fixed from one rebuild of the list to the
@@ -461,6 +592,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       if (stale) owner_.resize(n);
       straddlers_.resize(static_cast<std::size_t>(threads_));
       shared_pairs_.resize(static_cast<std::size_t>(threads_));
+      runs_.resize(static_cast<std::size_t>(threads_));
       std::uint8_t* owner = owner_.data();
       std::size_t team_used = 0;
 #pragma omp parallel num_threads(threads_)
@@ -468,8 +600,10 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         const auto me = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
         const std::size_t g0 = std::min(n, piece_begin(ngb, me, team) * kGrainBlock);
         const std::size_t g1 = std::min(n, piece_begin(ngb, me + 1, team) * kGrainBlock);
-        std::fill(fx + g0, fx + g1, 0.0), std::fill(fy + g0, fy + g1, 0.0);
-        if constexpr (kRotation) std::fill(tq + g0, tq + g1, 0.0);
+        if (!kKick || !forces_zeroed_) {  // a fused step leaves them zero (complete)
+          std::fill(fx + g0, fx + g1, 0.0), std::fill(fy + g0, fy + g1, 0.0);
+          if constexpr (kRotation) std::fill(tq + g0, tq + g1, 0.0);
+        }
         std::vector<std::uint32_t>& straddlers = straddlers_[me];
         // The team may be smaller than asked (OMP_THREAD_LIMIT): then equal numbers of blocks.
         const bool balanced = team + 1 == block_cut_.size();
@@ -505,11 +639,30 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         const auto mine = static_cast<std::uint8_t>(me);
         // The pairs of this thread's range with a grain it does not own: their forces go to slots.
         std::vector<std::uint32_t>& shared = shared_pairs_[me];
+        // This thread's runs of grains, completed by this thread as soon as their pairs are done
+        // (complete): the grains it owns, and those of its grain range without pairs.
+        std::vector<Run>& runs = runs_[me];
         if (recut) {
           shared.clear();
           for (std::size_t p = b0 * kPairBlock, e = std::min(np, b1 * kPairBlock); p < e; ++p)
             if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
+          runs.clear();
+          std::uint32_t after = 0;  // the pairs below this are the ones the runs so far wait for
+          auto ours = [&](std::size_t i) { return owner[i] == mine || (owner[i] == kNoPairs && i >= g0 && i < g1); };
+          for (std::size_t i = 0; i < n;) {
+            if (!ours(i)) {
+              ++i;
+              continue;
+            }
+            const std::size_t begin = i;
+            for (; i < n && i - begin < kRunLength && ours(i); ++i)
+              if (owner[i] == mine) after = std::max(after, last[i] + 1);
+            runs.push_back({static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(i), after});
+          }
         }
+        std::size_t next_run = 0;
+        long& my_wall_contacts = wall_out[me].contacts;
+        OverlapRecord& my_wall_deepest = wall_out[me].deepest;
         std::size_t next_shared = 0;
         const double* gamma = kPoly ? listed_gamma.data() : nullptr;
         ContactBatch& batch = batches_[me];
@@ -551,7 +704,12 @@ void SoftSphereBackend<P>::compute_forces_impl() {
             acc.contacts += static_cast<long>(batch.count);
           }
           block_out[b] = acc;
+          if constexpr (kKick)
+            for (; next_run < runs.size() && runs[next_run].after <= e; ++next_run)
+              complete(runs[next_run].begin, runs[next_run].end, me, my_wall_contacts, my_wall_deepest);
         }
+        for (; next_run < runs.size(); ++next_run)  // all pairs of the grains it owns lie in its range
+          complete(runs[next_run].begin, runs[next_run].end, me, my_wall_contacts, my_wall_deepest);
 #pragma omp barrier
         // This thread's straddling grains: each pair's force from its slot, in list order.
         for (const std::uint32_t i : straddlers) {
@@ -564,8 +722,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           }
           fx[i] = sx, fy[i] = sy;
           if constexpr (kRotation) tq[i] = st;
+          complete(i, i + 1, me, my_wall_contacts, my_wall_deepest);
         }
-        walls_of(g0, g1, wall_out[me].contacts, wall_out[me].deepest);
       }
       owner_rebuild_ = cells_.rebuilds(), owner_team_ = team_used;
       OverlapRecord deepest = deepest_;
@@ -579,10 +737,60 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       lap(times_.pair_forces);  // walls included
     }
   }
-  for (double b : wall_blocks_) wall_overlap2 += b;
+  if constexpr (ListsPairs<P>)
+    for (double d2 : wall_delta2_) wall_overlap2 += d2;
+  else
+    for (double b : wall_blocks_) wall_overlap2 += b;
   elastic_energy_ = 0.5 * (law.stiffness() * pair_overlap2 + wall_law.stiffness() * wall_overlap2);
   pair_contacts_ = pair_contacts, wall_contacts_ = wall_contacts;
   lap(times_.wall_forces);
+}
+
+template <class P>
+void SoftSphereBackend<P>::find_wall_candidates() {
+  // The grains each wall's cells hold (within r_max of its box), wall by wall, then sorted by
+  // grain: a stable sort keeps each grain's walls in wall order.
+  std::vector<std::uint64_t> keys;
+  const double reach = cell_size_ / 2;
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const WallSegment& wall = walls_[k];
+    cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
+                               std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach,
+                               [&](std::uint32_t i) { keys.push_back(std::uint64_t{i} << 32 | k); });
+  }
+  std::sort(keys.begin(), keys.end());
+  wall_grain_.resize(keys.size()), wall_index_.resize(keys.size());
+  wall_delta2_.assign(keys.size(), 0.0);
+  for (std::size_t c = 0; c < keys.size(); ++c)
+    wall_grain_[c] = static_cast<std::uint32_t>(keys[c] >> 32), wall_index_[c] = static_cast<std::uint32_t>(keys[c]);
+  if constexpr (KeepsPairs<P>) wall_rebuild_ = cells_.rebuilds();
+}
+
+template <class P>
+void SoftSphereBackend<P>::find_ready() {
+  if constexpr (ListsPairs<P>) {
+    // A grain's last pair, then how many grains have all of theirs (and all grains before them
+    // theirs) below the end of each block: the list runs in cell order, so that is every grain up
+    // to about one row of cells behind the block.
+    constexpr std::uint32_t kNone = 0xffffffffu;
+    const auto& pairs = cells_.pairs();
+    const std::size_t n = s_.size(), np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock;
+    last_pair_.assign(n, kNone);
+    for (std::size_t p = 0; p < np; ++p) last_pair_[pairs[p].first] = last_pair_[pairs[p].second] = static_cast<std::uint32_t>(p);
+    ready_.assign(nb, static_cast<std::uint32_t>(n));
+    std::size_t i = 0;
+    std::uint32_t waits_for = 0;  // 1 + the last pair of the grains [0, i)
+    for (std::size_t b = 0; b < nb; ++b) {
+      const std::size_t end = std::min(np, (b + 1) * kPairBlock);
+      for (; i < n; ++i) {
+        const std::uint32_t w = last_pair_[i] == kNone ? waits_for : std::max(waits_for, last_pair_[i] + 1);
+        if (w > end) break;
+        waits_for = w;
+      }
+      ready_[b] = static_cast<std::uint32_t>(i);
+    }
+    ready_rebuild_ = cells_.rebuilds();
+  }
 }
 
 template <class P>

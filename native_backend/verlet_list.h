@@ -30,11 +30,36 @@ class VerletList {
   static constexpr const char* kName = "native";
   static constexpr double kSkin = 0.2;  // in d; 0.1 was 6% faster with the pair-by-pair loop, and is no faster with the batched one
 
-  // Same signature as CellList::build; rebuilds only when needed.
-  void build(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max) {
+  // Same signature as CellList::build; rebuilds only when needed. `moved`: whether some grain has
+  // moved more than skin / 2, where the caller already knows (a step that drifts the grains and
+  // checks them with largest_displacement2 while they are in cache); -1: check here.
+  void build(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max, int moved = -1) {
     if (!valid_ || n != ref_x_.size() || cell_size != cell_size_ || x_min != x_min_ || x_max != x_max_ ||
-        moved_too_far(x, y, n))
+        (moved < 0 ? moved_too_far(x, y, n) : moved > 0))
       rebuild(x, y, n, cell_size, x_min, x_max);
+  }
+
+  // The largest squared displacement of the grains [i0, i1) since the list was built, and the
+  // bound above which the list must be rebuilt. Four grains an iteration (src/lane_extremes.h),
+  // without an early exit: nearly every step every grain has to be visited anyway.
+  static constexpr double kMoveLimit2 = (kSkin / 2) * (kSkin / 2);
+  double largest_displacement2(const double* x, const double* y, std::size_t i0, std::size_t i1) const {
+    const double* __restrict x0 = ref_x_.data();
+    const double* __restrict y0 = ref_y_.data();
+    Lanes largest[2] = {Lanes::all(0), Lanes::all(0)};
+    std::size_t i = i0;
+    for (; i + 4 <= i1; i += 4)
+      for (std::size_t l = 0; l < 2; ++l) {
+        const Lanes dx = Lanes::load(x + i + 2 * l) - Lanes::load(x0 + i + 2 * l);
+        const Lanes dy = Lanes::load(y + i + 2 * l) - Lanes::load(y0 + i + 2 * l);
+        largest[l] = max(largest[l], dx * dx + dy * dy);
+      }
+    double largest2 = max(largest[0], largest[1]).highest();
+    for (; i < i1; ++i) {
+      const double dx = x[i] - x0[i], dy = y[i] - y0[i];
+      largest2 = std::max(largest2, dx * dx + dy * dy);
+    }
+    return largest2;
   }
 
   template <class F>
@@ -101,27 +126,9 @@ class VerletList {
 
  private:
   bool moved_too_far(const double* x, const double* y, std::size_t n) const {
-    const double limit2 = (kSkin / 2) * (kSkin / 2);
     std::atomic<bool> moved{false};
-    const double* __restrict x0 = ref_x_.data();
-    const double* __restrict y0 = ref_y_.data();
     parallel_for(threads_, n, [&](std::size_t begin, std::size_t end) {
-      // The largest displacement, without an early exit: nearly every step every grain has to be
-      // visited anyway. Four grains an iteration (src/lane_extremes.h).
-      Lanes largest[2] = {Lanes::all(0), Lanes::all(0)};
-      std::size_t i = begin;
-      for (; i + 4 <= end; i += 4)
-        for (std::size_t l = 0; l < 2; ++l) {
-          const Lanes dx = Lanes::load(x + i + 2 * l) - Lanes::load(x0 + i + 2 * l);
-          const Lanes dy = Lanes::load(y + i + 2 * l) - Lanes::load(y0 + i + 2 * l);
-          largest[l] = max(largest[l], dx * dx + dy * dy);
-        }
-      double largest2 = max(largest[0], largest[1]).highest();
-      for (; i < end; ++i) {
-        const double dx = x[i] - x0[i], dy = y[i] - y0[i];
-        largest2 = std::max(largest2, dx * dx + dy * dy);
-      }
-      if (largest2 > limit2) moved.store(true, std::memory_order_relaxed);
+      if (largest_displacement2(x, y, begin, end) > kMoveLimit2) moved.store(true, std::memory_order_relaxed);
     });
     return moved.load();
   }

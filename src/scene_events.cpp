@@ -93,6 +93,15 @@ void SceneEvents::after_drift(GrainState& s) {
   });
   for (const auto& found : found_)
     for (const std::size_t i : found) handle(s, i);
+  remove_leaving_and_limit_speed(s, n);
+}
+
+void SceneEvents::handle_found(GrainState& s, const std::vector<std::size_t>& found) {
+  for (const std::size_t i : found) handle(s, i);
+  remove_leaving_and_limit_speed(s, s.size());
+}
+
+void SceneEvents::remove_leaving_and_limit_speed(GrainState& s, std::size_t n) {
   if (!leaving_.empty()) {  // keep the order of the others; the backend sees the new size
     std::size_t out = 0, next = 0;
     for (std::size_t i = 0; i < n; ++i) {

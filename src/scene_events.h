@@ -33,6 +33,18 @@ class SceneEvents {
       : geom_(g), reinsert_below_(reinsert_below), dt_(dt), gravity_(gravity), reinsert_(reinsert), rng_(seed) {}
 
   void after_drift(GrainState& s);
+  // after_drift() in two halves, for a backend that scans the grains itself while they are in
+  // cache (native_backend/soft_sphere_backend_impl.h): it tests each range of grains it drifted
+  // with any_needs_handling() and, where that says maybe, each grain with needs_handling(); then
+  // hands the grains found, in ascending order, to handle_found(). The same grains, handled in
+  // the same order, as after_drift().
+  bool needs_handling(const GrainState& s, std::size_t i) const;
+  // Whether any grain of [i0, i1) may need handling: a superset test without branches, so that
+  // the scan vectorises (the scan of every grain each step was 7% of a paper-silo step).
+  bool any_needs_handling(const GrainState& s, std::size_t i0, std::size_t i1) const;
+  void handle_found(GrainState& s, const std::vector<std::size_t>& found);
+  // With a speed limit, velocities change between the scan and the handling: after_drift() only.
+  bool limits_speed() const { return speed_limit_ > 0; }
 
   // Threads for the scan over the grains (the events themselves are handled in grain order, on
   // one thread: the same results for any count).
@@ -52,12 +64,9 @@ class SceneEvents {
   void load(CheckpointReader& r);
 
  private:
-  bool needs_handling(const GrainState& s, std::size_t i) const;
-  // Whether any grain of [i0, i1) needs handling: needs_handling without branches, so that the
-  // scan vectorises (the scan of every grain each step was 7% of a paper-silo step).
-  bool any_needs_handling(const GrainState& s, std::size_t i0, std::size_t i1) const;
   static constexpr std::size_t kScanBlock = 256;  // grains per block of the scan
   void handle(GrainState& s, std::size_t i);
+  void remove_leaving_and_limit_speed(GrainState& s, std::size_t n);
   void reinsert(GrainState& s, std::size_t i);
   void record_loss(const GrainState& s, std::size_t i, const char* through);
 
