@@ -1,7 +1,8 @@
 #pragma once
 // Cell list for the pair search: a uniform grid of square cells at least one interaction range
 // wide, rebuilt every step by a counting sort (O(N)). Pairs are visited over a half stencil
-// (own cell, right, and the three cells above), so each candidate pair is seen exactly once.
+// (own cell, right, and the three cells above; at strip edges, below), so each candidate pair is
+// seen exactly once.
 // The cells are numbered in strips (kStrip), for locality in wide silos.
 // The grid spans whatever y range the grains occupy; x spans the given range (grains beyond it
 // are clamped into the border cells, which keeps the search exact).
@@ -39,11 +40,19 @@ class CellList {
     cell_xy(c0, cx, cy);
     for (std::size_t c = c0; c < c1; ++c) {
       const std::uint32_t begin = start_[c], end = start_[c + 1];
+      const int x0 = cx / kStrip * kStrip, width = std::min(kStrip, nx_ - x0);
       if (begin != end) {
-        const int neigh[4] = {cx + 1 < nx_ ? index(cx + 1, cy) : -1,
-                              cy + 1 < ny_ && cx > 0 ? index(cx - 1, cy + 1) : -1,
+        // Across a strip's edge every pair is listed by the strip on the left (its last column
+        // takes the cell below right instead of the strip on the right taking the one above
+        // left): then each grain's pairs are all listed by the time its own strip has passed its
+        // row, and the fused step (native_backend/soft_sphere_backend_impl.h) completes it a row
+        // behind, not a strip.
+        const bool strip_left = cx == x0, strip_right = cx == x0 + width - 1;
+        const int neigh[5] = {cx + 1 < nx_ ? index(cx + 1, cy) : -1,
+                              cy + 1 < ny_ && cx > 0 && !strip_left ? index(cx - 1, cy + 1) : -1,
                               cy + 1 < ny_ ? index(cx, cy + 1) : -1,
-                              cy + 1 < ny_ && cx + 1 < nx_ ? index(cx + 1, cy + 1) : -1};
+                              cy + 1 < ny_ && cx + 1 < nx_ ? index(cx + 1, cy + 1) : -1,
+                              strip_right && cx + 1 < nx_ && cy > 0 ? index(cx + 1, cy - 1) : -1};
         for (std::uint32_t a = begin; a < end; ++a) {
           const std::uint32_t i = sorted_[a];
           for (std::uint32_t b = a + 1; b < end; ++b) f(i, sorted_[b]);
@@ -54,7 +63,6 @@ class CellList {
         }
       }
       // The next cell of the numbering: along the row in the strip, then up, then the next strip.
-      const int x0 = cx / kStrip * kStrip, width = std::min(kStrip, nx_ - x0);
       if (++cx == x0 + width) {
         cx = x0;
         if (++cy == ny_) cy = 0, cx = x0 + width;

@@ -77,7 +77,12 @@ class SoftSphereBackend final : public Backend {
   template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord, bool kKick>
   void compute_forces_impl();
   void find_wall_candidates();
-  void find_ready();
+  struct Run {
+    std::uint32_t begin, end, after;
+  };
+  template <class Ours, class Waits>
+  void find_runs(std::vector<Run>& runs, std::vector<std::uint32_t>& late, std::size_t n, std::uint32_t first_pair, Ours ours,
+                 Waits waits);
   template <bool kGravity, bool kRotation>
   void advance_impl(long steps);
   void reorder_by_cell();
@@ -138,16 +143,15 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::uint32_t> wall_grain_, wall_index_;
   std::vector<double> wall_delta2_;
   long wall_rebuild_ = -1;
-  // The fused step (advance_impl). One thread: after pair block b the grains [0, ready_[b]) have
-  // all their pairs done. Threads: each thread's runs of grains, [begin, end) waiting for the
-  // thread's pairs below `after`.
-  std::vector<std::uint32_t> ready_, last_pair_;
-  long ready_rebuild_ = -1;
-  struct Run {
-    std::uint32_t begin, end, after;
-  };
-  static constexpr std::size_t kRunLength = 256;  // grains per run at most
+  // The fused step (advance_impl): each thread's runs of grains (find_runs), [begin, end) waiting
+  // for the thread's pairs below `after`.
+  static constexpr std::size_t kRunLength = 256;      // grains per run at most
+  static constexpr std::uint32_t kLatePairs = 4096;   // a grain waiting longer is out of place
   std::vector<std::vector<Run>> runs_;
+  std::vector<Run> serial_runs_;            // on one thread
+  std::vector<std::uint32_t> serial_late_, last_pair_;  // its scratch, and each grain's last listed pair
+  long runs_rebuild_ = -1;                  // the list rebuild serial_runs_ was found for
+  std::vector<std::vector<std::uint32_t>> late_;  // scratch of find_runs, per thread
   struct Kick {
     double h = 0, g = 0, dt = 0;
     bool gravity = false;

@@ -52,7 +52,7 @@ template <class P>
 void SoftSphereBackend<P>::refresh_derived() {
   const std::size_t n = s_.size();
   const bool rotation = cfg_.effects.rotation;
-  wall_rebuild_ = -1, ready_rebuild_ = -1, known_moved_ = -1;  // the walls or the grains changed
+  wall_rebuild_ = -1, runs_rebuild_ = -1, known_moved_ = -1;  // the walls or the grains changed
   fx_.assign(n, 0);
   fy_.assign(n, 0);
   torque_.assign(rotation ? n : 0, 0);  // no rotation: no torque array at all
@@ -494,9 +494,20 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       ContactBatch& batch = batches_.at(0);
       const std::uint32_t* ids = s_.id.data();
       // Fused (kKick): after each block of pairs, the grains whose pairs are all done complete their
-      // step (find_ready): about one row of cells behind the pairs, so still in cache.
-      if (kKick && ready_rebuild_ != cells_.rebuilds()) find_ready();
-      std::size_t done = 0;
+      // step (find_runs): about one row of cells behind the pairs, so still in cache.
+      if (kKick && runs_rebuild_ != cells_.rebuilds()) {
+        // Each grain's last pair (the list is in order: the last one written).
+        constexpr std::uint32_t kNone = 0xffffffffu;
+        const auto& pairs = cells_.pairs();
+        last_pair_.assign(n, kNone);
+        for (std::size_t p = 0; p < pairs.size(); ++p)
+          last_pair_[pairs[p].first] = last_pair_[pairs[p].second] = static_cast<std::uint32_t>(p);
+        const std::uint32_t* last = last_pair_.data();
+        find_runs(serial_runs_, serial_late_, n, 0, [](std::size_t) { return true; },
+                  [last](std::size_t i) { return last[i] == kNone ? 0u : last[i] + 1; });
+        runs_rebuild_ = cells_.rebuilds();
+      }
+      std::size_t next_run = 0;
       for (std::size_t p0 = 0, np = cells_.pairs().size(); p0 < np; p0 += ContactBatch::kSize) {
         const std::size_t p1 = std::min(np, p0 + ContactBatch::kSize);
         evaluate_batch(pair, gamma, p0, p1, batch);
@@ -514,15 +525,18 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
           if constexpr (kKick) {
             lap(times_.pair_forces);
-            const std::size_t ready = ready_[p1 / kPairBlock - 1];
-            complete(done, ready, 0, wall_contacts, deepest);
-            done = std::max(done, ready);
+            for (const auto& runs = serial_runs_; next_run < runs.size() && runs[next_run].after <= p1; ++next_run)
+              complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
           }
         }
       }
       pair_overlap2 += block;
       lap(times_.pair_forces);
-      complete(done, n, 0, wall_contacts, deepest);
+      if constexpr (kKick)
+        for (const auto& runs = serial_runs_; next_run < runs.size(); ++next_run)
+          complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
+      else
+        complete(0, n, 0, wall_contacts, deepest);
     } else if constexpr (ListsPairs<P>) {
       const auto* pair = cells_.pairs().data();
       const double* gamma = listed_gamma.data();
@@ -592,7 +606,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       if (stale) owner_.resize(n);
       straddlers_.resize(static_cast<std::size_t>(threads_));
       shared_pairs_.resize(static_cast<std::size_t>(threads_));
-      runs_.resize(static_cast<std::size_t>(threads_));
+      runs_.resize(static_cast<std::size_t>(threads_)), late_.resize(static_cast<std::size_t>(threads_));
       std::uint8_t* owner = owner_.data();
       std::size_t team_used = 0;
 #pragma omp parallel num_threads(threads_)
@@ -646,19 +660,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           shared.clear();
           for (std::size_t p = b0 * kPairBlock, e = std::min(np, b1 * kPairBlock); p < e; ++p)
             if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
-          runs.clear();
-          std::uint32_t after = 0;  // the pairs below this are the ones the runs so far wait for
-          auto ours = [&](std::size_t i) { return owner[i] == mine || (owner[i] == kNoPairs && i >= g0 && i < g1); };
-          for (std::size_t i = 0; i < n;) {
-            if (!ours(i)) {
-              ++i;
-              continue;
-            }
-            const std::size_t begin = i;
-            for (; i < n && i - begin < kRunLength && ours(i); ++i)
-              if (owner[i] == mine) after = std::max(after, last[i] + 1);
-            runs.push_back({static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(i), after});
-          }
+          find_runs(runs, late_[me], n, static_cast<std::uint32_t>(std::min(np, b0 * kPairBlock)), [&](std::size_t i) { return owner[i] == mine || (owner[i] == kNoPairs && i >= g0 && i < g1); },
+                    [&](std::size_t i) { return owner[i] == mine ? last[i] + 1 : 0u; });
         }
         std::size_t next_run = 0;
         long& my_wall_contacts = wall_out[me].contacts;
@@ -766,31 +769,41 @@ void SoftSphereBackend<P>::find_wall_candidates() {
   if constexpr (KeepsPairs<P>) wall_rebuild_ = cells_.rebuilds();
 }
 
+// A thread's runs of grains for the fused step: the grains of [0, n) for which ours(i), in
+// order, cut into runs of at most kRunLength grains; each run waits for the pairs below the
+// largest waits(i) (1 + the grain's last pair, 0 without pairs) of it and the runs before it. The
+// list runs in cell order, so that is about one row of cells behind. A grain out of place (one
+// reinserted on top since the grains were last reordered) would hold up every grain after it, so
+// a grain that waits more than kLatePairs beyond the others gets a run of its own at the end.
 template <class P>
-void SoftSphereBackend<P>::find_ready() {
-  if constexpr (ListsPairs<P>) {
-    // A grain's last pair, then how many grains have all of theirs (and all grains before them
-    // theirs) below the end of each block: the list runs in cell order, so that is every grain up
-    // to about one row of cells behind the block.
-    constexpr std::uint32_t kNone = 0xffffffffu;
-    const auto& pairs = cells_.pairs();
-    const std::size_t n = s_.size(), np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock;
-    last_pair_.assign(n, kNone);
-    for (std::size_t p = 0; p < np; ++p) last_pair_[pairs[p].first] = last_pair_[pairs[p].second] = static_cast<std::uint32_t>(p);
-    ready_.assign(nb, static_cast<std::uint32_t>(n));
-    std::size_t i = 0;
-    std::uint32_t waits_for = 0;  // 1 + the last pair of the grains [0, i)
-    for (std::size_t b = 0; b < nb; ++b) {
-      const std::size_t end = std::min(np, (b + 1) * kPairBlock);
-      for (; i < n; ++i) {
-        const std::uint32_t w = last_pair_[i] == kNone ? waits_for : std::max(waits_for, last_pair_[i] + 1);
-        if (w > end) break;
-        waits_for = w;
-      }
-      ready_[b] = static_cast<std::uint32_t>(i);
+template <class Ours, class Waits>
+void SoftSphereBackend<P>::find_runs(std::vector<Run>& runs, std::vector<std::uint32_t>& late, std::size_t n,
+                                     std::uint32_t first_pair, Ours ours, Waits waits) {
+  constexpr std::uint32_t kLate = 0xffffffffu;  // completed after all the thread's pairs
+  runs.clear(), late.clear();
+  std::uint32_t after = first_pair, begin = 0;  // the thread's pairs start at first_pair
+  bool open = false;
+  auto close = [&](std::size_t end) {
+    if (open) runs.push_back({begin, static_cast<std::uint32_t>(end), after});
+    open = false;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!ours(i)) {
+      close(i);
+      continue;
     }
-    ready_rebuild_ = cells_.rebuilds();
+    const std::uint32_t w = waits(i);
+    if (w > after + kLatePairs) {
+      close(i);
+      late.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    if (open && i - begin == kRunLength) close(i);
+    if (!open) begin = static_cast<std::uint32_t>(i), open = true;
+    after = std::max(after, w);
   }
+  close(n);
+  for (const std::uint32_t i : late) runs.push_back({i, i + 1, kLate});
 }
 
 template <class P>
