@@ -8,7 +8,10 @@
 //   cell list -> pair forces, wall forces contact law (contact/) at the new positions
 //   v += a dt/2, w += alpha dt/2          second half kick
 // Within one advance() the second half kick of a step, the first of the next and its drift are
-// one pass over the grains (the same arithmetic per grain as three passes).
+// one pass over the grains (the same arithmetic per grain as three passes). With a Verlet list
+// that pass is fused into the force loop: a grain whose listed pairs are all done meets its walls,
+// is kicked, drifted, tested by the scene and for the list's displacement, while still in cache
+// (complete, find_runs); one sweep over memory per step instead of five, the same bits.
 // The velocity-dependent forces (dashpots, Coulomb-capped tangential force) are evaluated with
 // the half-step velocities v(t + dt/2), as LAMMPS and most DEM codes do: exact for the springs,
 // first order in dt for the dissipative part (measured: tests/test_binary_collision.cpp).

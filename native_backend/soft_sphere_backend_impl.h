@@ -664,8 +664,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
                     [&](std::size_t i) { return owner[i] == mine ? last[i] + 1 : 0u; });
         }
         std::size_t next_run = 0;
-        long& my_wall_contacts = wall_out[me].contacts;
-        OverlapRecord& my_wall_deepest = wall_out[me].deepest;
+        // Kept here and stored once at the end: the threads' entries share a cache line.
+        long my_wall_contacts = 0;
+        OverlapRecord my_wall_deepest;
         std::size_t next_shared = 0;
         const double* gamma = kPoly ? listed_gamma.data() : nullptr;
         ContactBatch& batch = batches_[me];
@@ -727,6 +728,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           if constexpr (kRotation) tq[i] = st;
           complete(i, i + 1, me, my_wall_contacts, my_wall_deepest);
         }
+        wall_out[me] = {my_wall_contacts, 0, my_wall_deepest};
       }
       owner_rebuild_ = cells_.rebuilds(), owner_team_ = team_used;
       OverlapRecord deepest = deepest_;
@@ -836,6 +838,9 @@ std::size_t SoftSphereBackend<P>::memory_bytes() const {
   for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx_, &fy_, &torque_, &inv_mass_,
                         &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_, &listed_gamma_, &wall_blocks_})
     bytes += v->capacity() * sizeof(double);
+  for (const auto* v : {&wall_grain_, &wall_index_, &last_pair_, &serial_late_}) bytes += v->capacity() * sizeof(std::uint32_t);
+  bytes += wall_delta2_.capacity() * sizeof(double) + serial_runs_.capacity() * sizeof(Run);
+  for (const auto& runs : runs_) bytes += runs.capacity() * sizeof(Run);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
          owner_.capacity() + batches_.capacity() * sizeof(ContactBatch);
 }
