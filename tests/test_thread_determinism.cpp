@@ -4,6 +4,7 @@
 // reinsertion (the Verlet list rebuilt and the grains reordered many times). So is a run whose
 // thread count changes on the way, and one saved on two threads and resumed on three. And a run
 // that records its contacts (the pair-by-pair kernel) takes the steps of one that does not.
+#include <algorithm>
 #include <cstring>
 
 #include <doctest/doctest.h>
@@ -139,4 +140,30 @@ TEST_CASE("recording_the_contacts_changes_no_bit_of_the_run") {
   silo.backend->advance(kFlow);
   REQUIRE(!silo.backend->recorded_contacts().empty());
   check_same(plain, outcome_of(silo));
+}
+
+// Wider than CellList::kStrip columns, the cells are numbered in strips, and the fused step
+// completes each grain while the pairs of its strip go on (native_backend/soft_sphere_backend_impl.h,
+// find_runs): a grain completed before its last pair would change the run. So the fused step, on
+// one and on two threads, takes the steps of the separate passes (a recorded run), bit for bit.
+TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_any_thread_count") {
+  const Scenario s = parse_scenario("{}", "strips.json",
+                                    {"silo.width=110", "silo.outlet.width=8", "grains.count=3200", "reinsertion.below=1",
+                                     "contact.stiffness=1e5", "time.dt=3e-4"});
+  auto run = [&](int threads, bool record) {
+    SiloSetup silo = make_silo(s, "native", 11);
+    double r_max = 0;
+    for (double r : silo.backend->state().radius) r_max = std::max(r_max, r);
+    REQUIRE(s.silo.width / (2 * r_max + VerletList::kSkin) > CellList::kStrip + 8);  // a second strip, 8 columns or more
+    silo.backend->set_threads(threads);
+    silo.backend->set_contact_recording(record);
+    silo.backend->advance(kSettle);
+    silo.backend->set_walls(silo.geometry.walls(false));
+    silo.backend->advance(kFlow);
+    return outcome_of(silo);
+  };
+  const Outcome separate = run(1, true);
+  REQUIRE(separate.reinserted > 5);
+  check_same(separate, run(1, false));
+  check_same(separate, run(2, false));
 }
