@@ -150,6 +150,7 @@ class SoftSphereBackend final : public Backend {
   // for the thread's pairs below `after`.
   static constexpr std::size_t kRunLength = 256;      // grains per run at most
   static constexpr std::uint32_t kLatePairs = 4096;   // a grain waiting longer is out of place
+  static constexpr std::size_t kPrefetchFrom = 1 << 16;  // grains: above this, prefetch (complete)
   std::vector<std::vector<Run>> runs_;
   std::vector<Run> serial_runs_;            // on one thread
   std::vector<std::uint32_t> serial_late_, last_pair_;  // its scratch, and each grain's last listed pair

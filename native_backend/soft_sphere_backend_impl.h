@@ -412,6 +412,15 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     if (i0 >= i1) return;
     listed_walls_of(i0, i1, contacts, deepest);
     if constexpr (kKick) {
+      // The arrays the pair loop does not touch come in bursts, a run at a time: above the
+      // caches, ask for the next run's lines now (measured at 1.2e5 to 1.1e6 grains: 2 to 17%
+      // faster; at 13200 grains, in the caches, 1% slower).
+      if (n >= kPrefetchFrom)
+        for (std::size_t g = i1, e = std::min(n, i1 + kRunLength); g < e; g += 64 / sizeof(double)) {
+          __builtin_prefetch(inv_mass_.data() + g);
+          if constexpr (kRotation) __builtin_prefetch(inv_inertia_.data() + g);
+          if constexpr (ListsPairs<P>) __builtin_prefetch(cells_.reference_x() + g), __builtin_prefetch(cells_.reference_y() + g);
+        }
       if (me == 0 && !threaded) lap(times_.wall_forces);
       double* sx = s_.x.data();
       double* sy = s_.y.data();

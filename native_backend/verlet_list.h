@@ -122,6 +122,8 @@ class VerletList {
             last_pair_.capacity()) * sizeof(std::uint32_t);
   }
   std::size_t pair_count() const { return pairs_.size(); }
+  const double* reference_x() const { return ref_x_.data(); }  // where the grains were at the rebuild
+  const double* reference_y() const { return ref_y_.data(); }
   long rebuilds() const { return rebuilds_; }
 
  private:
