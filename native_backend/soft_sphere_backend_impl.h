@@ -445,8 +445,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // walls' per candidate, or per block of kGrainBlock grains without a list), the blocks summed
   // in order: the threaded loop adds the same numbers in the same order. The deepest overlap is
   // a maximum with ties broken by grain ids (deeper()), which does not depend on the order either.
-  // Threads only where there is work for them (a few hundred grains each): the bits are the same.
-  // (`threaded` is found above, before `complete`.)
+  // Threads (`threaded`, above) only where there is work for them, a few hundred grains each:
+  // the bits are the same.
 
   // gamma_n of each listed pair of unequal grains, found once per rebuild of the list (the masses
   // do not change in between): a sqrt and a division less per contact (7% of a step). The same
@@ -762,8 +762,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
 
 template <class P>
 void SoftSphereBackend<P>::find_wall_candidates() {
-  // The grains each wall's cells hold (within r_max of its box), wall by wall, then sorted by
-  // grain: a stable sort keeps each grain's walls in wall order.
+  // The grains each wall's cells hold (within r_max of its box), sorted by grain, then wall: each
+  // grain meets its walls in wall order, as walls_of visits them.
   std::vector<std::uint64_t> keys;
   const double reach = cell_size_ / 2;
   for (std::size_t k = 0; k < walls_.size(); ++k) {
