@@ -153,7 +153,7 @@ class SoftSphereBackend final : public Backend {
   static constexpr std::size_t kPrefetchFrom = 1 << 16;  // grains: above this, prefetch (complete)
   std::vector<std::vector<Run>> runs_;
   std::vector<Run> serial_runs_;            // on one thread
-  std::vector<std::uint32_t> serial_late_, last_pair_;  // its scratch, and each grain's last listed pair
+  std::vector<std::uint32_t> serial_late_;  // its scratch
   long runs_rebuild_ = -1;                  // the list rebuild serial_runs_ was found for
   std::vector<std::vector<std::uint32_t>> late_;  // scratch of find_runs, per thread
   struct Kick {

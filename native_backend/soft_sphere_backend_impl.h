@@ -505,15 +505,10 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       // Fused (kKick): after each block of pairs, the grains whose pairs are all done complete their
       // step (find_runs): about one row of cells behind the pairs, so still in cache.
       if (kKick && runs_rebuild_ != cells_.rebuilds()) {
-        // Each grain's last pair (the list is in order: the last one written).
-        constexpr std::uint32_t kNone = 0xffffffffu;
-        const auto& pairs = cells_.pairs();
-        last_pair_.assign(n, kNone);
-        for (std::size_t p = 0; p < pairs.size(); ++p)
-          last_pair_[pairs[p].first] = last_pair_[pairs[p].second] = static_cast<std::uint32_t>(p);
-        const std::uint32_t* last = last_pair_.data();
+        const std::uint32_t* first = cells_.first_pair().data();
+        const std::uint32_t* last = cells_.last_pair().data();
         find_runs(serial_runs_, serial_late_, n, 0, [](std::size_t) { return true; },
-                  [last](std::size_t i) { return last[i] == kNone ? 0u : last[i] + 1; });
+                  [first, last](std::size_t i) { return first[i] > last[i] ? 0u : last[i] + 1; });
         runs_rebuild_ = cells_.rebuilds();
       }
       std::size_t next_run = 0;
@@ -847,7 +842,7 @@ std::size_t SoftSphereBackend<P>::memory_bytes() const {
   for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx_, &fy_, &torque_, &inv_mass_,
                         &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_, &listed_gamma_, &wall_blocks_})
     bytes += v->capacity() * sizeof(double);
-  for (const auto* v : {&wall_grain_, &wall_index_, &last_pair_, &serial_late_}) bytes += v->capacity() * sizeof(std::uint32_t);
+  for (const auto* v : {&wall_grain_, &wall_index_, &serial_late_}) bytes += v->capacity() * sizeof(std::uint32_t);
   bytes += wall_delta2_.capacity() * sizeof(double) + serial_runs_.capacity() * sizeof(Run);
   for (const auto& runs : runs_) bytes += runs.capacity() * sizeof(Run);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +

@@ -81,12 +81,13 @@ class VerletList {
   void set_threads(int threads) {
     threads_ = threads;
     keep_incidence_ = threads > 1;
-    if (!keep_incidence_) incidence_start_ = {}, incidence_ = {}, cursor_ = {}, first_pair_ = {}, last_pair_ = {};
+    if (!keep_incidence_) incidence_start_ = {}, incidence_ = {}, cursor_ = {};
     else if (valid_) build_incidence(ref_x_.size());
   }
   const std::vector<std::uint32_t>& incidence_start() const { return incidence_start_; }
   const std::vector<std::uint32_t>& incidence() const { return incidence_; }
-  // The first and last pair index of each grain (first > last: the grain has no pairs).
+  // The first and last pair index of each grain (first > last: the grain has no pairs), on any
+  // number of threads.
   const std::vector<std::uint32_t>& first_pair() const { return first_pair_; }
   const std::vector<std::uint32_t>& last_pair() const { return last_pair_; }
 
@@ -177,6 +178,12 @@ class VerletList {
     }
     ref_x_.assign(x, x + n), ref_y_.assign(y, y + n);
     cell_size_ = cell_size, x_min_ = x_min, x_max_ = x_max;
+    // Each grain's first and last pair: the last write of a descending and an ascending pass.
+    first_pair_.assign(n, 0xffffffffu), last_pair_.assign(n, 0);
+    for (std::size_t p = pairs_.size(); p-- > 0;)
+      first_pair_[pairs_[p].first] = first_pair_[pairs_[p].second] = static_cast<std::uint32_t>(p);
+    for (std::size_t p = 0; p < pairs_.size(); ++p)
+      last_pair_[pairs_[p].first] = last_pair_[pairs_[p].second] = static_cast<std::uint32_t>(p);
     if (keep_incidence_) build_incidence(n);
     valid_ = true;
     ++rebuilds_;
@@ -193,10 +200,6 @@ class VerletList {
       incidence_[cursor_[pairs_[p].first]++] = p;
       incidence_[cursor_[pairs_[p].second]++] = p | kSecond;
     }
-    first_pair_.assign(n, 0xffffffffu), last_pair_.assign(n, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      if (incidence_start_[i] < incidence_start_[i + 1])
-        first_pair_[i] = incidence_[incidence_start_[i]] & ~kSecond, last_pair_[i] = incidence_[incidence_start_[i + 1] - 1] & ~kSecond;
   }
 
   CellList cells_;
