@@ -7,7 +7,8 @@
 //  - loss detection: a grain whose centre crosses a side wall, or the base outside the outlet,
 //    went through a wall: a numerical failure; the first one is recorded for the diagnostic;
 //  - an optional speed limit (relaxing an overlapping filling, like LAMMPS' fix nve/limit).
-// The backend calls after_drift() once per step, after positions are updated and before forces.
+// The backend calls after_drift() once per step, after positions are updated and before forces
+// (or its two halves, below).
 #include <cstdint>
 #include <string>
 #include <vector>
