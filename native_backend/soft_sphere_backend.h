@@ -116,11 +116,12 @@ class SoftSphereBackend final : public Backend {
   std::vector<ContactRecord> contacts_;
   long pair_contacts_ = 0, wall_contacts_ = 0;
   // Threads (src/parallel_for.h, compute_forces_impl): each thread computes a range of pair
-  // blocks (block_cut_), sums the grains it owns in place, and leaves the pairs of grains that
-  // straddle two ranges in slots (pair_fx_...), summed afterwards in list order.
+  // blocks (block_cut_), sums the grains it owns in place (and completes them, in the fused
+  // step), and leaves the pairs of grains that straddle two ranges in slots (pair_fx_...),
+  // summed afterwards in list order.
   static constexpr std::size_t kPairBlock = 1024;
   static constexpr std::size_t kMaxPieces = 254;  // threads that share one force loop (254, 255: marks)
-  static constexpr std::size_t kGrainBlock = 256;  // grains per block of the walls' energy sum
+  static constexpr std::size_t kGrainBlock = 256;  // grains per block: the threads' grain ranges, and (no list) the walls' energy sum
   struct PairBlock {
     long contacts = 0;
     double overlap2 = 0;
@@ -130,7 +131,7 @@ class SoftSphereBackend final : public Backend {
   std::vector<double> pair_fx_, pair_fy_, pair_torque_;
   std::vector<PairBlock> blocks_;
   std::vector<PairBlock> thread_walls_;  // contacts and deepest overlap of each thread's walls
-  std::vector<double> wall_blocks_;      // the walls' delta^2, per block of kGrainBlock grains
+  std::vector<double> wall_blocks_;      // without a list (Box2D): the walls' delta^2 per block of grains
   std::vector<std::uint8_t> owner_;      // the thread that sums each grain's pair forces
   std::vector<std::vector<std::uint32_t>> straddlers_;  // per thread: its grains owned by none
   std::vector<std::vector<std::uint32_t>> shared_pairs_;  // per thread: its pairs with a grain it does not own
