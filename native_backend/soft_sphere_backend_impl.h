@@ -730,7 +730,11 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           }
           fx[i] = sx, fy[i] = sy;
           if constexpr (kRotation) tq[i] = st;
-          complete(i, i + 1, me, my_wall_contacts, my_wall_deepest);
+        }
+        // Then completed by runs of consecutive indices (they come in groups of a cache line).
+        for (std::size_t a = 0, b = 0; a < straddlers.size(); a = b) {
+          for (b = a + 1; b < straddlers.size() && straddlers[b] == straddlers[b - 1] + 1;) ++b;
+          complete(straddlers[a], straddlers[b - 1] + std::size_t{1}, me, my_wall_contacts, my_wall_deepest);
         }
         wall_out[me] = {my_wall_contacts, 0, my_wall_deepest};
       }
