@@ -79,6 +79,8 @@ class SoftSphereBackend final : public Backend {
   void compute_forces(bool kick = false);
   template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord, bool kKick>
   void compute_forces_impl();
+  template <class F>
+  void for_each_grain_near_wall(std::size_t k, F&& f) const;
   void find_wall_candidates();
   struct Run {
     std::uint32_t begin, end, after;

@@ -171,66 +171,56 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
   // drift, the scene's scan, the displacement check), each grain finishing its step while it is
   // in cache (complete, in compute_forces_impl): the same arithmetic in the same order, so the
   // same bits. Not with a pair finder that keeps no list (Box2D), while recording contacts, or
-  // with a speed limit (it changes the velocities between the scene's scan and its handling).
+  // with a speed limit (it changes the velocities between the scene's scan and its handling);
+  // nor in the last step, which ends on its second half kick, without a drift.
   const bool fused = ListsPairs<P> && !record_ && !(events_ && events_->limits_speed());
-  if (timing_) lap_ = std::chrono::steady_clock::now();
-  if (!fused) {
-    for (long step = 0; step < steps; ++step) {
-      if (step == 0) kick_drift.template operator()<1, true>();  // later steps had theirs at the end of the one before
-      lap(times_.integration);
-      if (events_) after_drift();
-      lap(times_.scene_events);
-      if ((steps_ + 1) % 100 == 0) reorder_by_cell();  // swaps the arrays
-      lap(times_.integration);
-      compute_forces();
-      if (step + 1 < steps) kick_drift.template operator()<2, true>();  // this step's last half kick, the next one's first
-      else kick_drift.template operator()<1, false>();
-      lap(times_.integration);
-      ++steps_;
-    }
-    return;
-  }
-  kick_ = {h, kGravity ? g : 0, dt, kGravity};
-  const auto team = static_cast<std::size_t>(threads_);
-  found_.resize(team), moved_.resize(team);
+  kick_ = {h, g, dt, kGravity};
+  found_.resize(static_cast<std::size_t>(threads_)), moved_.resize(static_cast<std::size_t>(threads_));
   forces_zeroed_ = false;
+  if (timing_) lap_ = std::chrono::steady_clock::now();
   for (long step = 0; step < steps; ++step) {
-    if (step == 0) {
+    if (step == 0) {  // later steps had theirs at the end of the one before
       kick_drift.template operator()<1, true>();
       lap(times_.integration);
       if (events_) after_drift();
       lap(times_.scene_events);
     }
-    if ((steps_ + 1) % 100 == 0) reorder_by_cell();
+    if ((steps_ + 1) % 100 == 0) reorder_by_cell();  // swaps the arrays
     lap(times_.integration);
-    if (step + 1 == steps) {  // the last step ends on its second half kick, without a drift
+    if (fused && step + 1 < steps) {
+      for (auto& f : found_) f.clear();
+      std::fill(moved_.begin(), moved_.end(), 0);
+      compute_forces(true);
+      forces_zeroed_ = true;
+      bool moved = false;
+      for (char m : moved_) moved = moved || m != 0;
+      if (events_) {
+        // The scene's grains in grain order: each thread found those of its runs in order.
+        found_all_.clear();
+        for (const auto& f : found_) found_all_.insert(found_all_.end(), f.begin(), f.end());
+        std::sort(found_all_.begin(), found_all_.end());
+        const std::size_t n = s_.size();
+        events_->handle_found(s_, found_all_);
+        if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion); the list is rebuilt
+        else if constexpr (KeepsPairs<P>)
+          for (const std::size_t i : found_all_)  // a reinserted grain moved after the check
+            moved = moved || cells_.largest_displacement2(s_.x.data(), s_.y.data(), i, i + 1) > P::kMoveLimit2;
+        lap(times_.scene_events);
+      }
+      known_moved_ = moved ? 1 : 0;
+    } else {
       compute_forces();
-      kick_drift.template operator()<1, false>();
-      lap(times_.integration);
       forces_zeroed_ = false;
-      ++steps_;
-      break;
+      if (step + 1 < steps) {
+        kick_drift.template operator()<2, true>();  // this step's last half kick, the next one's first
+        lap(times_.integration);
+        if (events_) after_drift();
+        lap(times_.scene_events);
+      } else {
+        kick_drift.template operator()<1, false>();
+        lap(times_.integration);
+      }
     }
-    for (auto& f : found_) f.clear();
-    std::fill(moved_.begin(), moved_.end(), 0);
-    compute_forces(true);
-    forces_zeroed_ = true;
-    bool moved = false;
-    for (char m : moved_) moved = moved || m != 0;
-    if (events_) {
-      // The scene's grains in grain order: each thread found those of its runs in order.
-      found_all_.clear();
-      for (const auto& f : found_) found_all_.insert(found_all_.end(), f.begin(), f.end());
-      std::sort(found_all_.begin(), found_all_.end());
-      const std::size_t n = s_.size();
-      events_->handle_found(s_, found_all_);
-      if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion); the list is rebuilt
-      else if constexpr (KeepsPairs<P>)
-        for (const std::size_t i : found_all_)  // a reinserted grain moved after the check
-          moved = moved || cells_.largest_displacement2(s_.x.data(), s_.y.data(), i, i + 1) > P::kMoveLimit2;
-      lap(times_.scene_events);
-    }
-    known_moved_ = moved ? 1 : 0;
     ++steps_;
   }
 }
@@ -373,20 +363,15 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     return overlap * overlap;
   };
 
-  // Grain-wall contacts of the grains [i0, i1), pair finders without a list (Box2D): only grains
-  // within r_max of a segment's box can touch it, those in the cells around it. Each grain gets at
-  // most one force per wall, added in wall order. delta^2 goes to the sum of the grain's block of
+  // Grain-wall contacts of the grains [i0, i1), pair finders without a list (Box2D): the grains
+  // near each wall (for_each_grain_near_wall). Each grain gets at most one force per wall, added in
+  // wall order. delta^2 goes to the sum of the grain's block of
   // kGrainBlock grains.
   auto walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest) {
-    const double reach = cell_size_ / 2;
-    for (std::size_t k = 0; k < walls_.size(); ++k) {
-      const WallSegment& wall = walls_[k];
-      cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
-                                 std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach,
-                                 [&](std::uint32_t i) {
+    for (std::size_t k = 0; k < walls_.size(); ++k)
+      for_each_grain_near_wall(k, [&](std::uint32_t i) {
         if (i >= i0 && i < i1) wall_blocks_[i / kGrainBlock] += wall_contact(i, k, contacts, deepest);
       });
-    }
   };
   if constexpr (!ListsPairs<P>) wall_blocks_.assign((n + kGrainBlock - 1) / kGrainBlock, 0.0);
 
@@ -759,18 +744,23 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   lap(times_.wall_forces);
 }
 
+// Only grains within r_max of a segment's box can touch it: those in the cells around it.
+template <class P>
+template <class F>
+void SoftSphereBackend<P>::for_each_grain_near_wall(std::size_t k, F&& f) const {
+  const WallSegment& wall = walls_[k];
+  const double reach = cell_size_ / 2;
+  cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
+                             std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach, f);
+}
+
 template <class P>
 void SoftSphereBackend<P>::find_wall_candidates() {
   // The grains each wall's cells hold (within r_max of its box), sorted by grain, then wall: each
   // grain meets its walls in wall order, as walls_of visits them.
   std::vector<std::uint64_t> keys;
-  const double reach = cell_size_ / 2;
-  for (std::size_t k = 0; k < walls_.size(); ++k) {
-    const WallSegment& wall = walls_[k];
-    cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
-                               std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach,
-                               [&](std::uint32_t i) { keys.push_back(std::uint64_t{i} << 32 | k); });
-  }
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    for_each_grain_near_wall(k, [&](std::uint32_t i) { keys.push_back(std::uint64_t{i} << 32 | k); });
   std::sort(keys.begin(), keys.end());
   wall_grain_.resize(keys.size()), wall_index_.resize(keys.size());
   wall_delta2_.assign(keys.size(), 0.0);
