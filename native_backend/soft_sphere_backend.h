@@ -159,10 +159,6 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::uint32_t> serial_late_;  // its scratch
   long runs_rebuild_ = -1;                  // the list rebuild serial_runs_ was found for
   std::vector<std::vector<std::uint32_t>> late_;  // scratch of find_runs, per thread
-  struct Kick {
-    double h = 0, g = 0, dt = 0;
-    bool gravity = false;
-  } kick_;
   bool forces_zeroed_ = false;                  // the last fused step left every force zero
   int known_moved_ = -1;                        // the fused step's displacement check, for build()
   std::vector<std::vector<std::size_t>> found_;  // per thread: the grains the scene must handle

@@ -174,7 +174,6 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
   // with a speed limit (it changes the velocities between the scene's scan and its handling);
   // nor in the last step, which ends on its second half kick, without a drift.
   const bool fused = ListsPairs<P> && !record_ && !(events_ && events_->limits_speed());
-  kick_ = {h, g, dt, kGravity};
   found_.resize(static_cast<std::size_t>(threads_)), moved_.resize(static_cast<std::size_t>(threads_));
   forces_zeroed_ = false;
   if (timing_) lap_ = std::chrono::steady_clock::now();
@@ -409,12 +408,13 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       if (me == 0 && !threaded) lap(times_.wall_forces);
       double* sx = s_.x.data();
       double* sy = s_.y.data();
-      if (kick_.gravity)
+      const double dt = cfg_.dt, h = dt / 2, g = cfg_.gravity;  // as advance_impl has them
+      if (cfg_.effects.gravity)
         kick_drift_range<2, true, true, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
-                                                         tq, inv_mass_.data(), inv_inertia_.data(), kick_.h, kick_.g, kick_.dt);
+                                                         tq, inv_mass_.data(), inv_inertia_.data(), h, g, dt);
       else
         kick_drift_range<2, true, false, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
-                                                          tq, inv_mass_.data(), inv_inertia_.data(), kick_.h, kick_.g, kick_.dt);
+                                                          tq, inv_mass_.data(), inv_inertia_.data(), h, g, dt);
       if (me == 0 && !threaded) lap(times_.integration);
       if (events_ && events_->any_needs_handling(s_, i0, i1))
         for (std::size_t i = i0; i < i1; ++i)
