@@ -164,6 +164,11 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::vector<std::size_t>> found_;  // per thread: the grains the scene must handle
   std::vector<std::size_t> found_all_;
   std::vector<char> moved_;                      // per thread: a grain moved more than skin / 2
+  struct alignas(64) Farthest {                  // a cache line each: written at every run
+    double distance = 0;
+  };
+  std::vector<Farthest> farthest_;               // per thread: the farthest a grain drifted this step
+  double last_farthest_ = 0;                     // the last fused step's
   bool timing_ = false;
   PhaseTimes times_;
   std::chrono::steady_clock::time_point lap_;

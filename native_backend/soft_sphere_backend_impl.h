@@ -156,6 +156,7 @@ template <bool kGravity, bool kRotation>
 void SoftSphereBackend<P>::advance_impl(long steps) {
   const double dt = cfg_.dt, h = dt / 2, g = cfg_.gravity;
   auto kick_drift = [&]<int kKicks, bool kDrift>() {
+    if constexpr (kDrift && KeepsPairs<P>) cells_.forget_bound();  // the list's next build checks exactly
     parallel_for(threads_, s_.size(), [&](std::size_t i0, std::size_t i1) {
       kick_drift_range<kKicks, kDrift, kGravity, kRotation>(i0, i1, s_.x.data(), s_.y.data(), s_.vx.data(), s_.vy.data(),
                                                             s_.omega.data(), fx_.data(), fy_.data(), torque_.data(),
@@ -175,6 +176,7 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
   // nor in the last step, which ends on its second half kick, without a drift.
   const bool fused = ListsPairs<P> && !record_ && !(events_ && events_->limits_speed());
   found_.resize(static_cast<std::size_t>(threads_)), moved_.resize(static_cast<std::size_t>(threads_));
+  farthest_.resize(static_cast<std::size_t>(threads_));
   forces_zeroed_ = false;
   if (timing_) lap_ = std::chrono::steady_clock::now();
   for (long step = 0; step < steps; ++step) {
@@ -189,10 +191,14 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
     if (fused && step + 1 < steps) {
       for (auto& f : found_) f.clear();
       std::fill(moved_.begin(), moved_.end(), 0);
+      std::fill(farthest_.begin(), farthest_.end(), Farthest{});
       compute_forces(true);
       forces_zeroed_ = true;
       bool moved = false;
       for (char m : moved_) moved = moved || m != 0;
+      last_farthest_ = 0;
+      for (const Farthest& f : farthest_) last_farthest_ = std::max(last_farthest_, f.distance);
+      if constexpr (KeepsPairs<P>) cells_.drifted(last_farthest_);
       if (events_) {
         // The scene's grains in grain order: each thread found those of its runs in order.
         found_all_.clear();
@@ -202,8 +208,11 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
         events_->handle_found(s_, found_all_);
         if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion); the list is rebuilt
         else if constexpr (KeepsPairs<P>)
-          for (const std::size_t i : found_all_)  // a reinserted grain moved after the check
-            moved = moved || cells_.largest_displacement2(s_.x.data(), s_.y.data(), i, i + 1) > P::kMoveLimit2;
+          for (const std::size_t i : found_all_) {  // a reinserted grain moved after the check
+            const double d2 = cells_.largest_displacement2(s_.x.data(), s_.y.data(), i, i + 1);
+            moved = moved || d2 > P::kMoveLimit2;
+            cells_.displaced(d2);
+          }
         lap(times_.scene_events);
       }
       known_moved_ = moved ? 1 : 0;
@@ -392,6 +401,10 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // first half kick and drift (kick_drift_range, the same arithmetic), forces set to zero for the
   // next evaluation, the scene's test of who crossed what, and the Verlet list's displacement
   // check. `me`: the calling thread.
+  // Whether this step will likely run the list's displacement check (its bound is within two of
+  // the last step's drifts of kCheckFrom): then the reference positions are prefetched too.
+  bool check_likely = true;
+  if constexpr (ListsPairs<P>) check_likely = cells_.displacement_bound() + 2 * last_farthest_ >= P::kCheckFrom;
   auto complete = [&](std::size_t i0, std::size_t i1, std::size_t me, long& contacts, OverlapRecord& deepest) {
     if (i0 >= i1) return;
     listed_walls_of(i0, i1, contacts, deepest);
@@ -403,7 +416,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         for (std::size_t g = i1, e = std::min(n, i1 + kRunLength); g < e; g += 64 / sizeof(double)) {
           __builtin_prefetch(inv_mass_.data() + g);
           if constexpr (kRotation) __builtin_prefetch(inv_inertia_.data() + g);
-          if constexpr (ListsPairs<P>) __builtin_prefetch(cells_.reference_x() + g), __builtin_prefetch(cells_.reference_y() + g);
+          if constexpr (ListsPairs<P>)
+            if (check_likely) __builtin_prefetch(cells_.reference_x() + g), __builtin_prefetch(cells_.reference_y() + g);
         }
       if (me == 0 && !threaded) lap(times_.wall_forces);
       double* sx = s_.x.data();
@@ -420,8 +434,14 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         for (std::size_t i = i0; i < i1; ++i)
           if (events_->needs_handling(s_, i)) found_[me].push_back(i);
       if (me == 0 && !threaded) lap(times_.scene_events);
-      if constexpr (ListsPairs<P>)
-        if (cells_.largest_displacement2(x, y, i0, i1) > P::kMoveLimit2) moved_[me] = 1;
+      // The Verlet list's check, where its bound cannot rule out a grain skin / 2 away: every
+      // grain of the run drifted at most dt times the run's largest speed.
+      if constexpr (ListsPairs<P>) {
+        const double farthest = dt * std::sqrt(largest_square_sum(s_.vx.data(), s_.vy.data(), i0, i1));
+        if (cells_.displacement_bound() + farthest >= P::kCheckFrom && cells_.largest_displacement2(x, y, i0, i1) > P::kMoveLimit2)
+          moved_[me] = 1;
+        farthest_[me].distance = std::max(farthest_[me].distance, farthest);
+      }
       if (me == 0 && !threaded) lap(times_.neighbour_search);
     }
   };

@@ -33,11 +33,26 @@ class VerletList {
   // Same signature as CellList::build; rebuilds only when needed. `moved`: whether some grain has
   // moved more than skin / 2, where the caller already knows (a step that drifts the grains and
   // checks them with largest_displacement2 while they are in cache); -1: check here.
+  // Without `moved`, the check is exact and sets displacement_bound() to the largest displacement.
   void build(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max, int moved = -1) {
     if (!valid_ || n != ref_x_.size() || cell_size != cell_size_ || x_min != x_min_ || x_max != x_max_ ||
         (moved < 0 ? moved_too_far(x, y, n) : moved > 0))
       rebuild(x, y, n, cell_size, x_min, x_max);
   }
+
+  // An upper bound on every grain's distance from where the list was built: zero at a rebuild,
+  // exact after build()'s own check, unknown (infinite) after load() or forget_bound(). A step
+  // that drifts the grains adds the farthest any grain drifted (drifted()); a grain moved from
+  // outside raises it to its distance (displaced()). While the bound plus this step's drift stays
+  // below kCheckFrom, no grain can be skin / 2 away, and the displacement check, which reads the
+  // reference positions from memory, is skipped: the list is rebuilt at exactly the steps the
+  // check would rebuild it. The margin to skin / 2 is far beyond the rounding of the drifts
+  // (below 1e-12 d a step in a silo 1e4 d wide).
+  static constexpr double kCheckFrom = 0.9 * (kSkin / 2);
+  double displacement_bound() const { return bound_; }
+  void drifted(double farthest) { bound_ += farthest; }
+  void displaced(double distance2) { bound_ = std::max(bound_, std::sqrt(distance2)); }
+  void forget_bound() { bound_ = kUnknown; }
 
   // The largest squared displacement of the grains [i0, i1) since the list was built, and the
   // bound above which the list must be rebuilt. Four grains an iteration (src/lane_extremes.h),
@@ -113,6 +128,7 @@ class VerletList {
     ref_x_ = r.doubles(), ref_y_ = r.doubles();
     cell_size_ = r.f64(), x_min_ = r.f64(), x_max_ = r.f64();
     if (valid_) rebuild(ref_x_.data(), ref_y_.data(), ref_x_.size(), cell_size_, x_min_, x_max_);
+    forget_bound();  // the grains are not where the list was built
   }
 
   std::size_t memory_bytes() const {
@@ -128,12 +144,15 @@ class VerletList {
   long rebuilds() const { return rebuilds_; }
 
  private:
-  bool moved_too_far(const double* x, const double* y, std::size_t n) const {
-    std::atomic<bool> moved{false};
+  // The exact check; it also sets the bound to the largest displacement.
+  bool moved_too_far(const double* x, const double* y, std::size_t n) {
+    std::atomic<double> largest2{0};
     parallel_for(threads_, n, [&](std::size_t begin, std::size_t end) {
-      if (largest_displacement2(x, y, begin, end) > kMoveLimit2) moved.store(true, std::memory_order_relaxed);
+      const double mine = largest_displacement2(x, y, begin, end);
+      for (double seen = largest2.load(); mine > seen && !largest2.compare_exchange_weak(seen, mine);) {}
     });
-    return moved.load();
+    bound_ = std::sqrt(largest2.load());
+    return largest2.load() > kMoveLimit2;
   }
 
   void rebuild(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max) {
@@ -186,6 +205,7 @@ class VerletList {
       last_pair_[pairs_[p].first] = last_pair_[pairs_[p].second] = static_cast<std::uint32_t>(p);
     if (keep_incidence_) build_incidence(n);
     valid_ = true;
+    bound_ = 0;
     ++rebuilds_;
   }
 
@@ -211,6 +231,8 @@ class VerletList {
   std::vector<std::size_t> piece_count_;  // where each piece goes in pairs_
   std::vector<double> ref_x_, ref_y_;
   double cell_size_ = 0, x_min_ = 0, x_max_ = 0;
+  static constexpr double kUnknown = 1e300;
+  double bound_ = kUnknown;  // displacement_bound()
   bool valid_ = false;
   long rebuilds_ = 0;
 };

@@ -45,4 +45,18 @@ struct Lanes {
 #endif
 };
 
+// The largest a[i]^2 + b[i]^2 over [i0, i1): the fastest grain's squared speed.
+inline double largest_square_sum(const double* a, const double* b, std::size_t i0, std::size_t i1) {
+  Lanes largest[2] = {Lanes::all(0), Lanes::all(0)};
+  std::size_t i = i0;
+  for (; i + 4 <= i1; i += 4)
+    for (std::size_t l = 0; l < 2; ++l) {
+      const Lanes u = Lanes::load(a + i + 2 * l), v = Lanes::load(b + i + 2 * l);
+      largest[l] = max(largest[l], u * u + v * v);
+    }
+  double result = max(largest[0], largest[1]).highest();
+  for (; i < i1; ++i) result = std::max(result, a[i] * a[i] + b[i] * b[i]);
+  return result;
+}
+
 }  // namespace silo
