@@ -15,6 +15,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # them): sqrt is one instruction, and the force loop, which selects Coulomb or not without a
 # branch, vectorises. The values are the same.
 add_compile_options(-fno-math-errno -fno-trapping-math)
+# No fused multiply-adds, whatever the instructions a function is compiled for: the contact law's
+# AVX2 pass (native_backend/contact_batch.h) must round as the SSE2 one does.
+add_compile_options(-ffp-contract=off)
 
 find_package(box2d REQUIRED)      # used by box2d_backend/ (its own issue)
 find_package(Eigen3 REQUIRED)     # fits: Levenberg-Marquardt from Eigen's unsupported modules (src/fit.h)
@@ -71,6 +74,7 @@ add_library(silo_core STATIC
   src/accuracy_study.cpp
   native_backend/native_backend.cpp
   native_backend/cell_list.cpp
+  native_backend/contact_batch.cpp
   box2d_backend/box2d_pairs.cpp
   box2d_backend/box2d_backend.cpp
   box2d_backend/box2d_rigid_backend.cpp

@@ -8,8 +8,11 @@
 // Why: pair by pair, whether a listed pair touches (a third of them do) and whether a contact
 // slides are branches at random, and every mispredicted one costs about as much as the
 // arithmetic of a contact.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+
+#include "contact/vec2.h"
 
 namespace silo {
 
@@ -28,5 +31,55 @@ struct ContactBatch {
   double torque[kSize];                      // n x F_t: each grain's torque is its radius times this
   double overlap[kSize];                     // delta
 };
+
+// The contact law over a batch's touching pairs: contiguous and branch-free, so vectorised.
+// Compiled twice: for SSE2 (two contacts at a time, every x86-64) and for AVX2 (four), chosen at
+// run time by the CPU (law_vectors()). The bits are the same: every contact gets the same IEEE
+// operations (+ - * / sqrt, compare and select) in the same order, and no fused multiply-add
+// (AVX2 does not include FMA, and the build says -ffp-contract=off). A test compares the two.
+enum class LawVectors { sse2, avx2 };
+bool cpu_has_avx2();
+LawVectors law_vectors();        // the one the force loop uses: AVX2 where the CPU has it
+void set_law_vectors(LawVectors v);  // tests and benchmarks; AVX2 on a CPU without it throws
+
+template <bool kDamping, bool kRotation, bool kFriction, class Law>
+[[gnu::always_inline]] inline void contact_law_body(const Law& law, ContactBatch& b) {
+  const std::size_t count = b.count;
+  double* __restrict out_x = b.fx;
+  double* __restrict out_y = b.fy;
+  double* __restrict out_torque = b.torque;
+  double* __restrict out_overlap = b.overlap;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double dist = std::sqrt(b.d2[k]);
+    const Vec2 nrm{b.dx[k] / dist, b.dy[k] / dist};
+    Vec2 u{0, 0};
+    if constexpr (kDamping) {
+      u = Vec2{b.ux[k], b.uy[k]};
+      if constexpr (kRotation) u = u + perp(b.rw[k], nrm);
+    }
+    const double overlap = b.reach[k] - dist;
+    const auto f = law.evaluate_with_damping(overlap, nrm, u, b.gamma[k]);
+    const Vec2 total = f.normal + f.tangential;
+    out_x[k] = total.x, out_y[k] = total.y, out_overlap[k] = overlap;
+    if constexpr (kRotation && kFriction) out_torque[k] = cross(nrm, f.tangential);
+  }
+}
+
+template <bool kDamping, bool kRotation, bool kFriction, class Law>
+void contact_law_sse2(const Law& law, ContactBatch& b) {
+  contact_law_body<kDamping, kRotation, kFriction>(law, b);
+}
+
+template <bool kDamping, bool kRotation, bool kFriction, class Law>
+[[gnu::target("avx2")]] void contact_law_avx2(const Law& law, ContactBatch& b) {
+  contact_law_body<kDamping, kRotation, kFriction>(law, b);
+}
+
+// The batch's forces: F_n + F_t on grain i, the torque factor and the overlap of each touching pair.
+template <bool kDamping, bool kRotation, bool kFriction, class Law>
+void evaluate_contacts(const Law& law, ContactBatch& b, LawVectors v) {
+  if (v == LawVectors::avx2) contact_law_avx2<kDamping, kRotation, kFriction>(law, b);
+  else contact_law_sse2<kDamping, kRotation, kFriction>(law, b);
+}
 
 }  // namespace silo

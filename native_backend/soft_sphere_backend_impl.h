@@ -294,7 +294,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // The contacts among the listed pairs [p0, p1) (at most ContactBatch::kSize) and their forces,
   // in list order: the arithmetic of touch(), in branch-free passes (native_backend/contact_batch.h).
   // listed: gamma_n per listed pair, or null (compute it).
-  auto evaluate_batch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma](const std::pair<std::uint32_t, std::uint32_t>* pair,
+  const LawVectors vectors = law_vectors();
+  auto evaluate_batch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma, vectors](const std::pair<std::uint32_t, std::uint32_t>* pair,
                                                                      const double* listed, std::size_t p0, std::size_t p1,
                                                                      ContactBatch& b) {
     std::size_t k = 0;
@@ -315,25 +316,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       }
       b.gamma[k] = !kPoly ? pair_gamma : listed ? listed[b.pair[k]] : law.damping(m[i] * m[j] / (m[i] + m[j]));
     }
-    const std::size_t count = b.count;
-    double* __restrict out_x = b.fx;
-    double* __restrict out_y = b.fy;
-    double* __restrict out_torque = b.torque;
-    double* __restrict out_overlap = b.overlap;
-    for (k = 0; k < count; ++k) {  // contiguous and branch-free: vectorised
-      const double dist = std::sqrt(b.d2[k]);
-      const Vec2 nrm{b.dx[k] / dist, b.dy[k] / dist};
-      Vec2 u{0, 0};
-      if constexpr (kDamping) {
-        u = Vec2{b.ux[k], b.uy[k]};
-        if constexpr (kRotation) u = u + perp(b.rw[k], nrm);
-      }
-      const double overlap = b.reach[k] - dist;
-      const ContactForce f = law.evaluate_with_damping(overlap, nrm, u, b.gamma[k]);
-      const Vec2 total = f.normal + f.tangential;
-      out_x[k] = total.x, out_y[k] = total.y, out_overlap[k] = overlap;
-      if constexpr (kRotation && kFriction) out_torque[k] = cross(nrm, f.tangential);
-    }
+    evaluate_contacts<kDamping, kRotation, kFriction>(law, b, vectors);  // the law, vectorised
   };
 
   bool threaded = false;

@@ -5,6 +5,7 @@ include(${doctest_DIR}/doctest.cmake)
 add_executable(silo_tests
   main.cpp
   test_contact_law.cpp
+  test_contact_law_vectors.cpp
   test_binary_collision.cpp
   test_sliding_disc.cpp
   test_free_fall_and_energy.cpp

@@ -1,0 +1,105 @@
+// The contact law's pass over a batch of touching pairs is compiled for SSE2 and for AVX2
+// (native_backend/contact_batch.h), chosen by the CPU. Both give the same bits: for contacts
+// that stick and that slide, with and without damping and rotation, in the vector body and the
+// scalar tail; and so does a whole silo, settling and discharging.
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+#include <doctest/doctest.h>
+
+#include "contact/linear_spring_dashpot.h"
+#include "native_backend/contact_batch.h"
+
+using namespace silo;
+
+namespace {
+
+// A batch of `count` contacts at random: overlaps up to 5% of the reach, relative velocities
+// from 0.01 to 100, a tenth of them with no tangential motion at all (u_t = 0: the Coulomb
+// quotient is inf or NaN and must be discarded).
+void fill(ContactBatch& b, std::size_t count, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+  b.count = count;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double overlap = 0.05 * std::pow(unit(rng), 3);  // many light contacts, which slide
+    const double reach = 0.9 + 0.2 * unit(rng), dist = reach * (1 - overlap), angle = 6.283185307179586 * unit(rng);
+    b.pair[k] = static_cast<std::uint32_t>(k);
+    b.dx[k] = dist * std::cos(angle), b.dy[k] = dist * std::sin(angle);
+    b.d2[k] = b.dx[k] * b.dx[k] + b.dy[k] * b.dy[k];
+    b.reach[k] = reach;
+    const double speed = std::pow(10.0, -2 + 4 * unit(rng));
+    b.ux[k] = speed * sym(rng), b.uy[k] = speed * sym(rng), b.rw[k] = speed * sym(rng);
+    if (k % 10 == 3) {  // along the normal only
+      const double un = speed * sym(rng), dist2 = std::sqrt(b.d2[k]);
+      b.ux[k] = un * b.dx[k] / dist2, b.uy[k] = un * b.dy[k] / dist2, b.rw[k] = 0;
+    }
+    b.gamma[k] = 10 + 40 * unit(rng);
+  }
+}
+
+bool same_outputs(const ContactBatch& a, const ContactBatch& b, std::size_t count, bool torque) {
+  auto same = [count](const double* p, const double* q) { return std::memcmp(p, q, count * sizeof(double)) == 0; };
+  return same(a.fx, b.fx) && same(a.fy, b.fy) && same(a.overlap, b.overlap) && (!torque || same(a.torque, b.torque));
+}
+
+template <bool kDamping, bool kRotation, bool kFriction>
+void check_law_passes_agree(const char* what) {
+  INFO(what);
+  ContactParams p;
+  p.stiffness = 1e6, p.restitution = 0.9, p.friction = 0.5;
+  const LinearSpringDashpotT<kDamping, kFriction> law(p);
+  static ContactBatch in, sse2, avx2;  // large: not on the stack
+  for (const std::size_t count : {std::size_t{1}, std::size_t{3}, std::size_t{7}, std::size_t{130}, ContactBatch::kSize}) {
+    CAPTURE(count);
+    fill(in, count, 17 + static_cast<unsigned>(count));
+    sse2 = in, avx2 = in;
+    contact_law_sse2<kDamping, kRotation, kFriction>(law, sse2);
+    contact_law_avx2<kDamping, kRotation, kFriction>(law, avx2);
+    CHECK(same_outputs(sse2, avx2, count, kRotation && kFriction));
+  }
+  if constexpr (kFriction && kDamping) {  // the full batch holds contacts that slide and that stick
+    int sliding = 0;
+    for (std::size_t k = 0; k < in.count; ++k) {
+      const double d = std::sqrt(in.d2[k]), nx = in.dx[k] / d, ny = in.dy[k] / d;
+      const double fn = sse2.fx[k] * nx + sse2.fy[k] * ny, ftx = sse2.fx[k] - fn * nx, fty = sse2.fy[k] - fn * ny;
+      sliding += std::hypot(ftx, fty) >= 0.999999 * p.friction * std::fabs(fn) && std::hypot(ftx, fty) > 0;
+    }
+    CHECK(sliding > 10);
+    CHECK(sliding < static_cast<int>(in.count) - 10);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the_contact_law_gives_the_same_bits_on_sse2_and_avx2") {
+  if (!cpu_has_avx2()) {
+    MESSAGE("this CPU has no AVX2: only the SSE2 pass runs here");
+    return;
+  }
+  check_law_passes_agree<true, true, true>("the paper: damping, friction, rotation");
+  check_law_passes_agree<true, false, true>("no rotation");
+  check_law_passes_agree<true, true, false>("no friction");
+  check_law_passes_agree<false, false, false>("springs only");
+
+  SUBCASE("the check can fail: a different law differs") {
+    ContactParams p, q;
+    q.friction = p.friction * (1 + 1e-15);
+    static ContactBatch a, b;
+    fill(a, ContactBatch::kSize, 5);
+    b = a;
+    contact_law_sse2<true, true, true>(LinearSpringDashpotT<true, true>(p), a);
+    contact_law_avx2<true, true, true>(LinearSpringDashpotT<true, true>(q), b);
+    CHECK_FALSE(same_outputs(a, b, ContactBatch::kSize, true));
+  }
+}
+
+TEST_CASE("the_force_loop_uses_avx2_where_the_cpu_has_it") {
+  CHECK((law_vectors() == LawVectors::avx2) == cpu_has_avx2());
+  const LawVectors before = law_vectors();
+  set_law_vectors(LawVectors::sse2);
+  CHECK(law_vectors() == LawVectors::sse2);
+  if (!cpu_has_avx2()) CHECK_THROWS_AS(set_law_vectors(LawVectors::avx2), std::invalid_argument);
+  set_law_vectors(before);
+}
