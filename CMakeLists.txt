@@ -74,7 +74,7 @@ add_library(silo_core STATIC
   src/accuracy_study.cpp
   native_backend/native_backend.cpp
   native_backend/cell_list.cpp
-  native_backend/contact_batch.cpp
+  native_backend/step_vectors.cpp
   box2d_backend/box2d_pairs.cpp
   box2d_backend/box2d_backend.cpp
   box2d_backend/box2d_rigid_backend.cpp

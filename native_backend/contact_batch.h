@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "contact/vec2.h"
+#include "native_backend/step_vectors.h"
 
 namespace silo {
 
@@ -33,14 +34,7 @@ struct ContactBatch {
 };
 
 // The contact law over a batch's touching pairs: contiguous and branch-free, so vectorised.
-// Compiled twice: for SSE2 (two contacts at a time, every x86-64) and for AVX2 (four), chosen at
-// run time by the CPU (law_vectors()). The bits are the same: every contact gets the same IEEE
-// operations (+ - * / sqrt, compare and select) in the same order, and no fused multiply-add
-// (AVX2 does not include FMA, and the build says -ffp-contract=off). A test compares the two.
-enum class LawVectors { sse2, avx2 };
-bool cpu_has_avx2();
-LawVectors law_vectors();        // the one the force loop uses: AVX2 where the CPU has it
-void set_law_vectors(LawVectors v);  // tests and benchmarks; AVX2 on a CPU without it throws
+// Compiled for SSE2 and for AVX2, the same bits (native_backend/step_vectors.h).
 
 template <bool kDamping, bool kRotation, bool kFriction, class Law>
 [[gnu::always_inline]] inline void contact_law_body(const Law& law, ContactBatch& b) {
@@ -77,8 +71,8 @@ template <bool kDamping, bool kRotation, bool kFriction, class Law>
 
 // The batch's forces: F_n + F_t on grain i, the torque factor and the overlap of each touching pair.
 template <bool kDamping, bool kRotation, bool kFriction, class Law>
-void evaluate_contacts(const Law& law, ContactBatch& b, LawVectors v) {
-  if (v == LawVectors::avx2) contact_law_avx2<kDamping, kRotation, kFriction>(law, b);
+void evaluate_contacts(const Law& law, ContactBatch& b, StepVectors v) {
+  if (v == StepVectors::avx2) contact_law_avx2<kDamping, kRotation, kFriction>(law, b);
   else contact_law_sse2<kDamping, kRotation, kFriction>(law, b);
 }
 

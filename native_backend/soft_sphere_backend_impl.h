@@ -131,11 +131,12 @@ void SoftSphereBackend<P>::advance(long steps) {
 // arithmetic exactly that of separate passes. The arrays do not overlap (__restrict): without it
 // the compiler must assume a store to a velocity may change a force, and does not vectorise.
 // kZero: the forces are then set to zero, for the next evaluation to add to.
-template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero = false>
-void kick_drift_range(std::size_t i0, std::size_t i1, double* __restrict x, double* __restrict y, double* __restrict vx,
-                      double* __restrict vy, double* __restrict w, double* __restrict fx, double* __restrict fy,
-                      double* __restrict tq, const double* __restrict im, const double* __restrict ii, double h,
-                      double g, double dt) {
+template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero>
+[[gnu::always_inline]] inline void kick_drift_body(std::size_t i0, std::size_t i1, double* __restrict x, double* __restrict y,
+                                                   double* __restrict vx, double* __restrict vy, double* __restrict w,
+                                                   double* __restrict fx, double* __restrict fy, double* __restrict tq,
+                                                   const double* __restrict im, const double* __restrict ii, double h,
+                                                   double g, double dt) {
   for (std::size_t i = i0; i < i1; ++i) {
     for (int k = 0; k < kKicks; ++k) {
       vx[i] += h * fx[i] * im[i];
@@ -149,6 +150,27 @@ void kick_drift_range(std::size_t i0, std::size_t i1, double* __restrict x, doub
       if constexpr (kRotation) tq[i] = 0;
     }
   }
+}
+
+// Compiled for SSE2 and for AVX2, the same bits (native_backend/step_vectors.h).
+template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero>
+void kick_drift_sse2(std::size_t i0, std::size_t i1, double* x, double* y, double* vx, double* vy, double* w, double* fx,
+                     double* fy, double* tq, const double* im, const double* ii, double h, double g, double dt) {
+  kick_drift_body<kKicks, kDrift, kGravity, kRotation, kZero>(i0, i1, x, y, vx, vy, w, fx, fy, tq, im, ii, h, g, dt);
+}
+template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero>
+[[gnu::target("avx2")]] void kick_drift_avx2(std::size_t i0, std::size_t i1, double* x, double* y, double* vx, double* vy,
+                                             double* w, double* fx, double* fy, double* tq, const double* im,
+                                             const double* ii, double h, double g, double dt) {
+  kick_drift_body<kKicks, kDrift, kGravity, kRotation, kZero>(i0, i1, x, y, vx, vy, w, fx, fy, tq, im, ii, h, g, dt);
+}
+template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero = false>
+void kick_drift_range(std::size_t i0, std::size_t i1, double* x, double* y, double* vx, double* vy, double* w, double* fx,
+                      double* fy, double* tq, const double* im, const double* ii, double h, double g, double dt) {
+  if (step_vectors() == StepVectors::avx2)
+    kick_drift_avx2<kKicks, kDrift, kGravity, kRotation, kZero>(i0, i1, x, y, vx, vy, w, fx, fy, tq, im, ii, h, g, dt);
+  else
+    kick_drift_sse2<kKicks, kDrift, kGravity, kRotation, kZero>(i0, i1, x, y, vx, vy, w, fx, fy, tq, im, ii, h, g, dt);
 }
 
 template <class P>
@@ -294,7 +316,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // The contacts among the listed pairs [p0, p1) (at most ContactBatch::kSize) and their forces,
   // in list order: the arithmetic of touch(), in branch-free passes (native_backend/contact_batch.h).
   // listed: gamma_n per listed pair, or null (compute it).
-  const LawVectors vectors = law_vectors();
+  const StepVectors vectors = step_vectors();
   auto evaluate_batch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma, vectors](const std::pair<std::uint32_t, std::uint32_t>* pair,
                                                                      const double* listed, std::size_t p0, std::size_t p1,
                                                                      ContactBatch& b) {

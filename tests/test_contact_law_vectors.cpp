@@ -1,7 +1,7 @@
 // The contact law's pass over a batch of touching pairs is compiled for SSE2 and for AVX2
-// (native_backend/contact_batch.h), chosen by the CPU. Both give the same bits: for contacts
-// that stick and that slide, with and without damping and rotation, in the vector body and the
-// scalar tail; and so does a whole silo, settling and discharging.
+// (native_backend/contact_batch.h, native_backend/step_vectors.h), chosen by the CPU. Both give
+// the same bits: for contacts that stick and that slide, with and without damping and rotation,
+// in the vector body and the scalar tail. (A whole silo: tests/test_thread_determinism.cpp.)
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -95,11 +95,11 @@ TEST_CASE("the_contact_law_gives_the_same_bits_on_sse2_and_avx2") {
   }
 }
 
-TEST_CASE("the_force_loop_uses_avx2_where_the_cpu_has_it") {
-  CHECK((law_vectors() == LawVectors::avx2) == cpu_has_avx2());
-  const LawVectors before = law_vectors();
-  set_law_vectors(LawVectors::sse2);
-  CHECK(law_vectors() == LawVectors::sse2);
-  if (!cpu_has_avx2()) CHECK_THROWS_AS(set_law_vectors(LawVectors::avx2), std::invalid_argument);
-  set_law_vectors(before);
+TEST_CASE("the_step_uses_avx2_where_the_cpu_has_it") {
+  CHECK((step_vectors() == StepVectors::avx2) == cpu_has_avx2());
+  const StepVectors before = step_vectors();
+  set_step_vectors(StepVectors::sse2);
+  CHECK(step_vectors() == StepVectors::sse2);
+  if (!cpu_has_avx2()) CHECK_THROWS_AS(set_step_vectors(StepVectors::avx2), std::invalid_argument);
+  set_step_vectors(before);
 }

@@ -10,7 +10,7 @@
 #include <doctest/doctest.h>
 
 #include "helpers.h"
-#include "native_backend/contact_batch.h"
+#include "native_backend/step_vectors.h"
 #include "native_backend/native_backend.h"
 #include "src/checkpoint.h"
 #include "src/member_run.h"
@@ -169,21 +169,22 @@ TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_an
   check_same(separate, run(2, false));
 }
 
-// The contact law's pass compiled for SSE2 and for AVX2 (native_backend/contact_batch.h): the
-// same silo, settling and discharging, takes the same steps with either.
-TEST_CASE("a_silo_takes_the_same_steps_with_the_contact_law_on_sse2_or_avx2") {
+// The step's loops compiled for SSE2 and for AVX2 (native_backend/step_vectors.h: the contact
+// law, the kicks and drift): the same silo, settling and discharging, takes the same steps with
+// either.
+TEST_CASE("a_silo_takes_the_same_steps_on_sse2_or_avx2") {
   if (!cpu_has_avx2()) {
     MESSAGE("this CPU has no AVX2: only the SSE2 pass runs here");
     return;
   }
   const Scenario s = flowing_silo();
-  const LawVectors before = law_vectors();
-  set_law_vectors(LawVectors::sse2);
+  const StepVectors before = step_vectors();
+  set_step_vectors(StepVectors::sse2);
   const Outcome sse2 = run_on(s, {1, 1, 1, 1});
   const Outcome sse2_threads = run_on(s, {2, 2, 2, 2});
-  set_law_vectors(LawVectors::avx2);
+  set_step_vectors(StepVectors::avx2);
   const Outcome avx2 = run_on(s, {1, 1, 1, 1});
-  set_law_vectors(before);
+  set_step_vectors(before);
   REQUIRE(sse2.reinserted > 20);
   check_same(sse2, avx2);
   check_same(sse2, sse2_threads);

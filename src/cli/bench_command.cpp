@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "native_backend/contact_batch.h"
+#include "native_backend/step_vectors.h"
 #include "src/atomic_file.h"
 #include "src/backend.h"
 #include "src/checkpoint.h"
@@ -157,8 +157,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
                                   "(the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
-  c->add_option("--law-vectors", o.law_vectors, "the contact law's pass on sse2 or avx2 (default: avx2 where the CPU has it; "
-                                                "the same bits either way)")->check(CLI::IsMember({"sse2", "avx2"}));
+  c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "
+                                       "(default: avx2 where the CPU has it; the same bits either way)")->check(CLI::IsMember({"sse2", "avx2"}));
   c->add_flag("--json", o.json, "print one JSON object (particle_steps_per_second: the median)");
   return c;
 }
@@ -168,9 +168,9 @@ int bench_command(const BenchOptions& o) {
   if (o.tile % 2 == 0) throw std::invalid_argument("--tile: K must be odd (the middle copy flows through the outlet), got " + std::to_string(o.tile));
   const Scenario s = load_scenario(o.file, o.sets, solver_of(o.backend));
   if (s.scene.given) throw ScenarioError(o.file + ": silo bench times a silo; this is an explicit scene");
-  if (o.law_vectors == "avx2" && !cpu_has_avx2()) throw std::invalid_argument("--law-vectors avx2: this CPU has no AVX2");
-  if (!o.law_vectors.empty()) set_law_vectors(o.law_vectors == "avx2" ? LawVectors::avx2 : LawVectors::sse2);
-  const char* vectors = law_vectors() == LawVectors::avx2 ? "avx2" : "sse2";
+  if (o.vectors == "avx2" && !cpu_has_avx2()) throw std::invalid_argument("--vectors avx2: this CPU has no AVX2");
+  if (!o.vectors.empty()) set_step_vectors(o.vectors == "avx2" ? StepVectors::avx2 : StepVectors::sse2);
+  const char* vectors = name(step_vectors());
   fs::create_directories(o.cache);
   // Named by the scenario and backend, not the program version: versions are compared on one state.
   char name[64];
@@ -259,7 +259,7 @@ int bench_command(const BenchOptions& o) {
       {"speedup_over_one_thread", speedups.empty() ? json(nullptr) : json(median(speedups))},
       {"speedup_over_one_thread_all", speedups},
       {"machine", {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}, {"compiler", __VERSION__},
-                   {"contact_law_vectors", vectors},
+                   {"step_vectors", vectors},
                    {"omp_proc_bind", std::getenv("OMP_PROC_BIND") ? std::getenv("OMP_PROC_BIND") : ""}}},
       {"particle_steps_per_second", med},
       {"particle_steps_per_second_min", *std::min_element(speeds.begin(), speeds.end())},
@@ -282,7 +282,7 @@ int bench_command(const BenchOptions& o) {
   }
   std::printf("bench: %s, %zu grains, backend %s, %ld steps x %d repetitions, %d thread(s) per silo, %d cop%s at once\n",
               s.name.c_str(), last.grains, o.backend.c_str(), o.steps, o.repeats, o.threads, o.copies, o.copies == 1 ? "y" : "ies");
-  std::printf("machine: %s, %u hardware threads, g++ %s; contact law on %s\n", cpu_model().c_str(), std::thread::hardware_concurrency(),
+  std::printf("machine: %s, %u hardware threads, g++ %s; step vectors %s\n", cpu_model().c_str(), std::thread::hardware_concurrency(),
               __VERSION__, vectors);
   std::printf("flowing state: %s (%s)\n", cache.c_str(),
               prepared["loaded"].get<bool>() ? "loaded" : ("prepared in " + std::to_string(static_cast<int>(prepared["seconds"].get<double>())) + " s").c_str());

@@ -28,7 +28,7 @@ struct BenchOptions {
   std::vector<std::string> sets;
   long steps = 2000;
   int repeats = 5, threads = 1, copies = 1, tile = 1;
-  std::string law_vectors;  // sse2 or avx2 (native_backend/contact_batch.h); empty: the CPU's best
+  std::string vectors;  // sse2 or avx2 (native_backend/step_vectors.h); empty: the CPU's best
   bool json = false;
 };
 
