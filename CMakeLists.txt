@@ -15,8 +15,8 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # them): sqrt is one instruction, and the force loop, which selects Coulomb or not without a
 # branch, vectorises. The values are the same.
 add_compile_options(-fno-math-errno -fno-trapping-math)
-# No fused multiply-adds, whatever the instructions a function is compiled for: the contact law's
-# AVX2 pass (native_backend/contact_batch.h) must round as the SSE2 one does.
+# No fused multiply-adds, whatever the instructions a function is compiled for: the loops also
+# compiled for AVX2 (native_backend/step_vectors.h) must round as their SSE2 versions do.
 add_compile_options(-ffp-contract=off)
 
 find_package(box2d REQUIRED)      # used by box2d_backend/ (its own issue)

@@ -2,7 +2,7 @@
 // Scratch for the pair forces of a run of listed pairs, as structure of arrays. The force loop
 // fills it in three branch-free passes: find the touching pairs (positions only), gather their
 // velocities, then evaluate the contact law over contiguous arrays, a loop the compiler
-// vectorises (sqrt and divisions two contacts at a time, SSE2). The loop then adds the forces to
+// vectorises (two contacts at a time on SSE2, four on AVX2). The loop then adds the forces to
 // the grains in list order: the same additions, so the same bits, as the pair-by-pair loop.
 //
 // Why: pair by pair, whether a listed pair touches (a third of them do) and whether a contact

@@ -154,11 +154,6 @@ template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero>
 
 // Compiled for SSE2 and for AVX2, the same bits (native_backend/step_vectors.h).
 template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero>
-void kick_drift_sse2(std::size_t i0, std::size_t i1, double* x, double* y, double* vx, double* vy, double* w, double* fx,
-                     double* fy, double* tq, const double* im, const double* ii, double h, double g, double dt) {
-  kick_drift_body<kKicks, kDrift, kGravity, kRotation, kZero>(i0, i1, x, y, vx, vy, w, fx, fy, tq, im, ii, h, g, dt);
-}
-template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero>
 [[gnu::target("avx2")]] void kick_drift_avx2(std::size_t i0, std::size_t i1, double* x, double* y, double* vx, double* vy,
                                              double* w, double* fx, double* fy, double* tq, const double* im,
                                              const double* ii, double h, double g, double dt) {
@@ -170,7 +165,7 @@ void kick_drift_range(std::size_t i0, std::size_t i1, double* x, double* y, doub
   if (step_vectors() == StepVectors::avx2)
     kick_drift_avx2<kKicks, kDrift, kGravity, kRotation, kZero>(i0, i1, x, y, vx, vy, w, fx, fy, tq, im, ii, h, g, dt);
   else
-    kick_drift_sse2<kKicks, kDrift, kGravity, kRotation, kZero>(i0, i1, x, y, vx, vy, w, fx, fy, tq, im, ii, h, g, dt);
+    kick_drift_body<kKicks, kDrift, kGravity, kRotation, kZero>(i0, i1, x, y, vx, vy, w, fx, fy, tq, im, ii, h, g, dt);
 }
 
 template <class P>
