@@ -59,22 +59,7 @@ class VerletList {
   // without an early exit: nearly every step every grain has to be visited anyway.
   static constexpr double kMoveLimit2 = (kSkin / 2) * (kSkin / 2);
   double largest_displacement2(const double* x, const double* y, std::size_t i0, std::size_t i1) const {
-    const double* __restrict x0 = ref_x_.data();
-    const double* __restrict y0 = ref_y_.data();
-    Lanes largest[2] = {Lanes::all(0), Lanes::all(0)};
-    std::size_t i = i0;
-    for (; i + 4 <= i1; i += 4)
-      for (std::size_t l = 0; l < 2; ++l) {
-        const Lanes dx = Lanes::load(x + i + 2 * l) - Lanes::load(x0 + i + 2 * l);
-        const Lanes dy = Lanes::load(y + i + 2 * l) - Lanes::load(y0 + i + 2 * l);
-        largest[l] = max(largest[l], dx * dx + dy * dy);
-      }
-    double largest2 = max(largest[0], largest[1]).highest();
-    for (; i < i1; ++i) {
-      const double dx = x[i] - x0[i], dy = y[i] - y0[i];
-      largest2 = std::max(largest2, dx * dx + dy * dy);
-    }
-    return largest2;
+    return largest_square_sum(x, y, i0, i1, ref_x_.data(), ref_y_.data());
   }
 
   template <class F>

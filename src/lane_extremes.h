@@ -45,18 +45,28 @@ struct Lanes {
 #endif
 };
 
-// The largest a[i]^2 + b[i]^2 over [i0, i1): the fastest grain's squared speed.
-inline double largest_square_sum(const double* a, const double* b, std::size_t i0, std::size_t i1) {
-  Lanes largest[2] = {Lanes::all(0), Lanes::all(0)};
-  std::size_t i = i0;
-  for (; i + 4 <= i1; i += 4)
-    for (std::size_t l = 0; l < 2; ++l) {
-      const Lanes u = Lanes::load(a + i + 2 * l), v = Lanes::load(b + i + 2 * l);
-      largest[l] = max(largest[l], u * u + v * v);
+// The largest (a[i] - a0[i])^2 + (b[i] - b0[i])^2 over [i0, i1), four elements an iteration:
+// the farthest displacement from reference positions a0, b0. Without them (nullptr), the
+// largest a[i]^2 + b[i]^2: the fastest grain's squared speed.
+inline double largest_square_sum(const double* a, const double* b, std::size_t i0, std::size_t i1,
+                                 const double* a0 = nullptr, const double* b0 = nullptr) {
+  auto sweep = [&]<bool kRelative>() {
+    Lanes largest[2] = {Lanes::all(0), Lanes::all(0)};
+    std::size_t i = i0;
+    for (; i + 4 <= i1; i += 4)
+      for (std::size_t l = 0; l < 2; ++l) {
+        Lanes u = Lanes::load(a + i + 2 * l), v = Lanes::load(b + i + 2 * l);
+        if constexpr (kRelative) u = u - Lanes::load(a0 + i + 2 * l), v = v - Lanes::load(b0 + i + 2 * l);
+        largest[l] = max(largest[l], u * u + v * v);
+      }
+    double result = max(largest[0], largest[1]).highest();
+    for (; i < i1; ++i) {
+      const double u = kRelative ? a[i] - a0[i] : a[i], v = kRelative ? b[i] - b0[i] : b[i];
+      result = std::max(result, u * u + v * v);
     }
-  double result = max(largest[0], largest[1]).highest();
-  for (; i < i1; ++i) result = std::max(result, a[i] * a[i] + b[i] * b[i]);
-  return result;
+    return result;
+  };
+  return a0 ? sweep.template operator()<true>() : sweep.template operator()<false>();
 }
 
 }  // namespace silo
