@@ -336,6 +336,23 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     evaluate_contacts<kDamping, kRotation, kFriction>(law, b, vectors);  // the law, vectorised
   };
 
+  // A batch's contacts added to both grains' forces, in list order: the energy's sum of delta^2
+  // and the deepest overlap too. Used by the serial loop, and by a thread for a batch whose grains
+  // it owns all of, so both add the same numbers in the same order.
+  const std::uint32_t* ids = s_.id.data();
+  auto add_batch = [fx, fy, tq, r, ids](const std::pair<std::uint32_t, std::uint32_t>* pair, const ContactBatch& b,
+                                        OverlapRecord& deepest, double& overlap2) {
+    for (std::size_t k = 0; k < b.count; ++k) {
+      const auto [i, j] = pair[b.pair[k]];
+      const double overlap = b.overlap[k], tx = b.fx[k], ty = b.fy[k];
+      if (overlap >= deepest.overlap) deepest = deeper(deepest, {overlap, ids[i], static_cast<long>(ids[j])});
+      overlap2 += overlap * overlap;
+      fx[i] += tx, fy[i] += ty;
+      fx[j] -= tx, fy[j] -= ty;
+      if constexpr (kRotation && kFriction) tq[i] += r[i] * b.torque[k], tq[j] += r[j] * b.torque[k];
+    }
+  };
+
   bool threaded = false;
   if constexpr (ListsPairs<P> && !kRecord) threaded = worth_threads(threads_, n);
 
@@ -506,7 +523,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       const auto* pair = cells_.pairs().data();
       const double* gamma = kPoly ? listed_gamma.data() : nullptr;
       ContactBatch& batch = batches_.at(0);
-      const std::uint32_t* ids = s_.id.data();
+      const auto add_serial = add_batch;  // a local copy, as evaluate_here: read through the closure, 2% slower
       // Fused (kKick): after each block of pairs, the grains whose pairs are all done complete their
       // step (find_runs): about one row of cells behind the pairs, so still in cache.
       if (kKick && runs_rebuild_ != cells_.rebuilds()) {
@@ -520,15 +537,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       for (std::size_t p0 = 0, np = cells_.pairs().size(); p0 < np; p0 += ContactBatch::kSize) {
         const std::size_t p1 = std::min(np, p0 + ContactBatch::kSize);
         evaluate_batch(pair, gamma, p0, p1, batch);
-        for (std::size_t k = 0; k < batch.count; ++k) {
-          const auto [i, j] = pair[batch.pair[k]];
-          const double overlap = batch.overlap[k], tx = batch.fx[k], ty = batch.fy[k];
-          if (overlap >= deepest.overlap) deepest = deeper(deepest, {overlap, ids[i], static_cast<long>(ids[j])});
-          block += overlap * overlap;
-          fx[i] += tx, fy[i] += ty;
-          fx[j] -= tx, fy[j] -= ty;
-          if constexpr (kRotation && kFriction) tq[i] += r[i] * batch.torque[k], tq[j] += r[j] * batch.torque[k];
-        }
+        add_serial(pair, batch, deepest, block);
         pair_contacts += static_cast<long>(batch.count);
         if (p1 % kPairBlock == 0) {
           pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
@@ -607,7 +616,6 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       double* pfy = pair_fy_.data();
       double* ptq = pair_torque_.data();
       const std::pair<std::uint32_t, std::uint32_t>* pair = pairs.data();
-      const std::uint32_t* ids = s_.id.data();
       PairBlock* block_out = blocks_.data();
       PairBlock* wall_out = thread_walls_.data();
       // Which thread owns each grain's force (kStraddles: none) depends on the list and the team:
@@ -679,7 +687,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         std::size_t next_shared = 0;
         const double* gamma = kPoly ? listed_gamma.data() : nullptr;
         ContactBatch& batch = batches_[me];
-        const auto evaluate_here = evaluate_batch;  // this thread's copy: its constants in registers
+        const auto evaluate_here = evaluate_batch;  // this thread's copies: their constants in registers
+        const auto add_here = add_batch;
         for (std::size_t b = b0; b < b1; ++b) {
           PairBlock acc;
           const std::size_t e = std::min(np, (b + 1) * kPairBlock);
@@ -688,12 +697,20 @@ void SoftSphereBackend<P>::compute_forces_impl() {
             // The slot of a pair with a grain this thread does not own holds its force, or zero
             // where the pair does not touch (adding a zero leaves a sum unchanged: a sum from +0 is
             // never -0).
+            const std::size_t first_shared = next_shared;
             for (; next_shared < shared.size() && shared[next_shared] < q1; ++next_shared) {
               const std::uint32_t p = shared[next_shared];
               pfx[p] = 0, pfy[p] = 0;
               if constexpr (kRotation && kFriction) ptq[p] = 0;
             }
             evaluate_here(pair, gamma, q0, q1, batch);
+            acc.contacts += static_cast<long>(batch.count);
+            // Most batches hold no pair with a grain of another thread: then the serial loop's
+            // additions, without asking who owns each grain (that cost a team of one 7%).
+            if (next_shared == first_shared) {
+              add_here(pair, batch, acc.deepest, acc.overlap2);
+              continue;
+            }
             for (std::size_t k = 0; k < batch.count; ++k) {
               const std::uint32_t p = batch.pair[k];
               const auto [i, j] = pair[p];
@@ -714,7 +731,6 @@ void SoftSphereBackend<P>::compute_forces_impl() {
                 if constexpr (kRotation && kFriction) ptq[p] = batch.torque[k];
               }
             }
-            acc.contacts += static_cast<long>(batch.count);
           }
           block_out[b] = acc;
           if constexpr (kKick)
