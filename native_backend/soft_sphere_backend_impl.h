@@ -626,12 +626,13 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       runs_.resize(static_cast<std::size_t>(threads_)), late_.resize(static_cast<std::size_t>(threads_));
       std::uint8_t* owner = owner_.data();
       std::size_t team_used = 0;
+      const bool zero_forces = !kKick || !forces_zeroed_;  // a fused step leaves them zero (complete)
 #pragma omp parallel num_threads(threads_)
       {
         const auto me = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
         const std::size_t g0 = std::min(n, piece_begin(ngb, me, team) * kGrainBlock);
         const std::size_t g1 = std::min(n, piece_begin(ngb, me + 1, team) * kGrainBlock);
-        if (!kKick || !forces_zeroed_) {  // a fused step leaves them zero (complete)
+        if (zero_forces) {
           std::fill(fx + g0, fx + g1, 0.0), std::fill(fy + g0, fy + g1, 0.0);
           if constexpr (kRotation) std::fill(tq + g0, tq + g1, 0.0);
         }
@@ -665,7 +666,11 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           }
         }
         if (me == 0) team_used = team;
+        // Every thread must see the owners and the zeroed forces before the pairs. With neither
+        // new (the same cut, forces left zero by the last fused step), there is nothing to wait for.
+        if (recut || zero_forces) {
 #pragma omp barrier
+        }
         const std::size_t b0 = block_begin(me), b1 = block_begin(me + 1);
         const auto mine = static_cast<std::uint8_t>(me);
         // The pairs of this thread's range with a grain it does not own: their forces go to slots.
