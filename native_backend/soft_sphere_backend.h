@@ -136,6 +136,11 @@ class SoftSphereBackend final : public Backend {
   std::vector<double> wall_blocks_;      // without a list (Box2D): the walls' delta^2 per block of grains
   std::vector<std::uint8_t> owner_;      // the thread that sums each grain's pair forces
   std::vector<std::vector<std::uint32_t>> straddlers_;  // per thread: its grains owned by none
+  // Per thread: straddler s's pairs are straddler_pairs_[straddler_start_[s] ..
+  // straddler_start_[s + 1]), in list order, each the pair's index with kSecond set when the
+  // grain is the pair's second.
+  std::vector<std::vector<std::uint32_t>> straddler_start_, straddler_pairs_, straddler_cursor_;
+  static constexpr std::uint32_t kSecond = 0x80000000u;
   std::vector<std::vector<std::uint32_t>> shared_pairs_;  // per thread: its pairs with a grain it does not own
   std::vector<std::size_t> block_cut_;  // thread k computes the pair blocks [cut[k], cut[k + 1])
   static constexpr double kContactCost = 6;

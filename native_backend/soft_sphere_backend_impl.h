@@ -93,8 +93,8 @@ void SoftSphereBackend<P>::refresh_derived() {
 template <class P>
 concept ListsPairs = requires(const P p) {
   p.pairs();
-  p.incidence();
-  p.incidence_start();
+  p.first_pair();
+  p.last_pair();
 };
 
 // Pair finders that keep pairs between steps are told when the grains changed under them.
@@ -584,9 +584,6 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       const std::uint32_t* last = cells_.last_pair().data();
       constexpr std::uint8_t kStraddles = 255, kNoPairs = 254;
       constexpr std::size_t kLine = 64 / sizeof(double);
-      const std::uint32_t* start = cells_.incidence_start().data();
-      const std::uint32_t* inc = cells_.incidence().data();
-      constexpr std::uint32_t kSecond = P::kSecond;
       const std::size_t np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock, ngb = (n + kGrainBlock - 1) / kGrainBlock;
       pair_fx_.resize(np), pair_fy_.resize(np);
       if constexpr (kRotation && kFriction) pair_torque_.resize(np);
@@ -621,7 +618,10 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       // Which thread owns each grain's force (kStraddles: none) depends on the list and the team:
       // found again after a rebuild of the list, by each thread for its own grains.
       if (stale) owner_.resize(n);
+      if (np >= kSecond) throw std::length_error("Verlet list: too many pairs for 31-bit indices");
       straddlers_.resize(static_cast<std::size_t>(threads_));
+      straddler_start_.resize(static_cast<std::size_t>(threads_)), straddler_pairs_.resize(static_cast<std::size_t>(threads_));
+      straddler_cursor_.resize(static_cast<std::size_t>(threads_));
       shared_pairs_.resize(static_cast<std::size_t>(threads_));
       runs_.resize(static_cast<std::size_t>(threads_)), late_.resize(static_cast<std::size_t>(threads_));
       std::uint8_t* owner = owner_.data();
@@ -684,6 +684,28 @@ void SoftSphereBackend<P>::compute_forces_impl() {
             if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
           find_runs(runs, late_[me], n, static_cast<std::uint32_t>(std::min(np, b0 * kPairBlock)), [&](std::size_t i) { return owner[i] == mine || (owner[i] == kNoPairs && i >= g0 && i < g1); },
                     [&](std::size_t i) { return owner[i] == mine ? last[i] + 1 : 0u; });
+          // Each of its straddlers' pairs, in list order: a counting sort of the pairs from the
+          // first straddler's first pair to the last one's last (a few rows of cells, mostly).
+          std::vector<std::uint32_t>& sstart = straddler_start_[me];
+          std::vector<std::uint32_t>& spairs = straddler_pairs_[me];
+          std::vector<std::uint32_t>& cursor = straddler_cursor_[me];
+          sstart.assign(straddlers.size() + 1, 0);
+          std::uint32_t p_lo = 0xffffffffu, p_hi = 0;
+          for (const std::uint32_t i : straddlers) p_lo = std::min(p_lo, first[i]), p_hi = std::max(p_hi, last[i]);
+          auto index_of = [&](std::uint32_t g) {  // in straddlers, or -1
+            if (owner[g] != kStraddles || g < g0 || g >= g1) return std::ptrdiff_t{-1};
+            return std::lower_bound(straddlers.begin(), straddlers.end(), g) - straddlers.begin();
+          };
+          for (std::uint32_t p = p_lo; p <= p_hi && p < np; ++p)
+            for (const std::uint32_t g : {pair[p].first, pair[p].second})
+              if (const std::ptrdiff_t k = index_of(g); k >= 0) ++sstart[static_cast<std::size_t>(k) + 1];
+          for (std::size_t k = 0; k < straddlers.size(); ++k) sstart[k + 1] += sstart[k];
+          spairs.resize(sstart.back());
+          cursor.assign(sstart.begin(), sstart.end() - 1);
+          for (std::uint32_t p = p_lo; p <= p_hi && p < np; ++p) {
+            if (const std::ptrdiff_t k = index_of(pair[p].first); k >= 0) spairs[cursor[static_cast<std::size_t>(k)]++] = p;
+            if (const std::ptrdiff_t k = index_of(pair[p].second); k >= 0) spairs[cursor[static_cast<std::size_t>(k)]++] = p | kSecond;
+          }
         }
         std::size_t next_run = 0;
         // Kept here and stored once at the end: the threads' entries share a cache line.
@@ -746,11 +768,14 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           complete(runs[next_run].begin, runs[next_run].end, me, my_wall_contacts, my_wall_deepest);
 #pragma omp barrier
         // This thread's straddling grains: each pair's force from its slot, in list order.
-        for (const std::uint32_t i : straddlers) {
+        const std::uint32_t* sstart = straddler_start_[me].data();
+        const std::uint32_t* spairs = straddler_pairs_[me].data();
+        for (std::size_t s = 0; s < straddlers.size(); ++s) {
+          const std::uint32_t i = straddlers[s];
           double sx = 0, sy = 0, st = 0;
-          for (std::uint32_t k = start[i], e = start[i + 1]; k < e; ++k) {
-            const std::uint32_t p = inc[k] & ~kSecond;
-            if (inc[k] & kSecond) sx -= pfx[p], sy -= pfy[p];
+          for (std::uint32_t k = sstart[s], e = sstart[s + 1]; k < e; ++k) {
+            const std::uint32_t p = spairs[k] & ~kSecond;
+            if (spairs[k] & kSecond) sx -= pfx[p], sy -= pfy[p];
             else sx += pfx[p], sy += pfy[p];
             if constexpr (kRotation && kFriction) st += r[i] * ptq[p];
           }

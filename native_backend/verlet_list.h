@@ -70,22 +70,8 @@ class VerletList {
   // The listed pairs, in the order for_each_candidate_pair visits them.
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
 
-  // For a force loop that runs on several threads (each pair's force computed once, then every
-  // grain sums its own pairs): grain i's pairs are incidence()[incidence_start()[i] ..
-  // incidence_start()[i + 1]), in list order, each the pair's index with kSecond set when i is
-  // the pair's second grain. Summed in that order, a grain's force is the serial loop's sum.
-  static constexpr std::uint32_t kSecond = 0x80000000u;
-  // Kept while threads > 1, which also checks the displacements in parallel. Switching never
-  // rebuilds the list itself: that would change the pairs' order, and so the sums, from what a
-  // run on one thread computes.
-  void set_threads(int threads) {
-    threads_ = threads;
-    keep_incidence_ = threads > 1;
-    if (!keep_incidence_) incidence_start_ = {}, incidence_ = {}, cursor_ = {};
-    else if (valid_) build_incidence(ref_x_.size());
-  }
-  const std::vector<std::uint32_t>& incidence_start() const { return incidence_start_; }
-  const std::vector<std::uint32_t>& incidence() const { return incidence_; }
+  // The threads of the exact displacement check (the list itself is the same on any number).
+  void set_threads(int threads) { threads_ = threads; }
   // The first and last pair index of each grain (first > last: the grain has no pairs), on any
   // number of threads.
   const std::vector<std::uint32_t>& first_pair() const { return first_pair_; }
@@ -120,8 +106,7 @@ class VerletList {
     std::size_t piece_bytes = 0;
     for (const auto& piece : pieces_) piece_bytes += piece.capacity() * sizeof(piece[0]);
     return cells_.memory_bytes() + piece_bytes + pairs_.capacity() * sizeof(pairs_[0]) + (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double) +
-           (incidence_start_.capacity() + incidence_.capacity() + cursor_.capacity() + first_pair_.capacity() +
-            last_pair_.capacity()) * sizeof(std::uint32_t);
+           (first_pair_.capacity() + last_pair_.capacity()) * sizeof(std::uint32_t);
   }
   std::size_t pair_count() const { return pairs_.size(); }
   const double* reference_x() const { return ref_x_.data(); }  // where the grains were at the rebuild
@@ -188,28 +173,13 @@ class VerletList {
       first_pair_[pairs_[p].first] = first_pair_[pairs_[p].second] = static_cast<std::uint32_t>(p);
     for (std::size_t p = 0; p < pairs_.size(); ++p)
       last_pair_[pairs_[p].first] = last_pair_[pairs_[p].second] = static_cast<std::uint32_t>(p);
-    if (keep_incidence_) build_incidence(n);
     valid_ = true;
     bound_ = 0;
     ++rebuilds_;
   }
 
-  void build_incidence(std::size_t n) {
-    if (pairs_.size() >= kSecond) throw std::length_error("Verlet list: too many pairs for 31-bit indices");
-    incidence_start_.assign(n + 1, 0);
-    for (const auto& [i, j] : pairs_) ++incidence_start_[i + 1], ++incidence_start_[j + 1];
-    for (std::size_t k = 0; k < n; ++k) incidence_start_[k + 1] += incidence_start_[k];
-    incidence_.resize(2 * pairs_.size());
-    cursor_.assign(incidence_start_.begin(), incidence_start_.end() - 1);
-    for (std::uint32_t p = 0; p < pairs_.size(); ++p) {
-      incidence_[cursor_[pairs_[p].first]++] = p;
-      incidence_[cursor_[pairs_[p].second]++] = p | kSecond;
-    }
-  }
-
   CellList cells_;
-  std::vector<std::uint32_t> incidence_start_, incidence_, cursor_, first_pair_, last_pair_;
-  bool keep_incidence_ = false;
+  std::vector<std::uint32_t> first_pair_, last_pair_;
   int threads_ = 1;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> pieces_;  // each thread's cells' pairs
