@@ -153,6 +153,7 @@ class SoftSphereBackend final : public Backend {
   // order, and each candidate's delta^2 of the last evaluation (the walls' elastic energy).
   std::vector<std::uint32_t> wall_grain_, wall_index_;
   std::vector<double> wall_delta2_;
+  std::vector<double> wall_gamma_;  // gamma_n of each candidate's contact (polydisperse grains)
   long wall_rebuild_ = -1;
   // The fused step (advance_impl): each thread's runs of grains (find_runs), [begin, end) waiting
   // for the thread's pairs below `after`.

@@ -357,8 +357,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   if constexpr (ListsPairs<P> && !kRecord) threaded = worth_threads(threads_, n);
 
   // One grain-wall contact: the closest point of segment k (an end point is a corner). Returns
-  // delta^2 (0 where the grain does not touch), for the elastic energy.
-  auto wall_contact = [&](std::uint32_t i, std::size_t k, long& contacts, OverlapRecord& deepest) {
+  // delta^2 (0 where the grain does not touch), for the elastic energy. listed_gamma: gamma_n of
+  // Eq. (4) for the grain where it was found beforehand (a listed wall candidate); < 0: compute it.
+  auto wall_contact = [&](std::uint32_t i, std::size_t k, double listed_gamma, long& contacts, OverlapRecord& deepest) {
     const WallSegment& wall = walls_[k];
     const Vec2 ab = wall.b - wall.a;
     const double len2 = dot(ab, ab);
@@ -377,8 +378,11 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     }
     const double overlap = r[i] - dist;
     ++contacts;
-    deepest = deeper(deepest, {overlap, s_.id[i], -1});
-    const ContactForce f = wall_law.evaluate_with_damping(overlap, nrm, u, kPoly ? wall_law.damping(m[i]) : wall_gamma);
+    // Only a contact at least as deep can be the deepest: the id, an array no other part of the
+    // step reads, is loaded only then (above the caches, a miss per wall contact).
+    if (overlap >= deepest.overlap) deepest = deeper(deepest, {overlap, s_.id[i], -1});
+    const double gamma = !kPoly ? wall_gamma : listed_gamma >= 0 ? listed_gamma : wall_law.damping(m[i]);
+    const ContactForce f = wall_law.evaluate_with_damping(overlap, nrm, u, gamma);
     if constexpr (kRecord)
       contacts_.push_back({s_.id[i], -1, static_cast<long>(k), overlap, -dot(f.normal, nrm),
                            dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
@@ -395,7 +399,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   auto walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest) {
     for (std::size_t k = 0; k < walls_.size(); ++k)
       for_each_grain_near_wall(k, [&](std::uint32_t i) {
-        if (i >= i0 && i < i1) wall_blocks_[i / kGrainBlock] += wall_contact(i, k, contacts, deepest);
+        if (i >= i0 && i < i1) wall_blocks_[i / kGrainBlock] += wall_contact(i, k, -1, contacts, deepest);
       });
   };
   if constexpr (!ListsPairs<P>) wall_blocks_.assign((n + kGrainBlock - 1) / kGrainBlock, 0.0);
@@ -408,10 +412,19 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     const std::uint32_t* grain = wall_grain_.data();
     const std::size_t nc = wall_grain_.size();
     std::size_t c = static_cast<std::size_t>(std::lower_bound(grain, grain + nc, static_cast<std::uint32_t>(i0)) - grain);
-    for (; c < nc && grain[c] < i1; ++c) wall_delta2_[c] = wall_contact(grain[c], wall_index_[c], contacts, deepest);
+    const double* gamma = wall_gamma_.data();
+    for (; c < nc && grain[c] < i1; ++c) wall_delta2_[c] = wall_contact(grain[c], wall_index_[c], kPoly ? gamma[c] : -1, contacts, deepest);
   };
   if constexpr (ListsPairs<P>)
-    if (wall_rebuild_ != cells_.rebuilds()) find_wall_candidates();
+    if (wall_rebuild_ != cells_.rebuilds()) {
+      find_wall_candidates();
+      // gamma_n of each candidate, found with it, as listed_gamma for the pairs: the same
+      // arithmetic, so the same bits, and the mass, which nothing else in a step reads, is not
+      // loaded (above the caches, a miss per wall contact).
+      wall_gamma_.assign(wall_grain_.size(), -1.0);
+      if constexpr (kPoly)
+        for (std::size_t c = 0; c < wall_grain_.size(); ++c) wall_gamma_[c] = wall_law.damping(m[wall_grain_[c]]);
+    }
 
   // The grains [i0, i1), whose forces are complete: their walls, then (kKick, advance()'s fused
   // step) the rest of their step while they are in cache: the second half kick, the next step's
