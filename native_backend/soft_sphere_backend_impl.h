@@ -705,20 +705,20 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           sstart.assign(straddlers.size() + 1, 0);
           std::uint32_t p_lo = 0xffffffffu, p_hi = 0;
           for (const std::uint32_t i : straddlers) p_lo = std::min(p_lo, first[i]), p_hi = std::max(p_hi, last[i]);
-          auto index_of = [&](std::uint32_t g) {  // in straddlers, or -1
-            if (owner[g] != kStraddles || g < g0 || g >= g1) return std::ptrdiff_t{-1};
-            return std::lower_bound(straddlers.begin(), straddlers.end(), g) - straddlers.begin();
+          // f(k, entry) for each end of those pairs that is straddler k: entry is the pair's index,
+          // with kSecond where the straddler is the pair's second grain.
+          auto each_straddler_end = [&](auto&& f) {
+            auto visit = [&](std::uint32_t g, std::uint32_t entry) {
+              if (owner[g] != kStraddles || g < g0 || g >= g1) return;
+              f(static_cast<std::size_t>(std::lower_bound(straddlers.begin(), straddlers.end(), g) - straddlers.begin()), entry);
+            };
+            for (std::uint32_t p = p_lo; p <= p_hi && p < np; ++p) visit(pair[p].first, p), visit(pair[p].second, p | kSecond);
           };
-          for (std::uint32_t p = p_lo; p <= p_hi && p < np; ++p)
-            for (const std::uint32_t g : {pair[p].first, pair[p].second})
-              if (const std::ptrdiff_t k = index_of(g); k >= 0) ++sstart[static_cast<std::size_t>(k) + 1];
+          each_straddler_end([&](std::size_t k, std::uint32_t) { ++sstart[k + 1]; });
           for (std::size_t k = 0; k < straddlers.size(); ++k) sstart[k + 1] += sstart[k];
           spairs.resize(sstart.back());
           cursor.assign(sstart.begin(), sstart.end() - 1);
-          for (std::uint32_t p = p_lo; p <= p_hi && p < np; ++p) {
-            if (const std::ptrdiff_t k = index_of(pair[p].first); k >= 0) spairs[cursor[static_cast<std::size_t>(k)]++] = p;
-            if (const std::ptrdiff_t k = index_of(pair[p].second); k >= 0) spairs[cursor[static_cast<std::size_t>(k)]++] = p | kSecond;
-          }
+          each_straddler_end([&](std::size_t k, std::uint32_t entry) { spairs[cursor[k]++] = entry; });
         }
         std::size_t next_run = 0;
         // Kept here and stored once at the end: the threads' entries share a cache line.
