@@ -630,8 +630,11 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       PairBlock* wall_out = thread_walls_.data();
       // Which thread owns each grain's force (kStraddles: none) depends on the list and the team:
       // found again after a rebuild of the list, by each thread for its own grains.
-      if (stale) owner_.resize(n);
-      if (np >= kSecond) throw std::length_error("Verlet list: too many pairs for 31-bit indices");
+      if (stale) {
+        owner_.resize(n);
+        // The straddlers' index (below) tags a pair's index with kSecond; checked once per list.
+        if (np >= kSecond) throw std::length_error("Verlet list: too many pairs for 31-bit indices");
+      }
       straddlers_.resize(static_cast<std::size_t>(threads_));
       straddler_start_.resize(static_cast<std::size_t>(threads_)), straddler_pairs_.resize(static_cast<std::size_t>(threads_));
       straddler_cursor_.resize(static_cast<std::size_t>(threads_));
