@@ -49,8 +49,16 @@ struct Repetition {
   std::size_t grains = 0;
 };
 
+// Steps run untimed before a tiled state is timed (--tile). tiled() lists the grains copy by copy;
+// the native backend puts them in the order of its cells every 100 steps (SoftSphereBackend::
+// reorder_by_cell), so any simulation runs in that order after its first 100 steps. Timed in copy
+// order instead, a wide silo's cost misleads: strips of cells that cross two or three copies, and
+// pairs across the strips' edges that copy order keeps near (stop 19: 1.06e6 grains ran at the
+// same speed with strips of 64 or 128 columns in copy order, 7% faster with 128 in cell order).
+constexpr long kOrderSteps = 100;
+
 // One repetition: the cached flowing state, `steps` steps with the run's sampling. `walls`, where
-// not empty, are added to the silo's (--tile).
+// not empty, are added to the silo's, and the state then runs kOrderSteps untimed steps first (--tile).
 Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, int threads,
                       bool phases, const std::vector<WallSegment>& walls) {
   SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, !s.effects.outlet);
@@ -61,6 +69,7 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
     b.set_walls(all);
   }
   b.set_threads(threads);
+  if (!walls.empty()) b.advance(kOrderSteps);
   const OutletProfile profile(s, SiloGeometry::from(s));
   ProfileSums sums;
   sums.resize(profile.bins().size());
@@ -153,8 +162,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--threads", o.threads, "threads inside the one silo (default 1); above 1, one-thread repetitions "
                                         "alternate with them and the speed-up is reported")->check(CLI::PositiveNumber);
   c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(CLI::PositiveNumber);
-  c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo (K odd), the middle one flowing through its outlet "
-                                  "(the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
+  c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo (K odd), the middle one flowing through its outlet, "
+                                  "timed after 100 untimed steps that put the grains in the cells' order (the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
   c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "
