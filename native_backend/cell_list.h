@@ -20,7 +20,11 @@ class CellList {
   // neighbours in the row above then lie ~2 kStrip grains away in the cell order, however wide the
   // silo (row by row across a 1e6-grain silo they were ~5000 away, out of the caches). A grid at
   // most kStrip columns wide, as the paper silo's 29, is one strip: row-major order.
-  static constexpr int kStrip = 64;
+  // Why 128: each pair across a strip's edge reaches a grain a whole strip ahead in the order, a
+  // miss to memory above the caches (about 100 ns each at 1e6 grains), so fewer edges pay; wider
+  // rows fall out of L1 (1.06e6 grains in cell order, 2.2 MiB L2 per core: 128 columns 6% faster
+  // than 64, 256 slower; bench/scaling.sh, README "Performance").
+  static constexpr int kStrip = 128;
 
   // cell_size >= largest interaction distance (2 r_max).
   void build(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max);

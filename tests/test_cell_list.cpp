@@ -72,23 +72,24 @@ TEST_CASE("cell_list_in_strips_finds_exactly_the_brute_force_pairs_of_a_wide_box
   const std::size_t n = 3000;
   std::vector<double> x(n), y(n), r(n);
   for (std::size_t i = 0; i < n; ++i) {
-    x[i] = rng.uniform(-150, 150);  // ~200 cells of 1.5: four strips, the last narrower
+    x[i] = rng.uniform(-300, 300);  // 400 cells of 1.5: strips of kStrip columns, the last narrower
     y[i] = rng.uniform(-2, 12);
     r[i] = 0.5 * (1 + 0.5 * rng.uniform(-1, 1));
   }
-  CHECK(cell_list(x, y, r, -150, 150) == brute_force(x, y, r));
+  REQUIRE(400 / CellList::kStrip >= 2);
+  CHECK(cell_list(x, y, r, -300, 300) == brute_force(x, y, r));
 }
 
 TEST_CASE("cell_list_in_strips_visits_every_grain_near_a_box_once_and_cuts_its_pairs_into_ordered_pieces") {
   Rng rng(13);
   const std::size_t n = 3000;
   std::vector<double> x(n), y(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = rng.uniform(-150, 150), y[i] = rng.uniform(0, 20);
+  for (std::size_t i = 0; i < n; ++i) x[i] = rng.uniform(-300, 300), y[i] = rng.uniform(0, 20);
   CellList cl;
-  cl.build(x.data(), y.data(), n, 1.5, -150, 150);
+  cl.build(x.data(), y.data(), n, 1.5, -300, 300);  // 400 columns: strips of kStrip
   for (int trial = 0; trial < 50; ++trial) {
     CAPTURE(trial);
-    const double x0 = rng.uniform(-160, 140), x1 = x0 + rng.uniform(0, 120), y0 = rng.uniform(-2, 18), y1 = y0 + rng.uniform(0, 6);
+    const double x0 = rng.uniform(-310, 290), x1 = x0 + rng.uniform(0, 240), y0 = rng.uniform(-2, 18), y1 = y0 + rng.uniform(0, 6);
     std::vector<int> seen(n, 0);
     cl.for_each_grain_near(x0, x1, y0, y1, [&](std::uint32_t i) { ++seen[i]; });
     for (std::size_t i = 0; i < n; ++i) {
@@ -106,12 +107,12 @@ TEST_CASE("cell_list_in_strips_visits_every_grain_near_a_box_once_and_cuts_its_p
     c0 = c1;
   }
   CHECK(pieces == whole);
-  // Grains in cell order are grouped by strip: every grain of the first strip (x < -150 + 64 x 1.5)
+  // Grains in cell order are grouped by strip: every grain of the first strip (x < -300 + kStrip x 1.5)
   // comes before every grain of the others.
   const auto& order = cl.cell_order();
   bool in_first = true;
   for (const std::uint32_t i : order) {
-    if (x[i] >= -150 + CellList::kStrip * 1.5) in_first = false;
+    if (x[i] >= -300 + CellList::kStrip * 1.5) in_first = false;
     else CHECK(in_first);
   }
 }

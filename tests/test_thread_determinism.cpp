@@ -149,7 +149,7 @@ TEST_CASE("recording_the_contacts_changes_no_bit_of_the_run") {
 // one and on two threads, takes the steps of the separate passes (a recorded run), bit for bit.
 TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_any_thread_count") {
   const Scenario s = parse_scenario("{}", "strips.json",
-                                    {"silo.width=110", "silo.outlet.width=8", "grains.count=3200", "reinsertion.below=1",
+                                    {"silo.width=200", "silo.outlet.width=8", "grains.count=5800", "reinsertion.below=1",
                                      "contact.stiffness=1e5", "time.dt=3e-4"});
   auto run = [&](int threads, bool record) {
     SiloSetup silo = make_silo(s, "native", 11);
