@@ -49,7 +49,7 @@ struct Repetition {
   std::size_t grains = 0;
 };
 
-// Steps run untimed before a tiled state is timed (--tile). tiled() lists the grains copy by copy;
+// Steps run untimed before a tiled state is timed (--tile, --stack). tiled() lists the grains copy by copy;
 // the native backend puts them in the order of its cells every 100 steps (SoftSphereBackend::
 // reorder_by_cell), so any simulation runs in that order after its first 100 steps. Timed in copy
 // order instead, a wide silo's cost misleads: strips of cells that cross two or three copies, and
@@ -58,7 +58,7 @@ struct Repetition {
 constexpr long kOrderSteps = 100;
 
 // One repetition: the cached flowing state, `steps` steps with the run's sampling. `walls`, where
-// not empty, are added to the silo's, and the state then runs kOrderSteps untimed steps first (--tile).
+// not empty, are added to the silo's, and the state then runs kOrderSteps untimed steps first (--tile, --stack).
 Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, int threads,
                       bool phases, const std::vector<WallSegment>& walls) {
   SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, !s.effects.outlet);
@@ -132,6 +132,34 @@ GrainState tiled(const GrainState& g, double width, int k) {
   return out;
 }
 
+// K copies of the flowing state one above the other, each shifted up by the state's height and
+// a diameter (the silo is as wide, K times as tall): the lowest flows through the outlet, each
+// other rests on a closed floor (stack_floors) in place of the base, its grains below that floor
+// (in its outlet and jet) left out.
+GrainState stacked(const GrainState& g, int k, double& rise) {
+  double top = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) top = std::max(top, g.y[i] + g.radius[i]);
+  rise = top + 1;
+  GrainState out;
+  const auto n = static_cast<std::uint32_t>(g.size());
+  for (int t = 0; t < k; ++t)
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (t > 0 && g.y[i] < g.radius[i]) continue;
+      out.id.push_back(g.id[i] + static_cast<std::uint32_t>(t) * n);
+      out.x.push_back(g.x[i]), out.y.push_back(g.y[i] + t * rise), out.vx.push_back(g.vx[i]), out.vy.push_back(g.vy[i]);
+      out.omega.push_back(g.omega[i]), out.radius.push_back(g.radius[i]), out.mass.push_back(g.mass[i]);
+    }
+  return out;
+}
+
+// The floors of stacked()'s upper copies, across the silo's width.
+std::vector<WallSegment> stack_floors(const Scenario& s, int k, double rise) {
+  const SiloGeometry g = SiloGeometry::from(s);
+  std::vector<WallSegment> out;
+  for (int t = 1; t < k; ++t) out.push_back({{-g.width / 2, t * rise}, {g.width / 2, t * rise}});
+  return out;
+}
+
 // The walls between the K copies of tiled().
 std::vector<WallSegment> copy_walls(const Scenario& s, int k) {
   const SiloGeometry g = SiloGeometry::from(s);
@@ -164,6 +192,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(CLI::PositiveNumber);
   c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo (K odd), the middle one flowing through its outlet, "
                                   "timed after 100 untimed steps that put the grains in the cells' order (the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
+  c->add_option("--stack", o.stack, "time K copies of the flowing state one above the other in a K times taller silo, the lowest flowing "
+                                   "through the outlet, each other on a closed floor; timed after 100 untimed steps, as --tile (default 1)")->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
   c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "
@@ -175,6 +205,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
 int bench_command(const BenchOptions& o) {
   make_backend(o.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails first
   if (o.tile % 2 == 0) throw std::invalid_argument("--tile: K must be odd (the middle copy flows through the outlet), got " + std::to_string(o.tile));
+  if (o.tile > 1 && o.stack > 1) throw std::invalid_argument("--tile and --stack: give one of them (a wider or a taller silo)");
   const Scenario s = load_scenario(o.file, o.sets, solver_of(o.backend));
   if (s.scene.given) throw ScenarioError(o.file + ": silo bench times a silo; this is an explicit scene");
   if (o.vectors == "avx2" && !cpu_has_avx2()) throw std::invalid_argument("--vectors avx2: this CPU has no AVX2");
@@ -222,6 +253,15 @@ int bench_command(const BenchOptions& o) {
     sets.push_back("grains.count=" + std::to_string(grains.size()));
     timed_scenario = load_scenario(o.file, sets, solver_of(o.backend));
   }
+  // --stack K: K copies one above the other (stacked()), in a silo as wide and K times as tall.
+  if (o.stack > 1) {
+    double rise = 0;
+    grains = stacked(grains, o.stack, rise);
+    walls = stack_floors(s, o.stack, rise);
+    std::vector<std::string> sets = o.sets;
+    sets.push_back("grains.count=" + std::to_string(grains.size()));
+    timed_scenario = load_scenario(o.file, sets, solver_of(o.backend));
+  }
 
   std::vector<double> speeds;   // per copy, particle-steps per second
   std::vector<double> speedups; // --threads T > 1: against the one-thread repetition just before
@@ -265,6 +305,7 @@ int bench_command(const BenchOptions& o) {
       {"threads", o.threads},
       {"copies", o.copies},
       {"tile", o.tile},
+      {"stack", o.stack},
       {"speedup_over_one_thread", speedups.empty() ? json(nullptr) : json(median(speedups))},
       {"speedup_over_one_thread_all", speedups},
       {"machine", {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}, {"compiler", __VERSION__},

@@ -13,6 +13,8 @@
 //  - --tile K times K copies of the flowing state side by side in a K times wider silo (K odd):
 //    the middle copy flows through the outlet, the others rest on the closed base. The cost per
 //    particle-step from 1e4 to 1e6 grains (README, scaling).
+//  - --stack K times K copies one above the other in the same silo, each on a closed floor but
+//    the lowest, which flows: a K times taller silo, for the same table.
 //  - --copies C runs C copies at once, as a sweep's members run: the speed per copy under that
 //    load.
 #include <string>
@@ -27,7 +29,7 @@ struct BenchOptions {
   std::string write_state;  // the flowing state's grains as CSV (bench/lammps_compare.sh starts LAMMPS from it)
   std::vector<std::string> sets;
   long steps = 2000;
-  int repeats = 5, threads = 1, copies = 1, tile = 1;
+  int repeats = 5, threads = 1, copies = 1, tile = 1, stack = 1;
   std::string vectors;  // sse2 or avx2 (native_backend/step_vectors.h); empty: the CPU's best
   bool json = false;
 };
