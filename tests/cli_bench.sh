@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # silo bench: a median speed, a phase split that accounts for the step, contacts and memory per
 # grain; --threads reports the speed-up over one thread; the flowing state is prepared once, cached, and loaded the second time; --write-state
-# writes every grain; bad input is refused with the reason.
+# writes every grain; --tile and --stack time wider and taller silos; bad input is refused with the reason.
 set -u
 silo=$1
 tmp=$(mktemp -d)
@@ -37,6 +37,27 @@ PY
 import json; r = json.load(open('threads.json'))
 assert r['threads'] == 2 and len(r['speedup_over_one_thread_all']) == 2, r
 assert r['speedup_over_one_thread'] > 0, r" || fail "--threads 2: no speed-up reported"
+# --tile 3 and --stack 3: three copies side by side (a 3x wider silo) or one above the other (as
+# wide), each but the flowing one on a closed base or floor: the same grains, the same packings.
+"$silo" bench small.json --steps 100 --repeats 1 --tile 3 --json --cache cache > tile.json || fail "--tile 3"
+"$silo" bench small.json --steps 100 --repeats 1 --stack 3 --json --cache cache > stack.json || fail "--stack 3"
+/usr/bin/python3 - tile.json stack.json << 'PY' || fail "--tile / --stack report"
+import json, sys
+t, s = (json.load(open(f)) for f in sys.argv[1:3])
+assert t["tile"] == 3 and s["stack"] == 3, (t["tile"], s["stack"])
+assert 600 < t["grains"] <= 900 and s["grains"] == t["grains"], (t["grains"], s["grains"])
+assert t["scenario"]["silo"]["width"] == 36 and s["scenario"]["silo"]["width"] == 12
+assert s["scenario"]["grains"]["count"] == s["grains"]
+# The resting copies keep their bottom layer on the closed base or floor: the packing stays dense
+# (1.48 contacts per grain in the one flowing silo; 1.05 when the bottom layers were left out and
+# the copies hung above their supports), and a floor holds a stacked copy as the base holds a
+# tiled one (floors moved out of the silo: 1.08 against 1.56).
+assert t["contacts_per_grain"] > 1.3, t["contacts_per_grain"]
+assert abs(s["contacts_per_grain"] / t["contacts_per_grain"] - 1) < 0.1, (s["contacts_per_grain"], t["contacts_per_grain"])
+assert abs(s["wall_contacts_per_grain"] / t["wall_contacts_per_grain"] - 1) < 0.1, (s["wall_contacts_per_grain"], t["wall_contacts_per_grain"])
+PY
+out=$("$silo" bench small.json --tile 3 --stack 3 2>&1); rc=$?
+[[ $rc -ne 0 && $out == *"--tile and --stack"* ]] || fail "--tile with --stack: rc $rc: $out"
 out=$("$silo" bench small.json --backend nonsense 2>&1); rc=$?
 [[ $rc -eq 2 && $out == *"unknown backend"* ]] || fail "unknown backend: rc $rc: $out"
 echo '{"scene": {"grains": [{"x": 0, "y": 1}]}, "time": {"duration": 0.01}}' > scene.json

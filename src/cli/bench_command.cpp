@@ -111,19 +111,32 @@ std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend
   return out;
 }
 
+// Whether a grain of the flowing state stays in a copy that rests on a closed base or floor:
+// not where it overlapped the base by more than any grain over the base's solid part did (in the
+// outlet and the jet below it, closing the outlet would kick it out), so that the bottom layer
+// stays on its support.
+std::vector<char> resting_grains(const GrainState& g, const SiloGeometry& geometry) {
+  double deepest = 0;  // the deepest a grain over the solid base overlaps it
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (!geometry.over_outlet(g.x[i]) && g.y[i] >= 0) deepest = std::max(deepest, g.radius[i] - g.y[i]);
+  std::vector<char> keep(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) keep[i] = g.radius[i] - g.y[i] <= deepest;
+  return keep;
+}
+
 // K copies of the flowing state side by side, in a silo K times as wide (the scaling table), K
 // odd: the middle copy sits over the wide silo's one outlet and flows on. The others now rest on a
-// closed base: their grains below it (in their outlets and jets) are left out. A wall stands
-// between neighbours (copy_walls), where each copy had its side walls: without them the packing
-// unloads sideways, and a third of its contacts open within 300 steps. Ids stay distinct, each
-// copy is shifted by a whole silo width.
-GrainState tiled(const GrainState& g, double width, int k) {
+// closed base (resting_grains). A wall stands between neighbours (copy_walls), where each copy
+// had its side walls: without them the packing unloads sideways, and a third of its contacts open
+// within 300 steps. Ids stay distinct, each copy is shifted by a whole silo width.
+GrainState tiled(const GrainState& g, const SiloGeometry& geometry, int k) {
+  const std::vector<char> keep = resting_grains(g, geometry);
   GrainState out;
   const auto n = static_cast<std::uint32_t>(g.size());
   for (int t = 0; t < k; ++t) {
-    const double shift = (t - 0.5 * (k - 1)) * width;
+    const double shift = (t - 0.5 * (k - 1)) * geometry.width;
     for (std::size_t i = 0; i < g.size(); ++i) {
-      if (2 * t + 1 != k && g.y[i] < g.radius[i]) continue;
+      if (2 * t + 1 != k && !keep[i]) continue;
       out.id.push_back(g.id[i] + static_cast<std::uint32_t>(t) * n);
       out.x.push_back(g.x[i] + shift), out.y.push_back(g.y[i]), out.vx.push_back(g.vx[i]), out.vy.push_back(g.vy[i]);
       out.omega.push_back(g.omega[i]), out.radius.push_back(g.radius[i]), out.mass.push_back(g.mass[i]);
@@ -134,9 +147,9 @@ GrainState tiled(const GrainState& g, double width, int k) {
 
 // K copies of the flowing state one above the other, each shifted up by the state's height and
 // a diameter (the silo is as wide, K times as tall): the lowest flows through the outlet, each
-// other rests on a closed floor (stack_floors) in place of the base, its grains below that floor
-// (in its outlet and jet) left out.
-GrainState stacked(const GrainState& g, int k, double& rise) {
+// other rests on a closed floor (stack_floors) in place of the base (resting_grains).
+GrainState stacked(const GrainState& g, const SiloGeometry& geometry, int k, double& rise) {
+  const std::vector<char> keep = resting_grains(g, geometry);
   double top = 0;
   for (std::size_t i = 0; i < g.size(); ++i) top = std::max(top, g.y[i] + g.radius[i]);
   rise = top + 1;
@@ -144,7 +157,7 @@ GrainState stacked(const GrainState& g, int k, double& rise) {
   const auto n = static_cast<std::uint32_t>(g.size());
   for (int t = 0; t < k; ++t)
     for (std::size_t i = 0; i < g.size(); ++i) {
-      if (t > 0 && g.y[i] < g.radius[i]) continue;
+      if (t > 0 && !keep[i]) continue;
       out.id.push_back(g.id[i] + static_cast<std::uint32_t>(t) * n);
       out.x.push_back(g.x[i]), out.y.push_back(g.y[i] + t * rise), out.vx.push_back(g.vx[i]), out.vy.push_back(g.vy[i]);
       out.omega.push_back(g.omega[i]), out.radius.push_back(g.radius[i]), out.mass.push_back(g.mass[i]);
@@ -247,7 +260,7 @@ int bench_command(const BenchOptions& o) {
   std::vector<WallSegment> walls;
   if (o.tile > 1) {
     walls = copy_walls(s, o.tile);
-    grains = tiled(grains, s.silo.width, o.tile);
+    grains = tiled(grains, SiloGeometry::from(s), o.tile);
     std::vector<std::string> sets = o.sets;
     sets.push_back("silo.width=" + std::to_string(s.silo.width * o.tile));
     sets.push_back("grains.count=" + std::to_string(grains.size()));
@@ -256,7 +269,7 @@ int bench_command(const BenchOptions& o) {
   // --stack K: K copies one above the other (stacked()), in a silo as wide and K times as tall.
   if (o.stack > 1) {
     double rise = 0;
-    grains = stacked(grains, o.stack, rise);
+    grains = stacked(grains, SiloGeometry::from(s), o.stack, rise);
     walls = stack_floors(s, o.stack, rise);
     std::vector<std::string> sets = o.sets;
     sets.push_back("grains.count=" + std::to_string(grains.size()));
