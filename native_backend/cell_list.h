@@ -22,7 +22,7 @@ class CellList {
   // most kStrip columns wide, as the paper silo's 29, is one strip: row-major order.
   // Why 128: each pair across a strip's edge reaches a grain a whole strip ahead in the order, a
   // miss to memory above the caches (about 100 ns each at 1e6 grains), so fewer edges pay; wider
-  // rows fall out of L1 (1.06e6 grains in cell order, 2.2 MiB L2 per core: 128 columns 6% faster
+  // rows fall out of L1 (1.06e6 grains in cell order, 2 MiB of L2 per core: 128 columns 6% faster
   // than 64, 256 slower; bench/scaling.sh, README "Performance").
   static constexpr int kStrip = 128;
 

@@ -54,7 +54,7 @@ struct Repetition {
 // reorder_by_cell), so any simulation runs in that order after its first 100 steps. Timed in copy
 // order instead, a wide silo's cost misleads: strips of cells that cross two or three copies, and
 // pairs across the strips' edges that copy order keeps near (stop 19: 1.06e6 grains ran at the
-// same speed with strips of 64 or 128 columns in copy order, 7% faster with 128 in cell order).
+// same speed with strips of 64 or 128 columns in copy order, 6% faster with 128 in cell order).
 constexpr long kOrderSteps = 100;
 
 // One repetition: the cached flowing state, `steps` steps with the run's sampling. `walls`, where
@@ -124,24 +124,27 @@ std::vector<char> resting_grains(const GrainState& g, const SiloGeometry& geomet
   return keep;
 }
 
+// Copy t of the flowing state, shifted by (dx, dy), appended to `out`: only the grains kept, where
+// `keep` is given. Ids stay distinct from copy to copy.
+void append_copy(GrainState& out, const GrainState& g, int t, double dx, double dy, const std::vector<char>* keep) {
+  const auto n = static_cast<std::uint32_t>(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (keep && !(*keep)[i]) continue;
+    out.id.push_back(g.id[i] + static_cast<std::uint32_t>(t) * n);
+    out.x.push_back(g.x[i] + dx), out.y.push_back(g.y[i] + dy), out.vx.push_back(g.vx[i]), out.vy.push_back(g.vy[i]);
+    out.omega.push_back(g.omega[i]), out.radius.push_back(g.radius[i]), out.mass.push_back(g.mass[i]);
+  }
+}
+
 // K copies of the flowing state side by side, in a silo K times as wide (the scaling table), K
 // odd: the middle copy sits over the wide silo's one outlet and flows on. The others now rest on a
 // closed base (resting_grains). A wall stands between neighbours (copy_walls), where each copy
 // had its side walls: without them the packing unloads sideways, and a third of its contacts open
-// within 300 steps. Ids stay distinct, each copy is shifted by a whole silo width.
+// within 300 steps. Each copy is shifted by a whole silo width.
 GrainState tiled(const GrainState& g, const SiloGeometry& geometry, int k) {
   const std::vector<char> keep = resting_grains(g, geometry);
   GrainState out;
-  const auto n = static_cast<std::uint32_t>(g.size());
-  for (int t = 0; t < k; ++t) {
-    const double shift = (t - 0.5 * (k - 1)) * geometry.width;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      if (2 * t + 1 != k && !keep[i]) continue;
-      out.id.push_back(g.id[i] + static_cast<std::uint32_t>(t) * n);
-      out.x.push_back(g.x[i] + shift), out.y.push_back(g.y[i]), out.vx.push_back(g.vx[i]), out.vy.push_back(g.vy[i]);
-      out.omega.push_back(g.omega[i]), out.radius.push_back(g.radius[i]), out.mass.push_back(g.mass[i]);
-    }
-  }
+  for (int t = 0; t < k; ++t) append_copy(out, g, t, (t - 0.5 * (k - 1)) * geometry.width, 0, 2 * t + 1 == k ? nullptr : &keep);
   return out;
 }
 
@@ -154,14 +157,7 @@ GrainState stacked(const GrainState& g, const SiloGeometry& geometry, int k, dou
   for (std::size_t i = 0; i < g.size(); ++i) top = std::max(top, g.y[i] + g.radius[i]);
   rise = top + 1;
   GrainState out;
-  const auto n = static_cast<std::uint32_t>(g.size());
-  for (int t = 0; t < k; ++t)
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      if (t > 0 && !keep[i]) continue;
-      out.id.push_back(g.id[i] + static_cast<std::uint32_t>(t) * n);
-      out.x.push_back(g.x[i]), out.y.push_back(g.y[i] + t * rise), out.vx.push_back(g.vx[i]), out.vy.push_back(g.vy[i]);
-      out.omega.push_back(g.omega[i]), out.radius.push_back(g.radius[i]), out.mass.push_back(g.mass[i]);
-    }
+  for (int t = 0; t < k; ++t) append_copy(out, g, t, 0, t * rise, t == 0 ? nullptr : &keep);
   return out;
 }
 
