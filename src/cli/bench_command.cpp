@@ -49,27 +49,46 @@ struct Repetition {
   std::size_t grains = 0;
 };
 
-// Steps run untimed before a tiled state is timed (--tile, --stack). tiled() lists the grains copy by copy;
-// the native backend puts them in the order of its cells every 100 steps (SoftSphereBackend::
-// reorder_by_cell), so any simulation runs in that order after its first 100 steps. Timed in copy
-// order instead, a wide silo's cost misleads: strips of cells that cross two or three copies, and
-// pairs across the strips' edges that copy order keeps near (stop 19: 1.06e6 grains ran at the
-// same speed with strips of 64 or 128 columns in copy order, 6% faster with 128 in cell order).
-constexpr long kOrderSteps = 100;
-
-// One repetition: the cached flowing state, `steps` steps with the run's sampling. `walls`, where
-// not empty, are added to the silo's, and the state then runs kOrderSteps untimed steps first (--tile, --stack).
-Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, int threads,
-                      bool phases, const std::vector<WallSegment>& walls) {
+// The silo around `grains`, with `walls` added to its own (--tile, --stack), on `threads` threads.
+SiloSetup silo_with(const Scenario& s, const std::string& backend, const GrainState& grains, const std::vector<WallSegment>& walls,
+                    int threads) {
   SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, !s.effects.outlet);
-  Backend& b = *silo.backend;
   if (!walls.empty()) {
     std::vector<WallSegment> all = silo.geometry.walls(!s.effects.outlet);
     all.insert(all.end(), walls.begin(), walls.end());
-    b.set_walls(all);
+    silo.backend->set_walls(all);
   }
-  b.set_threads(threads);
-  if (!walls.empty()) b.advance(kOrderSteps);
+  silo.backend->set_threads(threads);
+  return silo;
+}
+
+// Steps run untimed, once, before the copies of --tile and --stack are timed; every repetition
+// then starts from the state they reach. Two reasons:
+// - Order. tiled() and stacked() list the grains copy by copy; the native backend puts them in
+//   the order of its cells every 100 steps (SoftSphereBackend::reorder_by_cell), as any simulation
+//   has them after its first 100 steps. Timed in copy order, a wide silo's cost misleads: strips
+//   of cells that cross two or three copies, and pairs across the strips' edges that copy order
+//   keeps near (stop 19: 1.06e6 grains side by side ran at the same speed with strips of 64 or 128
+//   columns in copy order, 6% faster with 128 in cell order).
+// - The tiling's transient. The resting copies' former jets fall onto their closed bases, and the
+//   fastest of those grains drove the Verlet list's rebuilds: 3 per 100 steps after 100 steps,
+//   1 (the reordering's) after 1000 (stop 19: 81 copies stacked, 3.27e7 against 3.53e7
+//   particle-steps/s, the same 1.68 contacts per grain).
+constexpr long kSettleSteps = 1000;
+
+GrainState settled_copies(const Scenario& s, const std::string& backend, const GrainState& grains,
+                          const std::vector<WallSegment>& walls, int threads) {
+  SiloSetup silo = silo_with(s, backend, grains, walls, threads);
+  silo.backend->advance(kSettleSteps);
+  return silo.backend->state();
+}
+
+// One repetition: the flowing state, `steps` steps with the run's sampling. `walls`, where not
+// empty, are added to the silo's (--tile, --stack).
+Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, int threads,
+                      bool phases, const std::vector<WallSegment>& walls) {
+  SiloSetup silo = silo_with(s, backend, grains, walls, threads);
+  Backend& b = *silo.backend;
   const OutletProfile profile(s, SiloGeometry::from(s));
   ProfileSums sums;
   sums.resize(profile.bins().size());
@@ -200,9 +219,9 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
                                         "alternate with them and the speed-up is reported")->check(CLI::PositiveNumber);
   c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(CLI::PositiveNumber);
   c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo (K odd), the middle one flowing through its outlet, "
-                                  "timed after 100 untimed steps that put the grains in the cells' order (the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
+                                  "timed after 1000 untimed steps that put the grains in the cells' order and let the others come to rest (the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
   c->add_option("--stack", o.stack, "time K copies of the flowing state one above the other in a K times taller silo, the lowest flowing "
-                                   "through the outlet, each other on a closed floor; timed after 100 untimed steps, as --tile (default 1)")->check(CLI::PositiveNumber);
+                                   "through the outlet, each other on a closed floor; timed after 1000 untimed steps, as --tile (default 1)")->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
   c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "
@@ -271,6 +290,7 @@ int bench_command(const BenchOptions& o) {
     sets.push_back("grains.count=" + std::to_string(grains.size()));
     timed_scenario = load_scenario(o.file, sets, solver_of(o.backend));
   }
+  if (!walls.empty()) grains = settled_copies(timed_scenario, o.backend, grains, walls, o.threads);
 
   std::vector<double> speeds;   // per copy, particle-steps per second
   std::vector<double> speedups; // --threads T > 1: against the one-thread repetition just before
