@@ -181,16 +181,14 @@ GrainState stacked(const GrainState& g, const SiloGeometry& geometry, int k, dou
 }
 
 // The floors of stacked()'s upper copies, across the silo's width.
-std::vector<WallSegment> stack_floors(const Scenario& s, int k, double rise) {
-  const SiloGeometry g = SiloGeometry::from(s);
+std::vector<WallSegment> stack_floors(const SiloGeometry& g, int k, double rise) {
   std::vector<WallSegment> out;
   for (int t = 1; t < k; ++t) out.push_back({{-g.width / 2, t * rise}, {g.width / 2, t * rise}});
   return out;
 }
 
 // The walls between the K copies of tiled().
-std::vector<WallSegment> copy_walls(const Scenario& s, int k) {
-  const SiloGeometry g = SiloGeometry::from(s);
+std::vector<WallSegment> copy_walls(const SiloGeometry& g, int k) {
   std::vector<WallSegment> out;
   for (int t = 1; t < k; ++t) {
     const double x = (t - 0.5 * k) * g.width;
@@ -273,24 +271,25 @@ int bench_command(const BenchOptions& o) {
   // out), so that reinsertion spans the whole width.
   Scenario timed_scenario = s;
   std::vector<WallSegment> walls;
-  if (o.tile > 1) {
-    walls = copy_walls(s, o.tile);
-    grains = tiled(grains, SiloGeometry::from(s), o.tile);
-    std::vector<std::string> sets = o.sets;
-    sets.push_back("silo.width=" + std::to_string(s.silo.width * o.tile));
-    sets.push_back("grains.count=" + std::to_string(grains.size()));
-    timed_scenario = load_scenario(o.file, sets, solver_of(o.backend));
-  }
   // --stack K: K copies one above the other (stacked()), in a silo as wide and K times as tall.
+  // Either way the copies settle once before they are timed (settled_copies).
+  const SiloGeometry geometry = SiloGeometry::from(s);
+  if (o.tile > 1) {
+    walls = copy_walls(geometry, o.tile);
+    grains = tiled(grains, geometry, o.tile);
+  }
   if (o.stack > 1) {
     double rise = 0;
-    grains = stacked(grains, SiloGeometry::from(s), o.stack, rise);
-    walls = stack_floors(s, o.stack, rise);
+    grains = stacked(grains, geometry, o.stack, rise);
+    walls = stack_floors(geometry, o.stack, rise);
+  }
+  if (!walls.empty()) {
     std::vector<std::string> sets = o.sets;
+    if (o.tile > 1) sets.push_back("silo.width=" + std::to_string(s.silo.width * o.tile));
     sets.push_back("grains.count=" + std::to_string(grains.size()));
     timed_scenario = load_scenario(o.file, sets, solver_of(o.backend));
+    grains = settled_copies(timed_scenario, o.backend, grains, walls, o.threads);
   }
-  if (!walls.empty()) grains = settled_copies(timed_scenario, o.backend, grains, walls, o.threads);
 
   std::vector<double> speeds;   // per copy, particle-steps per second
   std::vector<double> speedups; // --threads T > 1: against the one-thread repetition just before
