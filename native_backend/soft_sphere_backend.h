@@ -63,6 +63,13 @@ class SoftSphereBackend final : public Backend {
   void set_threads(int threads) override;
   long neighbour_rebuilds() const override;
 
+  // Two steps per sweep over memory (compute_forces_impl): on one thread, above kTwoStepsFrom
+  // grains (automatic), or always or never (tests and benchmarks). The same bits either way.
+  enum class TwoSteps { automatic, always, never };
+  void set_two_steps(TwoSteps mode) { two_steps_mode_ = mode; }
+  long two_step_sweeps() const { return two_step_sweeps_; }    // sweeps that took both steps
+  long two_step_rollbacks() const { return two_step_rollbacks_; }  // sweeps that had to stop after one
+
   // Torques of the last evaluation; empty when rotation is off (tests).
   const std::vector<double>& torque() const { return torque_; }
   const std::vector<double>& force_x() const { return fx_; }
@@ -158,6 +165,7 @@ class SoftSphereBackend final : public Backend {
   // The fused step (advance_impl): each thread's runs of grains (find_runs), [begin, end) waiting
   // for the thread's pairs below `after`.
   static constexpr std::size_t kRunLength = 256;      // grains per run at most
+  static constexpr std::uint32_t kLateRun = 0xffffffffu;  // `after` of a late grain's run: after all the pairs
   static constexpr std::uint32_t kLatePairs = 4096;   // a grain waiting longer is out of place
   static constexpr std::size_t kPrefetchFrom = 1 << 16;  // grains: above this, prefetch (complete)
   std::vector<std::vector<Run>> runs_;
@@ -173,8 +181,31 @@ class SoftSphereBackend final : public Backend {
   struct alignas(64) Farthest {                  // a cache line each: written at every run
     double distance = 0;
   };
-  std::vector<Farthest> farthest_;               // per thread: the farthest a grain drifted this step
+  std::vector<Farthest> farthest_;
+  struct alignas(64) WallCursor {                // a cache line each
+    std::size_t c = 0;
+  };
+  std::vector<WallCursor> wall_cursor_;          // per slot: where the last run's wall candidates ended               // per thread: the farthest a grain drifted this step
   double last_farthest_ = 0;                     // the last fused step's
+  // Two steps per sweep (compute_forces_impl, serial loop): a second wave of pairs, for the next
+  // step, follows a few rows of cells behind the grains the first wave completed, while they are
+  // still in cache. Where the first step ends needing a new list or the scene's handling, the
+  // second wave's grains are put back as the first left them (backup_) and the step taken again.
+  // Grains: measured on one core of this project's Xeon, two steps a sweep were 3 to 6% slower
+  // at 1.2e5 and 3.3e5 grains (the first wave's misses cost little there, the backup as much),
+  // and 7% faster at 1.07e6.
+  static constexpr std::size_t kTwoStepsFrom = 1 << 19;
+  TwoSteps two_steps_mode_ = TwoSteps::automatic;
+  bool two_steps_ = false;             // this sweep may take two steps (advance_impl)
+  bool second_done_ = false;           // ... and took the second
+  double unchecked_ = 0;               // second wave: the farthest drift of a run it did not check
+  std::vector<double> backup_x_, backup_y_, backup_vx_, backup_vy_, backup_w_;
+  std::vector<double> second_wall_delta2_;      // the second wave's wall_delta2_
+  std::vector<std::uint32_t> block_need_;       // per pair block: 1 + the largest grain of its pairs
+  long need_rebuild_ = -1;                      // the list rebuild block_need_ was found for
+  bool second_wave_pays_ = true;                // no block names a grain kSecondWaveReach beyond its first
+  static constexpr std::uint32_t kSecondWaveReach = 4096;  // grains: about 10 rows of a paper silo
+  long two_step_sweeps_ = 0, two_step_rollbacks_ = 0;
   bool timing_ = false;
   PhaseTimes times_;
   std::chrono::steady_clock::time_point lap_;

@@ -12,6 +12,8 @@
 #include <stdexcept>
 
 #include <omp.h>
+#include <immintrin.h>
+#include <cstring>
 
 #include "src/parallel_for.h"
 
@@ -126,6 +128,16 @@ void SoftSphereBackend<P>::advance(long steps) {
   else w ? this->template advance_impl<false, true>(steps) : this->template advance_impl<false, false>(steps);
 }
 
+// to[i] = from[i] for i in [i0, i1), with stores that bypass the caches (a copy read back only
+// in a rare case: it need not evict what the step reads next, nor be read before it is written).
+inline void stream_copy(const double* from, double* to, std::size_t i0, std::size_t i1) {
+  for (std::size_t i = i0; i < i1; ++i) {
+    long long bits;
+    std::memcpy(&bits, from + i, sizeof bits);
+    _mm_stream_si64(reinterpret_cast<long long*>(to + i), bits);
+  }
+}
+
 // kKicks half kicks in a row (the second half kick of one step, then the first of the next, with
 // the same forces), then the drift if kDrift: one pass over the grains [i0, i1), each grain's
 // arithmetic exactly that of separate passes. The arrays do not overlap (__restrict): without it
@@ -192,9 +204,39 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
   // with a speed limit (it changes the velocities between the scene's scan and its handling);
   // nor in the last step, which ends on its second half kick, without a drift.
   const bool fused = ListsPairs<P> && !record_ && !(events_ && events_->limits_speed());
-  found_.resize(static_cast<std::size_t>(threads_)), moved_.resize(static_cast<std::size_t>(threads_));
-  farthest_.resize(static_cast<std::size_t>(threads_));
+  // One slot per thread for the scene's grains, the check and the farthest drift, and one more
+  // for the second wave of a sweep that takes two steps.
+  const std::size_t slots = static_cast<std::size_t>(threads_) + 1;
+  found_.resize(slots), moved_.resize(slots), farthest_.resize(slots);
   forces_zeroed_ = false;
+  // The end of one fused step, from the slots [k0, k1): the list's bound, the scene's grains,
+  // and whether the list must be rebuilt before the next.
+  auto end_of_fused_step = [&](std::size_t k0, std::size_t k1) {
+    bool moved = false;
+    last_farthest_ = 0;
+    for (std::size_t k = k0; k < k1; ++k) moved = moved || moved_[k] != 0, last_farthest_ = std::max(last_farthest_, farthest_[k].distance);
+    if constexpr (KeepsPairs<P>) cells_.drifted(last_farthest_);
+    if (events_) {
+      // The scene's grains in grain order: each thread found those of its runs in order.
+      found_all_.clear();
+      for (std::size_t k = k0; k < k1; ++k) found_all_.insert(found_all_.end(), found_[k].begin(), found_[k].end());
+      std::sort(found_all_.begin(), found_all_.end());
+      const std::size_t n = s_.size();
+      events_->handle_found(s_, found_all_);
+      if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion); the list is rebuilt
+      else if constexpr (KeepsPairs<P>)
+        for (const std::size_t i : found_all_) {  // a reinserted grain moved after the check
+          const double d2 = cells_.largest_displacement2(s_.x.data(), s_.y.data(), i, i + 1);
+          moved = moved || d2 > P::kMoveLimit2;
+          cells_.displaced(d2);
+        }
+      lap(times_.scene_events);
+    }
+    known_moved_ = moved ? 1 : 0;
+  };
+  const bool may_take_two = ListsPairs<P> && !worth_threads(threads_, s_.size()) &&
+                            (two_steps_mode_ == TwoSteps::always ||
+                             (two_steps_mode_ == TwoSteps::automatic && s_.size() >= kTwoStepsFrom));
   if (timing_) lap_ = std::chrono::steady_clock::now();
   for (long step = 0; step < steps; ++step) {
     if (step == 0) {  // later steps had theirs at the end of the one before
@@ -206,33 +248,27 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
     if ((steps_ + 1) % 100 == 0) reorder_by_cell();  // swaps the arrays
     lap(times_.integration);
     if (fused && step + 1 < steps) {
+      // Two steps in this sweep where both are fused and the second does not reorder the grains.
+      two_steps_ = may_take_two && step + 2 < steps && (steps_ + 2) % 100 != 0;
+      second_done_ = false, unchecked_ = 0;
       for (auto& f : found_) f.clear();
       std::fill(moved_.begin(), moved_.end(), 0);
       std::fill(farthest_.begin(), farthest_.end(), Farthest{});
       compute_forces(true);
+      two_steps_ = false;
       forces_zeroed_ = true;
-      bool moved = false;
-      for (char m : moved_) moved = moved || m != 0;
-      last_farthest_ = 0;
-      for (const Farthest& f : farthest_) last_farthest_ = std::max(last_farthest_, f.distance);
-      if constexpr (KeepsPairs<P>) cells_.drifted(last_farthest_);
-      if (events_) {
-        // The scene's grains in grain order: each thread found those of its runs in order.
-        found_all_.clear();
-        for (const auto& f : found_) found_all_.insert(found_all_.end(), f.begin(), f.end());
-        std::sort(found_all_.begin(), found_all_.end());
-        const std::size_t n = s_.size();
-        events_->handle_found(s_, found_all_);
-        if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion); the list is rebuilt
-        else if constexpr (KeepsPairs<P>)
-          for (const std::size_t i : found_all_) {  // a reinserted grain moved after the check
-            const double d2 = cells_.largest_displacement2(s_.x.data(), s_.y.data(), i, i + 1);
-            moved = moved || d2 > P::kMoveLimit2;
-            cells_.displaced(d2);
-          }
-        lap(times_.scene_events);
+      double bound = 0;  // the list's bound at the sweep's start
+      if constexpr (KeepsPairs<P>) bound = cells_.displacement_bound();
+      end_of_fused_step(0, static_cast<std::size_t>(threads_));
+      if (second_done_) {
+        ++steps_, ++step;
+        const double first_farthest = last_farthest_;
+        end_of_fused_step(static_cast<std::size_t>(threads_), slots);
+        // A run the second wave did not check, which one step after the other would have checked
+        // (complete): the next build checks every grain.
+        if constexpr (KeepsPairs<P>)
+          if (known_moved_ == 0 && bound + first_farthest + unchecked_ >= P::kCheckFrom) known_moved_ = -1;
       }
-      known_moved_ = moved ? 1 : 0;
     } else {
       compute_forces();
       forces_zeroed_ = false;
@@ -276,6 +312,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   const double pair_gamma = law.damping(uni.pair_mass), wall_gamma = wall_law.damping(uni.wall_mass);
   double pair_overlap2 = 0, wall_overlap2 = 0;  // sums of delta^2, for the elastic energy
   if constexpr (kRecord) contacts_.clear();
+  wall_cursor_.resize(static_cast<std::size_t>(threads_) + 1);  // a slot per thread, and the second wave's
 
   // One pair: false when i and j do not touch.
   struct Hit {
@@ -408,12 +445,15 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // hold the grains where they were at the rebuild), listed once in grain order, then wall order
   // (find_wall_candidates). The grains [i0, i1) meet their walls in that order: each grain's
   // forces are added in wall order, as walls_of adds them, and each candidate keeps its delta^2.
-  auto listed_walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest) {
+  auto listed_walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest, double* delta2, std::size_t& hint) {
     const std::uint32_t* grain = wall_grain_.data();
     const std::size_t nc = wall_grain_.size();
-    std::size_t c = static_cast<std::size_t>(std::lower_bound(grain, grain + nc, static_cast<std::uint32_t>(i0)) - grain);
+    std::size_t c = hint;
+    if (c > nc || (c < nc && grain[c] < i0) || (c > 0 && grain[c - 1] >= i0))
+      c = static_cast<std::size_t>(std::lower_bound(grain, grain + nc, static_cast<std::uint32_t>(i0)) - grain);
     const double* gamma = wall_gamma_.data();
-    for (; c < nc && grain[c] < i1; ++c) wall_delta2_[c] = wall_contact(grain[c], wall_index_[c], kPoly ? gamma[c] : -1, contacts, deepest);
+    for (; c < nc && grain[c] < i1; ++c) delta2[c] = wall_contact(grain[c], wall_index_[c], kPoly ? gamma[c] : -1, contacts, deepest);
+    hint = c;
   };
   if constexpr (ListsPairs<P>)
     if (wall_rebuild_ != cells_.rebuilds()) {
@@ -430,14 +470,16 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   // step) the rest of their step while they are in cache: the second half kick, the next step's
   // first half kick and drift (kick_drift_range, the same arithmetic), forces set to zero for the
   // next evaluation, the scene's test of who crossed what, and the Verlet list's displacement
-  // check. `me`: the calling thread.
+  // check. `me`: the calling thread. `wave` 1: the second step of a sweep that takes two (below):
+  // its own slot for the scene's grains and the check, and its own walls' delta^2.
   // Whether this step will likely run the list's displacement check (its bound is within two of
   // the last step's drifts of kCheckFrom): then the reference positions are prefetched too.
   bool check_likely = true;
   if constexpr (ListsPairs<P>) check_likely = cells_.displacement_bound() + 2 * last_farthest_ >= P::kCheckFrom;
-  auto complete = [&](std::size_t i0, std::size_t i1, std::size_t me, long& contacts, OverlapRecord& deepest) {
+  auto complete = [&](std::size_t i0, std::size_t i1, std::size_t me, long& contacts, OverlapRecord& deepest, int wave = 0) {
     if (i0 >= i1) return;
-    listed_walls_of(i0, i1, contacts, deepest);
+    listed_walls_of(i0, i1, contacts, deepest, wave == 0 ? wall_delta2_.data() : second_wall_delta2_.data(),
+                    wall_cursor_[wave == 0 ? me : static_cast<std::size_t>(threads_)].c);
     if constexpr (kKick) {
       // The arrays the pair loop does not touch come in bursts, a run at a time: above the
       // caches, ask for the next run's lines now (measured at 1.2e5 to 1.1e6 grains: 2 to 17%
@@ -449,7 +491,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           if constexpr (ListsPairs<P>)
             if (check_likely) __builtin_prefetch(cells_.reference_x() + g), __builtin_prefetch(cells_.reference_y() + g);
         }
-      if (me == 0 && !threaded) lap(times_.wall_forces);
+      const bool clock = me == 0 && !threaded && wave == 0;  // the second wave is clocked with the pairs
+      const std::size_t slot = wave == 0 ? me : static_cast<std::size_t>(threads_);
+      if (clock) lap(times_.wall_forces);
       double* sx = s_.x.data();
       double* sy = s_.y.data();
       const double dt = cfg_.dt, h = dt / 2, g = cfg_.gravity;  // as advance_impl has them
@@ -459,20 +503,26 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       else
         kick_drift_range<2, true, false, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
                                                           tq, inv_mass_.data(), inv_inertia_.data(), h, g, dt);
-      if (me == 0 && !threaded) lap(times_.integration);
+      if (clock) lap(times_.integration);
       if (events_ && events_->any_needs_handling(s_, i0, i1))
         for (std::size_t i = i0; i < i1; ++i)
-          if (events_->needs_handling(s_, i)) found_[me].push_back(i);
-      if (me == 0 && !threaded) lap(times_.scene_events);
+          if (events_->needs_handling(s_, i)) found_[slot].push_back(i);
+      if (clock) lap(times_.scene_events);
       // The Verlet list's check, where its bound cannot rule out a grain skin / 2 away: every
-      // grain of the run drifted at most dt times the run's largest speed.
+      // grain of the run drifted at most dt times the run's largest speed. The second wave does not
+      // know the first's farthest drift yet: it takes the last step's, and a run it did not check
+      // for that is checked again at the sweep's end (unchecked_, advance_impl).
       if constexpr (ListsPairs<P>) {
         const double farthest = dt * std::sqrt(largest_square_sum(s_.vx.data(), s_.vy.data(), i0, i1));
-        if (cells_.displacement_bound() + farthest >= P::kCheckFrom && cells_.largest_displacement2(x, y, i0, i1) > P::kMoveLimit2)
-          moved_[me] = 1;
-        farthest_[me].distance = std::max(farthest_[me].distance, farthest);
+        const double bound = cells_.displacement_bound() + (wave == 0 ? 0 : last_farthest_);
+        if (bound + farthest < P::kCheckFrom) {
+          if (wave != 0) unchecked_ = std::max(unchecked_, farthest);
+        } else if (cells_.largest_displacement2(x, y, i0, i1) > P::kMoveLimit2) {
+          moved_[slot] = 1;
+        }
+        farthest_[slot].distance = std::max(farthest_[slot].distance, farthest);
       }
-      if (me == 0 && !threaded) lap(times_.neighbour_search);
+      if (clock) lap(times_.neighbour_search);
     }
   };
 
@@ -546,8 +596,86 @@ void SoftSphereBackend<P>::compute_forces_impl() {
                   [first, last](std::size_t i) { return first[i] > last[i] ? 0u : last[i] + 1; });
         runs_rebuild_ = cells_.rebuilds();
       }
+      // Two steps in this sweep (two_steps_, set by advance_impl): a second wave of pairs, for the
+      // next step, runs behind the first. Its pair block b may go once the first wave has
+      // completed every grain the block names (block_need_; a block that names a late grain, one
+      // reinserted since the last reordering, waits for the first wave's end), and a grain completes its second
+      // step once its second-wave pairs are done, about two rows of cells behind the first
+      // wave's pairs: each grain is read from memory once per two steps. The arithmetic is each
+      // step's, in the same order, so the bits are those of two sweeps. Where the first step
+      // ends needing a new list or the scene's handling (moved_, found_), the second wave's
+      // grains are put back (backup_) and the sweep ends after one step.
+      const std::size_t np = cells_.pairs().size();
+      const std::size_t nb = (np + kPairBlock - 1) / kPairBlock;
+      const auto& runs = serial_runs_;
+      bool two = kKick && two_steps_;
       std::size_t next_run = 0;
-      for (std::size_t p0 = 0, np = cells_.pairs().size(); p0 < np; p0 += ContactBatch::kSize) {
+      std::size_t done = 0;  // the first wave completed the grains [0, done), but for the late ones
+      bool first_done = false;  // ... and the late ones
+      struct Second {
+        std::size_t block = 0, run = 0;  // the next pair block and run of grains
+        double overlap2 = 0;
+        long contacts = 0, wall_contacts = 0;
+        OverlapRecord deepest{-INFINITY, 0, -1};  // never deeper than a contact
+        bool stopped = false;
+      } second;
+      if (two) {
+        if (need_rebuild_ != cells_.rebuilds() || block_need_.size() != nb) {
+          block_need_.assign(nb, 0);
+          for (std::size_t p = 0; p < np; ++p) {
+            std::uint32_t& need = block_need_[p / kPairBlock];
+            need = std::max(need, std::max(pair[p].first, pair[p].second) + 1);
+          }
+          // The late grains' blocks: those from the grain's first pair to its last.
+          for (std::size_t k = runs.size(); k-- > 0 && runs[k].after == kLateRun;) {
+            const std::uint32_t g = runs[k].begin;
+            const std::uint32_t* first = cells_.first_pair().data();
+            const std::uint32_t* last = cells_.last_pair().data();
+            if (first[g] <= last[g])
+              for (std::size_t b = first[g] / kPairBlock; b <= last[g] / kPairBlock; ++b) block_need_[b] = kLateRun;
+          }
+          need_rebuild_ = cells_.rebuilds();
+          // A pair across a strip's edge (cell_list.h) names a grain a strip ahead: the second wave
+          // would wait a strip behind the first, out of the caches, and the sweep takes one step.
+          second_wave_pays_ = true;
+          for (std::size_t b = 0; b < nb; ++b)
+            if (block_need_[b] != kLateRun && block_need_[b] > pair[b * kPairBlock].first + kSecondWaveReach) second_wave_pays_ = false;
+        }
+        two = second_wave_pays_;
+        second_wall_delta2_.resize(wall_delta2_.size());
+        for (auto* v : {&backup_x_, &backup_y_, &backup_vx_, &backup_vy_}) v->resize(n);
+        if constexpr (kRotation) backup_w_.resize(n);
+      }
+      const std::size_t wave2 = static_cast<std::size_t>(threads_);  // the second wave's slot in found_, moved_
+      auto second_wave = [&] {  // as far as the first wave's completed grains allow
+        while (!second.stopped) {
+          if (moved_[0] || !found_[0].empty()) {  // the sweep will take one step: no use going on
+            second.stopped = true;
+            break;
+          }
+          const std::size_t pairs_done = std::min(np, second.block * kPairBlock);
+          for (; second.run < runs.size() && runs[second.run].after <= pairs_done && runs[second.run].end <= done; ++second.run) {
+            const std::size_t i0 = runs[second.run].begin, i1 = runs[second.run].end;
+            stream_copy(s_.x.data(), backup_x_.data(), i0, i1);
+            stream_copy(s_.y.data(), backup_y_.data(), i0, i1);
+            stream_copy(s_.vx.data(), backup_vx_.data(), i0, i1);
+            stream_copy(s_.vy.data(), backup_vy_.data(), i0, i1);
+            if constexpr (kRotation) stream_copy(s_.omega.data(), backup_w_.data(), i0, i1);
+            complete(i0, i1, 0, second.wall_contacts, second.deepest, 1);
+          }
+          if (second.block == nb || (block_need_[second.block] > done && !first_done)) break;
+          const std::size_t q0 = second.block * kPairBlock, q1 = std::min(np, q0 + kPairBlock);
+          double block2 = 0;  // the energy's block, as the first wave's
+          for (std::size_t q = q0; q < q1; q += ContactBatch::kSize) {
+            evaluate_batch(pair, gamma, q, std::min(q1, q + ContactBatch::kSize), batch);
+            add_serial(pair, batch, second.deepest, block2);
+            second.contacts += static_cast<long>(batch.count);
+          }
+          second.overlap2 += block2;
+          ++second.block;
+        }
+      };
+      for (std::size_t p0 = 0; p0 < np; p0 += ContactBatch::kSize) {
         const std::size_t p1 = std::min(np, p0 + ContactBatch::kSize);
         evaluate_batch(pair, gamma, p0, p1, batch);
         add_serial(pair, batch, deepest, block);
@@ -556,18 +684,52 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
           if constexpr (kKick) {
             lap(times_.pair_forces);
-            for (const auto& runs = serial_runs_; next_run < runs.size() && runs[next_run].after <= p1; ++next_run)
+            for (; next_run < runs.size() && runs[next_run].after <= p1; ++next_run)
               complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
+            if (two) {
+              done = next_run == 0 ? 0 : runs[next_run - 1].end;
+              second_wave();
+            }
           }
         }
       }
       pair_overlap2 += block;
       lap(times_.pair_forces);
-      if constexpr (kKick)
-        for (const auto& runs = serial_runs_; next_run < runs.size(); ++next_run)
-          complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
-      else
+      if constexpr (kKick) {
+        for (; next_run < runs.size(); ++next_run) complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
+        if (two) {
+          done = n, first_done = true;
+          second_wave();
+          if (second.stopped) {
+            // One step after all: the second wave's grains as the first left them, and no force.
+            _mm_sfence();  // the backup's stores bypassed the caches
+            for (std::size_t k = 0; k < second.run; ++k) {
+              const std::size_t i0 = runs[k].begin, i1 = runs[k].end;
+              std::copy(backup_x_.begin() + i0, backup_x_.begin() + i1, s_.x.begin() + i0);
+              std::copy(backup_y_.begin() + i0, backup_y_.begin() + i1, s_.y.begin() + i0);
+              std::copy(backup_vx_.begin() + i0, backup_vx_.begin() + i1, s_.vx.begin() + i0);
+              std::copy(backup_vy_.begin() + i0, backup_vy_.begin() + i1, s_.vy.begin() + i0);
+              if constexpr (kRotation) std::copy(backup_w_.begin() + i0, backup_w_.begin() + i1, s_.omega.begin() + i0);
+            }
+            std::fill(fx_.begin(), fx_.end(), 0.0), std::fill(fy_.begin(), fy_.end(), 0.0);
+            if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
+            found_[wave2].clear(), moved_[wave2] = 0, farthest_[wave2] = Farthest{};
+            ++two_step_rollbacks_;
+          } else {
+            for (; second.run < runs.size(); ++second.run)  // the late grains
+              complete(runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
+            // The sweep's results are its second step's, as after two sweeps.
+            pair_overlap2 = second.overlap2, pair_contacts = second.contacts, wall_contacts = second.wall_contacts;
+            deepest = deeper(deepest, second.deepest);
+            wall_delta2_.swap(second_wall_delta2_);
+            second_done_ = true;
+            ++two_step_sweeps_;
+          }
+          lap(times_.pair_forces);
+        }
+      } else {
         complete(0, n, 0, wall_contacts, deepest);
+      }
     } else if constexpr (ListsPairs<P>) {
       const auto* pair = cells_.pairs().data();
       const double* gamma = listed_gamma.data();
@@ -861,7 +1023,7 @@ template <class P>
 template <class Ours, class Waits>
 void SoftSphereBackend<P>::find_runs(std::vector<Run>& runs, std::vector<std::uint32_t>& late, std::size_t n,
                                      std::uint32_t first_pair, Ours ours, Waits waits) {
-  constexpr std::uint32_t kLate = 0xffffffffu;  // completed after all the thread's pairs
+  constexpr std::uint32_t kLate = kLateRun;  // completed after all the thread's pairs
   runs.clear(), late.clear();
   std::uint32_t after = first_pair, begin = 0;  // the thread's pairs start at first_pair
   bool open = false;

@@ -1,3 +1,4 @@
+#include <xmmintrin.h>
 // silo: command-line entry point. Subcommands: run, validate, keys.
 //
 // Exit codes: 0 done; 1 failed (I/O, internal); 2 bad input (scenario, options, output folder);
@@ -357,6 +358,7 @@ int analyze_command(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (getenv("FTZ")) _mm_setcsr(_mm_getcsr() | 0x8040);
   CLI::App app{"silo-dem: soft-sphere DEM of granular discharge from a 2D silo (Bhateja & Jain 2021)"};
   app.set_version_flag("--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");
   app.require_subcommand(1);

@@ -72,9 +72,14 @@ void check_same(const Outcome& a, const Outcome& b) {
 
 constexpr long kSettle = 4000, kFlow = 8000;
 
+using TwoSteps = NativeBackend::TwoSteps;
+
 // Settles with the outlet closed, opens it, discharges; `threads` for each half of each phase.
-Outcome run_on(const Scenario& s, std::initializer_list<int> threads) {
+// `two`: whether a sweep over the grains may take two steps (automatic: only in large silos).
+Outcome run_on(const Scenario& s, std::initializer_list<int> threads, TwoSteps two = TwoSteps::automatic,
+               long* two_step_sweeps = nullptr, long* rollbacks = nullptr) {
   SiloSetup silo = make_silo(s, "native", 11);
+  dynamic_cast<NativeBackend&>(*silo.backend).set_two_steps(two);
   auto it = threads.begin();
   silo.backend->set_threads(*it++);
   silo.backend->advance(kSettle / 2);
@@ -85,6 +90,9 @@ Outcome run_on(const Scenario& s, std::initializer_list<int> threads) {
   silo.backend->advance(kFlow / 2);
   silo.backend->set_threads(*it++);
   silo.backend->advance(kFlow / 2);
+  const auto& native = dynamic_cast<const NativeBackend&>(*silo.backend);
+  if (two_step_sweeps) *two_step_sweeps = native.two_step_sweeps();
+  if (rollbacks) *rollbacks = native.two_step_rollbacks();
   return outcome_of(silo);
 }
 
@@ -143,6 +151,23 @@ TEST_CASE("recording_the_contacts_changes_no_bit_of_the_run") {
   check_same(plain, outcome_of(silo));
 }
 
+// A sweep over the grains that takes two steps (native_backend/soft_sphere_backend_impl.h: a
+// second wave of pairs behind the first) takes the steps of two sweeps, bit for bit, where the
+// second wave runs to the end and where the first step ends needing a new list or the scene
+// (a reinserted grain, a grain crossing the outlet) and the second wave's grains are put back.
+TEST_CASE("a_sweep_that_takes_two_steps_takes_the_steps_of_two_sweeps_bit_for_bit") {
+  const Scenario s = flowing_silo();
+  const Outcome one = run_on(s, {1, 1, 1, 1}, TwoSteps::never);
+  long sweeps = 0, rollbacks = 0;
+  const Outcome two = run_on(s, {1, 1, 1, 1}, TwoSteps::always, &sweeps, &rollbacks);
+  MESSAGE("two-step sweeps ", sweeps, ", put back after one step ", rollbacks);
+  REQUIRE(one.reinserted > 20);
+  CHECK(sweeps > (kSettle + kFlow) / 4);  // most steps were taken two at a time
+  CHECK(rollbacks > 20);                  // and the scene's grains made some sweeps stop after one
+  check_same(one, two);
+  SUBCASE("and so on two threads, which take one step a sweep") { check_same(two, run_on(s, {2, 2, 2, 2})); }
+}
+
 // Wider than CellList::kStrip columns, the cells are numbered in strips, and the fused step
 // completes each grain while the pairs of its strip go on (native_backend/soft_sphere_backend_impl.h,
 // find_runs): a grain completed before its last pair would change the run. So the fused step, on
@@ -151,8 +176,9 @@ TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_an
   const Scenario s = parse_scenario("{}", "strips.json",
                                     {"silo.width=200", "silo.outlet.width=8", "grains.count=5800", "reinsertion.below=1",
                                      "contact.stiffness=1e5", "time.dt=3e-4"});
-  auto run = [&](int threads, bool record) {
+  auto run = [&](int threads, bool record, TwoSteps two = TwoSteps::automatic) {
     SiloSetup silo = make_silo(s, "native", 11);
+    dynamic_cast<NativeBackend&>(*silo.backend).set_two_steps(two);
     double r_max = 0;
     for (double r : silo.backend->state().radius) r_max = std::max(r_max, r);
     REQUIRE(s.silo.width / (2 * r_max + VerletList::kSkin) > CellList::kStrip + 8);  // a second strip, 8 columns or more
@@ -167,6 +193,7 @@ TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_an
   REQUIRE(separate.reinserted > 5);
   check_same(separate, run(1, false));
   check_same(separate, run(2, false));
+  check_same(separate, run(1, false, TwoSteps::always));  // the pairs across the strips' edges
 }
 
 // The step's loops compiled for SSE2 and for AVX2 (native_backend/step_vectors.h: the contact

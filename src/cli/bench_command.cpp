@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "native_backend/native_backend.h"
 #include "native_backend/step_vectors.h"
 #include "src/atomic_file.h"
 #include "src/backend.h"
@@ -47,11 +48,15 @@ struct Repetition {
   long rebuilds = -1;  // of the neighbour list during the timed steps
   std::size_t backend_bytes = 0;
   std::size_t grains = 0;
+  long two_step_sweeps = -1, two_step_rollbacks = -1;  // native backend: sweeps that took two steps, or stopped after one
 };
 
-// The silo around `grains`, with `walls` added to its own (--tile, --stack), on `threads` threads.
+using TwoSteps = NativeBackend::TwoSteps;
+
+// The silo around `grains`, with `walls` added to its own (--tile, --stack), on `threads` threads;
+// `two`: whether the native backend's sweeps over the grains may take two steps.
 SiloSetup silo_with(const Scenario& s, const std::string& backend, const GrainState& grains, const std::vector<WallSegment>& walls,
-                    int threads) {
+                    int threads, TwoSteps two) {
   SiloSetup silo = silo_around(s, backend, member_seed(s.ensemble.seed, 0), grains, !s.effects.outlet);
   if (!walls.empty()) {
     std::vector<WallSegment> all = silo.geometry.walls(!s.effects.outlet);
@@ -59,6 +64,7 @@ SiloSetup silo_with(const Scenario& s, const std::string& backend, const GrainSt
     silo.backend->set_walls(all);
   }
   silo.backend->set_threads(threads);
+  if (auto* native = dynamic_cast<NativeBackend*>(silo.backend.get())) native->set_two_steps(two);
   return silo;
 }
 
@@ -77,8 +83,8 @@ SiloSetup silo_with(const Scenario& s, const std::string& backend, const GrainSt
 constexpr long kSettleSteps = 1000;
 
 GrainState settled_copies(const Scenario& s, const std::string& backend, const GrainState& grains,
-                          const std::vector<WallSegment>& walls, int threads) {
-  SiloSetup silo = silo_with(s, backend, grains, walls, threads);
+                          const std::vector<WallSegment>& walls, int threads, TwoSteps two) {
+  SiloSetup silo = silo_with(s, backend, grains, walls, threads, two);
   silo.backend->advance(kSettleSteps);
   return silo.backend->state();
 }
@@ -86,8 +92,8 @@ GrainState settled_copies(const Scenario& s, const std::string& backend, const G
 // One repetition: the flowing state, `steps` steps with the run's sampling. `walls`, where not
 // empty, are added to the silo's (--tile, --stack).
 Repetition time_steps(const Scenario& s, const std::string& backend, const GrainState& grains, long steps, int threads,
-                      bool phases, const std::vector<WallSegment>& walls) {
-  SiloSetup silo = silo_with(s, backend, grains, walls, threads);
+                      TwoSteps two, bool phases, const std::vector<WallSegment>& walls) {
+  SiloSetup silo = silo_with(s, backend, grains, walls, threads, two);
   Backend& b = *silo.backend;
   const OutletProfile profile(s, SiloGeometry::from(s));
   ProfileSums sums;
@@ -116,16 +122,18 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
   r.wall_contacts = b.wall_contact_count();
   r.backend_bytes = b.memory_bytes();
   r.grains = b.state().size();
+  if (const auto* native = dynamic_cast<const NativeBackend*>(&b))
+    r.two_step_sweeps = native->two_step_sweeps(), r.two_step_rollbacks = native->two_step_rollbacks();
   return r;
 }
 
 // `copies` repetitions at once, each on `threads` threads.
 std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend, const GrainState& grains, long steps,
-                                   int copies, int threads, bool phases, const std::vector<WallSegment>& walls) {
+                                   int copies, int threads, TwoSteps two, bool phases, const std::vector<WallSegment>& walls) {
   std::vector<Repetition> out(static_cast<std::size_t>(copies));
   std::vector<std::thread> pool;
   for (int t = 0; t < copies; ++t)
-    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, phases, walls); });
+    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, two, phases, walls); });
   for (auto& th : pool) th.join();
   return out;
 }
@@ -224,6 +232,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
   c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "
                                        "(default: avx2 where the CPU has it; the same bits either way)")->check(CLI::IsMember({"sse2", "avx2"}));
+  c->add_option("--two-steps", o.two_steps, "native backend: whether a sweep over the grains may take two steps (on, off; default auto: on one "
+                                            "thread, from 524288 grains; the same bits either way)")->check(CLI::IsMember({"auto", "on", "off"}));
   c->add_flag("--json", o.json, "print one JSON object (particle_steps_per_second: the median)");
   return c;
 }
@@ -237,6 +247,7 @@ int bench_command(const BenchOptions& o) {
   if (o.vectors == "avx2" && !cpu_has_avx2()) throw std::invalid_argument("--vectors avx2: this CPU has no AVX2");
   if (!o.vectors.empty()) set_step_vectors(o.vectors == "avx2" ? StepVectors::avx2 : StepVectors::sse2);
   const char* vectors = name(step_vectors());
+  const TwoSteps two = o.two_steps == "on" ? TwoSteps::always : o.two_steps == "off" ? TwoSteps::never : TwoSteps::automatic;
   fs::create_directories(o.cache);
   // Named by the scenario and backend, not the program version: versions are compared on one state.
   char name[64];
@@ -288,7 +299,7 @@ int bench_command(const BenchOptions& o) {
     if (o.tile > 1) sets.push_back("silo.width=" + std::to_string(s.silo.width * o.tile));
     sets.push_back("grains.count=" + std::to_string(grains.size()));
     timed_scenario = load_scenario(o.file, sets, solver_of(o.backend));
-    grains = settled_copies(timed_scenario, o.backend, grains, walls, o.threads);
+    grains = settled_copies(timed_scenario, o.backend, grains, walls, o.threads, two);
   }
 
   std::vector<double> speeds;   // per copy, particle-steps per second
@@ -297,13 +308,13 @@ int bench_command(const BenchOptions& o) {
   auto speed = [&](const Repetition& r) { return static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds; };
   for (int k = 0; k < o.repeats; ++k) {
     double one_thread = 0;
-    if (o.threads > 1) one_thread = speed(concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, 1, false, walls).front());
-    const auto reps = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, false, walls);
+    if (o.threads > 1) one_thread = speed(concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, 1, two, false, walls).front());
+    const auto reps = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, two, false, walls);
     for (const auto& r : reps) speeds.push_back(speed(r));
     if (o.threads > 1) speedups.push_back(speed(reps.front()) / one_thread);
     last = reps.front();
   }
-  const Repetition timed = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, true, walls).front();
+  const Repetition timed = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, two, true, walls).front();
   const double n = static_cast<double>(last.grains);
   const double med = median(speeds);
   const double steps = static_cast<double>(o.steps);
@@ -350,6 +361,9 @@ int bench_command(const BenchOptions& o) {
       {"contacts_per_grain", last.contacts >= 0 ? json(static_cast<double>(last.contacts) / n) : json(nullptr)},
       {"wall_contacts_per_grain", last.wall_contacts >= 0 ? json(static_cast<double>(last.wall_contacts) / n) : json(nullptr)},
       {"backend_bytes_per_grain", static_cast<double>(last.backend_bytes) / n},
+      {"two_steps", o.two_steps},
+      {"steps_taken_two_a_sweep", last.two_step_sweeps >= 0 ? json(2 * last.two_step_sweeps) : json(nullptr)},
+      {"two_step_sweeps_stopped_after_one", last.two_step_rollbacks >= 0 ? json(last.two_step_rollbacks) : json(nullptr)},
       {"neighbour_rebuilds_per_100_steps", last.rebuilds >= 0 ? json(100.0 * static_cast<double>(last.rebuilds) / steps) : json(nullptr)},
       {"peak_rss_bytes", peak_rss},
       {"flowing_state", prepared},
@@ -381,6 +395,9 @@ int bench_command(const BenchOptions& o) {
     std::printf("contacts per grain: %.3f (of which walls %.3f)\n", static_cast<double>(last.contacts) / n,
                 static_cast<double>(last.wall_contacts) / n);
   if (last.rebuilds >= 0) std::printf("neighbour list rebuilds: %.1f per 100 steps\n", 100.0 * static_cast<double>(last.rebuilds) / steps);
+  if (last.two_step_sweeps >= 0)
+    std::printf("two steps a sweep (%s): %ld of the %ld steps; %ld sweeps stopped after one (a new list or the scene's grains)\n",
+                o.two_steps.c_str(), 2 * last.two_step_sweeps, o.steps, last.two_step_rollbacks);
   std::printf("memory: %.0f bytes per grain in the backend; peak resident %.1f MiB (%.0f bytes per grain, all included)\n",
               static_cast<double>(last.backend_bytes) / n, peak_rss / (1 << 20), peak_rss / n);
   return 0;
