@@ -7,7 +7,8 @@
 # (silo bench --stack), each on a closed floor but the lowest, which flows. Each size is timed
 # once per round, the rounds interleaved so that a slow spell of the machine hits every size; the
 # median over rounds of each size's median is printed with contacts per grain (the packing stays
-# dense), the Verlet list's rebuilds and memory. Pinned to core $PIN_CPU (default 0): unpinned
+# dense), the Verlet list's rebuilds, memory, and the share of steps taken two a sweep (silo bench
+# --two-steps: automatic, from 524288 grains where no pair crosses a strip's edge). Pinned to core $PIN_CPU (default 0): unpinned
 # timings on this machine vary by up to 1.5x.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -30,7 +31,7 @@ done
 /usr/bin/python3 - "$tmp" "$rounds" << 'PY'
 import json, statistics, sys
 tmp, rounds = sys.argv[1], int(sys.argv[2])
-print(f"{'grains':>9} {'particle-steps/s':>17} {'min':>9} {'max':>9} {'ns/particle-step':>17} {'of it neighbours':>17} {'contacts/grain':>15} {'rebuilds/100 steps':>19} {'bytes/grain':>12} {'peak RSS MiB':>13}  state")
+print(f"{'grains':>9} {'particle-steps/s':>17} {'min':>9} {'max':>9} {'ns/particle-step':>17} {'of it neighbours':>17} {'contacts/grain':>15} {'rebuilds/100 steps':>19} {'bytes/grain':>12} {'peak RSS MiB':>13} {'two a sweep':>12}  state")
 for name, what in [("small", "own flowing state"), ("paper", "flowing"), ("tile9", "9 copies, the middle one flowing"),
                    ("tile25", "25 copies, the middle one flowing"), ("tile81", "81 copies, the middle one flowing"),
                    ("stack9", "9 copies stacked, the lowest flowing"), ("stack81", "81 copies stacked, the lowest flowing")]:
@@ -42,6 +43,6 @@ for name, what in [("small", "own flowing state"), ("paper", "flowing"), ("tile9
     total = statistics.median([sum(p["seconds_per_step"] for p in x["phases"].values()) / x["grains"] * 1e9 for x in runs])
     neigh = statistics.median([x["phases"]["neighbour_search"]["seconds_per_step"] / x["grains"] * 1e9 for x in runs])
     print(f"{j['grains']:>9} {statistics.median(speeds):>17.3g} {min(allv):>9.3g} {max(allv):>9.3g} {total:>17.1f} {neigh:>17.1f} {j['contacts_per_grain']:>15.2f}"
-          f" {j['neighbour_rebuilds_per_100_steps']:>19.1f} {j['backend_bytes_per_grain']:>12.0f} {j['peak_rss_bytes'] / 2**20:>13.0f}  {what}")
+          f" {j['neighbour_rebuilds_per_100_steps']:>19.1f} {j['backend_bytes_per_grain']:>12.0f} {j['peak_rss_bytes'] / 2**20:>13.0f} {j['steps_taken_two_a_sweep'] / j['steps']:>12.0%}  {what}")
 print(f"machine: {j['machine']['cpu']}, {j['machine']['hardware_threads']} hardware threads; {rounds} rounds x 3 repetitions")
 PY

@@ -12,6 +12,10 @@
 // that pass is fused into the force loop: a grain whose listed pairs are all done meets its walls,
 // is kicked, drifted, tested by the scene and for the list's displacement, while still in cache
 // (complete, find_runs); one sweep over memory per step instead of five, the same bits.
+// In a large silo on one thread a sweep may take two steps (set_two_steps): a second wave of
+// pairs, for the next step, follows the grains the first wave completed a block or two behind,
+// still in cache; where the first step ends needing a new list or the scene's handling, the
+// second wave's grains are put back and the sweep ends after one step. The same bits (tested).
 // The velocity-dependent forces (dashpots, Coulomb-capped tangential force) are evaluated with
 // the half-step velocities v(t + dt/2), as LAMMPS and most DEM codes do: exact for the springs,
 // first order in dt for the dissipative part (measured: tests/test_binary_collision.cpp).

@@ -642,6 +642,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
             if (block_need_[b] != kLateRun && block_need_[b] > pair[b * kPairBlock].first + kSecondWaveReach) second_wave_pays_ = false;
         }
         two = second_wave_pays_;
+      }
+      if (two) {
         second_wall_delta2_.resize(wall_delta2_.size());
         for (auto* v : {&backup_x_, &backup_y_, &backup_vx_, &backup_vy_}) v->resize(n);
         if constexpr (kRotation) backup_w_.resize(n);
@@ -1078,9 +1080,10 @@ template <class P>
 std::size_t SoftSphereBackend<P>::memory_bytes() const {
   std::size_t bytes = s_.id.capacity() * sizeof(std::uint32_t) + scratch_id_.capacity() * sizeof(std::uint32_t);
   for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx_, &fy_, &torque_, &inv_mass_,
-                        &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_, &listed_gamma_, &wall_blocks_})
+                        &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_, &listed_gamma_, &wall_blocks_,
+                        &backup_x_, &backup_y_, &backup_vx_, &backup_vy_, &backup_w_, &second_wall_delta2_})
     bytes += v->capacity() * sizeof(double);
-  for (const auto* v : {&wall_grain_, &wall_index_, &serial_late_}) bytes += v->capacity() * sizeof(std::uint32_t);
+  for (const auto* v : {&wall_grain_, &wall_index_, &serial_late_, &block_need_}) bytes += v->capacity() * sizeof(std::uint32_t);
   bytes += wall_delta2_.capacity() * sizeof(double) + serial_runs_.capacity() * sizeof(Run);
   for (const auto& runs : runs_) bytes += runs.capacity() * sizeof(Run);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
