@@ -600,8 +600,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       // next step, runs behind the first. Its pair block b may go once the first wave has
       // completed every grain the block names (block_need_; a block that names a late grain, one
       // reinserted since the last reordering, waits for the first wave's end), and a grain completes its second
-      // step once its second-wave pairs are done, about two rows of cells behind the first
-      // wave's pairs: each grain is read from memory once per two steps. The arithmetic is each
+      // step once its second-wave pairs are done, a block or two of pairs behind the first
+      // wave's: each grain is read from memory once per two steps. The arithmetic is each
       // step's, in the same order, so the bits are those of two sweeps. Where the first step
       // ends needing a new list or the scene's handling (moved_, found_), the second wave's
       // grains are put back (backup_) and the sweep ends after one step.
@@ -646,9 +646,13 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       if (two) {
         second_wall_delta2_.resize(wall_delta2_.size());
         for (auto* v : {&backup_x_, &backup_y_, &backup_vx_, &backup_vy_}) v->resize(n);
-        if constexpr (kRotation) backup_w_.resize(n);
+        if constexpr (kRotation) backup_w_.resize(n);  // without rotation nothing spins
       }
       const std::size_t wave2 = static_cast<std::size_t>(threads_);  // the second wave's slot in found_, moved_
+      // The state a grain's second step changes, each array beside its backup.
+      const std::pair<std::vector<double>*, std::vector<double>*> backed_up[] = {
+          {&s_.x, &backup_x_}, {&s_.y, &backup_y_}, {&s_.vx, &backup_vx_}, {&s_.vy, &backup_vy_}, {&s_.omega, &backup_w_}};
+      const std::size_t n_backed_up = kRotation ? 5 : 4;
       auto second_wave = [&] {  // as far as the first wave's completed grains allow
         while (!second.stopped) {
           if (moved_[0] || !found_[0].empty()) {  // the sweep will take one step: no use going on
@@ -658,11 +662,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           const std::size_t pairs_done = std::min(np, second.block * kPairBlock);
           for (; second.run < runs.size() && runs[second.run].after <= pairs_done && runs[second.run].end <= done; ++second.run) {
             const std::size_t i0 = runs[second.run].begin, i1 = runs[second.run].end;
-            stream_copy(s_.x.data(), backup_x_.data(), i0, i1);
-            stream_copy(s_.y.data(), backup_y_.data(), i0, i1);
-            stream_copy(s_.vx.data(), backup_vx_.data(), i0, i1);
-            stream_copy(s_.vy.data(), backup_vy_.data(), i0, i1);
-            if constexpr (kRotation) stream_copy(s_.omega.data(), backup_w_.data(), i0, i1);
+            if (!first_done)  // once the first step is known to need nothing, no grain is put back
+              for (std::size_t a = 0; a < n_backed_up; ++a) stream_copy(backed_up[a].first->data(), backed_up[a].second->data(), i0, i1);
             complete(i0, i1, 0, second.wall_contacts, second.deepest, 1);
           }
           if (second.block == nb || (block_need_[second.block] > done && !first_done)) break;
@@ -706,12 +707,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
             // One step after all: the second wave's grains as the first left them, and no force.
             _mm_sfence();  // the backup's stores bypassed the caches
             for (std::size_t k = 0; k < second.run; ++k) {
-              const std::size_t i0 = runs[k].begin, i1 = runs[k].end;
-              std::copy(backup_x_.begin() + i0, backup_x_.begin() + i1, s_.x.begin() + i0);
-              std::copy(backup_y_.begin() + i0, backup_y_.begin() + i1, s_.y.begin() + i0);
-              std::copy(backup_vx_.begin() + i0, backup_vx_.begin() + i1, s_.vx.begin() + i0);
-              std::copy(backup_vy_.begin() + i0, backup_vy_.begin() + i1, s_.vy.begin() + i0);
-              if constexpr (kRotation) std::copy(backup_w_.begin() + i0, backup_w_.begin() + i1, s_.omega.begin() + i0);
+              const auto i0 = static_cast<std::ptrdiff_t>(runs[k].begin), i1 = static_cast<std::ptrdiff_t>(runs[k].end);
+              for (std::size_t a = 0; a < n_backed_up; ++a)
+                std::copy(backed_up[a].second->begin() + i0, backed_up[a].second->begin() + i1, backed_up[a].first->begin() + i0);
             }
             std::fill(fx_.begin(), fx_.end(), 0.0), std::fill(fy_.begin(), fy_.end(), 0.0);
             if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
