@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # silo bench: a median speed, a phase split that accounts for the step, contacts and memory per
 # grain; --threads reports the speed-up over one thread; the flowing state is prepared once, cached, and loaded the second time; --write-state
-# writes every grain; --tile and --stack time wider and taller silos; bad input is refused with the reason.
+# writes every grain; --tile and --stack time wider and taller silos; --two-steps on and off count
+# the same contacts; bad input is refused with the reason.
 set -u
 silo=$1
 tmp=$(mktemp -d)
@@ -56,6 +57,21 @@ assert t["contacts_per_grain"] > 1.3, t["contacts_per_grain"]
 assert abs(s["contacts_per_grain"] / t["contacts_per_grain"] - 1) < 0.1, (s["contacts_per_grain"], t["contacts_per_grain"])
 assert abs(s["wall_contacts_per_grain"] / t["wall_contacts_per_grain"] - 1) < 0.1, (s["wall_contacts_per_grain"], t["wall_contacts_per_grain"])
 PY
+# --two-steps on/off: the sweeps take two steps or one, the counts the same (the same bits); auto
+# leaves a 300-grain silo at one step a sweep.
+for m in on off auto; do
+  "$silo" bench small.json --steps 100 --repeats 1 --two-steps $m --json --cache cache > two_$m.json || fail "--two-steps $m"
+done
+/usr/bin/python3 - two_on.json two_off.json two_auto.json << 'PY' || fail "--two-steps report"
+import json, sys
+on, off, auto = (json.load(open(f)) for f in sys.argv[1:4])
+assert on["two_steps"] == "on" and on["steps_taken_two_a_sweep"] > 50, on["steps_taken_two_a_sweep"]
+assert off["steps_taken_two_a_sweep"] == 0 and auto["steps_taken_two_a_sweep"] == 0, (off["steps_taken_two_a_sweep"], auto["steps_taken_two_a_sweep"])
+for k in ("contacts_per_grain", "wall_contacts_per_grain", "neighbour_rebuilds_per_100_steps"):
+    assert on[k] == off[k], (k, on[k], off[k])
+PY
+out=$("$silo" bench small.json --two-steps twice 2>&1); rc=$?
+[[ $rc -ne 0 && $out == *"--two-steps"* ]] || fail "--two-steps twice: rc $rc: $out"
 out=$("$silo" bench small.json --tile 3 --stack 3 2>&1); rc=$?
 [[ $rc -ne 0 && $out == *"--tile and --stack"* ]] || fail "--tile with --stack: rc $rc: $out"
 out=$("$silo" bench small.json --backend nonsense 2>&1); rc=$?
