@@ -168,6 +168,35 @@ TEST_CASE("a_sweep_that_takes_two_steps_takes_the_steps_of_two_sweeps_bit_for_bi
   SUBCASE("and so on two threads, which take one step a sweep") { check_same(two, run_on(s, {2, 2, 2, 2})); }
 }
 
+// A silo that drains (no reinsertion): the grains that leave are removed from the state, between
+// the two steps of a sweep or at its end, and the sweep that takes two steps still takes the
+// steps of two sweeps.
+TEST_CASE("a_draining_silo_takes_the_same_steps_two_a_sweep_or_one") {
+  const Scenario s = parse_scenario("{}", "drain.json",
+                                    {"silo.width=30", "silo.outlet.width=8", "grains.count=3200", "effects.reinsertion=false", "reinsertion.below=1",
+                                     "contact.stiffness=1e5", "time.dt=3e-4"});
+  auto run = [&](TwoSteps two, long& removed, long& sweeps) {
+    SiloSetup silo = make_silo(s, "native", 11);
+    auto& native = dynamic_cast<NativeBackend&>(*silo.backend);
+    native.set_two_steps(two);
+    silo.backend->advance(kSettle);
+    silo.backend->set_walls(silo.geometry.walls(false));
+    silo.backend->advance(kFlow);
+    removed = silo.events->removed, sweeps = native.two_step_sweeps();
+    return outcome_of(silo);
+  };
+  long removed_one = 0, removed_two = 0, sweeps_one = 0, sweeps_two = 0;
+  const Outcome one = run(TwoSteps::never, removed_one, sweeps_one);
+  const Outcome two = run(TwoSteps::always, removed_two, sweeps_two);
+  MESSAGE("removed ", removed_one, ", two-step sweeps ", sweeps_two);
+  REQUIRE(removed_one > 20);  // the silo drained: grains were removed, many sweeps stopped after one
+  CHECK(sweeps_one == 0);
+  CHECK(sweeps_two > (kSettle + kFlow) / 4);
+  CHECK(removed_two == removed_one);
+  REQUIRE(two.grains.size() == one.grains.size());
+  check_same(one, two);
+}
+
 // Wider than CellList::kStrip columns, the cells are numbered in strips, and the fused step
 // completes each grain while the pairs of its strip go on (native_backend/soft_sphere_backend_impl.h,
 // find_runs): a grain completed before its last pair would change the run. So the fused step, on
