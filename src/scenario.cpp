@@ -497,7 +497,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r["name"] = s.name;
 
   s.silo.width = number_at(r, "silo.width");
-  require(s.silo.width > 0, origin, "silo.width", "must be > 0, got " + num(s.silo.width));
+  require(s.silo.width > 0 && s.silo.width <= kMaxSiloWidth, origin, "silo.width",
+          "must be in (0, " + num(kMaxSiloWidth) + "] grain diameters, got " + num(s.silo.width));
   auto& out = s.silo.outlet;
   out.width = number_at(r, "silo.outlet.width");
   require(out.width > 0, origin, "silo.outlet.width", "must be > 0, got " + num(out.width));
@@ -536,8 +537,10 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   if (given("silo.fill_height")) {
     s.silo.fill_height = number_at(r, "silo.fill_height");
     require(s.silo.fill_height > 0, origin, "silo.fill_height", "must be > 0, got " + num(s.silo.fill_height));
-    s.grains.count = static_cast<int>(std::lround(kSettledSolidFraction * s.silo.width * s.silo.fill_height / mean_disc_area));
-    require(s.grains.count >= 1, origin, "silo.fill_height", "is too low to hold a single grain");
+    const double count = std::round(kSettledSolidFraction * s.silo.width * s.silo.fill_height / mean_disc_area);
+    require(count >= 1, origin, "silo.fill_height", "is too low to hold a single grain");
+    require(count <= 1e9, origin, "silo.fill_height", "holds " + num(count) + " grains; at most 1e9 are allowed");
+    s.grains.count = static_cast<int>(count);
   } else {
     const double count = number_at(r, "grains.count");
     require(count >= 1 && count <= 1e9, origin, "grains.count", "must be in [1, 1e9], got " + num(count));

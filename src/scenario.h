@@ -111,6 +111,11 @@ struct Scenario {
 // Paper's packing: 13200 grains fill a 40-wide silo to H ~ 305, i.e. solid fraction ~0.85.
 inline constexpr double kSettledSolidFraction = 0.85;
 
+// The widest silo a scenario may ask for, in grain diameters: 25000 times the paper's, far beyond
+// any 1e9 grains' worth of study, and small enough that a silo's coordinates keep grain-sized steps
+// exact in double precision (the filling lattice, the cell grid).
+inline constexpr double kMaxSiloWidth = 1e6;
+
 // Reads a scenario file, applies "key=value" overrides (the CLI's --set), validates everything.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 // Same from JSON text (tests, and scenarios built in code); `origin` names it in messages.

@@ -90,6 +90,10 @@ TEST_CASE("impossible_geometry_is_refused") {
   CHECK(contains(error_of(R"({"silo": {"outlet": {"width": 10, "center": 16}}})"), "outside the base"));
   CHECK(contains(error_of(R"({"silo": {"outlet": {"gap_to_right_wall": -1}}})"), "must be >= 0"));
   CHECK(contains(error_of(R"({"silo": {"outlet": {"center": 1, "gap_to_right_wall": 1}}})"), "both given"));
+  // Found by the fuzzer: a silo 4e17 wide reached the filling, whose row count overflowed an int.
+  CHECK(contains(error_of(R"({"silo": {"width": 409007199254740993}})"), "'silo.width' must be in (0, 1e+06]"));
+  CHECK(contains(error_of(R"({"silo": {"fill_height": 1e12}})"), "at most 1e9 are allowed"));
+  CHECK(error_of(R"({"silo": {"width": 1e6, "outlet": {"width": 10}}, "grains": {"count": 1000}})").empty());
 }
 
 TEST_CASE("unstable_time_step_is_refused") {
