@@ -197,7 +197,7 @@ class SoftSphereBackend final : public Backend {
   // second wave's grains are put back as the first left them (backup_) and the step taken again.
   // Grains: measured on one core of this project's Xeon, two steps a sweep were 3 to 6% slower
   // at 1.2e5 and 3.3e5 grains (the first wave's misses cost little there, the backup as much),
-  // and 7% faster at 1.07e6.
+  // and 3 to 7% faster at 1.07e6 (README, "Two steps per sweep").
   static constexpr std::size_t kTwoStepsFrom = 1 << 19;
   TwoSteps two_steps_mode_ = TwoSteps::automatic;
   bool two_steps_ = false;             // this sweep may take two steps (advance_impl)
