@@ -208,7 +208,7 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::uint32_t> block_need_;       // per pair block: 1 + the largest grain of its pairs
   long need_rebuild_ = -1;                      // the list rebuild block_need_ was found for
   bool second_wave_pays_ = true;                // no block names a grain kSecondWaveReach beyond its first
-  static constexpr std::uint32_t kSecondWaveReach = 4096;  // grains: about 10 rows of a paper silo
+  static constexpr std::uint32_t kSecondWaveReach = 4096;  // grains: 7x the most a block reached ahead in one strip (554)
   long two_step_sweeps_ = 0, two_step_rollbacks_ = 0;
   bool timing_ = false;
   PhaseTimes times_;
