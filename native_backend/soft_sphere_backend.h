@@ -185,16 +185,17 @@ class SoftSphereBackend final : public Backend {
   struct alignas(64) Farthest {                  // a cache line each: written at every run
     double distance = 0;
   };
-  std::vector<Farthest> farthest_;
+  std::vector<Farthest> farthest_;               // per slot: the farthest a grain drifted this step
   struct alignas(64) WallCursor {                // a cache line each
     std::size_t c = 0;
   };
-  std::vector<WallCursor> wall_cursor_;          // per slot: where the last run's wall candidates ended               // per thread: the farthest a grain drifted this step
+  std::vector<WallCursor> wall_cursor_;          // per slot: where the last run's wall candidates ended
   double last_farthest_ = 0;                     // the last fused step's
   // Two steps per sweep (compute_forces_impl, serial loop): a second wave of pairs, for the next
-  // step, follows a few rows of cells behind the grains the first wave completed, while they are
+  // step, follows a block or two behind the grains the first wave completed, while they are
   // still in cache. Where the first step ends needing a new list or the scene's handling, the
-  // second wave's grains are put back as the first left them (backup_) and the step taken again.
+  // second wave's grains are put back as the first left them (backup_) and the sweep ends after
+  // one step.
   // Grains: measured on one core of this project's Xeon, two steps a sweep were 3 to 6% slower
   // at 1.2e5 and 3.3e5 grains (the first wave's misses cost little there, the backup as much),
   // and 3 to 7% faster at 1.07e6 (README, "Two steps per sweep").
