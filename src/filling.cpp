@@ -9,9 +9,9 @@ namespace silo {
 namespace {
 int sites_per_row(double width, double a, int row) {
   // x from a/2 (+ a/2 on odd rows) while x <= width - a/2. A row of more sites than the largest
-  // grain count (1e9) fills no more rows: capped there, so that the int holds it.
+  // grain count (kMaxGrains) fills no more rows: capped there, so that the int holds it.
   const double sites = std::floor((width - a - (row % 2) * a / 2) / a + 1e-12) + 1;
-  return static_cast<int>(std::min(sites, 1e9));
+  return static_cast<int>(std::min(sites, kMaxGrains));
 }
 }  // namespace
 

@@ -539,11 +539,11 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     require(s.silo.fill_height > 0, origin, "silo.fill_height", "must be > 0, got " + num(s.silo.fill_height));
     const double count = std::round(kSettledSolidFraction * s.silo.width * s.silo.fill_height / mean_disc_area);
     require(count >= 1, origin, "silo.fill_height", "is too low to hold a single grain");
-    require(count <= 1e9, origin, "silo.fill_height", "holds " + num(count) + " grains; at most 1e9 are allowed");
+    require(count <= kMaxGrains, origin, "silo.fill_height", "holds " + num(count) + " grains; at most 1e9 are allowed");
     s.grains.count = static_cast<int>(count);
   } else {
     const double count = number_at(r, "grains.count");
-    require(count >= 1 && count <= 1e9, origin, "grains.count", "must be in [1, 1e9], got " + num(count));
+    require(count >= 1 && count <= kMaxGrains, origin, "grains.count", "must be in [1, 1e9], got " + num(count));
     s.grains.count = static_cast<int>(count);
     s.silo.fill_height = s.grains.count * mean_disc_area / (kSettledSolidFraction * s.silo.width);
   }

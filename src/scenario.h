@@ -111,6 +111,10 @@ struct Scenario {
 // Paper's packing: 13200 grains fill a 40-wide silo to H ~ 305, i.e. solid fraction ~0.85.
 inline constexpr double kSettledSolidFraction = 0.85;
 
+// The most grains a scenario may ask for (grains.count, or what silo.fill_height holds): grain
+// indices and counts are ints and 32-bit ids.
+inline constexpr double kMaxGrains = 1e9;
+
 // The widest silo a scenario may ask for, in grain diameters: 25000 times the paper's, far beyond
 // any 1e9 grains' worth of study, and small enough that a silo's coordinates keep grain-sized steps
 // exact in double precision (the filling lattice, the cell grid).
