@@ -8,7 +8,7 @@
 # once per round, the rounds interleaved so that a slow spell of the machine hits every size; the
 # median over rounds of each size's median is printed with contacts per grain (the packing stays
 # dense), the Verlet list's rebuilds, memory, and the share of steps taken two a sweep (silo bench
-# --two-steps: automatic, from 524288 grains where no pair crosses a strip's edge). Pinned to core $PIN_CPU (default 0): unpinned
+# --two-steps: automatic, from 262144 grains where no pair crosses a strip's edge). Pinned to core $PIN_CPU (default 0): unpinned
 # timings on this machine vary by up to 1.5x.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)

@@ -37,6 +37,7 @@
 #include "native_backend/cell_list.h"
 #include "native_backend/verlet_list.h"
 #include "src/backend.h"
+#include "src/scene_events.h"
 
 namespace silo {
 
@@ -72,7 +73,9 @@ class SoftSphereBackend final : public Backend {
   enum class TwoSteps { automatic, always, never };
   void set_two_steps(TwoSteps mode) { two_steps_mode_ = mode; }
   long two_step_sweeps() const { return two_step_sweeps_; }    // sweeps that took both steps
-  long two_step_rollbacks() const { return two_step_rollbacks_; }  // sweeps that had to stop after one
+  // Sweeps that could have taken two steps but took one: their first step might have ended
+  // needing a new list or the scene (first_step_needs_nothing).
+  long two_steps_declined() const { return two_steps_declined_; }
 
   // Torques of the last evaluation; empty when rotation is off (tests).
   const std::vector<double>& torque() const { return torque_; }
@@ -184,8 +187,10 @@ class SoftSphereBackend final : public Backend {
   std::vector<char> moved_;                      // per thread: a grain moved more than skin / 2
   struct alignas(64) Farthest {                  // a cache line each: written at every run
     double distance = 0;
+    double displaced = 0;                        // no grain farther from where the list was built
+    SceneEvents::Extremes extremes;              // the scene's test's, of the slot's grains
   };
-  std::vector<Farthest> farthest_;               // per slot: the farthest a grain drifted this step
+  std::vector<Farthest> farthest_;               // per slot: the farthest a grain drifted this step, and more
   struct alignas(64) WallCursor {                // a cache line each
     std::size_t c = 0;
   };
@@ -193,24 +198,40 @@ class SoftSphereBackend final : public Backend {
   double last_farthest_ = 0;                     // the last fused step's
   // Two steps per sweep (compute_forces_impl, serial loop): a second wave of pairs, for the next
   // step, follows a block or two behind the grains the first wave completed, while they are
-  // still in cache. Where the first step ends needing a new list or the scene's handling, the
-  // second wave's grains are put back as the first left them (backup_) and the sweep ends after
-  // one step.
-  // Grains: measured on one core of this project's Xeon, two steps a sweep were 3 to 6% slower
-  // at 1.2e5 and 3.3e5 grains (the first wave's misses cost little there, the backup as much),
-  // and 3 to 7% faster at 1.07e6 (README, "Two steps per sweep").
-  static constexpr std::size_t kTwoStepsFrom = 1 << 19;
+  // still in cache. Only where the first step is known, before the sweep, to end needing neither
+  // a new list nor the scene (first_step_needs_nothing, from step_end_): nothing is ever put back.
+  // Grains: measured on one core of this project's Xeon (stacked copies of the paper silo,
+  // interleaved), two steps a sweep were 2 to 4% slower at 1.2e5 grains, even at 2.0e5, and 10%
+  // faster at 3.3e5 and 1.07e6 (README, "Two steps per sweep").
+  static constexpr std::size_t kTwoStepsFrom = 1 << 18;
+  // What the last step left, for the next sweep's choice (first_step_needs_nothing).
+  struct StepEnd {
+    bool valid = false;              // a fused step's, on the grains as they are now
+    long rebuild = -1;               // the list `displaced` is measured against
+    double displaced = 0;            // no grain farther than this from where that list was built
+    SceneEvents::Extremes extremes;  // of every grain
+  } step_end_;
+  // The grains the scene found in the first step of a sweep that takes two, as that step left
+  // them: the scene handles them at the sweep's end.
+  struct FoundState {
+    std::size_t i;
+    double x, y, vx, vy;
+  };
+  std::vector<FoundState> first_found_;
+  bool keep_first_found_ = false;
+  bool first_step_needs_nothing(double pair_stiffness, double wall_stiffness, double pair_gamma_max, double wall_gamma_max) const;
+  double mass_min_ = 0, mass_max_ = 0, radius_min_ = 0, radius_max_ = 0;  // refresh_derived
+  std::uint32_t walls_per_grain_ = 0;  // the most wall candidates of one grain (find_wall_candidates)
   TwoSteps two_steps_mode_ = TwoSteps::automatic;
   bool two_steps_ = false;             // this sweep may take two steps (advance_impl)
   bool second_done_ = false;           // ... and took the second
   double unchecked_ = 0;               // second wave: the farthest drift of a run it did not check
-  std::vector<double> backup_x_, backup_y_, backup_vx_, backup_vy_, backup_w_;
   std::vector<double> second_wall_delta2_;      // the second wave's wall_delta2_
   std::vector<std::uint32_t> block_need_;       // per pair block: 1 + the largest grain of its pairs
   long need_rebuild_ = -1;                      // the list rebuild block_need_ was found for
   bool second_wave_pays_ = true;                // no block names a grain kSecondWaveReach beyond its first
   static constexpr std::uint32_t kSecondWaveReach = 4096;  // grains: 7x the most a block reached ahead in one strip (554)
-  long two_step_sweeps_ = 0, two_step_rollbacks_ = 0;
+  long two_step_sweeps_ = 0, two_steps_declined_ = 0;
   bool timing_ = false;
   PhaseTimes times_;
   std::chrono::steady_clock::time_point lap_;

@@ -61,11 +61,16 @@ void SoftSphereBackend<P>::refresh_derived() {
   inv_mass_.resize(n);
   inv_inertia_.resize(rotation ? n : 0);
   double r_max = 0;
+  mass_min_ = radius_min_ = INFINITY, mass_max_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
     inv_mass_[i] = 1 / s_.mass[i];
     if (rotation) inv_inertia_[i] = 2 / (s_.mass[i] * s_.radius[i] * s_.radius[i]);  // I = m r^2 / 2
     r_max = std::max(r_max, s_.radius[i]);
+    radius_min_ = std::min(radius_min_, s_.radius[i]);
+    mass_min_ = std::min(mass_min_, s_.mass[i]), mass_max_ = std::max(mass_max_, s_.mass[i]);
   }
+  radius_max_ = r_max;
+  step_end_.valid = false;
   if (!cfg_.effects.polydispersity && n > 0) {
     // Equal grains: one pair effective mass, one reach, one damping coefficient for every pair.
     for (std::size_t i = 1; i < n; ++i)
@@ -128,14 +133,37 @@ void SoftSphereBackend<P>::advance(long steps) {
   else w ? this->template advance_impl<false, true>(steps) : this->template advance_impl<false, false>(steps);
 }
 
-// to[i] = from[i] for i in [i0, i1), with stores that bypass the caches (a copy read back only
-// in a rare case: it need not evict what the step reads next, nor be read before it is written).
-inline void stream_copy(const double* from, double* to, std::size_t i0, std::size_t i1) {
-  for (std::size_t i = i0; i < i1; ++i) {
-    long long bits;
-    std::memcpy(&bits, from + i, sizeof bits);
-    _mm_stream_si64(reinterpret_cast<long long*>(to + i), bits);
+// Whether the sweep about to start is sure to end its first step needing neither a new list nor
+// the scene's handling, from what the last step left (step_end_): then its second step may follow
+// in the same sweep. A bound on every grain's drift in that step: it starts at the last step's
+// speeds (last_farthest_ / dt), and its two half kicks add at most dt (|F| / m + g), where
+//  - each contact's |F_n| <= k_n delta + gamma_n |u_n| (Eq. 1; |u_n| <= 2 v, gamma_n largest for
+//    the heaviest pair, Eq. 4) and |F_t| <= mu |F_n| (Eq. 3), delta at most the deepest overlap
+//    since the last call plus the last drift of both grains;
+//  - a grain touches at most `neighbours` others: their centres lie within 2 r_max of its own and
+//    at least gap = 2 r_min - delta from each other, so discs of diameter gap around them are
+//    disjoint inside a disc of radius 2 r_max + gap / 2; and at most walls_per_grain_ walls.
+// Loose (about 3x the real largest force), but the drift it allows is still far below what the
+// list and the scene need (about 1e-3 d against 0.1 d in the paper silo).
+template <class P>
+bool SoftSphereBackend<P>::first_step_needs_nothing(double pair_stiffness, double wall_stiffness, double pair_gamma_max,
+                                                 double wall_gamma_max) const {
+  if (!step_end_.valid) return false;
+  const double dt = cfg_.dt, speed = last_farthest_ / dt;
+  const double overlap = std::max(0.0, deepest_.overlap) + 2 * last_farthest_;
+  const double gap = 2 * radius_min_ - overlap;
+  if (!(gap > 0) || !(mass_min_ > 0)) return false;
+  const double neighbours = std::floor(std::pow((2 * radius_max_ + gap / 2) / (gap / 2), 2));
+  const double pair_force = (1 + cfg_.contact.friction) * (pair_stiffness * overlap + pair_gamma_max * 2 * speed);
+  const double wall_force = (1 + cfg_.walls.friction) * (wall_stiffness * overlap + wall_gamma_max * 2 * speed);
+  const double accel = (neighbours * pair_force + walls_per_grain_ * wall_force) / mass_min_ + std::fabs(cfg_.gravity);
+  const double drift = (1 + 1e-6) * dt * (speed + dt * accel);
+  if constexpr (KeepsPairs<P>) {
+    double displaced = cells_.displacement_bound();
+    if (step_end_.rebuild == cells_.rebuilds()) displaced = std::min(displaced, step_end_.displaced);
+    if (!((displaced + drift) * (displaced + drift) < (1 - 1e-6) * P::kMoveLimit2)) return false;
   }
+  return !(events_ && events_->may_move_grains_after(step_end_.extremes, drift));
 }
 
 // kKicks half kicks in a row (the second half kick of one step, then the first of the next, with
@@ -214,7 +242,13 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
   auto end_of_fused_step = [&](std::size_t k0, std::size_t k1) {
     bool moved = false;
     last_farthest_ = 0;
-    for (std::size_t k = k0; k < k1; ++k) moved = moved || moved_[k] != 0, last_farthest_ = std::max(last_farthest_, farthest_[k].distance);
+    step_end_ = StepEnd{};
+    step_end_.valid = true;
+    if constexpr (KeepsPairs<P>) step_end_.rebuild = cells_.rebuilds();
+    for (std::size_t k = k0; k < k1; ++k) {
+      moved = moved || moved_[k] != 0, last_farthest_ = std::max(last_farthest_, farthest_[k].distance);
+      step_end_.displaced = std::max(step_end_.displaced, farthest_[k].displaced), step_end_.extremes.fold(farthest_[k].extremes);
+    }
     if constexpr (KeepsPairs<P>) cells_.drifted(last_farthest_);
     if (events_) {
       // The scene's grains in grain order: each thread found those of its runs in order.
@@ -222,7 +256,22 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
       for (std::size_t k = k0; k < k1; ++k) found_all_.insert(found_all_.end(), found_[k].begin(), found_[k].end());
       std::sort(found_all_.begin(), found_all_.end());
       const std::size_t n = s_.size();
-      events_->handle_found(s_, found_all_);
+      for (const std::size_t i : found_all_)
+        if (events_->moves(s_.y[i])) step_end_.valid = false;  // the extremes are not of where the grains go
+      if (k0 == 0 && second_done_ && !first_found_.empty()) {
+        // The first step of a sweep that took two: its grains took the second since. The scene
+        // sees each as the first step left it (first_found_, all it reads of a grain it moves
+        // none of; first_step_needs_nothing ruled moving one out), and counts and records.
+        auto swap = [&] {
+          for (FoundState& f : first_found_)
+            std::swap(s_.x[f.i], f.x), std::swap(s_.y[f.i], f.y), std::swap(s_.vx[f.i], f.vx), std::swap(s_.vy[f.i], f.vy);
+        };
+        swap();
+        events_->handle_found(s_, found_all_);
+        swap();
+      } else {
+        events_->handle_found(s_, found_all_);
+      }
       if (s_.size() != n) refresh_derived();  // grains were removed (no reinsertion); the list is rebuilt
       else if constexpr (KeepsPairs<P>)
         for (const std::size_t i : found_all_) {  // a reinserted grain moved after the check
@@ -238,6 +287,7 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
                             (two_steps_mode_ == TwoSteps::always ||
                              (two_steps_mode_ == TwoSteps::automatic && s_.size() >= kTwoStepsFrom));
   if (timing_) lap_ = std::chrono::steady_clock::now();
+  step_end_.valid = false;  // the grains may have been changed since the last call
   for (long step = 0; step < steps; ++step) {
     if (step == 0) {  // later steps had theirs at the end of the one before
       kick_drift.template operator()<1, true>();
@@ -251,6 +301,7 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
       // Two steps in this sweep where both are fused and the second does not reorder the grains.
       two_steps_ = may_take_two && step + 2 < steps && (steps_ + 2) % 100 != 0;
       second_done_ = false, unchecked_ = 0;
+      first_found_.clear();
       for (auto& f : found_) f.clear();
       std::fill(moved_.begin(), moved_.end(), 0);
       std::fill(farthest_.begin(), farthest_.end(), Farthest{});
@@ -266,10 +317,13 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
         end_of_fused_step(static_cast<std::size_t>(threads_), slots);
         // A run the second wave did not check, which one step after the other would have checked
         // (complete): the next build checks every grain.
-        if constexpr (KeepsPairs<P>)
+        if constexpr (KeepsPairs<P>) {
           if (known_moved_ == 0 && bound + first_farthest + unchecked_ >= P::kCheckFrom) known_moved_ = -1;
+          step_end_.displaced = std::max(step_end_.displaced, bound + first_farthest + unchecked_);  // those runs
+        }
       }
     } else {
+      step_end_.valid = false;
       compute_forces();
       forces_zeroed_ = false;
       if (step + 1 < steps) {
@@ -504,9 +558,16 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         kick_drift_range<2, true, false, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
                                                           tq, inv_mass_.data(), inv_inertia_.data(), h, g, dt);
       if (clock) lap(times_.integration);
-      if (events_ && events_->any_needs_handling(s_, i0, i1))
-        for (std::size_t i = i0; i < i1; ++i)
-          if (events_->needs_handling(s_, i)) found_[slot].push_back(i);
+      if (events_) {
+        const SceneEvents::Extremes e = events_->extremes(s_, i0, i1);
+        farthest_[slot].extremes.fold(e);
+        if (events_->may_need_handling(e))
+          for (std::size_t i = i0; i < i1; ++i)
+            if (events_->needs_handling(s_, i)) {
+              found_[slot].push_back(i);
+              if (wave == 0 && keep_first_found_) first_found_.push_back({i, s_.x[i], s_.y[i], s_.vx[i], s_.vy[i]});
+            }
+      }
       if (clock) lap(times_.scene_events);
       // The Verlet list's check, where its bound cannot rule out a grain skin / 2 away: every
       // grain of the run drifted at most dt times the run's largest speed. The second wave does not
@@ -515,12 +576,18 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       if constexpr (ListsPairs<P>) {
         const double farthest = dt * std::sqrt(largest_square_sum(s_.vx.data(), s_.vy.data(), i0, i1));
         const double bound = cells_.displacement_bound() + (wave == 0 ? 0 : last_farthest_);
+        // How far the run's grains may be from where the list was built (a bound, or exact where
+        // checked), for the next sweep's choice of two steps.
+        double displaced = bound + farthest;
         if (bound + farthest < P::kCheckFrom) {
-          if (wave != 0) unchecked_ = std::max(unchecked_, farthest);
-        } else if (cells_.largest_displacement2(x, y, i0, i1) > P::kMoveLimit2) {
-          moved_[slot] = 1;
+          if (wave != 0) unchecked_ = std::max(unchecked_, farthest), displaced = 0;  // bounded at the sweep's end
+        } else {
+          const double d2 = cells_.largest_displacement2(x, y, i0, i1);
+          if (d2 > P::kMoveLimit2) moved_[slot] = 1;
+          displaced = std::sqrt(d2);
         }
         farthest_[slot].distance = std::max(farthest_[slot].distance, farthest);
+        farthest_[slot].displaced = std::max(farthest_[slot].displaced, displaced);
       }
       if (clock) lap(times_.neighbour_search);
     }
@@ -602,9 +669,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       // reinserted since the last reordering, waits for the first wave's end), and a grain completes its second
       // step once its second-wave pairs are done, a block or two of pairs behind the first
       // wave's: each grain is read from memory once per two steps. The arithmetic is each
-      // step's, in the same order, so the bits are those of two sweeps. Where the first step
-      // ends needing a new list or the scene's handling (moved_, found_), the second wave's
-      // grains are put back (backup_) and the sweep ends after one step.
+      // step's, in the same order, so the bits are those of two sweeps. Only where the first
+      // step is sure to end needing neither a new list nor the scene (first_step_needs_nothing):
+      // a step between the two would change the second's list or grains.
       const std::size_t np = cells_.pairs().size();
       const std::size_t nb = (np + kPairBlock - 1) / kPairBlock;
       const auto& runs = serial_runs_;
@@ -617,7 +684,6 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         double overlap2 = 0;
         long contacts = 0, wall_contacts = 0;
         OverlapRecord deepest{-INFINITY, 0, -1};  // never deeper than a contact
-        bool stopped = false;
       } second;
       if (two) {
         if (need_rebuild_ != cells_.rebuilds() || block_need_.size() != nb) {
@@ -641,31 +707,20 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           for (std::size_t b = 0; b < nb; ++b)
             if (block_need_[b] != kLateRun && block_need_[b] > pair[b * kPairBlock].first + kSecondWaveReach) second_wave_pays_ = false;
         }
-        two = second_wave_pays_;
+        if (second_wave_pays_) {
+          if (first_step_needs_nothing(law.stiffness(), wall_law.stiffness(), law.damping(mass_max_ / 2), wall_law.damping(mass_max_)))
+            second_wall_delta2_.resize(wall_delta2_.size());
+          else
+            two = false, ++two_steps_declined_;
+        }
+        two = two && second_wave_pays_;
       }
-      if (two) {
-        second_wall_delta2_.resize(wall_delta2_.size());
-        for (auto* v : {&backup_x_, &backup_y_, &backup_vx_, &backup_vy_}) v->resize(n);
-        if constexpr (kRotation) backup_w_.resize(n);  // without rotation nothing spins
-      }
-      const std::size_t wave2 = static_cast<std::size_t>(threads_);  // the second wave's slot in found_, moved_
-      // The state a grain's second step changes, each array beside its backup.
-      const std::pair<std::vector<double>*, std::vector<double>*> backed_up[] = {
-          {&s_.x, &backup_x_}, {&s_.y, &backup_y_}, {&s_.vx, &backup_vx_}, {&s_.vy, &backup_vy_}, {&s_.omega, &backup_w_}};
-      const std::size_t n_backed_up = kRotation ? 5 : 4;
+      keep_first_found_ = two;
       auto second_wave = [&] {  // as far as the first wave's completed grains allow
-        while (!second.stopped) {
-          if (moved_[0] || !found_[0].empty()) {  // the sweep will take one step: no use going on
-            second.stopped = true;
-            break;
-          }
+        while (true) {
           const std::size_t pairs_done = std::min(np, second.block * kPairBlock);
-          for (; second.run < runs.size() && runs[second.run].after <= pairs_done && runs[second.run].end <= done; ++second.run) {
-            const std::size_t i0 = runs[second.run].begin, i1 = runs[second.run].end;
-            if (!first_done)  // once the first step is known to need nothing, no grain is put back
-              for (std::size_t a = 0; a < n_backed_up; ++a) stream_copy(backed_up[a].first->data(), backed_up[a].second->data(), i0, i1);
-            complete(i0, i1, 0, second.wall_contacts, second.deepest, 1);
-          }
+          for (; second.run < runs.size() && runs[second.run].after <= pairs_done && runs[second.run].end <= done; ++second.run)
+            complete(runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
           if (second.block == nb || (block_need_[second.block] > done && !first_done)) break;
           const std::size_t q0 = second.block * kPairBlock, q1 = std::min(np, q0 + kPairBlock);
           double block2 = 0;  // the energy's block, as the first wave's
@@ -702,29 +757,20 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         for (; next_run < runs.size(); ++next_run) complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
         if (two) {
           done = n, first_done = true;
+          // first_step_needs_nothing ruled these out; had it been wrong, the second wave's grains
+          // would have taken a step they must not take.
+          bool moves = moved_[0] != 0;
+          for (const FoundState& f : first_found_) moves = moves || events_->moves(f.y);
+          if (moves) throw std::logic_error("two steps a sweep: the first step needed a new list or moved grains, which was ruled out");
           second_wave();
-          if (second.stopped) {
-            // One step after all: the second wave's grains as the first left them, and no force.
-            _mm_sfence();  // the backup's stores bypassed the caches
-            for (std::size_t k = 0; k < second.run; ++k) {
-              const auto i0 = static_cast<std::ptrdiff_t>(runs[k].begin), i1 = static_cast<std::ptrdiff_t>(runs[k].end);
-              for (std::size_t a = 0; a < n_backed_up; ++a)
-                std::copy(backed_up[a].second->begin() + i0, backed_up[a].second->begin() + i1, backed_up[a].first->begin() + i0);
-            }
-            std::fill(fx_.begin(), fx_.end(), 0.0), std::fill(fy_.begin(), fy_.end(), 0.0);
-            if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
-            found_[wave2].clear(), moved_[wave2] = 0, farthest_[wave2] = Farthest{};
-            ++two_step_rollbacks_;
-          } else {
-            for (; second.run < runs.size(); ++second.run)  // the late grains
-              complete(runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
-            // The sweep's results are its second step's, as after two sweeps.
-            pair_overlap2 = second.overlap2, pair_contacts = second.contacts, wall_contacts = second.wall_contacts;
-            deepest = deeper(deepest, second.deepest);
-            wall_delta2_.swap(second_wall_delta2_);
-            second_done_ = true;
-            ++two_step_sweeps_;
-          }
+          for (; second.run < runs.size(); ++second.run)  // the late grains
+            complete(runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
+          // The sweep's results are its second step's, as after two sweeps.
+          pair_overlap2 = second.overlap2, pair_contacts = second.contacts, wall_contacts = second.wall_contacts;
+          deepest = deeper(deepest, second.deepest);
+          wall_delta2_.swap(second_wall_delta2_);
+          second_done_ = true, keep_first_found_ = false;
+          ++two_step_sweeps_;
           lap(times_.pair_forces);
         }
       } else {
@@ -1008,8 +1054,12 @@ void SoftSphereBackend<P>::find_wall_candidates() {
   std::sort(keys.begin(), keys.end());
   wall_grain_.resize(keys.size()), wall_index_.resize(keys.size());
   wall_delta2_.assign(keys.size(), 0.0);
-  for (std::size_t c = 0; c < keys.size(); ++c)
+  walls_per_grain_ = 0;
+  for (std::size_t c = 0, run = 0; c < keys.size(); ++c) {
     wall_grain_[c] = static_cast<std::uint32_t>(keys[c] >> 32), wall_index_[c] = static_cast<std::uint32_t>(keys[c]);
+    run = c > 0 && wall_grain_[c] == wall_grain_[c - 1] ? run + 1 : 1;
+    walls_per_grain_ = std::max(walls_per_grain_, static_cast<std::uint32_t>(run));
+  }
   if constexpr (KeepsPairs<P>) wall_rebuild_ = cells_.rebuilds();
 }
 
@@ -1079,7 +1129,7 @@ std::size_t SoftSphereBackend<P>::memory_bytes() const {
   std::size_t bytes = s_.id.capacity() * sizeof(std::uint32_t) + scratch_id_.capacity() * sizeof(std::uint32_t);
   for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.radius, &s_.mass, &fx_, &fy_, &torque_, &inv_mass_,
                         &inv_inertia_, &scratch_, &pair_fx_, &pair_fy_, &pair_torque_, &listed_gamma_, &wall_blocks_,
-                        &backup_x_, &backup_y_, &backup_vx_, &backup_vy_, &backup_w_, &second_wall_delta2_})
+                        &second_wall_delta2_})
     bytes += v->capacity() * sizeof(double);
   for (const auto* v : {&wall_grain_, &wall_index_, &serial_late_, &block_need_}) bytes += v->capacity() * sizeof(std::uint32_t);
   bytes += wall_delta2_.capacity() * sizeof(double) + serial_runs_.capacity() * sizeof(Run);

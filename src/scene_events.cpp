@@ -25,8 +25,8 @@ bool SceneEvents::needs_handling(const GrainState& s, std::size_t i) const {
 //    sign), so the smallest |y| - |dt v_y| is <= 0;
 //  - a side wall: a grain crosses x = +-W/2 only where |x| + |dt v_x| >= W/2.
 // The margins (1e-9 relative) cover the round-off of y_old and x_old, even contracted to an FMA.
-bool SceneEvents::any_needs_handling(const GrainState& s, std::size_t i0, std::size_t i1) const {
-  const double right = geom_.width / 2, dt = dt_, below = -reinsert_below_;
+SceneEvents::Extremes SceneEvents::extremes(const GrainState& s, std::size_t i0, std::size_t i1) const {
+  const double dt = dt_;
   const double* __restrict xs = s.x.data();
   const double* __restrict ys = s.y.data();
   const double* __restrict vxs = s.vx.data();
@@ -51,9 +51,13 @@ bool SceneEvents::any_needs_handling(const GrainState& s, std::size_t i0, std::s
     nearest_base = std::min(nearest_base, std::fabs(ys[i]) - k * std::fabs(dt * vys[i]));
     outermost = std::max(outermost, std::fabs(xs[i]) + k * std::fabs(dt * vxs[i]));
   }
+  return {low, nearest_base, outermost};
+}
+
+bool SceneEvents::may_need_handling(const Extremes& e) const {
   // (A NaN grain never needs handling, every comparison with it being false; the stability
   // monitor stops such a run.)
-  return !(low >= below) || !(nearest_base > 0) || !(outermost < (1 - 1e-9) * right);
+  return !(e.lowest_y >= -reinsert_below_) || !(e.nearest_base > 0) || !(e.outermost < (1 - 1e-9) * geom_.width / 2);
 }
 
 void SceneEvents::handle(GrainState& s, std::size_t i) {

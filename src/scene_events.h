@@ -9,6 +9,8 @@
 //  - an optional speed limit (relaxing an overlapping filling, like LAMMPS' fix nve/limit).
 // The backend calls after_drift() once per step, after positions are updated and before forces
 // (or its two halves, below).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -42,7 +44,29 @@ class SceneEvents {
   bool needs_handling(const GrainState& s, std::size_t i) const;
   // Whether any grain of [i0, i1) may need handling: a superset test without branches, so that
   // the scan vectorises (the scan of every grain each step was 7% of a paper-silo step).
-  bool any_needs_handling(const GrainState& s, std::size_t i0, std::size_t i1) const;
+  bool any_needs_handling(const GrainState& s, std::size_t i0, std::size_t i1) const {
+    return may_need_handling(extremes(s, i0, i1));
+  }
+  // The three extremes that test works from, each folded over ranges with fold(): the lowest y,
+  // the smallest |y| - |dt v_y|, the largest |x| + |dt v_x|.
+  struct Extremes {
+    double lowest_y = INFINITY, nearest_base = INFINITY, outermost = -INFINITY;
+    void fold(const Extremes& e) {
+      lowest_y = std::min(lowest_y, e.lowest_y), nearest_base = std::min(nearest_base, e.nearest_base);
+      outermost = std::max(outermost, e.outermost);
+    }
+  };
+  Extremes extremes(const GrainState& s, std::size_t i0, std::size_t i1) const;
+  bool may_need_handling(const Extremes& e) const;
+  // Whether handling a grain at height y moves it (reinsertion) or removes it. The other events
+  // only count and record: they read the grain and change nothing.
+  bool moves(double y) const { return y < -reinsert_below_; }
+  // Whether some grain may be moved or removed after one more step in which none drifts farther
+  // than `drift`, from the extremes of every grain now: false rules it out (a sweep of two
+  // steps, native_backend/soft_sphere_backend_impl.h, needs to know before it starts).
+  bool may_move_grains_after(const Extremes& e, double drift) const {
+    return !(e.lowest_y - (drift + 1e-12 * (1 + std::fabs(e.lowest_y))) >= -reinsert_below_);
+  }
   void handle_found(GrainState& s, const std::vector<std::size_t>& found);
   // With a speed limit, velocities change between the scan and the handling: after_drift() only.
   bool limits_speed() const { return speed_limit_ > 0; }

@@ -42,12 +42,13 @@ struct Outcome {
   OverlapRecord deepest;
   long reinserted = 0, discharged = 0;
   std::size_t listed_pairs = 0;
+  long rebuilds = 0;  // of the Verlet list, by this backend (a resumed one counts from its load)
 };
 
 Outcome outcome_of(SiloSetup& silo) {
   auto& b = dynamic_cast<NativeBackend&>(*silo.backend);
   return {b.state(), b.force_x(), b.force_y(), b.torque(), b.elastic_energy(), b.contact_count(), b.wall_contact_count(),
-          b.take_largest_overlap(), silo.events->reinserted, silo.events->discharged, b.pair_finder().pair_count()};
+          b.take_largest_overlap(), silo.events->reinserted, silo.events->discharged, b.pair_finder().pair_count(), b.neighbour_rebuilds()};
 }
 
 void check_same(const Outcome& a, const Outcome& b) {
@@ -77,7 +78,7 @@ using TwoSteps = NativeBackend::TwoSteps;
 // Settles with the outlet closed, opens it, discharges; `threads` for each half of each phase.
 // `two`: whether a sweep over the grains may take two steps (automatic: only in large silos).
 Outcome run_on(const Scenario& s, std::initializer_list<int> threads, TwoSteps two = TwoSteps::automatic,
-               long* two_step_sweeps = nullptr, long* rollbacks = nullptr) {
+               long* two_step_sweeps = nullptr, long* declined = nullptr) {
   SiloSetup silo = make_silo(s, "native", 11);
   dynamic_cast<NativeBackend&>(*silo.backend).set_two_steps(two);
   auto it = threads.begin();
@@ -92,7 +93,7 @@ Outcome run_on(const Scenario& s, std::initializer_list<int> threads, TwoSteps t
   silo.backend->advance(kFlow / 2);
   const auto& native = dynamic_cast<const NativeBackend&>(*silo.backend);
   if (two_step_sweeps) *two_step_sweeps = native.two_step_sweeps();
-  if (rollbacks) *rollbacks = native.two_step_rollbacks();
+  if (declined) *declined = native.two_steps_declined();
   return outcome_of(silo);
 }
 
@@ -152,19 +153,24 @@ TEST_CASE("recording_the_contacts_changes_no_bit_of_the_run") {
 }
 
 // A sweep over the grains that takes two steps (native_backend/soft_sphere_backend_impl.h: a
-// second wave of pairs behind the first) takes the steps of two sweeps, bit for bit, where the
-// second wave runs to the end and where the first step ends needing a new list or the scene
-// (a reinserted grain, a grain crossing the outlet) and the second wave's grains are put back.
+// second wave of pairs behind the first) takes the steps of two sweeps, bit for bit. It takes
+// two only where its first step is sure to end needing neither a new list nor the scene (a
+// reinserted grain, a grain crossing the outlet): had that bound been wrong, the second wave would
+// have run past such a step, and the run stops with an error (or its bits differ).
 TEST_CASE("a_sweep_that_takes_two_steps_takes_the_steps_of_two_sweeps_bit_for_bit") {
   const Scenario s = flowing_silo();
   const Outcome one = run_on(s, {1, 1, 1, 1}, TwoSteps::never);
-  long sweeps = 0, rollbacks = 0;
-  const Outcome two = run_on(s, {1, 1, 1, 1}, TwoSteps::always, &sweeps, &rollbacks);
-  MESSAGE("two-step sweeps ", sweeps, ", put back after one step ", rollbacks);
+  long sweeps = 0, declined = 0;
+  const Outcome two = run_on(s, {1, 1, 1, 1}, TwoSteps::always, &sweeps, &declined);
+  MESSAGE("two-step sweeps ", sweeps, ", kept to one step ", declined, ", list rebuilds ", one.rebuilds,
+          ", reinserted ", one.reinserted, ", discharged ", one.discharged);
   REQUIRE(one.reinserted > 20);
   CHECK(sweeps > (kSettle + kFlow) / 4);  // most steps were taken two at a time
-  CHECK(rollbacks > 20);                  // and the scene's grains made some sweeps stop after one
+  // Each rebuild and each grain the scene handled needed a sweep kept to one step before it.
+  CHECK(declined >= one.rebuilds / 2);
+  CHECK(declined >= 20);
   check_same(one, two);
+  CHECK(two.rebuilds == one.rebuilds);
   SUBCASE("and so on two threads, which take one step a sweep") { check_same(two, run_on(s, {2, 2, 2, 2})); }
 }
 

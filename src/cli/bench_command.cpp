@@ -48,7 +48,7 @@ struct Repetition {
   long rebuilds = -1;  // of the neighbour list during the timed steps
   std::size_t backend_bytes = 0;
   std::size_t grains = 0;
-  long two_step_sweeps = -1, two_step_rollbacks = -1;  // native backend: sweeps that took two steps, or stopped after one
+  long two_step_sweeps = -1, two_steps_declined = -1;  // native backend: sweeps that took two steps, or one where two could not be sure
 };
 
 using TwoSteps = NativeBackend::TwoSteps;
@@ -123,7 +123,7 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
   r.backend_bytes = b.memory_bytes();
   r.grains = b.state().size();
   if (const auto* native = dynamic_cast<const NativeBackend*>(&b))
-    r.two_step_sweeps = native->two_step_sweeps(), r.two_step_rollbacks = native->two_step_rollbacks();
+    r.two_step_sweeps = native->two_step_sweeps(), r.two_steps_declined = native->two_steps_declined();
   return r;
 }
 
@@ -233,7 +233,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "
                                        "(default: avx2 where the CPU has it; the same bits either way)")->check(CLI::IsMember({"sse2", "avx2"}));
   c->add_option("--two-steps", o.two_steps, "native backend: whether a sweep over the grains may take two steps (on, off; default auto: on one "
-                                            "thread, from 524288 grains; the same bits either way)")->check(CLI::IsMember({"auto", "on", "off"}));
+                                            "thread, from 262144 grains; the same bits either way)")->check(CLI::IsMember({"auto", "on", "off"}));
   c->add_flag("--json", o.json, "print one JSON object (particle_steps_per_second: the median)");
   return c;
 }
@@ -363,7 +363,7 @@ int bench_command(const BenchOptions& o) {
       {"backend_bytes_per_grain", static_cast<double>(last.backend_bytes) / n},
       {"two_steps", o.two_steps},
       {"steps_taken_two_a_sweep", last.two_step_sweeps >= 0 ? json(2 * last.two_step_sweeps) : json(nullptr)},
-      {"two_step_sweeps_stopped_after_one", last.two_step_rollbacks >= 0 ? json(last.two_step_rollbacks) : json(nullptr)},
+      {"sweeps_kept_to_one_step", last.two_steps_declined >= 0 ? json(last.two_steps_declined) : json(nullptr)},
       {"neighbour_rebuilds_per_100_steps", last.rebuilds >= 0 ? json(100.0 * static_cast<double>(last.rebuilds) / steps) : json(nullptr)},
       {"peak_rss_bytes", peak_rss},
       {"flowing_state", prepared},
@@ -396,8 +396,8 @@ int bench_command(const BenchOptions& o) {
                 static_cast<double>(last.wall_contacts) / n);
   if (last.rebuilds >= 0) std::printf("neighbour list rebuilds: %.1f per 100 steps\n", 100.0 * static_cast<double>(last.rebuilds) / steps);
   if (last.two_step_sweeps >= 0)
-    std::printf("two steps a sweep (%s): %ld of the %ld steps; %ld sweeps stopped after one (a new list or the scene's grains)\n",
-                o.two_steps.c_str(), 2 * last.two_step_sweeps, o.steps, last.two_step_rollbacks);
+    std::printf("two steps a sweep (%s): %ld of the %ld steps; %ld sweeps kept to one step (its end might have needed a new list or the scene)\n",
+                o.two_steps.c_str(), 2 * last.two_step_sweeps, o.steps, last.two_steps_declined);
   std::printf("memory: %.0f bytes per grain in the backend; peak resident %.1f MiB (%.0f bytes per grain, all included)\n",
               static_cast<double>(last.backend_bytes) / n, peak_rss / (1 << 20), peak_rss / n);
   return 0;
