@@ -76,6 +76,9 @@ class SoftSphereBackend final : public Backend {
   // Sweeps that could have taken two steps but took one: their first step might have ended
   // needing a new list or the scene (first_step_needs_nothing).
   long two_steps_declined() const { return two_steps_declined_; }
+  // The largest ratio, over the sweeps that took two steps, of the first step's farthest drift
+  // to the bound it was taken on: at most 1 (tests).
+  double two_step_drift_ratio() const { return two_step_drift_ratio_; }
 
   // Torques of the last evaluation; empty when rotation is off (tests).
   const std::vector<double>& torque() const { return torque_; }
@@ -219,7 +222,8 @@ class SoftSphereBackend final : public Backend {
   };
   std::vector<FoundState> first_found_;
   bool keep_first_found_ = false;
-  bool first_step_needs_nothing(double pair_stiffness, double wall_stiffness, double pair_gamma_max, double wall_gamma_max) const;
+  bool first_step_needs_nothing(double pair_stiffness, double wall_stiffness, double pair_gamma_max, double wall_gamma_max);
+  double drift_bound_ = 0, two_step_drift_ratio_ = 0;  // the bound first_step_needs_nothing took
   double mass_min_ = 0, mass_max_ = 0, radius_min_ = 0, radius_max_ = 0;  // refresh_derived
   std::uint32_t walls_per_grain_ = 0;  // the most wall candidates of one grain (find_wall_candidates)
   TwoSteps two_steps_mode_ = TwoSteps::automatic;

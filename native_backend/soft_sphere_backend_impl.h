@@ -147,7 +147,7 @@ void SoftSphereBackend<P>::advance(long steps) {
 // list and the scene need (about 1e-3 d against 0.1 d in the paper silo).
 template <class P>
 bool SoftSphereBackend<P>::first_step_needs_nothing(double pair_stiffness, double wall_stiffness, double pair_gamma_max,
-                                                 double wall_gamma_max) const {
+                                                 double wall_gamma_max) {
   if (!step_end_.valid) return false;
   const double dt = cfg_.dt, speed = last_farthest_ / dt;
   const double overlap = std::max(0.0, deepest_.overlap) + 2 * last_farthest_;
@@ -158,6 +158,7 @@ bool SoftSphereBackend<P>::first_step_needs_nothing(double pair_stiffness, doubl
   const double wall_force = (1 + cfg_.walls.friction) * (wall_stiffness * overlap + wall_gamma_max * 2 * speed);
   const double accel = (neighbours * pair_force + walls_per_grain_ * wall_force) / mass_min_ + std::fabs(cfg_.gravity);
   const double drift = (1 + 1e-6) * dt * (speed + dt * accel);
+  drift_bound_ = drift;
   if constexpr (KeepsPairs<P>) {
     double displaced = cells_.displacement_bound();
     if (step_end_.rebuild == cells_.rebuilds()) displaced = std::min(displaced, step_end_.displaced);
@@ -314,6 +315,7 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
       if (second_done_) {
         ++steps_, ++step;
         const double first_farthest = last_farthest_;
+        two_step_drift_ratio_ = std::max(two_step_drift_ratio_, first_farthest / drift_bound_);
         end_of_fused_step(static_cast<std::size_t>(threads_), slots);
         // A run the second wave did not check, which one step after the other would have checked
         // (complete): the next build checks every grain.

@@ -78,7 +78,7 @@ using TwoSteps = NativeBackend::TwoSteps;
 // Settles with the outlet closed, opens it, discharges; `threads` for each half of each phase.
 // `two`: whether a sweep over the grains may take two steps (automatic: only in large silos).
 Outcome run_on(const Scenario& s, std::initializer_list<int> threads, TwoSteps two = TwoSteps::automatic,
-               long* two_step_sweeps = nullptr, long* declined = nullptr) {
+               long* two_step_sweeps = nullptr, long* declined = nullptr, double* drift_ratio = nullptr) {
   SiloSetup silo = make_silo(s, "native", 11);
   dynamic_cast<NativeBackend&>(*silo.backend).set_two_steps(two);
   auto it = threads.begin();
@@ -94,6 +94,7 @@ Outcome run_on(const Scenario& s, std::initializer_list<int> threads, TwoSteps t
   const auto& native = dynamic_cast<const NativeBackend&>(*silo.backend);
   if (two_step_sweeps) *two_step_sweeps = native.two_step_sweeps();
   if (declined) *declined = native.two_steps_declined();
+  if (drift_ratio) *drift_ratio = native.two_step_drift_ratio();
   return outcome_of(silo);
 }
 
@@ -161,14 +162,19 @@ TEST_CASE("a_sweep_that_takes_two_steps_takes_the_steps_of_two_sweeps_bit_for_bi
   const Scenario s = flowing_silo();
   const Outcome one = run_on(s, {1, 1, 1, 1}, TwoSteps::never);
   long sweeps = 0, declined = 0;
-  const Outcome two = run_on(s, {1, 1, 1, 1}, TwoSteps::always, &sweeps, &declined);
+  double drift_ratio = 0;
+  const Outcome two = run_on(s, {1, 1, 1, 1}, TwoSteps::always, &sweeps, &declined, &drift_ratio);
   MESSAGE("two-step sweeps ", sweeps, ", kept to one step ", declined, ", list rebuilds ", one.rebuilds,
-          ", reinserted ", one.reinserted, ", discharged ", one.discharged);
+          ", reinserted ", one.reinserted, ", discharged ", one.discharged, ", drift against its bound ", drift_ratio);
   REQUIRE(one.reinserted > 20);
   CHECK(sweeps > (kSettle + kFlow) / 4);  // most steps were taken two at a time
   // Each rebuild and each grain the scene handled needed a sweep kept to one step before it.
   CHECK(declined >= one.rebuilds / 2);
   CHECK(declined >= 20);
+  // The bound held (a falling grain speeds up: the last step's speed alone is no bound), and is
+  // not so loose that it says nothing.
+  CHECK(drift_ratio <= 1);
+  CHECK(drift_ratio > 0.2);
   check_same(one, two);
   CHECK(two.rebuilds == one.rebuilds);
   SUBCASE("and so on two threads, which take one step a sweep") { check_same(two, run_on(s, {2, 2, 2, 2})); }
