@@ -75,6 +75,11 @@ class CellList {
   }
 
   std::size_t cells() const { return static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_); }
+  // The strip of a grain's cell at the last build, and how many strips there are.
+  std::uint32_t strip_of(std::uint32_t grain) const {
+    return cell_[grain] / (static_cast<std::uint32_t>(kStrip) * static_cast<std::uint32_t>(ny_));
+  }
+  int strips() const { return (nx_ + kStrip - 1) / kStrip; }
   // The first cell of the numbering at or after which `grains` grains of the cell order lie
   // (cells() if none): where to cut the cells among threads for equal numbers of grains.
   std::size_t cell_with_grains_below(std::size_t grains) const {

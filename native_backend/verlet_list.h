@@ -105,7 +105,8 @@ class VerletList {
   std::size_t memory_bytes() const {
     std::size_t piece_bytes = 0;
     for (const auto& piece : pieces_) piece_bytes += piece.capacity() * sizeof(piece[0]);
-    return cells_.memory_bytes() + piece_bytes + pairs_.capacity() * sizeof(pairs_[0]) + (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double) +
+    return cells_.memory_bytes() + piece_bytes + (pairs_.capacity() + edge_scratch_.capacity()) * sizeof(pairs_[0]) +
+           (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double) +
            (first_pair_.capacity() + last_pair_.capacity()) * sizeof(std::uint32_t);
   }
   std::size_t pair_count() const { return pairs_.size(); }
@@ -165,6 +166,7 @@ class VerletList {
                   pairs_.begin() + static_cast<std::ptrdiff_t>(count[t]));
       }
     }
+    put_edges_last();
     ref_x_.assign(x, x + n), ref_y_.assign(y, y + n);
     cell_size_ = cell_size, x_min_ = x_min, x_max_ = x_max;
     // Each grain's first and last pair: the last write of a descending and an ascending pass.
@@ -178,7 +180,29 @@ class VerletList {
     ++rebuilds_;
   }
 
+  // In each block of kEdgeBlock listed pairs, those across a strip's edge (cell_list.h) go last,
+  // in order. Each names a grain a strip ahead, a miss to memory above the caches; together at
+  // the block's end their misses overlap (1.07e6 grains side by side: about 2% faster, README).
+  // A grain such a pair names has its forces summed in another order than without this, but
+  // the list is the same for every thread count and every loop over it: so are the bits.
+  void put_edges_last() {
+    if (cells_.strips() < 2) return;
+    const std::size_t np = pairs_.size();
+    for (std::size_t q0 = 0; q0 < np; q0 += kEdgeBlock) {
+      const std::size_t q1 = std::min(np, q0 + kEdgeBlock);
+      std::size_t kept = q0;
+      edge_scratch_.clear();
+      for (std::size_t q = q0; q < q1; ++q) {
+        if (cells_.strip_of(pairs_[q].first) == cells_.strip_of(pairs_[q].second)) pairs_[kept++] = pairs_[q];
+        else edge_scratch_.push_back(pairs_[q]);
+      }
+      std::copy(edge_scratch_.begin(), edge_scratch_.end(), pairs_.begin() + static_cast<std::ptrdiff_t>(kept));
+    }
+  }
+  static constexpr std::size_t kEdgeBlock = 1024;  // the force loop's blocks (SoftSphereBackend::kPairBlock)
+
   CellList cells_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edge_scratch_;
   std::vector<std::uint32_t> first_pair_, last_pair_;
   int threads_ = 1;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
