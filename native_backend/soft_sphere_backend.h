@@ -139,6 +139,7 @@ class SoftSphereBackend final : public Backend {
   // step), and leaves the pairs of grains that straddle two ranges in slots (pair_fx_...),
   // summed afterwards in list order.
   static constexpr std::size_t kPairBlock = 1024;
+  static_assert(kPairBlock == VerletList::kEdgeBlock, "the list puts its pairs across strips' edges last in these blocks");
   static constexpr std::size_t kMaxPieces = 254;  // threads that share one force loop (254, 255: marks)
   static constexpr std::size_t kGrainBlock = 256;  // grains per block: the threads' grain ranges, and (no list) the walls' energy sum
   struct PairBlock {

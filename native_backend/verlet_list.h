@@ -28,6 +28,7 @@ namespace silo {
 class VerletList {
  public:
   static constexpr const char* kName = "native";
+  static constexpr std::size_t kEdgeBlock = 1024;  // put_edges_last's blocks: the force loop's (SoftSphereBackend::kPairBlock)
   static constexpr double kSkin = 0.2;  // in d; 0.1 was 6% faster with the pair-by-pair loop, and is no faster with the batched one
 
   // Same signature as CellList::build; rebuilds only when needed. `moved`: whether some grain has
@@ -199,8 +200,6 @@ class VerletList {
       std::copy(edge_scratch_.begin(), edge_scratch_.end(), pairs_.begin() + static_cast<std::ptrdiff_t>(kept));
     }
   }
-  static constexpr std::size_t kEdgeBlock = 1024;  // the force loop's blocks (SoftSphereBackend::kPairBlock)
-
   CellList cells_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edge_scratch_;
   std::vector<std::uint32_t> first_pair_, last_pair_;
