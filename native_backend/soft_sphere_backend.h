@@ -74,7 +74,7 @@ class SoftSphereBackend final : public Backend {
   void set_two_steps(TwoSteps mode) { two_steps_mode_ = mode; }
   long two_step_sweeps() const { return two_step_sweeps_; }    // sweeps that took both steps
   // Sweeps that could have taken two steps but took one: their first step might have ended
-  // needing a new list or the scene (first_step_needs_nothing).
+  // needing a new list or a grain moved by the scene (first_step_needs_nothing).
   long two_steps_declined() const { return two_steps_declined_; }
   // The largest ratio, over the sweeps that took two steps, of the first step's farthest drift
   // to the bound it was taken on: at most 1 (tests).
@@ -203,7 +203,8 @@ class SoftSphereBackend final : public Backend {
   // Two steps per sweep (compute_forces_impl, serial loop): a second wave of pairs, for the next
   // step, follows a block or two behind the grains the first wave completed, while they are
   // still in cache. Only where the first step is known, before the sweep, to end needing neither
-  // a new list nor the scene (first_step_needs_nothing, from step_end_): nothing is ever put back.
+  // a new list nor a grain moved by the scene (first_step_needs_nothing, from step_end_; the
+  // scene's counts of the first step are taken at the sweep's end): nothing is ever put back.
   // Grains: measured on one core of this project's Xeon (stacked copies of the paper silo,
   // interleaved), two steps a sweep were 2 to 4% slower at 1.2e5 grains, even at 2.0e5, and 10%
   // faster at 3.3e5 and 1.07e6 (README, "Two steps per sweep").

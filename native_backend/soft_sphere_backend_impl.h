@@ -134,7 +134,8 @@ void SoftSphereBackend<P>::advance(long steps) {
 }
 
 // Whether the sweep about to start is sure to end its first step needing neither a new list nor
-// the scene's handling, from what the last step left (step_end_): then its second step may follow
+// a grain moved by the scene (a reinsertion or removal; its counts and records may wait for the
+// sweep's end), from what the last step left (step_end_): then its second step may follow
 // in the same sweep. A bound on every grain's drift in that step: it starts at the last step's
 // speeds (last_farthest_ / dt), and its two half kicks add at most dt (|F| / m + g), where
 //  - each contact's |F_n| <= k_n delta + gamma_n |u_n| (Eq. 1; |u_n| <= 2 v, gamma_n largest for
@@ -672,7 +673,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       // step once its second-wave pairs are done, a block or two of pairs behind the first
       // wave's: each grain is read from memory once per two steps. The arithmetic is each
       // step's, in the same order, so the bits are those of two sweeps. Only where the first
-      // step is sure to end needing neither a new list nor the scene (first_step_needs_nothing):
+      // step is sure to end needing neither a new list nor a grain moved by the scene (first_step_needs_nothing):
       // a step between the two would change the second's list or grains.
       const std::size_t np = cells_.pairs().size();
       const std::size_t nb = (np + kPairBlock - 1) / kPairBlock;
