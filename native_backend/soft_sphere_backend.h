@@ -79,6 +79,8 @@ class SoftSphereBackend final : public Backend {
   // The largest ratio, over the sweeps that took two steps, of the first step's farthest drift
   // to the bound it was taken on: at most 1 (tests).
   double two_step_drift_ratio() const { return two_step_drift_ratio_; }
+  // Late grains (find_runs) the first waves of two-step sweeps completed, summed (tests).
+  long two_step_late_grains() const { return two_step_late_grains_; }
 
   // Torques of the last evaluation; empty when rotation is off (tests).
   const std::vector<double>& torque() const { return torque_; }
@@ -176,12 +178,15 @@ class SoftSphereBackend final : public Backend {
   // The fused step (advance_impl): each thread's runs of grains (find_runs), [begin, end) waiting
   // for the thread's pairs below `after`.
   static constexpr std::size_t kRunLength = 256;      // grains per run at most
-  static constexpr std::uint32_t kLateRun = 0xffffffffu;  // `after` of a late grain's run: after all the pairs
+  static constexpr std::uint32_t kLateRun = 0xffffffffu;  // `after` of a late grain's run (threads: after all their pairs)
   static constexpr std::uint32_t kLatePairs = 4096;   // a grain waiting longer is out of place
   static constexpr std::size_t kPrefetchFrom = 1 << 16;  // grains: above this, prefetch (complete)
   std::vector<std::vector<Run>> runs_;
   std::vector<Run> serial_runs_;            // on one thread
-  std::vector<std::uint32_t> serial_late_;  // its scratch
+  std::vector<std::uint32_t> serial_late_;  // its late grains, in grain order
+  // On one thread a late grain completes as soon as its last pair is done, not after all the
+  // pairs: (1 + its last pair, grain), by the first.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> serial_late_order_;
   long runs_rebuild_ = -1;                  // the list rebuild serial_runs_ was found for
   std::vector<std::vector<std::uint32_t>> late_;  // scratch of find_runs, per thread
   bool forces_zeroed_ = false;                  // the last fused step left every force zero
@@ -233,11 +238,12 @@ class SoftSphereBackend final : public Backend {
   bool second_done_ = false;           // ... and took the second
   double unchecked_ = 0;               // second wave: the farthest drift of a run it did not check
   std::vector<double> second_wall_delta2_;      // the second wave's wall_delta2_
-  std::vector<std::uint32_t> block_need_;       // per pair block: 1 + the largest grain of its pairs
+  std::vector<std::uint32_t> block_need_;       // per pair block: 1 + the largest grain of its pairs, but the late ones
+  std::vector<std::uint32_t> block_late_;       // ... and the most pairs the first wave must have done for its late grains
   long need_rebuild_ = -1;                      // the list rebuild block_need_ was found for
   bool second_wave_pays_ = true;                // no block names a grain kSecondWaveReach beyond its first
   static constexpr std::uint32_t kSecondWaveReach = 4096;  // grains: 7x the most a block reached ahead in one strip (554)
-  long two_step_sweeps_ = 0, two_steps_declined_ = 0;
+  long two_step_sweeps_ = 0, two_steps_declined_ = 0, two_step_late_grains_ = 0;
   bool timing_ = false;
   PhaseTimes times_;
   std::chrono::steady_clock::time_point lap_;

@@ -664,12 +664,16 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         const std::uint32_t* last = cells_.last_pair().data();
         find_runs(serial_runs_, serial_late_, n, 0, [](std::size_t) { return true; },
                   [first, last](std::size_t i) { return first[i] > last[i] ? 0u : last[i] + 1; });
+        serial_late_order_.clear();
+        for (const std::uint32_t g : serial_late_) serial_late_order_.push_back({last[g] + 1, g});
+        std::sort(serial_late_order_.begin(), serial_late_order_.end());
         runs_rebuild_ = cells_.rebuilds();
       }
       // Two steps in this sweep (two_steps_, set by advance_impl): a second wave of pairs, for the
       // next step, runs behind the first. Its pair block b may go once the first wave has
-      // completed every grain the block names (block_need_; a block that names a late grain, one
-      // reinserted since the last reordering, waits for the first wave's end), and a grain completes its second
+      // completed every grain the block names (block_need_; and block_late_ for a late grain,
+      // one reinserted since the last reordering, which completes once its last pair is done: a
+      // wave held until the first's end lost all its gain), and a grain completes its second
       // step once its second-wave pairs are done, a block or two of pairs behind the first
       // wave's: each grain is read from memory once per two steps. The arithmetic is each
       // step's, in the same order, so the bits are those of two sweeps. Only where the first
@@ -678,10 +682,13 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       const std::size_t np = cells_.pairs().size();
       const std::size_t nb = (np + kPairBlock - 1) / kPairBlock;
       const auto& runs = serial_runs_;
+      const auto& late = serial_late_order_;
+      const std::size_t normal_runs = runs.size() - late.size();  // the late grains' runs come last
       bool two = kKick && two_steps_;
-      std::size_t next_run = 0;
+      std::size_t next_run = 0, next_late = 0;
       std::size_t done = 0;  // the first wave completed the grains [0, done), but for the late ones
-      bool first_done = false;  // ... and the late ones
+      std::size_t late_done = 0;  // ... and the late ones waiting for fewer pairs than this
+      bool first_done = false;  // ... and all of them
       struct Second {
         std::size_t block = 0, run = 0;  // the next pair block and run of grains
         double overlap2 = 0;
@@ -695,20 +702,29 @@ void SoftSphereBackend<P>::compute_forces_impl() {
             std::uint32_t& need = block_need_[p / kPairBlock];
             need = std::max(need, std::max(pair[p].first, pair[p].second) + 1);
           }
-          // The late grains' blocks: those from the grain's first pair to its last.
-          for (std::size_t k = runs.size(); k-- > 0 && runs[k].after == kLateRun;) {
-            const std::uint32_t g = runs[k].begin;
-            const std::uint32_t* first = cells_.first_pair().data();
-            const std::uint32_t* last = cells_.last_pair().data();
-            if (first[g] <= last[g])
-              for (std::size_t b = first[g] / kPairBlock; b <= last[g] / kPairBlock; ++b) block_need_[b] = kLateRun;
+          // The late grains' blocks, those from the grain's first pair to its last, wait for the
+          // grain's own completion in the first wave (when its last pair is done), not for the
+          // completed grains to reach its place in the grain order.
+          block_late_.assign(nb, 0);
+          const std::uint32_t* first = cells_.first_pair().data();
+          for (const auto& [wait, g] : late)
+            for (std::size_t b = first[g] / kPairBlock; b <= (wait - 1) / kPairBlock; ++b) block_late_[b] = std::max(block_late_[b], wait);
+          auto is_late = [&](std::uint32_t i) { return std::binary_search(serial_late_.begin(), serial_late_.end(), i); };
+          for (std::size_t b = 0; b < nb; ++b) {
+            if (block_late_[b] == 0) continue;
+            std::uint32_t need = 0;
+            for (std::size_t p = b * kPairBlock, e = std::min(np, p + kPairBlock); p < e; ++p) {
+              if (!is_late(pair[p].first)) need = std::max(need, pair[p].first + 1);
+              if (!is_late(pair[p].second)) need = std::max(need, pair[p].second + 1);
+            }
+            block_need_[b] = need;
           }
           need_rebuild_ = cells_.rebuilds();
           // A pair across a strip's edge (cell_list.h) names a grain a strip ahead: the second wave
           // would wait a strip behind the first, out of the caches, and the sweep takes one step.
           second_wave_pays_ = true;
           for (std::size_t b = 0; b < nb; ++b)
-            if (block_need_[b] != kLateRun && block_need_[b] > pair[b * kPairBlock].first + kSecondWaveReach) second_wave_pays_ = false;
+            if (block_late_[b] == 0 && block_need_[b] > pair[b * kPairBlock].first + kSecondWaveReach) second_wave_pays_ = false;
         }
         if (second_wave_pays_) {
           if (first_step_needs_nothing(law.stiffness(), wall_law.stiffness(), law.damping(mass_max_ / 2), wall_law.damping(mass_max_)))
@@ -724,7 +740,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           const std::size_t pairs_done = std::min(np, second.block * kPairBlock);
           for (; second.run < runs.size() && runs[second.run].after <= pairs_done && runs[second.run].end <= done; ++second.run)
             complete(runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
-          if (second.block == nb || (block_need_[second.block] > done && !first_done)) break;
+          if (second.block == nb || ((block_need_[second.block] > done || block_late_[second.block] > late_done) && !first_done)) break;
           const std::size_t q0 = second.block * kPairBlock, q1 = std::min(np, q0 + kPairBlock);
           double block2 = 0;  // the energy's block, as the first wave's
           for (std::size_t q = q0; q < q1; q += ContactBatch::kSize) {
@@ -745,10 +761,12 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
           if constexpr (kKick) {
             lap(times_.pair_forces);
-            for (; next_run < runs.size() && runs[next_run].after <= p1; ++next_run)
+            for (; next_run < normal_runs && runs[next_run].after <= p1; ++next_run)
               complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
+            for (; next_late < late.size() && late[next_late].first <= p1; ++next_late)
+              complete(late[next_late].second, late[next_late].second + 1, 0, wall_contacts, deepest);
             if (two) {
-              done = next_run == 0 ? 0 : runs[next_run - 1].end;
+              done = next_run == 0 ? 0 : runs[next_run - 1].end, late_done = p1;
               second_wave();
             }
           }
@@ -757,7 +775,9 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       pair_overlap2 += block;
       lap(times_.pair_forces);
       if constexpr (kKick) {
-        for (; next_run < runs.size(); ++next_run) complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
+        for (; next_run < normal_runs; ++next_run) complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
+        for (; next_late < late.size(); ++next_late)
+          complete(late[next_late].second, late[next_late].second + 1, 0, wall_contacts, deepest);
         if (two) {
           done = n, first_done = true;
           // first_step_needs_nothing ruled these out; had it been wrong, the second wave's grains
@@ -773,7 +793,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           deepest = deeper(deepest, second.deepest);
           wall_delta2_.swap(second_wall_delta2_);
           second_done_ = true, keep_first_found_ = false;
-          ++two_step_sweeps_;
+          ++two_step_sweeps_, two_step_late_grains_ += static_cast<long>(late.size());
           lap(times_.pair_forces);
         }
       } else {
@@ -1071,7 +1091,9 @@ void SoftSphereBackend<P>::find_wall_candidates() {
 // largest waits(i) (1 + the grain's last pair, 0 without pairs) of it and the runs before it. The
 // list runs in cell order, so that is about one row of cells behind. A grain out of place (one
 // reinserted on top since the grains were last reordered) would hold up every grain after it, so
-// a grain that waits more than kLatePairs beyond the others gets a run of its own at the end.
+// a grain that waits more than kLatePairs beyond the others is late: it gets a run of its own at
+// the end (`late` lists them). On threads such a run goes after all the thread's pairs; on one
+// thread, as soon as the grain's own last pair is done (compute_forces_impl).
 template <class P>
 template <class Ours, class Waits>
 void SoftSphereBackend<P>::find_runs(std::vector<Run>& runs, std::vector<std::uint32_t>& late, std::size_t n,

@@ -78,7 +78,8 @@ using TwoSteps = NativeBackend::TwoSteps;
 // Settles with the outlet closed, opens it, discharges; `threads` for each half of each phase.
 // `two`: whether a sweep over the grains may take two steps (automatic: only in large silos).
 Outcome run_on(const Scenario& s, std::initializer_list<int> threads, TwoSteps two = TwoSteps::automatic,
-               long* two_step_sweeps = nullptr, long* declined = nullptr, double* drift_ratio = nullptr) {
+               long* two_step_sweeps = nullptr, long* declined = nullptr, double* drift_ratio = nullptr,
+               long* late_grains = nullptr) {
   SiloSetup silo = make_silo(s, "native", 11);
   dynamic_cast<NativeBackend&>(*silo.backend).set_two_steps(two);
   auto it = threads.begin();
@@ -95,6 +96,7 @@ Outcome run_on(const Scenario& s, std::initializer_list<int> threads, TwoSteps t
   if (two_step_sweeps) *two_step_sweeps = native.two_step_sweeps();
   if (declined) *declined = native.two_steps_declined();
   if (drift_ratio) *drift_ratio = native.two_step_drift_ratio();
+  if (late_grains) *late_grains = native.two_step_late_grains();
   return outcome_of(silo);
 }
 
@@ -161,12 +163,16 @@ TEST_CASE("recording_the_contacts_changes_no_bit_of_the_run") {
 TEST_CASE("a_sweep_that_takes_two_steps_takes_the_steps_of_two_sweeps_bit_for_bit") {
   const Scenario s = flowing_silo();
   const Outcome one = run_on(s, {1, 1, 1, 1}, TwoSteps::never);
-  long sweeps = 0, declined = 0;
+  long sweeps = 0, declined = 0, late = 0;
   double drift_ratio = 0;
-  const Outcome two = run_on(s, {1, 1, 1, 1}, TwoSteps::always, &sweeps, &declined, &drift_ratio);
+  const Outcome two = run_on(s, {1, 1, 1, 1}, TwoSteps::always, &sweeps, &declined, &drift_ratio, &late);
   MESSAGE("two-step sweeps ", sweeps, ", kept to one step ", declined, ", list rebuilds ", one.rebuilds,
-          ", reinserted ", one.reinserted, ", discharged ", one.discharged, ", drift against its bound ", drift_ratio);
+          ", reinserted ", one.reinserted, ", discharged ", one.discharged, ", drift against its bound ", drift_ratio,
+          ", late grains in two-step sweeps ", late);
   REQUIRE(one.reinserted > 20);
+  // Reinserted grains, out of the cell order until the next reordering, were in two-step sweeps:
+  // the second wave waited for each to complete its first step where its last pair was done.
+  CHECK(late > 100);
   CHECK(sweeps > (kSettle + kFlow) / 4);  // most steps were taken two at a time
   // Each rebuild and each grain the scene handled needed a sweep kept to one step before it.
   CHECK(declined >= one.rebuilds / 2);
