@@ -3,7 +3,7 @@
 // wide, rebuilt every step by a counting sort (O(N)). Pairs are visited over a half stencil
 // (own cell, right, and the three cells above; at strip edges, below), so each candidate pair is
 // seen exactly once.
-// The cells are numbered in strips (kStrip), for locality in wide silos.
+// The cells are numbered along the grid's shorter side first, in strips (kStrip), for locality.
 // The grid spans whatever y range the grains occupy; x spans the given range (grains beyond it
 // are clamped into the border cells, which keeps the search exact).
 #include <algorithm>
@@ -16,15 +16,18 @@ namespace silo {
 class CellList {
  public:
   static constexpr const char* kName = "native";  // the backend that finds its pairs here
-  // Cells are numbered strip by strip, kStrip columns wide, row by row within a strip: a grain's
-  // neighbours in the row above then lie ~2 kStrip grains away in the cell order, however wide the
-  // silo (row by row across a 1e6-grain silo they were ~5000 away, out of the caches). A grid at
-  // most kStrip columns wide, as the paper silo's 29, is one strip: row-major order.
-  // Why 128: each pair across a strip's edge reaches a grain a whole strip ahead in the order, a
-  // miss to memory above the caches (about 100 ns each at 1e6 grains), so fewer edges pay; wider
-  // rows fall out of L1 (1.06e6 grains in cell order, 2 MiB of L2 per core: 128 columns 6% faster
-  // than 64, 256 slower; bench/scaling.sh, README "Performance").
-  static constexpr int kStrip = 128;
+  // Cells are numbered row by row across a grid at least as tall as wide, and column by column up
+  // a wider one (transposed(): then "row" below means a column of the grid, and "column" a row),
+  // so a row is the grid's shorter side, and a grain's neighbours in the next row lie about one
+  // row's grains away in the cell order. Where even the shorter side is longer than kStrip cells,
+  // its rows are cut into strips of kStrip cells, numbered strip by strip.
+  // Why 512: two steps a sweep over memory (soft_sphere_backend_impl.h) pay where the second wave
+  // runs a row or so behind the first in L2. 1.07e6 grains side by side (2349 by 350 cells), one
+  // core, interleaved: by columns of 350 cells 3.78e7 particle-steps/s, two steps a sweep; by
+  // rows in strips of 128 cells 3.19e7, one step (a pair across a strip's edge names a grain a
+  // strip ahead, and the second wave would wait a strip behind); by rows of all 2349 cells, two
+  // steps a sweep, 3.17e7 to 3.20e7 (the second wave out of L2).
+  static constexpr int kStrip = 512;
 
   // cell_size >= largest interaction distance (2 r_max).
   void build(const double* x, const double* y, std::size_t n, double cell_size, double x_min, double x_max);
@@ -44,7 +47,7 @@ class CellList {
     cell_xy(c0, cx, cy);
     for (std::size_t c = c0; c < c1; ++c) {
       const std::uint32_t begin = start_[c], end = start_[c + 1];
-      const int x0 = cx / kStrip * kStrip, width = std::min(kStrip, nx_ - x0);
+      const int x0 = cx / strip_ * strip_, width = std::min(strip_, nx_ - x0);
       if (begin != end) {
         // Across a strip's edge every pair is listed by the strip on the left (its last column
         // takes the cell below right instead of the strip on the right taking the one above
@@ -66,7 +69,7 @@ class CellList {
           }
         }
       }
-      // The next cell of the numbering: along the row in the strip, then up, then the next strip.
+      // The next cell of the numbering: along the row in the strip, then the next row, then the next strip.
       if (++cx == x0 + width) {
         cx = x0;
         if (++cy == ny_) cy = 0, cx = x0 + width;
@@ -77,9 +80,14 @@ class CellList {
   std::size_t cells() const { return static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_); }
   // The strip of a grain's cell at the last build, and how many strips there are.
   std::uint32_t strip_of(std::uint32_t grain) const {
-    return cell_[grain] / (static_cast<std::uint32_t>(kStrip) * static_cast<std::uint32_t>(ny_));
+    return cell_[grain] / (static_cast<std::uint32_t>(strip_) * static_cast<std::uint32_t>(ny_));
   }
-  int strips() const { return (nx_ + kStrip - 1) / kStrip; }
+  int strips() const { return (nx_ + strip_ - 1) / strip_; }
+  // The strips' width in cells (kStrip unless set, as tests do to have strips in a small silo).
+  void set_strip(int cells) { strip_ = std::max(1, cells); }
+  int strip() const { return strip_; }
+  // Whether the last build numbered the cells column by column (a grid wider than tall).
+  bool transposed() const { return transposed_; }
   // The first cell of the numbering at or after which `grains` grains of the cell order lie
   // (cells() if none): where to cut the cells among threads for equal numbers of grains.
   std::size_t cell_with_grains_below(std::size_t grains) const {
@@ -102,14 +110,15 @@ class CellList {
   template <class F>
   void for_each_grain_near(double x0, double x1, double y0, double y1, F&& f) const {
     if (nx_ == 0) return;
-    auto col = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - x_min_) * inv_)), 0, nx_ - 1); };
-    auto row = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - y_min_) * inv_)), 0, ny_ - 1); };
-    const int cx0 = col(x0), cx1 = col(x1), cy0 = row(y0), cy1 = row(y1);
-    // Within one strip a row's cells are consecutive in the numbering.
-    for (int s0 = cx0 / kStrip * kStrip; s0 <= cx1; s0 += kStrip) {
-      const int a = std::max(cx0, s0), b = std::min(cx1, s0 + kStrip - 1);
-      for (int cy = cy0; cy <= cy1; ++cy)
-        for (std::uint32_t k = start_[index(a, cy)], e = start_[index(b, cy) + 1]; k < e; ++k) f(sorted_[k]);
+    auto col = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - x_min_) * inv_)), 0, columns_ - 1); };
+    auto row = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - y_min_) * inv_)), 0, rows_ - 1); };
+    int a0 = col(x0), a1 = col(x1), b0 = row(y0), b1 = row(y1);
+    if (transposed_) std::swap(a0, b0), std::swap(a1, b1);
+    // Within one strip a row's cells (a column's, transposed) are consecutive in the numbering.
+    for (int s0 = a0 / strip_ * strip_; s0 <= a1; s0 += strip_) {
+      const int a = std::max(a0, s0), b = std::min(a1, s0 + strip_ - 1);
+      for (int cb = b0; cb <= b1; ++cb)
+        for (std::uint32_t k = start_[index(a, cb)], e = start_[index(b, cb) + 1]; k < e; ++k) f(sorted_[k]);
     }
   }
 
@@ -117,19 +126,24 @@ class CellList {
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
 
  private:
-  // The number of cell (cx, cy): strips before it, rows below it in its strip, columns left of it.
+  // The number of cell (cx, cy) of the numbering (the grid's (cy, cx), transposed): strips before
+  // it, rows below it in its strip, columns left of it.
   int index(int cx, int cy) const {
-    const int x0 = cx / kStrip * kStrip, width = std::min(kStrip, nx_ - x0);
+    if (nx_ <= strip_) return cy * nx_ + cx;  // one strip (no division: the search calls this per cell and grain)
+    const int x0 = cx / strip_ * strip_, width = std::min(strip_, nx_ - x0);
     return x0 * ny_ + cy * width + (cx - x0);
   }
   void cell_xy(std::size_t c, int& cx, int& cy) const {
-    const int x0 = static_cast<int>(c / (static_cast<std::size_t>(kStrip) * static_cast<std::size_t>(ny_))) * kStrip;
-    const int width = std::min(kStrip, nx_ - x0);
+    const int x0 = static_cast<int>(c / (static_cast<std::size_t>(strip_) * static_cast<std::size_t>(ny_))) * strip_;
+    const int width = std::min(strip_, nx_ - x0);
     const int local = static_cast<int>(c - static_cast<std::size_t>(x0) * static_cast<std::size_t>(ny_));
     cy = local / width, cx = x0 + local % width;
   }
 
-  int nx_ = 0, ny_ = 0;
+  int nx_ = 0, ny_ = 0;            // the numbering's columns and rows (the grid's rows and columns, transposed)
+  int columns_ = 0, rows_ = 0;     // the grid's, along x and y
+  bool transposed_ = false;
+  int strip_ = kStrip;
 
   double x_min_ = 0, y_min_ = 0, inv_ = 1;  // the grid of the last build()
   std::vector<std::uint32_t> start_;   // size cells + 1

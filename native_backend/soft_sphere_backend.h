@@ -81,6 +81,10 @@ class SoftSphereBackend final : public Backend {
   double two_step_drift_ratio() const { return two_step_drift_ratio_; }
   // Late grains (find_runs) the first waves of two-step sweeps completed, summed (tests).
   long two_step_late_grains() const { return two_step_late_grains_; }
+  // The cell numbering's strips, in cells (CellList::set_strip): tests give a small silo several.
+  void set_cell_strip(int cells) {
+    if constexpr (requires { cells_.set_strip(cells); }) cells_.set_strip(cells);
+  }
 
   // Torques of the last evaluation; empty when rotation is off (tests).
   const std::vector<double>& torque() const { return torque_; }
@@ -242,7 +246,7 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::uint32_t> block_late_;       // ... and the most pairs the first wave must have done for its late grains
   long need_rebuild_ = -1;                      // the list rebuild block_need_ was found for
   bool second_wave_pays_ = true;                // no block names a grain kSecondWaveReach beyond its first
-  static constexpr std::uint32_t kSecondWaveReach = 4096;  // grains: 7x the most a block reached ahead in one strip (554)
+  static constexpr std::uint32_t kSecondWaveReach = 4096;  // grains: several rows of the widest strip (CellList::kStrip cells)
   long two_step_sweeps_ = 0, two_steps_declined_ = 0, two_step_late_grains_ = 0;
   bool timing_ = false;
   PhaseTimes times_;

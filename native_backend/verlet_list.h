@@ -88,6 +88,9 @@ class VerletList {
 
   const std::vector<std::uint32_t>& cell_order() const { return cells_.cell_order(); }
   void invalidate() { valid_ = false; }  // the grains were reordered or moved from outside
+  // The cell numbering's strips (CellList::set_strip, tests); the next build lists anew.
+  void set_strip(int cells) { cells_.set_strip(cells), valid_ = false; }
+  const CellList& cells() const { return cells_; }
 
   // The reference positions (and grid) the list was built from, for an exact resume.
   void save(CheckpointWriter& w) const {

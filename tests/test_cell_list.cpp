@@ -65,54 +65,79 @@ TEST_CASE("cell_list_finds_exactly_the_brute_force_pairs") {
   }
 }
 
-// Wider than CellList::kStrip columns, the cells are numbered in strips; the search must be as
-// exact across the strips' borders as within them.
-TEST_CASE("cell_list_in_strips_finds_exactly_the_brute_force_pairs_of_a_wide_box") {
-  Rng rng(12);
-  const std::size_t n = 3000;
-  std::vector<double> x(n), y(n), r(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x[i] = rng.uniform(-300, 300);  // 400 cells of 1.5: strips of kStrip columns, the last narrower
-    y[i] = rng.uniform(-2, 12);
-    r[i] = 0.5 * (1 + 0.5 * rng.uniform(-1, 1));
-  }
-  REQUIRE(400 / CellList::kStrip >= 2);
-  CHECK(cell_list(x, y, r, -300, 300) == brute_force(x, y, r));
-}
-
-TEST_CASE("cell_list_in_strips_visits_every_grain_near_a_box_once_and_cuts_its_pairs_into_ordered_pieces") {
-  Rng rng(13);
-  const std::size_t n = 3000;
-  std::vector<double> x(n), y(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = rng.uniform(-300, 300), y[i] = rng.uniform(0, 20);
-  CellList cl;
-  cl.build(x.data(), y.data(), n, 1.5, -300, 300);  // 400 columns: strips of kStrip
-  for (int trial = 0; trial < 50; ++trial) {
-    CAPTURE(trial);
-    const double x0 = rng.uniform(-310, 290), x1 = x0 + rng.uniform(0, 240), y0 = rng.uniform(-2, 18), y1 = y0 + rng.uniform(0, 6);
-    std::vector<int> seen(n, 0);
-    cl.for_each_grain_near(x0, x1, y0, y1, [&](std::uint32_t i) { ++seen[i]; });
+// The cells are numbered along the grid's shorter side: column by column up a grid wider than
+// tall (transposed), row by row across a taller one. Where that side is longer than the strips
+// (set small here), the numbering goes strip by strip. In either orientation, with strips, the
+// search is as exact across the strips' borders as within them, every grain near a box is found
+// once, the pairs cut into pieces by cells are the whole sequence in order, and the grains in cell
+// order come strip by strip.
+TEST_CASE("cell_list_in_strips_of_a_wide_or_a_tall_box_finds_exactly_the_brute_force_pairs_and_every_grain_near_a_box") {
+  struct Box {
+    const char* name;
+    double x0, x1, y0, y1;
+    bool transposed;
+  };
+  // 400 cells of 1.5 by 10, and 20 by 400: strips of 8 cells, the last narrower.
+  for (const Box& box : {Box{"wide", -300, 300, -2, 12, true}, Box{"tall", -15, 15, 0, 600, false}}) {
+    CAPTURE(box.name);
+    Rng rng(12);
+    const std::size_t n = 3000;
+    std::vector<double> x(n), y(n), r(n);
     for (std::size_t i = 0; i < n; ++i) {
-      CHECK(seen[i] <= 1);
-      if (x[i] >= x0 && x[i] <= x1 && y[i] >= y0 && y[i] <= y1) CHECK(seen[i] == 1);
+      x[i] = rng.uniform(box.x0, box.x1), y[i] = rng.uniform(box.y0, box.y1);
+      r[i] = 0.375 * (1 + 0.5 * rng.uniform(-1, 1));
     }
-  }
-  // Cut at cell_with_grains_below, the pieces' pairs in order are the whole sequence.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> whole, pieces;
-  cl.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) { whole.emplace_back(i, j); });
-  std::size_t c0 = 0;
-  for (const std::size_t grains : {std::size_t{500}, std::size_t{1200}, std::size_t{2999}, n}) {
-    const std::size_t c1 = grains == n ? cl.cells() : cl.cell_with_grains_below(grains);
-    cl.for_each_candidate_pair_in_cells(c0, c1, [&](std::uint32_t i, std::uint32_t j) { pieces.emplace_back(i, j); });
-    c0 = c1;
-  }
-  CHECK(pieces == whole);
-  // Grains in cell order are grouped by strip: every grain of the first strip (x < -300 + kStrip x 1.5)
-  // comes before every grain of the others.
-  const auto& order = cl.cell_order();
-  bool in_first = true;
-  for (const std::uint32_t i : order) {
-    if (x[i] >= -300 + CellList::kStrip * 1.5) in_first = false;
-    else CHECK(in_first);
+    const double cell = 1.5;  // at least 2 r_max
+    CellList cl;
+    cl.set_strip(8);
+    cl.build(x.data(), y.data(), n, cell, box.x0, box.x1);
+    REQUIRE(cl.transposed() == box.transposed);
+    REQUIRE(cl.strips() >= 2);
+    PairSet pairs;
+    cl.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
+      if (std::hypot(x[j] - x[i], y[j] - y[i]) < r[i] + r[j]) {
+        const auto p = std::minmax(i, j);
+        CHECK(pairs.insert({p.first, p.second}).second);  // each pair visited once
+      }
+    });
+    CHECK(pairs == brute_force(x, y, r));
+    for (int trial = 0; trial < 50; ++trial) {
+      CAPTURE(trial);
+      const double x0 = rng.uniform(box.x0 - 10, box.x1 - 10), x1 = x0 + rng.uniform(0, (box.x1 - box.x0) / 2);
+      const double y0 = rng.uniform(box.y0 - 2, box.y1 - 2), y1 = y0 + rng.uniform(0, (box.y1 - box.y0) / 2);
+      std::vector<int> seen(n, 0);
+      cl.for_each_grain_near(x0, x1, y0, y1, [&](std::uint32_t i) { ++seen[i]; });
+      for (std::size_t i = 0; i < n; ++i) {
+        CHECK(seen[i] <= 1);
+        if (x[i] >= x0 && x[i] <= x1 && y[i] >= y0 && y[i] <= y1) CHECK(seen[i] == 1);
+      }
+    }
+    // Cut at cell_with_grains_below, the pieces' pairs in order are the whole sequence.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> whole, pieces;
+    cl.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) { whole.emplace_back(i, j); });
+    std::size_t c0 = 0;
+    for (const std::size_t grains : {std::size_t{500}, std::size_t{1200}, std::size_t{2999}, n}) {
+      const std::size_t c1 = grains == n ? cl.cells() : cl.cell_with_grains_below(grains);
+      cl.for_each_candidate_pair_in_cells(c0, c1, [&](std::uint32_t i, std::uint32_t j) { pieces.emplace_back(i, j); });
+      c0 = c1;
+    }
+    CHECK(pieces == whole);
+    // Grains in cell order come strip by strip: the first strip's (8 cells from the grid's low
+    // side along the numbering's rows: y up the wide box, x across the tall one) first.
+    const double y_min = *std::min_element(y.begin(), y.end());
+    const auto& order = cl.cell_order();
+    bool in_first = true;
+    std::size_t first_strip = 0;
+    for (const std::uint32_t i : order) {
+      const bool first = box.transposed ? y[i] < y_min + 8 * cell : x[i] < box.x0 + 8 * cell;
+      if (!first) {
+        in_first = false;
+      } else {
+        CHECK(in_first);
+        ++first_strip;
+      }
+      CHECK((cl.strip_of(i) == 0) == first);
+    }
+    CHECK(first_strip > 0);
   }
 }

@@ -215,25 +215,29 @@ TEST_CASE("a_draining_silo_takes_the_same_steps_two_a_sweep_or_one") {
   check_same(one, two);
 }
 
-// Wider than CellList::kStrip columns, the cells are numbered in strips, and the fused step
-// completes each grain while the pairs of its strip go on (native_backend/soft_sphere_backend_impl.h,
-// find_runs): a grain completed before its last pair would change the run. So the fused step, on
-// one and on two threads, takes the steps of the separate passes (a recorded run), bit for bit.
+// Where the grid's shorter side is longer than a strip (CellList::kStrip; 8 cells here, in a silo
+// 25 cells tall and 170 wide), the cells are numbered in strips, and the fused step completes each
+// grain while the pairs of its strip go on (native_backend/soft_sphere_backend_impl.h, find_runs):
+// a grain completed before its last pair would change the run. So the fused step, on one and on
+// two threads, and two steps a sweep take the steps of the separate passes (a recorded run), bit
+// for bit.
 TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_any_thread_count") {
   const Scenario s = parse_scenario("{}", "strips.json",
                                     {"silo.width=200", "silo.outlet.width=8", "grains.count=5800", "reinsertion.below=1",
                                      "contact.stiffness=1e5", "time.dt=3e-4"});
   auto run = [&](int threads, bool record, TwoSteps two = TwoSteps::automatic) {
     SiloSetup silo = make_silo(s, "native", 11);
-    dynamic_cast<NativeBackend&>(*silo.backend).set_two_steps(two);
-    double r_max = 0;
-    for (double r : silo.backend->state().radius) r_max = std::max(r_max, r);
-    REQUIRE(s.silo.width / (2 * r_max + VerletList::kSkin) > CellList::kStrip + 8);  // a second strip, 8 columns or more
+    auto& native = dynamic_cast<NativeBackend&>(*silo.backend);
+    native.set_two_steps(two);
+    native.set_cell_strip(8);
     silo.backend->set_threads(threads);
     silo.backend->set_contact_recording(record);
     silo.backend->advance(kSettle);
     silo.backend->set_walls(silo.geometry.walls(false));
     silo.backend->advance(kFlow);
+    const CellList& cells = native.pair_finder().cells();
+    CHECK(cells.transposed());
+    CHECK(cells.strips() >= 2);
     return outcome_of(silo);
   };
   const Outcome separate = run(1, true);
