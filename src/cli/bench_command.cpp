@@ -304,6 +304,7 @@ int bench_command(const BenchOptions& o) {
 
   std::vector<double> speeds;   // per copy, particle-steps per second
   std::vector<double> speedups; // --threads T > 1: against the one-thread repetition just before
+  std::vector<double> one_thread_speeds;  // ... those one-thread repetitions
   Repetition last;
   auto speed = [&](const Repetition& r) { return static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds; };
   for (int k = 0; k < o.repeats; ++k) {
@@ -311,7 +312,7 @@ int bench_command(const BenchOptions& o) {
     if (o.threads > 1) one_thread = speed(concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, 1, two, false, walls).front());
     const auto reps = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, two, false, walls);
     for (const auto& r : reps) speeds.push_back(speed(r));
-    if (o.threads > 1) speedups.push_back(speed(reps.front()) / one_thread);
+    if (o.threads > 1) speedups.push_back(speed(reps.front()) / one_thread), one_thread_speeds.push_back(one_thread);
     last = reps.front();
   }
   const Repetition timed = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, two, true, walls).front();
@@ -319,6 +320,12 @@ int bench_command(const BenchOptions& o) {
   const double med = median(speeds);
   const double steps = static_cast<double>(o.steps);
   const double timed_speed = n * steps / timed.seconds;
+  // On a machine whose host takes time from one core now and then, a team waits for that core at
+  // every barrier: the ratio of the fastest repetitions on T threads and on one is the speed-up
+  // of the code, the median ratio that of the machine as it was.
+  const double fastest_speedup = one_thread_speeds.empty() ? 0.0
+                                                           : *std::max_element(speeds.begin(), speeds.end()) /
+                                                                 *std::max_element(one_thread_speeds.begin(), one_thread_speeds.end());
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   const double peak_rss = static_cast<double>(usage.ru_maxrss) * 1024;
@@ -347,6 +354,8 @@ int bench_command(const BenchOptions& o) {
       {"stack", o.stack},
       {"speedup_over_one_thread", speedups.empty() ? json(nullptr) : json(median(speedups))},
       {"speedup_over_one_thread_all", speedups},
+      {"speedup_of_fastest_repetitions", speedups.empty() ? json(nullptr) : json(fastest_speedup)},
+      {"one_thread_particle_steps_per_second_all", one_thread_speeds},
       {"machine", {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()}, {"compiler", __VERSION__},
                    {"step_vectors", vectors},
                    {"omp_proc_bind", std::getenv("OMP_PROC_BIND") ? std::getenv("OMP_PROC_BIND") : ""}}},
@@ -384,6 +393,10 @@ int bench_command(const BenchOptions& o) {
     std::printf("speed-up on %d threads over one: median %.2fx (min %.2f, max %.2f; one-thread repetitions alternated)\n",
                 o.threads, median(speedups), *std::min_element(speedups.begin(), speedups.end()),
                 *std::max_element(speedups.begin(), speedups.end()));
+  if (!speedups.empty())
+    std::printf("one thread: median %.3g (min %.3g, max %.3g); the fastest repetitions' ratio %.2fx\n", median(one_thread_speeds),
+                *std::min_element(one_thread_speeds.begin(), one_thread_speeds.end()),
+                *std::max_element(one_thread_speeds.begin(), one_thread_speeds.end()), fastest_speedup);
   std::printf("time per step: %.3g ms", 1e3 * n / med);
   if (split) {
     std::printf("; by phase (one repetition with the phase clock, %.1f%% slower):\n", 100 * (med / timed_speed - 1));
