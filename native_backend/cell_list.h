@@ -89,7 +89,6 @@ class CellList {
   int strips() const { return (nx_ + strip_ - 1) / strip_; }
   // The strips' width in cells (kStrip unless set, as tests do to have strips in a small silo).
   void set_strip(int cells) { strip_ = std::max(1, cells); }
-  int strip() const { return strip_; }
   // Whether the last build numbered the cells column by column (a grid wider than tall).
   bool transposed() const { return transposed_; }
   // The first cell of the numbering at or after which `grains` grains of the cell order lie
