@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # silo bench: a median speed, a phase split that accounts for the step, contacts and memory per
 # grain; --threads reports the speed-up over one thread; the flowing state is prepared once, cached, and loaded the second time; --write-state
-# writes every grain; --tile and --stack time wider and taller silos; --two-steps on and off count
+# writes every grain; --tile and --stack time wider and taller silos, and both at once; --two-steps on and off count
 # the same contacts; bad input is refused with the reason.
 set -u
 silo=$1
@@ -57,6 +57,15 @@ assert t["contacts_per_grain"] > 1.3, t["contacts_per_grain"]
 assert abs(s["contacts_per_grain"] / t["contacts_per_grain"] - 1) < 0.1, (s["contacts_per_grain"], t["contacts_per_grain"])
 assert abs(s["wall_contacts_per_grain"] / t["wall_contacts_per_grain"] - 1) < 0.1, (s["wall_contacts_per_grain"], t["wall_contacts_per_grain"])
 PY
+# Both: three rows of three copies, a 3x wider and 3x taller silo, the floors across its width.
+"$silo" bench small.json --steps 100 --repeats 1 --tile 3 --stack 3 --json --cache cache > both.json || fail "--tile 3 --stack 3"
+/usr/bin/python3 - tile.json both.json << 'PY' || fail "--tile with --stack report"
+import json, sys
+t, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert b["tile"] == 3 and b["stack"] == 3 and b["scenario"]["silo"]["width"] == 36
+assert 2.9 * t["grains"] < b["grains"] < 3 * t["grains"], (b["grains"], t["grains"])  # the upper rows' middle copies rest too
+assert abs(b["contacts_per_grain"] / t["contacts_per_grain"] - 1) < 0.1, (b["contacts_per_grain"], t["contacts_per_grain"])
+PY
 # --two-steps on/off: the sweeps take two steps or one, the counts the same (the same bits); auto
 # leaves a 300-grain silo at one step a sweep.
 for m in on off auto; do
@@ -72,8 +81,6 @@ for k in ("contacts_per_grain", "wall_contacts_per_grain", "neighbour_rebuilds_p
 PY
 out=$("$silo" bench small.json --two-steps twice 2>&1); rc=$?
 [[ $rc -ne 0 && $out == *"--two-steps"* ]] || fail "--two-steps twice: rc $rc: $out"
-out=$("$silo" bench small.json --tile 3 --stack 3 2>&1); rc=$?
-[[ $rc -ne 0 && $out == *"--tile and --stack"* ]] || fail "--tile with --stack: rc $rc: $out"
 out=$("$silo" bench small.json --backend nonsense 2>&1); rc=$?
 [[ $rc -eq 2 && $out == *"unknown backend"* ]] || fail "unknown backend: rc $rc: $out"
 echo '{"scene": {"grains": [{"x": 0, "y": 1}]}, "time": {"duration": 0.01}}' > scene.json

@@ -188,10 +188,11 @@ GrainState stacked(const GrainState& g, const SiloGeometry& geometry, int k, dou
   return out;
 }
 
-// The floors of stacked()'s upper copies, across the silo's width.
-std::vector<WallSegment> stack_floors(const SiloGeometry& g, int k, double rise) {
+// The floors of stacked()'s upper copies, across the silo's width (`tile` silos wide, with --tile).
+std::vector<WallSegment> stack_floors(const SiloGeometry& g, int k, double rise, int tile) {
   std::vector<WallSegment> out;
-  for (int t = 1; t < k; ++t) out.push_back({{-g.width / 2, t * rise}, {g.width / 2, t * rise}});
+  const double half = 0.5 * tile * g.width;
+  for (int t = 1; t < k; ++t) out.push_back({{-half, t * rise}, {half, t * rise}});
   return out;
 }
 
@@ -227,7 +228,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo (K odd), the middle one flowing through its outlet, "
                                   "timed after 1000 untimed steps that put the grains in the cells' order and let the others come to rest (the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
   c->add_option("--stack", o.stack, "time K copies of the flowing state one above the other in a K times taller silo, the lowest flowing "
-                                   "through the outlet, each other on a closed floor; timed after 1000 untimed steps, as --tile (default 1)")->check(CLI::PositiveNumber);
+                                   "through the outlet, each other on a closed floor; timed after 1000 untimed steps, as --tile; with --tile, K rows of its copies (default 1)")->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
   c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "
@@ -241,7 +242,6 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
 int bench_command(const BenchOptions& o) {
   make_backend(o.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails first
   if (o.tile % 2 == 0) throw std::invalid_argument("--tile: K must be odd (the middle copy flows through the outlet), got " + std::to_string(o.tile));
-  if (o.tile > 1 && o.stack > 1) throw std::invalid_argument("--tile and --stack: give one of them (a wider or a taller silo)");
   const Scenario s = load_scenario(o.file, o.sets, solver_of(o.backend));
   if (s.scene.given) throw ScenarioError(o.file + ": silo bench times a silo; this is an explicit scene");
   if (o.vectors == "avx2" && !cpu_has_avx2()) throw std::invalid_argument("--vectors avx2: this CPU has no AVX2");
@@ -283,7 +283,8 @@ int bench_command(const BenchOptions& o) {
   Scenario timed_scenario = s;
   std::vector<WallSegment> walls;
   // --stack K: K copies one above the other (stacked()), in a silo as wide and K times as tall.
-  // Either way the copies settle once before they are timed (settled_copies).
+  // Both: a row of --tile copies stacked K times (a wider and taller silo; the copies' walls
+  // reach through every level). The copies settle once before they are timed (settled_copies).
   const SiloGeometry geometry = SiloGeometry::from(s);
   if (o.tile > 1) {
     walls = copy_walls(geometry, o.tile);
@@ -292,7 +293,8 @@ int bench_command(const BenchOptions& o) {
   if (o.stack > 1) {
     double rise = 0;
     grains = stacked(grains, geometry, o.stack, rise);
-    walls = stack_floors(geometry, o.stack, rise);
+    const std::vector<WallSegment> floors = stack_floors(geometry, o.stack, rise, o.tile);
+    walls.insert(walls.end(), floors.begin(), floors.end());
   }
   if (!walls.empty()) {
     std::vector<std::string> sets = o.sets;

@@ -14,7 +14,8 @@
 //    the middle copy flows through the outlet, the others rest on the closed base. The cost per
 //    particle-step from 1e4 to 1e6 grains (README, scaling).
 //  - --stack K times K copies one above the other in the same silo, each on a closed floor but
-//    the lowest, which flows: a K times taller silo, for the same table.
+//    the lowest, which flows: a K times taller silo, for the same table. With --tile, K rows of
+//    its copies: a wider and taller silo.
 //  - --copies C runs C copies at once, as a sweep's members run: the speed per copy under that
 //    load.
 #include <string>
