@@ -752,6 +752,14 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           ++second.block;
         }
       };
+      // The first wave's grains whose pairs below p are all done (every grain's, at p = np: a
+      // grain waits for 1 + its last pair at most).
+      auto first_wave_through = [&](std::size_t p) {
+        for (; next_run < normal_runs && runs[next_run].after <= p; ++next_run)
+          complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
+        for (; next_late < late.size() && late[next_late].first <= p; ++next_late)
+          complete(late[next_late].second, late[next_late].second + 1, 0, wall_contacts, deepest);
+      };
       for (std::size_t p0 = 0; p0 < np; p0 += ContactBatch::kSize) {
         const std::size_t p1 = std::min(np, p0 + ContactBatch::kSize);
         evaluate_batch(pair, gamma, p0, p1, batch);
@@ -761,10 +769,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
           if constexpr (kKick) {
             lap(times_.pair_forces);
-            for (; next_run < normal_runs && runs[next_run].after <= p1; ++next_run)
-              complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
-            for (; next_late < late.size() && late[next_late].first <= p1; ++next_late)
-              complete(late[next_late].second, late[next_late].second + 1, 0, wall_contacts, deepest);
+            first_wave_through(p1);
             if (two) {
               done = next_run == 0 ? 0 : runs[next_run - 1].end, late_done = p1;
               second_wave();
@@ -775,9 +780,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       pair_overlap2 += block;
       lap(times_.pair_forces);
       if constexpr (kKick) {
-        for (; next_run < normal_runs; ++next_run) complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
-        for (; next_late < late.size(); ++next_late)
-          complete(late[next_late].second, late[next_late].second + 1, 0, wall_contacts, deepest);
+        first_wave_through(np);
         if (two) {
           done = n, first_done = true;
           // first_step_needs_nothing ruled these out; had it been wrong, the second wave's grains
