@@ -168,6 +168,14 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::vector<std::uint32_t>> shared_pairs_;  // per thread: its pairs with a grain it does not own
   std::vector<std::size_t> block_cut_;  // thread k computes the pair blocks [cut[k], cut[k + 1])
   static constexpr double kContactCost = 6;
+  // The cut's feedback (native_backend/block_cut.h): the seconds each thread spent on its pair
+  // blocks since the last cut (one cache line each), and the cost model's weight of those
+  // blocks. Their ratio, each thread's pace, corrects the model at the next cut.
+  struct alignas(64) ThreadClock {
+    double busy = 0;
+  };
+  std::vector<ThreadClock> thread_busy_;
+  std::vector<double> thread_weight_;
   std::vector<ContactBatch> batches_ = std::vector<ContactBatch>(1);  // scratch of each thread's force loop
   std::vector<double> listed_gamma_;     // gamma_n per listed pair (polydisperse grains)
   long gamma_rebuild_ = -1;              // the list rebuild listed_gamma_ was found for

@@ -3,6 +3,7 @@
 // (native_backend/) or Box2D's broadphase (box2d_backend/). Everything else, the integrator, the
 // contact law, the walls, the checks, is this one code. Included by the two .cpp files that
 // instantiate it.
+#include "native_backend/block_cut.h"
 #include "native_backend/soft_sphere_backend.h"
 
 #include <algorithm>
@@ -834,25 +835,26 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       const std::size_t np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock, ngb = (n + kGrainBlock - 1) / kGrainBlock;
       pair_fx_.resize(np), pair_fy_.resize(np);
       if constexpr (kRotation && kFriction) pair_torque_.resize(np);
-      // The cut of the pair blocks among the threads, fixed from one rebuild of the list to the
-      // next: equal work by the last evaluation's contacts per block (a touching pair costs
-      // about kContactCost untouching ones; the bottom of a silo is denser than its top). Where
-      // the cut falls changes no result, only the balance.
+      // The cut of the pair blocks among the threads (native_backend/block_cut.h), fixed from
+      // one rebuild of the list to the next: equal time by a cost model, each block weighed by
+      // the last evaluation's contacts in it (a touching pair costs about kContactCost untouching
+      // ones; the bottom of a silo is denser than its top), corrected by each thread's pace since
+      // the last cut. The model alone left the paper silo's first thread a block behind for
+      // hundreds of steps, and had no answer to a core slowed by its host.
       const bool stale = owner_rebuild_ != cells_.rebuilds() || owner_.size() != n;
       if (stale) {
+        const auto T = static_cast<std::size_t>(threads_);
         std::vector<double> weight(nb, static_cast<double>(kPairBlock));
         if (blocks_.size() == nb)
           for (std::size_t b = 0; b < nb; ++b) weight[b] += kContactCost * static_cast<double>(blocks_[b].contacts);
-        const auto T = static_cast<std::size_t>(threads_);
-        double total = 0;
-        for (double v : weight) total += v;
-        block_cut_.assign(T + 1, nb);
-        block_cut_[0] = 0;
-        double sum = 0;
-        for (std::size_t b = 0, k = 1; b < nb && k < T; ++b) {
-          sum += weight[b];
-          while (k < T && sum >= total * static_cast<double>(k) / static_cast<double>(T)) block_cut_[k++] = b + 1;
-        }
+        std::vector<double> pace;
+        if (thread_busy_.size() == T && thread_weight_.size() == T)
+          for (std::size_t k = 0; k < T; ++k) pace.push_back(thread_weight_[k] > 0 ? thread_busy_[k].busy / thread_weight_[k] : 0.0);
+        block_cut_ = cut_blocks(weight, T, block_cut_, pace);
+        thread_busy_.assign(T, ThreadClock{});
+        thread_weight_.assign(T, 0.0);
+        for (std::size_t k = 0; k < T; ++k)
+          for (std::size_t b = block_cut_[k]; b < block_cut_[k + 1]; ++b) thread_weight_[k] += weight[b];
       }
       blocks_.assign(nb, PairBlock{});
       thread_walls_.assign(static_cast<std::size_t>(threads_), PairBlock{});
@@ -921,6 +923,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         if (recut || zero_forces) {
 #pragma omp barrier
         }
+        const double started = omp_get_wtime();  // this thread's pair blocks (thread_busy_)
         const std::size_t b0 = block_begin(me), b1 = block_begin(me + 1);
         const auto mine = static_cast<std::uint8_t>(me);
         // The pairs of this thread's range with a grain it does not own: their forces go to slots.
@@ -1016,6 +1019,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         }
         for (; next_run < runs.size(); ++next_run)  // all pairs of the grains it owns lie in its range
           complete(runs[next_run].begin, runs[next_run].end, me, my_wall_contacts, my_wall_deepest);
+        if (balanced) thread_busy_[me].busy += omp_get_wtime() - started;
 #pragma omp barrier
         // This thread's straddling grains: each pair's force from its slot, in list order.
         const std::uint32_t* sstart = straddler_start_[me].data();

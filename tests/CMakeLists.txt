@@ -28,6 +28,7 @@ add_executable(silo_tests
   test_sweep_tasks.cpp
   test_verlet_list.cpp
   test_thread_determinism.cpp
+  test_block_cut.cpp
   test_scene_events.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
