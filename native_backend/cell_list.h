@@ -127,6 +127,16 @@ class CellList {
 
   // Grain indices in cell order (strip by strip, row by row): a good memory order for the grains.
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
+  // The grains were renumbered in cell order (grain k is the one that was cell_order()[k]): the
+  // same cells, each holding the same grains in the same order, now numbered 0, 1, 2, ...: the
+  // list a build from the same positions in the new order gives.
+  void renumber_in_cell_order() {
+    const std::size_t n = sorted_.size();
+    scratch_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) scratch_[k] = cell_[sorted_[k]];
+    cell_.swap(scratch_);
+    for (std::size_t k = 0; k < n; ++k) sorted_[k] = static_cast<std::uint32_t>(k);
+  }
 
  private:
   // The number of cell (cx, cy) of the numbering (the grid's (cy, cx), transposed): strips before

@@ -514,7 +514,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     hint = c;
   };
   if constexpr (ListsPairs<P>)
-    if (wall_rebuild_ != cells_.rebuilds()) {
+    if (wall_rebuild_ != cells_.version()) {
       find_wall_candidates();
       // gamma_n of each candidate, found with it, as listed_gamma for the pairs: the same
       // arithmetic, so the same bits, and the mass, which nothing else in a step reads, is not
@@ -612,7 +612,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
     const auto& pairs = cells_.pairs();
     if (!kPoly) {
       listed_gamma.resize(pairs.size());  // not read: equal grains share pair_gamma
-    } else if (gamma_rebuild_ != cells_.rebuilds() || listed_gamma.size() != pairs.size()) {
+    } else if (gamma_rebuild_ != cells_.rebuilds() || listed_gamma.size() != pairs.size()) {  // renamed grains keep their pairs' gamma_n
       listed_gamma.resize(pairs.size());
       parallel_for(threads_, pairs.size(), [&, law](std::size_t p0, std::size_t p1) {
         for (std::size_t p = p0; p < p1; ++p) {
@@ -660,7 +660,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       const auto add_serial = add_batch;  // a local copy, as evaluate_here: read through the closure, 2% slower
       // Fused (kKick): after each block of pairs, the grains whose pairs are all done complete their
       // step (find_runs): about one row of cells behind the pairs, so still in cache.
-      if (kKick && runs_rebuild_ != cells_.rebuilds()) {
+      if (kKick && runs_rebuild_ != cells_.version()) {
         const std::uint32_t* first = cells_.first_pair().data();
         const std::uint32_t* last = cells_.last_pair().data();
         find_runs(serial_runs_, serial_late_, n, 0, [](std::size_t) { return true; },
@@ -668,7 +668,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         serial_late_order_.clear();
         for (const std::uint32_t g : serial_late_) serial_late_order_.push_back({last[g] + 1, g});
         std::sort(serial_late_order_.begin(), serial_late_order_.end());
-        runs_rebuild_ = cells_.rebuilds();
+        runs_rebuild_ = cells_.version();
       }
       // Two steps in this sweep (two_steps_, set by advance_impl): a second wave of pairs, for the
       // next step, runs behind the first. Its pair block b may go once the first wave has
@@ -697,7 +697,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         OverlapRecord deepest{-INFINITY, 0, -1};  // never deeper than a contact
       } second;
       if (two) {
-        if (need_rebuild_ != cells_.rebuilds() || block_need_.size() != nb) {
+        if (need_rebuild_ != cells_.version() || block_need_.size() != nb) {
           block_need_.assign(nb, 0);
           for (std::size_t p = 0; p < np; ++p) {
             std::uint32_t& need = block_need_[p / kPairBlock];
@@ -720,7 +720,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
             }
             block_need_[b] = need;
           }
-          need_rebuild_ = cells_.rebuilds();
+          need_rebuild_ = cells_.version();
           // A pair across a strip's edge (cell_list.h) names a grain a strip ahead: the second wave
           // would wait a strip behind the first, out of the caches, and the sweep takes one step.
           second_wave_pays_ = true;
@@ -841,7 +841,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       // ones; the bottom of a silo is denser than its top), corrected by each thread's pace since
       // the last cut. The model alone left the paper silo's first thread a block behind for
       // hundreds of steps, and had no answer to a core slowed by its host.
-      const bool stale = owner_rebuild_ != cells_.rebuilds() || owner_.size() != n;
+      const bool stale = owner_rebuild_ != cells_.version() || owner_.size() != n;
       if (stale) {
         const auto T = static_cast<std::size_t>(threads_);
         std::vector<double> weight(nb, static_cast<double>(kPairBlock));
@@ -1043,7 +1043,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         }
         wall_out[me] = {my_wall_contacts, 0, my_wall_deepest};
       }
-      owner_rebuild_ = cells_.rebuilds(), owner_team_ = team_used;
+      owner_rebuild_ = cells_.version(), owner_team_ = team_used;
       OverlapRecord deepest = deepest_;
       for (const PairBlock& acc : blocks_) {
         pair_contacts += acc.contacts;
@@ -1090,7 +1090,7 @@ void SoftSphereBackend<P>::find_wall_candidates() {
     run = c > 0 && wall_grain_[c] == wall_grain_[c - 1] ? run + 1 : 1;
     walls_per_grain_ = std::max(walls_per_grain_, static_cast<std::uint32_t>(run));
   }
-  if constexpr (KeepsPairs<P>) wall_rebuild_ = cells_.rebuilds();
+  if constexpr (KeepsPairs<P>) wall_rebuild_ = cells_.version();
 }
 
 // A thread's runs of grains for the fused step: the grains of [0, n) for which ours(i), in
@@ -1212,8 +1212,10 @@ void SoftSphereBackend<P>::load(CheckpointReader& r) {
 
 template <class P>
 void SoftSphereBackend<P>::reorder_by_cell() {
-  // Uses the cell list of the last force evaluation: positions moved by one step only, and the
-  // order only matters for speed.
+  // Uses the cell list of the last force evaluation (with a Verlet list, of its last rebuild):
+  // the order only matters for speed.
+  if constexpr (KeepsPairs<P>)
+    if (cells_.in_cell_order()) return;  // nothing moved in the order since
   const std::vector<std::uint32_t>& order = cells_.cell_order();
   const std::size_t n = s_.size();
   if (order.size() != n) return;
@@ -1231,7 +1233,7 @@ void SoftSphereBackend<P>::reorder_by_cell() {
   scratch_id_.resize(n);
   for (std::size_t k = 0; k < n; ++k) scratch_id_[k] = s_.id[order[k]];
   s_.id.swap(scratch_id_);
-  if constexpr (KeepsPairs<P>) cells_.invalidate();  // the indices it holds are stale
+  if constexpr (KeepsPairs<P>) cells_.renumber_in_cell_order();  // the same list, renamed
 }
 
 }  // namespace silo

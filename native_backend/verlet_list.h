@@ -1,7 +1,8 @@
 #pragma once
 // Verlet list over the cell list: the candidate pairs within 2 r_max + skin, kept until some
 // grain has moved more than skin / 2 since they were listed (then no pair can have come within
-// reach unlisted), or the grains were reordered, or the state was changed from outside.
+// reach unlisted), or the state was changed from outside. Grains reordered in its cell order
+// keep it, renamed (renumber_in_cell_order).
 // Between rebuilds a step visits only the listed pairs (about 3 per grain in a dense packing,
 // against about 6 in the cell stencil) and builds nothing.
 //
@@ -87,7 +88,36 @@ class VerletList {
   }
 
   const std::vector<std::uint32_t>& cell_order() const { return cells_.cell_order(); }
-  void invalidate() { valid_ = false; }  // the grains were reordered or moved from outside
+  void invalidate() { valid_ = false; }  // the grains were moved from outside
+  // The grains were renumbered in the cell order of the last build (grain k is the one that was
+  // cell_order()[k]): the same list, its grains renamed, instead of a new one (a rebuild every
+  // reordering was two thirds of all rebuilds in the paper silo). It is, pair for pair, the list
+  // a rebuild from the reference positions in the new order gives: the same cells, each holding
+  // its grains in the same order (now by index), so a resumed run (load) rebuilds exactly it.
+  void renumber_in_cell_order() {
+    const std::vector<std::uint32_t>& order = cells_.cell_order();
+    const std::size_t n = order.size();
+    renamed_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) renamed_[order[k]] = static_cast<std::uint32_t>(k);
+    const std::uint32_t* to = renamed_.data();
+    auto* pair = pairs_.data();
+    parallel_for(threads_, pairs_.size(), [&](std::size_t p0, std::size_t p1) {
+      for (std::size_t p = p0; p < p1; ++p) pair[p] = {to[pair[p].first], to[pair[p].second]};
+    });
+    auto permute = [&](auto& v, auto& scratch) {
+      scratch.resize(n);
+      for (std::size_t k = 0; k < n; ++k) scratch[k] = v[order[k]];
+      v.swap(scratch);
+    };
+    permute(first_pair_, scratch_index_), permute(last_pair_, scratch_index_);
+    permute(ref_x_, scratch_position_), permute(ref_y_, scratch_position_);
+    cells_.renumber_in_cell_order();
+    in_cell_order_ = true;
+    ++renumbers_;
+  }
+  // Whether grain k is the k-th in the cell order of the last build, for every k (then there is
+  // nothing to reorder).
+  bool in_cell_order() const { return in_cell_order_; }
   // The cell numbering's strips (CellList::set_strip, tests); the next build lists anew.
   void set_strip(int cells) { cells_.set_strip(cells), valid_ = false; }
   const CellList& cells() const { return cells_; }
@@ -117,6 +147,9 @@ class VerletList {
   const double* reference_x() const { return ref_x_.data(); }  // where the grains were at the rebuild
   const double* reference_y() const { return ref_y_.data(); }
   long rebuilds() const { return rebuilds_; }
+  // Changes with every rebuild and every renumbering: what was derived from the list's grain
+  // indices (the walls' candidates, the threads' owners, the fused step's runs) is stale.
+  long version() const { return rebuilds_ + renumbers_; }
 
  private:
   // The exact check; it also sets the bound to the largest displacement.
@@ -182,6 +215,9 @@ class VerletList {
     valid_ = true;
     bound_ = 0;
     ++rebuilds_;
+    const std::vector<std::uint32_t>& order = cells_.cell_order();
+    in_cell_order_ = true;
+    for (std::size_t k = 0; k < n && in_cell_order_; ++k) in_cell_order_ = order[k] == k;
   }
 
   // In each block of kEdgeBlock listed pairs, those across a strip's edge (cell_list.h) go last,
@@ -215,7 +251,10 @@ class VerletList {
   static constexpr double kUnknown = 1e300;
   double bound_ = kUnknown;  // displacement_bound()
   bool valid_ = false;
-  long rebuilds_ = 0;
+  bool in_cell_order_ = false;
+  long rebuilds_ = 0, renumbers_ = 0;
+  std::vector<std::uint32_t> renamed_, scratch_index_;  // renumber_in_cell_order's
+  std::vector<double> scratch_position_;
 };
 
 }  // namespace silo

@@ -26,8 +26,9 @@ for r in (a, b):
     assert 0.9 < share <= 1.0001, f"the phases account for {share} of the step"
     assert r["contacts_per_grain"] > 0.5, r["contacts_per_grain"]  # a dense, flowing packing
     assert 50 < r["backend_bytes_per_grain"] < 1000, r["backend_bytes_per_grain"]
-    # a Verlet list is rebuilt now and then in a flowing silo, not at every step
-    assert 0 < r["neighbour_rebuilds_per_100_steps"] < 50, r["neighbour_rebuilds_per_100_steps"]
+    # a Verlet list is rebuilt now and then in a flowing silo, not at every step (reordering the
+    # grains renames it: in these 300 steps it may need no rebuild at all)
+    assert 0 <= r["neighbour_rebuilds_per_100_steps"] < 50, r["neighbour_rebuilds_per_100_steps"]
     assert r["grains"] == 300 and r["scenario"]["grains"]["count"] == 300
 PY
 [[ $(wc -l < state.csv) -eq 301 ]] || fail "--write-state: expected 300 grains and a header"

@@ -3,6 +3,7 @@
 // exactly those of an O(N^2) search at the same positions; and it rebuilds far less often than
 // every step.
 #include <cmath>
+#include <random>
 
 #include <doctest/doctest.h>
 
@@ -76,4 +77,55 @@ TEST_CASE("the_verlet_list_rebuilds_only_when_a_grain_moved_half_the_skin") {
   v.invalidate();
   v.build(x.data(), y.data(), 3, 1.1, -1, 6);
   CHECK(v.rebuilds() == 3);
+}
+
+// Reordering the grains renames the list instead of rebuilding it. The renamed list must be,
+// pair for pair, what a rebuild from the reference positions in the new order gives: a resumed
+// run rebuilds it so (VerletList::load), and must take the same steps. Checked on one strip and
+// on strips of 8 cells across a wide box (pairs across the strips' edges last in each block),
+// on one thread and two.
+TEST_CASE("a_renumbered_verlet_list_is_the_list_a_rebuild_in_the_new_order_gives") {
+  std::mt19937 rng(11);
+  struct Case {
+    int strip;
+    double width;
+    int threads;
+  };
+  for (const Case c : {Case{1024, 20.0, 1}, Case{8, 120.0, 1}, Case{8, 120.0, 2}}) {
+    const int strip = c.strip, threads = c.threads;
+    const double width = c.width;
+    CAPTURE(strip);
+    CAPTURE(threads);
+    const std::size_t n = 6000 + rng() % 100;  // not a constant: GCC 12 then warns of a loop it cannot run
+    std::uniform_real_distribution<double> ux(0, width), uy(0, static_cast<double>(n) / width);
+    std::vector<double> x(n), y(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = ux(rng), y[i] = uy(rng);
+    VerletList moved;
+    moved.set_strip(strip), moved.set_threads(threads);
+    moved.build(x.data(), y.data(), n, 1.0, 0, width);
+    REQUIRE(moved.pair_count() > n);
+    CHECK_FALSE(moved.in_cell_order());
+    // The grains drift a little (less than skin / 2), then are renumbered in the cell order.
+    std::uniform_real_distribution<double> jitter(-0.3 * VerletList::kSkin / 2, 0.3 * VerletList::kSkin / 2);
+    for (std::size_t i = 0; i < n; ++i) x[i] += jitter(rng), y[i] += jitter(rng);
+    const std::vector<std::uint32_t> order = moved.cell_order();
+    std::vector<double> x2(n), y2(n);
+    for (std::size_t k = 0; k < n; ++k) x2[k] = x[order[k]], y2[k] = y[order[k]];
+    const long version = moved.version();
+    moved.renumber_in_cell_order();
+    CHECK(moved.in_cell_order());
+    CHECK(moved.version() == version + 1);
+    CHECK(moved.rebuilds() == 1);
+    moved.build(x2.data(), y2.data(), n, 1.0, 0, width);
+    CHECK(moved.rebuilds() == 1);  // the renamed list still holds: nothing moved skin / 2
+    VerletList fresh;
+    fresh.set_strip(strip), fresh.set_threads(threads);
+    std::vector<double> rx(moved.reference_x(), moved.reference_x() + n), ry(moved.reference_y(), moved.reference_y() + n);
+    fresh.build(rx.data(), ry.data(), n, 1.0, 0, width);
+    CHECK(fresh.pairs() == moved.pairs());
+    CHECK(fresh.first_pair() == moved.first_pair());
+    CHECK(fresh.last_pair() == moved.last_pair());
+    CHECK(fresh.cell_order() == moved.cell_order());
+    CHECK(fresh.in_cell_order());
+  }
 }
