@@ -79,6 +79,14 @@ class SoftSphereBackend final : public Backend {
   // The largest ratio, over the sweeps that took two steps, of the first step's farthest drift
   // to the bound it was taken on: at most 1 (tests).
   double two_step_drift_ratio() const { return two_step_drift_ratio_; }
+  // The seconds each thread of the force loop spent on its pair blocks (and the grains it
+  // completed with them), summed since the backend was made: the threads' balance (bench).
+  // Empty where the loop never ran on threads.
+  std::vector<double> thread_pair_seconds() const {
+    std::vector<double> out;
+    for (const ThreadClock& c : thread_busy_) out.push_back(c.total);
+    return out;
+  }
   // Late grains (find_runs) the first waves of two-step sweeps completed, summed (tests).
   long two_step_late_grains() const { return two_step_late_grains_; }
   // The cell numbering's strips, in cells (CellList::set_strip): tests give a small silo several.
@@ -172,7 +180,8 @@ class SoftSphereBackend final : public Backend {
   // blocks since the last cut (one cache line each), and the cost model's weight of those
   // blocks. Their ratio, each thread's pace, corrects the model at the next cut.
   struct alignas(64) ThreadClock {
-    double busy = 0;
+    double busy = 0;   // since the last cut
+    double total = 0;  // since the backend was made
   };
   std::vector<ThreadClock> thread_busy_;
   std::vector<double> thread_weight_;

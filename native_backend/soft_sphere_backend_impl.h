@@ -851,7 +851,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         if (thread_busy_.size() == T && thread_weight_.size() == T)
           for (std::size_t k = 0; k < T; ++k) pace.push_back(thread_weight_[k] > 0 ? thread_busy_[k].busy / thread_weight_[k] : 0.0);
         block_cut_ = cut_blocks(weight, T, block_cut_, pace);
-        thread_busy_.assign(T, ThreadClock{});
+        if (thread_busy_.size() != T) thread_busy_.assign(T, ThreadClock{});
+        for (ThreadClock& c : thread_busy_) c.busy = 0;
         thread_weight_.assign(T, 0.0);
         for (std::size_t k = 0; k < T; ++k)
           for (std::size_t b = block_cut_[k]; b < block_cut_[k + 1]; ++b) thread_weight_[k] += weight[b];
@@ -1019,7 +1020,10 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         }
         for (; next_run < runs.size(); ++next_run)  // all pairs of the grains it owns lie in its range
           complete(runs[next_run].begin, runs[next_run].end, me, my_wall_contacts, my_wall_deepest);
-        if (balanced) thread_busy_[me].busy += omp_get_wtime() - started;
+        if (balanced) {
+          const double seconds = omp_get_wtime() - started;
+          thread_busy_[me].busy += seconds, thread_busy_[me].total += seconds;
+        }
 #pragma omp barrier
         // This thread's straddling grains: each pair's force from its slot, in list order.
         const std::uint32_t* sstart = straddler_start_[me].data();

@@ -39,6 +39,14 @@ PY
 import json; r = json.load(open('threads.json'))
 assert r['threads'] == 2 and len(r['speedup_over_one_thread_all']) == 2, r
 assert r['speedup_over_one_thread'] > 0, r" || fail "--threads 2: no speed-up reported"
+# Each thread's time on its pairs a step: none for 300 grains (too few for a team), one entry per
+# thread for 1500 (5 copies side by side).
+"$silo" bench small.json --steps 50 --repeats 1 --tile 5 --threads 2 --json --cache cache > balance.json || fail "--tile 5 --threads 2"
+/usr/bin/python3 -c "
+import json; a, b = json.load(open('threads.json')), json.load(open('balance.json'))
+assert a['thread_pair_ms_per_step'] == [], a['thread_pair_ms_per_step']
+t = b['thread_pair_ms_per_step']
+assert len(t) == 2 and min(t) > 0 and max(t) / min(t) < 3, t" || fail "--threads 2: no thread balance reported"
 # --tile 3 and --stack 3: three copies side by side (a 3x wider silo) or one above the other (as
 # wide), each but the flowing one on a closed base or floor: the same grains, the same packings.
 "$silo" bench small.json --steps 100 --repeats 1 --tile 3 --json --cache cache > tile.json || fail "--tile 3"

@@ -49,6 +49,7 @@ struct Repetition {
   std::size_t backend_bytes = 0;
   std::size_t grains = 0;
   long two_step_sweeps = -1, two_steps_declined = -1;  // native backend: sweeps that took two steps, or one where two could not be sure
+  std::vector<double> thread_seconds;  // native backend on threads: each thread's time on its pairs
 };
 
 using TwoSteps = NativeBackend::TwoSteps;
@@ -123,7 +124,8 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
   r.backend_bytes = b.memory_bytes();
   r.grains = b.state().size();
   if (const auto* native = dynamic_cast<const NativeBackend*>(&b))
-    r.two_step_sweeps = native->two_step_sweeps(), r.two_steps_declined = native->two_steps_declined();
+    r.two_step_sweeps = native->two_step_sweeps(), r.two_steps_declined = native->two_steps_declined(),
+    r.thread_seconds = native->thread_pair_seconds();
   return r;
 }
 
@@ -308,6 +310,7 @@ int bench_command(const BenchOptions& o) {
   std::vector<double> speedups; // --threads T > 1: against the one-thread repetition just before
   std::vector<double> one_thread_speeds;  // ... those one-thread repetitions
   Repetition last;
+  std::vector<double> thread_seconds;  // summed over the T-thread repetitions
   auto speed = [&](const Repetition& r) { return static_cast<double>(r.grains) * static_cast<double>(o.steps) / r.seconds; };
   for (int k = 0; k < o.repeats; ++k) {
     double one_thread = 0;
@@ -316,6 +319,17 @@ int bench_command(const BenchOptions& o) {
     for (const auto& r : reps) speeds.push_back(speed(r));
     if (o.threads > 1) speedups.push_back(speed(reps.front()) / one_thread), one_thread_speeds.push_back(one_thread);
     last = reps.front();
+    const std::vector<double>& t = reps.front().thread_seconds;
+    if (thread_seconds.size() < t.size()) thread_seconds.resize(t.size(), 0.0);
+    for (std::size_t j = 0; j < t.size(); ++j) thread_seconds[j] += t[j];
+  }
+  // Each thread's time on its pairs a step, and the slowest's against the mean: what a barrier
+  // waits for (the cut balances these; the host's noise unbalances single steps).
+  std::vector<double> thread_ms_per_step;
+  double thread_mean = 0, thread_max = 0;
+  for (double t : thread_seconds) {
+    thread_ms_per_step.push_back(1e3 * t / (static_cast<double>(o.steps) * o.repeats));
+    thread_mean += thread_ms_per_step.back() / static_cast<double>(thread_seconds.size()), thread_max = std::max(thread_max, thread_ms_per_step.back());
   }
   const Repetition timed = concurrent(timed_scenario, o.backend, grains, o.steps, o.copies, o.threads, two, true, walls).front();
   const double n = static_cast<double>(last.grains);
@@ -375,6 +389,7 @@ int bench_command(const BenchOptions& o) {
       {"two_steps", o.two_steps},
       {"steps_taken_two_a_sweep", last.two_step_sweeps >= 0 ? json(2 * last.two_step_sweeps) : json(nullptr)},
       {"sweeps_kept_to_one_step", last.two_steps_declined >= 0 ? json(last.two_steps_declined) : json(nullptr)},
+      {"thread_pair_ms_per_step", thread_ms_per_step},
       {"neighbour_rebuilds_per_100_steps", last.rebuilds >= 0 ? json(100.0 * static_cast<double>(last.rebuilds) / steps) : json(nullptr)},
       {"peak_rss_bytes", peak_rss},
       {"flowing_state", prepared},
@@ -409,6 +424,11 @@ int bench_command(const BenchOptions& o) {
   if (last.contacts >= 0)
     std::printf("contacts per grain: %.3f (of which walls %.3f)\n", static_cast<double>(last.contacts) / n,
                 static_cast<double>(last.wall_contacts) / n);
+  if (!thread_ms_per_step.empty() && thread_mean > 0) {
+    std::printf("threads' pairs a step:");
+    for (double t : thread_ms_per_step) std::printf(" %.3f", t);
+    std::printf(" ms (the slowest %.3fx the mean)\n", thread_max / thread_mean);
+  }
   if (last.rebuilds >= 0) std::printf("neighbour list rebuilds: %.1f per 100 steps\n", 100.0 * static_cast<double>(last.rebuilds) / steps);
   if (last.two_step_sweeps >= 0)
     std::printf("two steps a sweep (%s): %ld of the %ld steps; %ld sweeps kept to one step (its end might have needed a new list or the scene)\n",
