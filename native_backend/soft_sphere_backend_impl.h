@@ -1237,7 +1237,7 @@ void SoftSphereBackend<P>::reorder_by_cell() {
   scratch_id_.resize(n);
   for (std::size_t k = 0; k < n; ++k) scratch_id_[k] = s_.id[order[k]];
   s_.id.swap(scratch_id_);
-  if constexpr (KeepsPairs<P>) cells_.renumber_in_cell_order();  // the same list, renamed
+  if constexpr (KeepsPairs<P>) cells_.renumber_in_cell_order(scratch_);  // the same list, renamed
 }
 
 }  // namespace silo

@@ -94,7 +94,8 @@ class VerletList {
   // reordering was two thirds of all rebuilds in the paper silo). It is, pair for pair, the list
   // a rebuild from the reference positions in the new order gives: the same cells, each holding
   // its grains in the same order (now by index), so a resumed run (load) rebuilds exactly it.
-  void renumber_in_cell_order() {
+  // `scratch`: a buffer for the reference positions (the caller's, for the grains' reordering).
+  void renumber_in_cell_order(std::vector<double>& scratch) {
     const std::vector<std::uint32_t>& order = cells_.cell_order();
     const std::size_t n = order.size();
     renamed_.resize(n);
@@ -104,13 +105,14 @@ class VerletList {
     parallel_for(threads_, pairs_.size(), [&](std::size_t p0, std::size_t p1) {
       for (std::size_t p = p0; p < p1; ++p) pair[p] = {to[pair[p].first], to[pair[p].second]};
     });
-    auto permute = [&](auto& v, auto& scratch) {
-      scratch.resize(n);
-      for (std::size_t k = 0; k < n; ++k) scratch[k] = v[order[k]];
-      v.swap(scratch);
+    auto permute = [&](auto& v, auto& buffer) {
+      buffer.resize(n);
+      for (std::size_t k = 0; k < n; ++k) buffer[k] = v[order[k]];
+      v.swap(buffer);
     };
-    permute(first_pair_, scratch_index_), permute(last_pair_, scratch_index_);
-    permute(ref_x_, scratch_position_), permute(ref_y_, scratch_position_);
+    // renamed_ is free again: the buffer for the pair indices (and swapped with them, so as big).
+    permute(first_pair_, renamed_), permute(last_pair_, renamed_);
+    permute(ref_x_, scratch), permute(ref_y_, scratch);
     cells_.renumber_in_cell_order();
     in_cell_order_ = true;
     ++renumbers_;
@@ -141,7 +143,7 @@ class VerletList {
     for (const auto& piece : pieces_) piece_bytes += piece.capacity() * sizeof(piece[0]);
     return cells_.memory_bytes() + piece_bytes + (pairs_.capacity() + edge_scratch_.capacity()) * sizeof(pairs_[0]) +
            (ref_x_.capacity() + ref_y_.capacity()) * sizeof(double) +
-           (first_pair_.capacity() + last_pair_.capacity()) * sizeof(std::uint32_t);
+           (first_pair_.capacity() + last_pair_.capacity() + renamed_.capacity()) * sizeof(std::uint32_t);
   }
   std::size_t pair_count() const { return pairs_.size(); }
   const double* reference_x() const { return ref_x_.data(); }  // where the grains were at the rebuild
@@ -253,8 +255,7 @@ class VerletList {
   bool valid_ = false;
   bool in_cell_order_ = false;
   long rebuilds_ = 0, renumbers_ = 0;
-  std::vector<std::uint32_t> renamed_, scratch_index_;  // renumber_in_cell_order's
-  std::vector<double> scratch_position_;
+  std::vector<std::uint32_t> renamed_;  // renumber_in_cell_order's
 };
 
 }  // namespace silo

@@ -112,7 +112,8 @@ TEST_CASE("a_renumbered_verlet_list_is_the_list_a_rebuild_in_the_new_order_gives
     std::vector<double> x2(n), y2(n);
     for (std::size_t k = 0; k < n; ++k) x2[k] = x[order[k]], y2[k] = y[order[k]];
     const long version = moved.version();
-    moved.renumber_in_cell_order();
+    std::vector<double> scratch;
+    moved.renumber_in_cell_order(scratch);
     CHECK(moved.in_cell_order());
     CHECK(moved.version() == version + 1);
     CHECK(moved.rebuilds() == 1);
