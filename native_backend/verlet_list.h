@@ -30,7 +30,11 @@ class VerletList {
  public:
   static constexpr const char* kName = "native";
   static constexpr std::size_t kEdgeBlock = 1024;  // put_edges_last's blocks: the force loop's (SoftSphereBackend::kPairBlock)
-  static constexpr double kSkin = 0.2;  // in d; 0.1 was 6% faster with the pair-by-pair loop, and is no faster with the batched one
+  // In d. 0.1 was 6% faster with the pair-by-pair loop, and is no faster with the batched one.
+  // With reorderings renaming the list (most rebuilds now follow a reinsertion), 0.15 and 0.1
+  // ran at 4.22e7 to 4.35e7 and 4.32e7 to 4.37e7 particle-steps/s, against 4.37e7 to 4.41e7
+  // (paper silo, one core, three interleaved rounds; 1.3 and 1.8 rebuilds per 100 steps, against 1.0).
+  static constexpr double kSkin = 0.2;
 
   // Same signature as CellList::build; rebuilds only when needed. `moved`: whether some grain has
   // moved more than skin / 2, where the caller already knows (a step that drifts the grains and
