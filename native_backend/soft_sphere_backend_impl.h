@@ -836,7 +836,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       pair_fx_.resize(np), pair_fy_.resize(np);
       if constexpr (kRotation && kFriction) pair_torque_.resize(np);
       // The cut of the pair blocks among the threads (native_backend/block_cut.h), fixed from
-      // one rebuild of the list to the next: equal time by a cost model, each block weighed by
+      // one rebuild or renaming of the list to the next: equal time by a cost model, each block weighed by
       // the last evaluation's contacts in it (a touching pair costs about kContactCost untouching
       // ones; the bottom of a silo is denser than its top), corrected by each thread's pace since
       // the last cut. The model alone left the paper silo's first thread a block behind for

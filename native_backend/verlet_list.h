@@ -94,8 +94,8 @@ class VerletList {
   const std::vector<std::uint32_t>& cell_order() const { return cells_.cell_order(); }
   void invalidate() { valid_ = false; }  // the grains were moved from outside
   // The grains were renumbered in the cell order of the last build (grain k is the one that was
-  // cell_order()[k]): the same list, its grains renamed, instead of a new one (a rebuild every
-  // reordering was two thirds of all rebuilds in the paper silo). It is, pair for pair, the list
+  // cell_order()[k]): the same list, its grains renamed, instead of a new one (the paper silo
+  // rebuilt 1.4 times per 100 steps with a rebuild at every reordering, 1.0 times without). It is, pair for pair, the list
   // a rebuild from the reference positions in the new order gives: the same cells, each holding
   // its grains in the same order (now by index), so a resumed run (load) rebuilds exactly it.
   // `scratch`: a buffer for the reference positions (the caller's, for the grains' reordering).
