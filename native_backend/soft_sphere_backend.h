@@ -259,6 +259,7 @@ class SoftSphereBackend final : public Backend {
   double drift_bound_ = 0, two_step_drift_ratio_ = 0;  // the bound first_step_needs_nothing took
   double mass_min_ = 0, mass_max_ = 0, radius_min_ = 0, radius_max_ = 0;  // refresh_derived
   std::uint32_t walls_per_grain_ = 0;  // the most wall candidates of one grain (find_wall_candidates)
+  std::vector<std::uint64_t> wall_keys_, wall_keys_merged_;  // find_wall_candidates' (grain, wall) keys
   TwoSteps two_steps_mode_ = TwoSteps::automatic;
   bool two_steps_ = false;             // this sweep may take two steps (advance_impl)
   bool second_done_ = false;           // ... and took the second

@@ -1109,11 +1109,29 @@ void SoftSphereBackend<P>::for_each_grain_near_wall(std::size_t k, F&& f) const 
 template <class P>
 void SoftSphereBackend<P>::find_wall_candidates() {
   // The grains each wall's cells hold (within r_max of its box), sorted by grain, then wall: each
-  // grain meets its walls in wall order, as walls_of visits them.
-  std::vector<std::uint64_t> keys;
-  for (std::size_t k = 0; k < walls_.size(); ++k)
+  // grain meets its walls in wall order, as walls_of visits them. The cells give a wall's grains
+  // in cell order, which is grain order but for the few grains that moved cells since the last
+  // reordering: each wall's keys are sorted by insertion (a few moves each), then merged into the
+  // walls' before it (a std::sort of them all took most of the 30 to 40 us this took, paper silo).
+  std::vector<std::uint64_t>& keys = wall_keys_;
+  std::vector<std::uint64_t>& merged = wall_keys_merged_;
+  keys.clear();
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const std::size_t begin = keys.size();
     for_each_grain_near_wall(k, [&](std::uint32_t i) { keys.push_back(std::uint64_t{i} << 32 | k); });
-  std::sort(keys.begin(), keys.end());
+    // Far from grain order (grains never reordered): a std::sort after all.
+    std::size_t moves = 0;
+    const std::size_t budget = 16 * (keys.size() - begin);
+    for (std::size_t c = begin + 1; c < keys.size() && moves <= budget; ++c)
+      for (std::size_t d = c; d > begin && keys[d - 1] > keys[d]; --d) std::swap(keys[d - 1], keys[d]), ++moves;
+    if (moves > budget) std::sort(keys.begin() + static_cast<std::ptrdiff_t>(begin), keys.end());
+    if (begin > 0) {
+      merged.resize(keys.size());
+      std::merge(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(begin), keys.begin() + static_cast<std::ptrdiff_t>(begin),
+                 keys.end(), merged.begin());
+      keys.swap(merged);
+    }
+  }
   wall_grain_.resize(keys.size()), wall_index_.resize(keys.size());
   wall_delta2_.assign(keys.size(), 0.0);
   walls_per_grain_ = 0;
