@@ -967,8 +967,8 @@ void SoftSphereBackend<P>::compute_forces_impl() {
               if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
           find_runs(runs, late_[me], n, static_cast<std::uint32_t>(std::min(np, b0 * kPairBlock)), [&](std::size_t i) { return owner[i] == mine || (owner[i] == kNoPairs && i >= g0 && i < g1); },
                     [&](std::size_t i) { return owner[i] == mine ? last[i] + 1 : 0u; });
-          // Each of its straddlers' pairs, in list order: a counting sort of the pairs from the
-          // first straddler's first pair to the last one's last (a few rows of cells, mostly).
+          // Each of its straddlers' pairs, in list order: a counting sort of the pairs in its
+          // straddlers' spans (a few rows of cells, mostly).
           std::vector<std::uint32_t>& sstart = straddler_start_[me];
           std::vector<std::uint32_t>& spairs = straddler_pairs_[me];
           std::vector<std::uint32_t>& cursor = straddler_cursor_[me];
@@ -1215,6 +1215,9 @@ std::size_t SoftSphereBackend<P>::memory_bytes() const {
     bytes += v->capacity() * sizeof(double);
   for (const auto* v : {&wall_grain_, &wall_index_, &serial_late_, &block_need_}) bytes += v->capacity() * sizeof(std::uint32_t);
   bytes += wall_delta2_.capacity() * sizeof(double) + serial_runs_.capacity() * sizeof(Run);
+  bytes += (wall_keys_.capacity() + wall_keys_merged_.capacity()) * sizeof(std::uint64_t);
+  for (const auto* spans : {&straddler_spans_, &all_spans_})
+    for (const auto& v : *spans) bytes += v.capacity() * sizeof(Span);
   for (const auto& runs : runs_) bytes += runs.capacity() * sizeof(Run);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
          owner_.capacity() + batches_.capacity() * sizeof(ContactBatch);
