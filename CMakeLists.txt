@@ -53,6 +53,7 @@ add_library(silo_core STATIC
   src/time_step.cpp
   src/checkpoint.cpp
   src/atomic_file.cpp
+  src/startup_cpus.cpp
   src/explicit_scene.cpp
   src/trajectory.cpp
   src/impact_theory.cpp

@@ -16,6 +16,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "src/startup_cpus.h"
 #include "src/atomic_file.h"
 #include "src/analysis.h"
 #include "src/backend.h"
@@ -358,6 +359,7 @@ int analyze_command(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  silo::remember_startup_cpus();  // before any OpenMP region binds this thread (src/startup_cpus.h)
   if (getenv("FTZ")) _mm_setcsr(_mm_getcsr() | 0x8040);
   CLI::App app{"silo-dem: soft-sphere DEM of granular discharge from a 2D silo (Bhateja & Jain 2021)"};
   app.set_version_flag("--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");

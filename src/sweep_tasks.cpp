@@ -15,6 +15,7 @@
 #include "src/results.h"
 #include "src/run_record.h"
 #include "src/scenario.h"
+#include "src/startup_cpus.h"
 
 namespace silo {
 namespace {
@@ -157,7 +158,11 @@ LocalSweep run_sweep_locally(const Sweep& sw, const std::string& out, int thread
       }
     };
     std::vector<std::thread> pool;
-    for (int k = 0; k < std::max(1, threads); ++k) pool.emplace_back(worker);
+    for (int k = 0; k < std::max(1, threads); ++k)
+      pool.emplace_back([&] {
+        if (threads > 1) run_on_startup_cpus();  // not all on the core OMP_PROC_BIND bound this thread to
+        worker();
+      });
     for (auto& th : pool) th.join();
     if (failure) std::rethrow_exception(failure);
     if (stopped || (control.stop && control.stop->load())) return result;

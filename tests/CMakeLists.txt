@@ -29,6 +29,7 @@ add_executable(silo_tests
   test_verlet_list.cpp
   test_thread_determinism.cpp
   test_block_cut.cpp
+  test_startup_cpus.cpp
   test_scene_events.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)

@@ -25,6 +25,7 @@
 #include "src/scenario.h"
 #include "src/silo_geometry.h"
 #include "src/stability_monitor.h"
+#include "src/startup_cpus.h"
 #include "version.h"
 
 namespace silo::cli {
@@ -135,7 +136,10 @@ std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend
   std::vector<Repetition> out(static_cast<std::size_t>(copies));
   std::vector<std::thread> pool;
   for (int t = 0; t < copies; ++t)
-    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, two, phases, walls); });
+    pool.emplace_back([&, t] {
+      if (copies > 1) run_on_startup_cpus();  // not all on the core OMP_PROC_BIND bound this thread to (src/startup_cpus.h)
+      out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, two, phases, walls);
+    });
   for (auto& th : pool) th.join();
   return out;
 }

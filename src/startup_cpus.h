@@ -1,0 +1,18 @@
+#pragma once
+// The CPUs the process started on, given back to each worker std::thread. With OMP_PROC_BIND
+// set, libgomp binds the thread that runs a parallel region to one core, and a std::thread
+// inherits its parent's binding: an ensemble's members, a sweep's tasks and the bench's copies,
+// started from such a thread, would all share that core (the bench's two copies of the paper
+// silo ran at 1.4e7 to 1.6e7 particle-steps/s each, against 3.3e7 to 3.7e7 unbound).
+namespace silo {
+
+// Called first in main(): this thread's CPUs, or with OMP_PROC_BIND (which bound it to one of
+// OpenMP's places as the library loaded) every place's.
+void remember_startup_cpus();
+// Called first in each of several worker std::threads: the calling thread may run on every CPU
+// remembered. (A single worker keeps the binding: it runs one team, which OMP_PROC_BIND places.)
+void run_on_startup_cpus();
+// How many CPUs were remembered (0: none were).
+int startup_cpu_count();
+
+}  // namespace silo

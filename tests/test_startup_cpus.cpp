@@ -1,0 +1,48 @@
+// A worker thread started from a thread bound to one core (as OMP_PROC_BIND binds the thread
+// that runs a parallel region) runs on every CPU the process started with (src/startup_cpus.h):
+// an ensemble's members, a sweep's tasks and the bench's copies do not share one core.
+#include <sched.h>
+
+#include <thread>
+
+#include <doctest/doctest.h>
+
+#include "src/startup_cpus.h"
+
+namespace {
+int cpus_of_this_thread() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  REQUIRE(sched_getaffinity(0, sizeof set, &set) == 0);
+  return CPU_COUNT(&set);
+}
+}  // namespace
+
+TEST_CASE("a_worker_started_from_a_thread_bound_to_one_core_runs_on_every_startup_cpu") {
+  cpu_set_t mine;
+  REQUIRE(sched_getaffinity(0, sizeof mine, &mine) == 0);
+  silo::remember_startup_cpus();
+  const int all = silo::startup_cpu_count();
+  REQUIRE(all == CPU_COUNT(&mine));
+  if (all < 2) {
+    MESSAGE("one CPU: no binding to undo");
+    return;
+  }
+  cpu_set_t one;  // this thread bound to its first CPU, as libgomp binds it
+  CPU_ZERO(&one);
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &mine)) {
+      CPU_SET(c, &one);
+      break;
+    }
+  REQUIRE(sched_setaffinity(0, sizeof one, &one) == 0);
+  int inherited = 0, given_back = 0;
+  std::thread([&] {
+    inherited = cpus_of_this_thread();
+    silo::run_on_startup_cpus();
+    given_back = cpus_of_this_thread();
+  }).join();
+  REQUIRE(sched_setaffinity(0, sizeof mine, &mine) == 0);
+  CHECK(inherited == 1);  // what a worker gets without it
+  CHECK(given_back == all);
+}
