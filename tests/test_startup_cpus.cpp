@@ -23,7 +23,7 @@ TEST_CASE("a_worker_started_from_a_thread_bound_to_one_core_runs_on_every_startu
   REQUIRE(sched_getaffinity(0, sizeof mine, &mine) == 0);
   silo::remember_startup_cpus();
   const int all = silo::startup_cpu_count();
-  REQUIRE(all == CPU_COUNT(&mine));
+  REQUIRE(all >= CPU_COUNT(&mine));  // more where OMP_PROC_BIND bound this thread already
   if (all < 2) {
     MESSAGE("one CPU: no binding to undo");
     return;
