@@ -174,11 +174,6 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::vector<std::uint32_t>> straddler_start_, straddler_pairs_, straddler_cursor_;
   static constexpr std::uint32_t kSecond = 0x80000000u;
   std::vector<std::vector<std::uint32_t>> shared_pairs_;  // per thread: its pairs with a grain it does not own
-  // Per thread: the pair indices its straddlers' pairs lie in, from each one's first pair to its
-  // last, merged into disjoint spans in order (merge_spans); and the scratch where a thread
-  // merges every thread's spans. Only pairs there can name a straddler.
-  using Span = std::pair<std::uint32_t, std::uint32_t>;  // [first, last], inclusive
-  std::vector<std::vector<Span>> straddler_spans_, all_spans_;
   std::vector<std::size_t> block_cut_;  // thread k computes the pair blocks [cut[k], cut[k + 1])
   static constexpr double kContactCost = 6;
   // The cut's feedback (native_backend/block_cut.h): the seconds each thread spent on its pair

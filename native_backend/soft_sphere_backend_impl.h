@@ -20,18 +20,6 @@
 
 namespace silo {
 
-// Inclusive spans of indices, sorted and merged where they overlap or touch: each index of their
-// union once, in order.
-inline void merge_spans(std::vector<std::pair<std::uint32_t, std::uint32_t>>& spans) {
-  std::sort(spans.begin(), spans.end());
-  std::size_t kept = 0;
-  for (const auto& s : spans) {
-    if (kept > 0 && std::uint64_t{s.first} <= std::uint64_t{spans[kept - 1].second} + 1) spans[kept - 1].second = std::max(spans[kept - 1].second, s.second);
-    else spans[kept++] = s;
-  }
-  spans.resize(kept);
-}
-
 template <class P>
 SoftSphereBackend<P>::SoftSphereBackend(GrainState initial, const BackendConfig& config, const std::vector<WallSegment>& walls,
                              SceneEvents* events)
@@ -888,7 +876,6 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       straddler_start_.resize(static_cast<std::size_t>(threads_)), straddler_pairs_.resize(static_cast<std::size_t>(threads_));
       straddler_cursor_.resize(static_cast<std::size_t>(threads_));
       shared_pairs_.resize(static_cast<std::size_t>(threads_));
-      straddler_spans_.resize(static_cast<std::size_t>(threads_)), all_spans_.resize(static_cast<std::size_t>(threads_));
       runs_.resize(static_cast<std::size_t>(threads_)), late_.resize(static_cast<std::size_t>(threads_));
       std::uint8_t* owner = owner_.data();
       std::size_t team_used = 0;
@@ -930,13 +917,6 @@ void SoftSphereBackend<P>::compute_forces_impl() {
             for (std::size_t i = i0; i < i1; ++i)
               if (owner[i] != kNoPairs && group == kStraddles) owner[i] = kStraddles, straddlers.push_back(static_cast<std::uint32_t>(i));
           }
-          // Where their pairs lie: mostly a few rows of cells at the cut. A grain reinserted on top
-          // since the last reordering has its pairs there, far from the others of its cache line,
-          // whose pairs come first: one span from the first of them to its last would be the list.
-          std::vector<Span>& spans = straddler_spans_[me];
-          spans.clear();
-          for (const std::uint32_t i : straddlers) spans.push_back({first[i], last[i]});
-          merge_spans(spans);
         }
         if (me == 0) team_used = team;
         // Every thread must see the owners and the zeroed forces before the pairs. With neither
@@ -953,26 +933,19 @@ void SoftSphereBackend<P>::compute_forces_impl() {
         // (complete): the grains it owns, and those of its grain range without pairs.
         std::vector<Run>& runs = runs_[me];
         if (recut) {
-          // A grain another thread owns has all its pairs in that thread's range: a pair of this
-          // range names a grain this thread does not own only if it names a straddler, so it lies
-          // in some thread's straddler spans.
-          std::vector<Span>& every = all_spans_[me];
-          every.clear();
-          for (std::size_t k = 0; k < team; ++k) every.insert(every.end(), straddler_spans_[k].begin(), straddler_spans_[k].end());
-          merge_spans(every);
           shared.clear();
-          const std::size_t mine_from = b0 * kPairBlock, mine_to = std::min(np, b1 * kPairBlock);
-          for (const auto& [a, z] : every)
-            for (std::size_t p = std::max<std::size_t>(a, mine_from), e = std::min<std::size_t>(std::size_t{z} + 1, mine_to); p < e; ++p)
-              if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
+          for (std::size_t p = b0 * kPairBlock, e = std::min(np, b1 * kPairBlock); p < e; ++p)
+            if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
           find_runs(runs, late_[me], n, static_cast<std::uint32_t>(std::min(np, b0 * kPairBlock)), [&](std::size_t i) { return owner[i] == mine || (owner[i] == kNoPairs && i >= g0 && i < g1); },
                     [&](std::size_t i) { return owner[i] == mine ? last[i] + 1 : 0u; });
-          // Each of its straddlers' pairs, in list order: a counting sort of the pairs in its
-          // straddlers' spans (a few rows of cells, mostly).
+          // Each of its straddlers' pairs, in list order: a counting sort of the pairs from the
+          // first straddler's first pair to the last one's last (a few rows of cells, mostly).
           std::vector<std::uint32_t>& sstart = straddler_start_[me];
           std::vector<std::uint32_t>& spairs = straddler_pairs_[me];
           std::vector<std::uint32_t>& cursor = straddler_cursor_[me];
           sstart.assign(straddlers.size() + 1, 0);
+          std::uint32_t p_lo = 0xffffffffu, p_hi = 0;
+          for (const std::uint32_t i : straddlers) p_lo = std::min(p_lo, first[i]), p_hi = std::max(p_hi, last[i]);
           // f(k, entry) for each end of those pairs that is straddler k: entry is the pair's index,
           // with kSecond where the straddler is the pair's second grain.
           auto each_straddler_end = [&](auto&& f) {
@@ -980,8 +953,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
               if (owner[g] != kStraddles || g < g0 || g >= g1) return;
               f(static_cast<std::size_t>(std::lower_bound(straddlers.begin(), straddlers.end(), g) - straddlers.begin()), entry);
             };
-            for (const auto& [a, z] : straddler_spans_[me])
-              for (std::uint32_t p = a; p <= z && p < np; ++p) visit(pair[p].first, p), visit(pair[p].second, p | kSecond);
+            for (std::uint32_t p = p_lo; p <= p_hi && p < np; ++p) visit(pair[p].first, p), visit(pair[p].second, p | kSecond);
           };
           each_straddler_end([&](std::size_t k, std::uint32_t) { ++sstart[k + 1]; });
           for (std::size_t k = 0; k < straddlers.size(); ++k) sstart[k + 1] += sstart[k];
@@ -1216,8 +1188,6 @@ std::size_t SoftSphereBackend<P>::memory_bytes() const {
   for (const auto* v : {&wall_grain_, &wall_index_, &serial_late_, &block_need_}) bytes += v->capacity() * sizeof(std::uint32_t);
   bytes += wall_delta2_.capacity() * sizeof(double) + serial_runs_.capacity() * sizeof(Run);
   bytes += (wall_keys_.capacity() + wall_keys_merged_.capacity()) * sizeof(std::uint64_t);
-  for (const auto* spans : {&straddler_spans_, &all_spans_})
-    for (const auto& v : *spans) bytes += v.capacity() * sizeof(Span);
   for (const auto& runs : runs_) bytes += runs.capacity() * sizeof(Run);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
          owner_.capacity() + batches_.capacity() * sizeof(ContactBatch);
