@@ -16,7 +16,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "src/startup_cpus.h"
 #include "src/atomic_file.h"
 #include "src/analysis.h"
 #include "src/backend.h"
@@ -27,6 +26,7 @@
 #include "src/movie.h"
 #include "src/results.h"
 #include "src/scenario.h"
+#include "src/startup_cpus.h"
 #include "src/cli/bench_command.h"
 #include "src/cli/study_command.h"
 #include "src/cli/output_folder.h"
@@ -359,7 +359,7 @@ int analyze_command(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  silo::remember_startup_cpus();  // before any OpenMP region binds this thread (src/startup_cpus.h)
+  silo::remember_startup_cpus();  // for the worker threads (src/startup_cpus.h)
   if (getenv("FTZ")) _mm_setcsr(_mm_getcsr() | 0x8040);
   CLI::App app{"silo-dem: soft-sphere DEM of granular discharge from a 2D silo (Bhateja & Jain 2021)"};
   app.set_version_flag("--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");

@@ -1,9 +1,9 @@
 #pragma once
 // The CPUs the process started on, given back to each worker std::thread. With OMP_PROC_BIND
-// set, libgomp binds the thread that runs a parallel region to one core, and a std::thread
-// inherits its parent's binding: an ensemble's members, a sweep's tasks and the bench's copies,
-// started from such a thread, would all share that core (the bench's two copies of the paper
-// silo ran at 1.4e7 to 1.6e7 particle-steps/s each, against 3.3e7 to 3.7e7 unbound).
+// set, libgomp binds the first thread to one core as it loads, and a std::thread inherits its
+// parent's binding: an ensemble's members, a sweep's tasks and the bench's copies would all
+// share that core (the bench's two copies of the paper silo ran at 1.4e7 to 1.9e7
+// particle-steps/s each, against 3.6e7 to 4.1e7 given back).
 namespace silo {
 
 // Called first in main(): this thread's CPUs, or with OMP_PROC_BIND (which bound it to one of
