@@ -152,18 +152,22 @@ Calibration calibrate_speed(const Sweep& sw, double seconds) {
   Backend& b = run.backend();
   using clock = std::chrono::steady_clock;
   b.advance(20);  // warm the caches and the neighbour lists
+  // The contacts of the state the timing starts from, which the run fixes: counted after the
+  // timing they would depend on how many steps the budget allowed (the machine's load).
+  const double grains = static_cast<double>(b.state().size());
+  const double contacts_per_grain = grains > 0 ? static_cast<double>(b.contact_count()) / grains : 0;
   const auto t0 = clock::now();
   long steps = 0;
-  double elapsed = 0;
+  double elapsed = 0, particle_steps = 0;
   while (elapsed < seconds) {
+    particle_steps += 20 * static_cast<double>(b.state().size());  // a silo without reinsertion drains
     b.advance(20);
     steps += 20;
     elapsed = std::chrono::duration<double>(clock::now() - t0).count();
   }
-  const double grains = static_cast<double>(b.state().size());
   Calibration cal;
-  cal.particle_steps_per_second = grains * static_cast<double>(steps) / elapsed;
-  cal.contacts_per_grain = static_cast<double>(b.contact_count()) / grains;
+  cal.particle_steps_per_second = particle_steps / elapsed;
+  cal.contacts_per_grain = contacts_per_grain;
   char how[200];
   std::snprintf(how, sizeof how, "measured here: %ld steps of %s member 0 flowing, %.0f grains, %.2f contacts per grain, backend %s",
                 steps, c.folder.c_str(), grains, cal.contacts_per_grain, sw.backend.c_str());

@@ -149,4 +149,8 @@ TEST_CASE("the_speed_calibration_times_a_settled_flowing_silo_not_a_fresh_fillin
   CHECK(cal.particle_steps_per_second > 0);
   CHECK(cal.contacts_per_grain > 0.3);
   CHECK(cal.contacts_per_grain > 5 * fresh_contacts);
+  // The contacts are of the state the timing starts from, not of however far a loaded machine
+  // got in the budget (this test once failed under load when they were counted at the end).
+  const Calibration brief = calibrate_speed(sw, 0.01);
+  CHECK(brief.contacts_per_grain == cal.contacts_per_grain);
 }
