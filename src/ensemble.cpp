@@ -120,11 +120,7 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back([&] {
-    if (threads > 1) run_on_startup_cpus();  // not all on the core OMP_PROC_BIND bound this thread to
-    worker();
-  });
+  std::vector<std::thread> pool = start_workers(threads, [&](int) { worker(); });
 
   // Progress on stderr while the members run (the estimate of the total assumes full settling);
   // the loop also relays a stop request to the running members.

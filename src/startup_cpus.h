@@ -4,6 +4,9 @@
 // parent's binding: an ensemble's members, a sweep's tasks and the bench's copies would all
 // share that core (the bench's two copies of the paper silo ran at 1.4e7 to 1.9e7
 // particle-steps/s each, against 3.6e7 to 4.1e7 given back).
+#include <thread>
+#include <vector>
+
 namespace silo {
 
 // Called first in main(): this thread's CPUs, or with OMP_PROC_BIND (which bound it to one of
@@ -14,5 +17,18 @@ void remember_startup_cpus();
 void run_on_startup_cpus();
 // How many CPUs were remembered (0: none were).
 int startup_cpu_count();
+
+// n worker threads, worker k calling f(k), each of several on every CPU remembered; the caller
+// joins them. The pools of the bench's copies, an ensemble's members and a sweep's tasks.
+template <class F>
+std::vector<std::thread> start_workers(int n, F f) {
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n; ++k)
+    pool.emplace_back([n, k, f] {
+      if (n > 1) run_on_startup_cpus();  // not all on the core OMP_PROC_BIND bound the caller to
+      f(k);
+    });
+  return pool;
+}
 
 }  // namespace silo

@@ -157,12 +157,7 @@ LocalSweep run_sweep_locally(const Sweep& sw, const std::string& out, int thread
         }
       }
     };
-    std::vector<std::thread> pool;
-    for (int k = 0; k < std::max(1, threads); ++k)
-      pool.emplace_back([&] {
-        if (threads > 1) run_on_startup_cpus();  // not all on the core OMP_PROC_BIND bound this thread to
-        worker();
-      });
+    std::vector<std::thread> pool = start_workers(std::max(1, threads), [&](int) { worker(); });
     for (auto& th : pool) th.join();
     if (failure) std::rethrow_exception(failure);
     if (stopped || (control.stop && control.stop->load())) return result;

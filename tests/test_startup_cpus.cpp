@@ -1,5 +1,5 @@
-// A worker thread started from a thread bound to one core (as OMP_PROC_BIND binds the thread
-// that runs a parallel region) runs on every CPU the process started with (src/startup_cpus.h):
+// A worker thread started from a thread bound to one core (as OMP_PROC_BIND binds the first
+// thread as libgomp loads) runs on every CPU the process started with (src/startup_cpus.h):
 // an ensemble's members, a sweep's tasks and the bench's copies do not share one core.
 #include <sched.h>
 
@@ -42,7 +42,15 @@ TEST_CASE("a_worker_started_from_a_thread_bound_to_one_core_runs_on_every_startu
     silo::run_on_startup_cpus();
     given_back = cpus_of_this_thread();
   }).join();
+  // The pools' helper: each of several workers on every CPU, a single one left bound (its one
+  // OpenMP team is what OMP_PROC_BIND places).
+  int pool_cpus[2] = {0, 0}, single_cpus = 0;
+  for (std::thread& t : silo::start_workers(2, [&](int k) { pool_cpus[k] = cpus_of_this_thread(); })) t.join();
+  for (std::thread& t : silo::start_workers(1, [&](int) { single_cpus = cpus_of_this_thread(); })) t.join();
   REQUIRE(sched_setaffinity(0, sizeof mine, &mine) == 0);
   CHECK(inherited == 1);  // what a worker gets without it
   CHECK(given_back == all);
+  CHECK(pool_cpus[0] == all);
+  CHECK(pool_cpus[1] == all);
+  CHECK(single_cpus == 1);
 }

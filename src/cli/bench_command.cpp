@@ -134,12 +134,9 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
 std::vector<Repetition> concurrent(const Scenario& s, const std::string& backend, const GrainState& grains, long steps,
                                    int copies, int threads, TwoSteps two, bool phases, const std::vector<WallSegment>& walls) {
   std::vector<Repetition> out(static_cast<std::size_t>(copies));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < copies; ++t)
-    pool.emplace_back([&, t] {
-      if (copies > 1) run_on_startup_cpus();  // not all on the core OMP_PROC_BIND bound this thread to (src/startup_cpus.h)
-      out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, two, phases, walls);
-    });
+  std::vector<std::thread> pool = start_workers(copies, [&](int t) {
+    out[static_cast<std::size_t>(t)] = time_steps(s, backend, grains, steps, threads, two, phases, walls);
+  });
   for (auto& th : pool) th.join();
   return out;
 }
