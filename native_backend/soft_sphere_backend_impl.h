@@ -1025,40 +1025,25 @@ void SoftSphereBackend<P>::compute_forces_impl() {
           thread_busy_[me].busy += seconds, thread_busy_[me].total += seconds;
         }
 #pragma omp barrier
-        // The straddling grains: each pair's force from its slot, in list order, then the grain
-        // completed. The team's straddlers are shared out evenly, each thread a contiguous share
-        // of all threads' lists: one thread's grain range may hold most of them (the cache lines
-        // of the grains reinserted since the last reordering), and the step waits for the last
-        // thread. Paper silo, two threads: the slower thread's share took 1.5 us a step on
-        // average, against 1.9 to 2.1 us for one thread's own list (the other's about 0), and
-        // the step's end after the barrier 3.0 us against 3.2 to 3.4. Both together take 0.5
-        // us more: a grain completed by the other core is brought over from its cache.
-        std::size_t straddling = 0;
-        for (std::size_t t = 0; t < team; ++t) straddling += straddlers_[t].size();
-        const std::size_t lo = piece_begin(straddling, me, team), hi = piece_begin(straddling, me + 1, team);
-        for (std::size_t t = 0, offset = 0; t < team && offset < hi; offset += straddlers_[t].size(), ++t) {
-          const std::vector<std::uint32_t>& list = straddlers_[t];
-          const std::size_t s0 = std::max(lo, offset) - offset, s1 = std::min(hi, offset + list.size()) - offset;
-          if (s0 >= s1) continue;
-          const std::uint32_t* sstart = straddler_start_[t].data();
-          const std::uint32_t* spairs = straddler_pairs_[t].data();
-          for (std::size_t s = s0; s < s1; ++s) {
-            const std::uint32_t i = list[s];
-            double sx = 0, sy = 0, st = 0;
-            for (std::uint32_t k = sstart[s], e = sstart[s + 1]; k < e; ++k) {
-              const std::uint32_t p = spairs[k] & ~kSecond;
-              if (spairs[k] & kSecond) sx -= pfx[p], sy -= pfy[p];
-              else sx += pfx[p], sy += pfy[p];
-              if constexpr (kRotation && kFriction) st += r[i] * ptq[p];
-            }
-            fx[i] = sx, fy[i] = sy;
-            if constexpr (kRotation) tq[i] = st;
+        // This thread's straddling grains: each pair's force from its slot, in list order.
+        const std::uint32_t* sstart = straddler_start_[me].data();
+        const std::uint32_t* spairs = straddler_pairs_[me].data();
+        for (std::size_t s = 0; s < straddlers.size(); ++s) {
+          const std::uint32_t i = straddlers[s];
+          double sx = 0, sy = 0, st = 0;
+          for (std::uint32_t k = sstart[s], e = sstart[s + 1]; k < e; ++k) {
+            const std::uint32_t p = spairs[k] & ~kSecond;
+            if (spairs[k] & kSecond) sx -= pfx[p], sy -= pfy[p];
+            else sx += pfx[p], sy += pfy[p];
+            if constexpr (kRotation && kFriction) st += r[i] * ptq[p];
           }
-          // Then completed by runs of consecutive indices (they come in groups of a cache line).
-          for (std::size_t a = s0, b = s0; a < s1; a = b) {
-            for (b = a + 1; b < s1 && list[b] == list[b - 1] + 1;) ++b;
-            complete(list[a], list[b - 1] + std::size_t{1}, me, my_wall_contacts, my_wall_deepest);
-          }
+          fx[i] = sx, fy[i] = sy;
+          if constexpr (kRotation) tq[i] = st;
+        }
+        // Then completed by runs of consecutive indices (they come in groups of a cache line).
+        for (std::size_t a = 0, b = 0; a < straddlers.size(); a = b) {
+          for (b = a + 1; b < straddlers.size() && straddlers[b] == straddlers[b - 1] + 1;) ++b;
+          complete(straddlers[a], straddlers[b - 1] + std::size_t{1}, me, my_wall_contacts, my_wall_deepest);
         }
         wall_out[me] = {my_wall_contacts, 0, my_wall_deepest};
       }
