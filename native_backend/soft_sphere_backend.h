@@ -255,6 +255,7 @@ class SoftSphereBackend final : public Backend {
   double mass_min_ = 0, mass_max_ = 0, radius_min_ = 0, radius_max_ = 0;  // refresh_derived
   std::uint32_t walls_per_grain_ = 0;  // the most wall candidates of one grain (find_wall_candidates)
   std::vector<std::uint64_t> wall_keys_, wall_keys_merged_;  // find_wall_candidates' (grain, wall) keys
+  std::vector<std::size_t> wall_key_runs_, wall_key_runs_next_;  // ... and where their sorted runs begin
   TwoSteps two_steps_mode_ = TwoSteps::automatic;
   bool two_steps_ = false;             // this sweep may take two steps (advance_impl)
   bool second_done_ = false;           // ... and took the second

@@ -1083,11 +1083,15 @@ void SoftSphereBackend<P>::find_wall_candidates() {
   // The grains each wall's cells hold (within r_max of its box), sorted by grain, then wall: each
   // grain meets its walls in wall order, as walls_of visits them. The cells give a wall's grains
   // in cell order, which is grain order but for the few grains that moved cells since the last
-  // reordering: each wall's keys are sorted by insertion (a few moves each), then merged into the
-  // walls' before it (a std::sort of them all took most of the 30 to 40 us this took, paper silo).
+  // reordering: each wall's keys are sorted by insertion (a few moves each), then the walls' runs
+  // are merged pairwise, log2(walls) passes (a std::sort of them all took most of the 30 to 40 us
+  // this took, paper silo; merging each wall into all the walls' before it copied the keys once per
+  // wall, which the 80 walls between the copies of `silo bench --tile 81` make quadratic).
   std::vector<std::uint64_t>& keys = wall_keys_;
   std::vector<std::uint64_t>& merged = wall_keys_merged_;
+  std::vector<std::size_t>& runs = wall_key_runs_, &next = wall_key_runs_next_;  // where each sorted run begins
   keys.clear();
+  runs.assign(1, 0);
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const std::size_t begin = keys.size();
     for_each_grain_near_wall(k, [&](std::uint32_t i) { keys.push_back(std::uint64_t{i} << 32 | k); });
@@ -1097,12 +1101,18 @@ void SoftSphereBackend<P>::find_wall_candidates() {
     for (std::size_t c = begin + 1; c < keys.size() && moves <= budget; ++c)
       for (std::size_t d = c; d > begin && keys[d - 1] > keys[d]; --d) std::swap(keys[d - 1], keys[d]), ++moves;
     if (moves > budget) std::sort(keys.begin() + static_cast<std::ptrdiff_t>(begin), keys.end());
-    if (begin > 0) {
-      merged.resize(keys.size());
-      std::merge(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(begin), keys.begin() + static_cast<std::ptrdiff_t>(begin),
-                 keys.end(), merged.begin());
-      keys.swap(merged);
+    runs.push_back(keys.size());
+  }
+  auto at = [](std::vector<std::uint64_t>& v, std::size_t i) { return v.begin() + static_cast<std::ptrdiff_t>(i); };
+  while (runs.size() > 2) {  // more than one run: merge each pair of neighbours (the last, odd one is copied)
+    merged.resize(keys.size());
+    next.assign(1, 0);
+    for (std::size_t r = 0; r + 1 < runs.size(); r += 2) {
+      const std::size_t a = runs[r], m = runs[r + 1], e = r + 2 < runs.size() ? runs[r + 2] : m;
+      std::merge(at(keys, a), at(keys, m), at(keys, m), at(keys, e), at(merged, a));
+      next.push_back(e);
     }
+    keys.swap(merged), runs.swap(next);
   }
   wall_grain_.resize(keys.size()), wall_index_.resize(keys.size());
   wall_delta2_.assign(keys.size(), 0.0);
@@ -1187,7 +1197,8 @@ std::size_t SoftSphereBackend<P>::memory_bytes() const {
     bytes += v->capacity() * sizeof(double);
   for (const auto* v : {&wall_grain_, &wall_index_, &serial_late_, &block_need_}) bytes += v->capacity() * sizeof(std::uint32_t);
   bytes += wall_delta2_.capacity() * sizeof(double) + serial_runs_.capacity() * sizeof(Run);
-  bytes += (wall_keys_.capacity() + wall_keys_merged_.capacity()) * sizeof(std::uint64_t);
+  bytes += (wall_keys_.capacity() + wall_keys_merged_.capacity()) * sizeof(std::uint64_t) +
+           (wall_key_runs_.capacity() + wall_key_runs_next_.capacity()) * sizeof(std::size_t);
   for (const auto& runs : runs_) bytes += runs.capacity() * sizeof(Run);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
          owner_.capacity() + batches_.capacity() * sizeof(ContactBatch);
