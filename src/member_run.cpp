@@ -9,8 +9,8 @@
 
 #include "src/atomic_file.h"
 #include "src/filling.h"
+#include "src/physics_version.h"
 #include "src/random.h"
-#include "version.h"
 
 namespace silo {
 namespace {
@@ -26,8 +26,8 @@ double mean_kinetic_energy(const GrainState& s) {
 long steps_for(double time, double dt) { return static_cast<long>(std::llround(time / dt)); }
 
 nlohmann::json sums_to_json(const ProfileSums& b) {
-  return {{"sum_vy", b.sum_vy}, {"count", b.count}, {"sum_phi", b.sum_phi}, {"snapshots", b.snapshots},
-          {"discharged", b.discharged}, {"duration", b.duration}};
+  return {{"sum_vy", b.sum_vy}, {"count", b.count}, {"sum_phi", b.sum_phi}, {"sum_mean_vy", b.sum_mean_vy},
+          {"occupied", b.occupied}, {"snapshots", b.snapshots}, {"discharged", b.discharged}, {"duration", b.duration}};
 }
 
 ProfileSums sums_from_json(const nlohmann::json& j) {
@@ -35,6 +35,8 @@ ProfileSums sums_from_json(const nlohmann::json& j) {
   b.sum_vy = j.at("sum_vy").get<std::vector<double>>();
   b.count = j.at("count").get<std::vector<double>>();
   b.sum_phi = j.at("sum_phi").get<std::vector<double>>();
+  b.sum_mean_vy = j.at("sum_mean_vy").get<std::vector<double>>();
+  b.occupied = j.at("occupied").get<std::vector<double>>();
   b.snapshots = j.at("snapshots").get<long>();
   b.discharged = j.at("discharged").get<double>();
   b.duration = j.at("duration").get<double>();
@@ -58,7 +60,9 @@ nlohmann::json to_json(const MemberResult& m) {
           {"settled_kinetic_energy", m.settled_kinetic_energy}, {"reinserted", m.reinserted}, {"lost", m.lost},
           {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"drained", m.drained}, {"removed", m.removed}, {"wall_seconds", m.wall_seconds},
           {"settled_shared", m.settled_shared}, {"blocks", blocks},
-          {"series_centre_vy", m.series_centre_vy}, {"series_discharged", m.series_discharged},
+          {"series_every", m.series_every}, {"series_centre_vy", m.series_centre_vy}, {"series_discharged", m.series_discharged},
+          {"transient_series_every", m.transient_series_every},
+          {"transient_centre_vy", m.transient_centre_vy}, {"transient_discharged", m.transient_discharged},
           {"field", {{"snapshots", m.field.snapshots}, {"sum_w", m.field.sum_w}, {"sum_wvx", m.field.sum_wvx},
                      {"sum_wvy", m.field.sum_wvy}, {"sum_phi", m.field.sum_phi}}}};
 }
@@ -78,8 +82,12 @@ MemberResult member_result_from_json(const nlohmann::json& j) {
   m.jam_time = j.at("jam_time").get<double>();
   m.drained = j.at("drained").get<bool>();
   m.settled_shared = j.value("settled_shared", false);
+  m.series_every = j.value("series_every", 1L);
   m.series_centre_vy = j.value("series_centre_vy", std::vector<double>{});
   m.series_discharged = j.value("series_discharged", std::vector<double>{});
+  m.transient_series_every = j.value("transient_series_every", 0L);
+  m.transient_centre_vy = j.value("transient_centre_vy", std::vector<double>{});
+  m.transient_discharged = j.value("transient_discharged", std::vector<double>{});
   if (j.contains("field")) {
     const auto& f = j.at("field");
     m.field.snapshots = f.at("snapshots").get<long>();
@@ -144,7 +152,7 @@ std::string member_fingerprint(const Scenario& s, const std::string& backend, in
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(s.resolved.dump())));
   return std::string("scenario ") + hash + ", backend " + backend + ", member " + std::to_string(member) +
-         ", silo-dem " + kGitDescribe;
+         ", physics " + std::to_string(kPhysicsVersion) + ", sampling " + std::to_string(kSamplingVersion);
 }
 
 std::string settled_fingerprint(const Scenario& s, const std::string& backend, int member) {
@@ -156,7 +164,7 @@ std::string settled_fingerprint(const Scenario& s, const std::string& backend, i
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(closed.dump())));
   return std::string("settled silo ") + hash + ", backend " + backend + ", member " + std::to_string(member) +
-         ", silo-dem " + kGitDescribe;
+         ", physics " + std::to_string(kPhysicsVersion);
 }
 
 std::string settled_file(const std::string& settled_dir, const Scenario& s, const std::string& backend, int member) {
@@ -217,6 +225,14 @@ void MemberRun::load_checkpoint(const std::string& path) {
   silo_.backend->load(r);
   r.expect_end();
   monitor_.set_relaxing(phase_ == Phase::Relaxing);
+}
+
+double MemberRun::outlet_centre_vy(const GrainState& st) const {
+  const double e = s_.silo.outlet.center, q = s_.silo.outlet.width / 4, h = s_.sampling.profile_height;
+  double sum = 0, k = 0;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    if (std::fabs(st.x[i] - e) <= q && std::fabs(st.y[i] - h) <= s_.sampling.bin_width / 2) sum += st.vy[i], ++k;
+  return k > 0 ? sum / k : 0.0;
 }
 
 // Snapshots fall on multiples of dump_every steps: the backend advances to the step before,
@@ -290,6 +306,18 @@ void MemberRun::open_outlet() {
 }
 
 void MemberRun::finish() {
+  // The series in points of kSeriesBlock snapshots (the last point may hold fewer).
+  if (res_.series_every == 1) {
+    std::vector<double> vy, q;
+    for (std::size_t i = 0; i < res_.series_centre_vy.size(); i += kSeriesBlock) {
+      const std::size_t end = std::min(res_.series_centre_vy.size(), i + kSeriesBlock);
+      double sv = 0, sq = 0;
+      for (std::size_t k = i; k < end; ++k) sv += res_.series_centre_vy[k], sq += res_.series_discharged[k];
+      vy.push_back(sv / static_cast<double>(end - i)), q.push_back(sq);
+    }
+    res_.series_centre_vy = std::move(vy), res_.series_discharged = std::move(q);
+    res_.series_every = kSeriesBlock;
+  }
   res_.reinserted = silo_.events->reinserted;
   res_.removed = silo_.events->removed;
   res_.lost = silo_.events->lost;
@@ -319,8 +347,14 @@ long MemberRun::advance_chunk() {
     case Phase::Transient: {
       const long total = steps_for(s_.time.transient, dt);
       const long k = std::min(kChunk, total - res_.transient_steps);
+      const long discharged_before = silo_.events->discharged;
       advance_steps(k);
       res_.transient_steps += k;
+      if (s_.effects.sampling && k == kChunk) {  // the transient's series, for a stationarity test
+        res_.transient_series_every = kChunk;
+        res_.transient_centre_vy.push_back(outlet_centre_vy(b.state()));
+        res_.transient_discharged.push_back(static_cast<double>(silo_.events->discharged - discharged_before));
+      }
       if (res_.transient_steps >= total) phase_ = Phase::Sampling;
       return k;
     }
@@ -335,12 +369,7 @@ long MemberRun::advance_chunk() {
       if (s_.effects.sampling) profile_.sample(b.state(), block);
       if (!res_.field.sum_w.empty()) field_.sample(b.state(), res_.field);
       if (s_.effects.sampling) {
-        const GrainState& st = b.state();
-        const double e = s_.silo.outlet.center, q = s_.silo.outlet.width / 4, h = s_.sampling.profile_height;
-        double sum = 0, k = 0;
-        for (std::size_t i = 0; i < st.size(); ++i)
-          if (std::fabs(st.x[i] - e) <= q && std::fabs(st.y[i] - h) <= s_.sampling.bin_width / 2) sum += st.vy[i], ++k;
-        res_.series_centre_vy.push_back(k > 0 ? sum / k : 0.0);
+        res_.series_centre_vy.push_back(outlet_centre_vy(b.state()));
         res_.series_discharged.push_back(static_cast<double>(silo_.events->discharged - discharged_before));
       }
       block.discharged += static_cast<double>(silo_.events->discharged - discharged_before);

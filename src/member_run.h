@@ -34,6 +34,7 @@
 namespace silo {
 
 inline constexpr int kTimeBlocks = 10;  // blocks of the sampling window, for one-member errors
+inline constexpr long kSeriesBlock = 10;  // snapshots per point of a finished member's series
 
 struct MemberResult {
   int member = 0;
@@ -50,9 +51,16 @@ struct MemberResult {
   bool settled_shared = false;        // relaxing and settling were loaded from a shared settled state
   std::vector<ProfileSums> blocks;    // kTimeBlocks consecutive pieces of the sampling window
   FieldSums field;                    // the 2D field over the whole sampling window (empty: off)
-  // Per snapshot: the mean v_y of the grains over the outlet's centre half (|xhat| <= 1/2, one bin
-  // high), and the grains discharged since the last snapshot; for autocorrelation times.
+  // The mean v_y of the grains over the outlet's centre half (|xhat| <= 1/2, one bin high), and the
+  // grains discharged, in points of series_every snapshots (a member's running result has one
+  // snapshot a point; a finished one kSeriesBlock: the mean, and the sum); for autocorrelation
+  // times and stationarity, compact enough to ship a study's members.
+  long series_every = 1;
   std::vector<double> series_centre_vy, series_discharged;
+  // The same during the transient, every transient_series_every steps (one chunk), from the
+  // outlet's opening: the data that decides whether the sampling window is in steady state.
+  long transient_series_every = 0;
+  std::vector<double> transient_centre_vy, transient_discharged;
 
   long total_steps() const { return relax_steps + settle_steps + transient_steps + sampling_steps; }
   long computed_steps() const { return settled_shared ? transient_steps + sampling_steps : total_steps(); }
@@ -79,11 +87,12 @@ SiloSetup silo_around(const Scenario& s, const std::string& backend, std::uint64
 // sampling.field_top (no bins when that is 0).
 FieldGrid field_grid(const Scenario& s);
 
-// What a checkpoint or a finished member's file must match: scenario, backend, member, program.
+// What a checkpoint or a finished member's file must match: scenario, backend, member, and the
+// physics and sampling versions (src/physics_version.h), not the program's commit.
 std::string member_fingerprint(const Scenario& s, const std::string& backend, int member);
 
 // What a shared settled silo must match: the scenario without what only matters once the outlet
-// opens (the outlet, the transient, the sampling), backend, member, program. The closed silo is
+// opens (the outlet, the transient, the sampling), backend, member, physics version. The closed silo is
 // the same for every outlet, so the configurations of a sweep settle each member once.
 std::string settled_fingerprint(const Scenario& s, const std::string& backend, int member);
 
@@ -131,6 +140,7 @@ class MemberRun {
   long advance_chunk();
   void advance_steps(long k);  // the backend's advance, with the snapshots that fall inside
   void dump_snapshot();
+  double outlet_centre_vy(const GrainState& st) const;  // mean v_y over |xhat| <= 1/2, one bin high
   void dump_walls();
   void open_outlet();
   bool load_settled(const std::string& path);  // false: no usable file (it is then computed)

@@ -12,6 +12,8 @@ void ProfileSums::add(const ProfileSums& o) {
     sum_vy[b] += o.sum_vy[b];
     count[b] += o.count[b];
     sum_phi[b] += o.sum_phi[b];
+    sum_mean_vy[b] += o.sum_mean_vy[b];
+    occupied[b] += o.occupied[b];
   }
   snapshots += o.snapshots;
   discharged += o.discharged;
@@ -44,7 +46,8 @@ OutletProfile::OutletProfile(const Scenario& s, const SiloGeometry& g) : w_(s.sa
 void OutletProfile::sample(const GrainState& st, ProfileSums& sums) const {
   const double inv_area = 1 / (w_ * w_);
   const long nb = static_cast<long>(bins_.size());
-  std::vector<double> area(bins_.size(), 0.0);  // this snapshot's disc area per bin
+  // This snapshot's disc area, v_y sum and grain count per bin.
+  std::vector<double> area(bins_.size(), 0.0), vy(bins_.size(), 0.0), n(bins_.size(), 0.0);
   for (std::size_t i = 0; i < st.size(); ++i) {
     const double x = st.x[i], y = st.y[i];
     if (y < y_band_lo_ || y > y_band_hi_) continue;
@@ -55,10 +58,15 @@ void OutletProfile::sample(const GrainState& st, ProfileSums& sums) const {
       if (x < bin.x_lo || x > bin.x_hi || y < bin.y_lo || y > bin.y_hi) continue;
       sums.sum_vy[static_cast<std::size_t>(b)] += st.vy[i];
       sums.count[static_cast<std::size_t>(b)] += 1;
+      vy[static_cast<std::size_t>(b)] += st.vy[i];
+      n[static_cast<std::size_t>(b)] += 1;
       area[static_cast<std::size_t>(b)] += std::numbers::pi * st.radius[i] * st.radius[i];
     }
   }
-  for (std::size_t b = 0; b < bins_.size(); ++b) sums.sum_phi[b] += area[b] * inv_area;
+  for (std::size_t b = 0; b < bins_.size(); ++b) {
+    sums.sum_phi[b] += area[b] * inv_area;
+    if (n[b] > 0) sums.sum_mean_vy[b] += vy[b] / n[b], sums.occupied[b] += 1;
+  }
   ++sums.snapshots;
 }
 

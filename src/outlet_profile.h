@@ -8,8 +8,10 @@
 // Bin centres are spaced by w starting at the outlet's left corner, so bins sit on both corners
 // (xhat = -1 and +1) and on the centre when D/w is even; they span the whole silo width.
 //
-// Time averaging: vy = sum of v_y over all snapshots / number of grains counted (grain-weighted);
-// phi = mean over snapshots. Accumulators are kept per time block, for error estimates.
+// Time averaging, two readings of Eq. (5), both accumulated: the paper's takes each snapshot's
+// mean over the grains in the bin and averages those over the snapshots where the bin holds a
+// grain (sum_mean_vy / occupied); the pooled one divides all grains' v_y by all grains counted
+// (sum_vy / count). phi = mean over snapshots. Accumulators are kept per time block, for errors.
 #include <vector>
 
 #include "src/grain_state.h"
@@ -27,6 +29,8 @@ struct ProfileSums {
   std::vector<double> sum_vy;   // per bin, over snapshots and grains
   std::vector<double> count;    // grains counted per bin, over snapshots
   std::vector<double> sum_phi;  // per bin, over snapshots
+  std::vector<double> sum_mean_vy;  // per bin: sum over snapshots of that snapshot's mean v_y
+  std::vector<double> occupied;     // per bin: snapshots with at least one grain in the bin
   long snapshots = 0;
   double discharged = 0;  // grains through y = 0 during this block
   double duration = 0;    // simulated time of this block
@@ -35,6 +39,8 @@ struct ProfileSums {
     sum_vy.assign(bins, 0);
     count.assign(bins, 0);
     sum_phi.assign(bins, 0);
+    sum_mean_vy.assign(bins, 0);
+    occupied.assign(bins, 0);
   }
   void add(const ProfileSums& o);
 };

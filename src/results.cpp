@@ -87,7 +87,9 @@ MeanAndError discharge_rate(const EnsembleResult& e) {
 
 nlohmann::json time_series_summary(const Scenario& s, const EnsembleResult& e) {
   using nlohmann::json;
-  const double interval = s.time.sample_every * s.time.dt;
+  // The interval between the series' points (a finished member's hold several snapshots each).
+  const double every = e.members.empty() ? 1.0 : static_cast<double>(e.members.front().series_every);
+  const double interval = s.time.sample_every * s.time.dt * every;
   json per_member = json::array();
   double tau = 0, var = 0, overhead = 0, sampling = 0;
   long snapshots = 0;
@@ -97,12 +99,12 @@ nlohmann::json time_series_summary(const Scenario& s, const EnsembleResult& e) {
     const SeriesStatistics q = series_statistics(m.series_discharged);
     per_member.push_back({{"member", m.member},
                           {"outlet_centre_vy", series_statistics(m.series_centre_vy).to_json(interval)},
-                          {"discharged_per_snapshot", q.to_json(interval)}});
+                          {"discharged_per_point", q.to_json(interval)}});
     tau += q.tau, var += q.variance, snapshots += q.samples, ++counted;
     overhead += static_cast<double>(m.relax_steps + m.settle_steps + m.transient_steps);
     sampling += static_cast<double>(m.sampling_steps);
   }
-  json out = {{"snapshot_interval", interval}, {"per_member", per_member}};
+  json out = {{"point_interval", interval}, {"snapshots_per_point", every}, {"per_member", per_member}};
   if (counted == 0) return out;
   tau /= counted, var /= counted, overhead /= counted;
   // The discharge rate's error against its cost (steps), two ways: these members, and one long

@@ -140,8 +140,8 @@ Calibration calibrate_speed(const Sweep& sw, double seconds) {
   // the time limits too short. The first configuration with at most 5000 grains (the paper
   // sweep's then flows with 1.5 contacts per grain, against 1.68 with 13200), settled, and flowing
   // for 2 time units (about 15 s here), then timed.
-  const Scenario full = parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
-  std::vector<std::string> sets = sw.sets;
+  const Scenario full = parse_scenario(c.scenario_text, sw.base_file, c.sets, solver_of(sw.backend));
+  std::vector<std::string> sets = c.sets;
   sets.push_back("grains.count=" + std::to_string(std::min(full.grains.count, 5000)));
   sets.push_back("time.transient=2");
   const Scenario s = parse_scenario(c.scenario_text, sw.base_file, sets, solver_of(sw.backend));

@@ -1,12 +1,14 @@
 #include "src/sweep.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "src/backend.h"
+#include "src/checkpoint.h"
 #include "src/scenario.h"
 #include "version.h"
 
@@ -32,10 +34,11 @@ std::vector<double> numbers_at(const json& j, const std::string& key, const std:
 json Sweep::to_json() const {
   json c = json::array();
   for (const auto& k : configs)
-    c.push_back({{"folder", k.folder}, {"outlet_width", k.outlet_width}, {"by", std::string(1, k.by)}, {"value", k.value}});
+    c.push_back({{"folder", k.folder}, {"outlet_width", k.outlet_width}, {"by", std::string(1, k.by)}, {"value", k.value},
+                 {"set", k.sets}});
   std::error_code ec;
   const std::string base_path = std::filesystem::weakly_canonical(base_file, ec).string();
-  return {{"sweep_file", file}, {"name", name},    {"description", description}, {"base", base_file}, {"base_path", base_path},
+  return {{"sweep_file", file}, {"name", name},    {"description", description}, {"base", base_file}, {"base_path", base_path}, {"base_hash", base_hash},
           {"set", sets},        {"backend", backend}, {"program", "silo-dem"},     {"git", kGitDescribe},
           {"configurations", c}};
 }
@@ -76,14 +79,22 @@ Sweep load_sweep(const std::string& path) {
   // The grid: outlet_widths x (e, s) at the top level, or several such groups.
   struct Group {
     std::vector<double> widths, es, ss;
+    std::vector<std::string> sets;
   };
   std::vector<Group> groups;
   auto read_group = [&](const json& g, const std::string& where) {
     for (const auto& [k, v] : g.items())
-      if (k != "outlet_widths" && k != "e" && k != "s")
-        throw ScenarioError(path + ": " + where + "unknown key '" + k + "'; a group has outlet_widths, e, s");
+      if (k != "outlet_widths" && k != "e" && k != "s" && k != "set")
+        throw ScenarioError(path + ": " + where + "unknown key '" + k + "'; a group has outlet_widths, e, s, set");
     Group gr{numbers_at(g, "outlet_widths", path + ": " + where), numbers_at(g, "e", path + ": " + where),
-             numbers_at(g, "s", path + ": " + where)};
+             numbers_at(g, "s", path + ": " + where), sw.sets};
+    if (g.contains("set")) {
+      if (!g["set"].is_array()) throw ScenarioError(path + ": " + where + "key 'set' must be an array of \"key=value\" strings");
+      for (const auto& s : g["set"]) {
+        if (!s.is_string()) throw ScenarioError(path + ": " + where + "key 'set' must hold \"key=value\" strings, got " + s.dump());
+        gr.sets.push_back(s.get<std::string>());
+      }
+    }
     if (gr.widths.empty()) throw ScenarioError(path + ": " + where + "key 'outlet_widths' (D values) is required");
     if (gr.es.empty() && gr.ss.empty())
       throw ScenarioError(path + ": " + where + "give the eccentricities as 'e' (from the base centre) or 's' (gap to the right wall), or both");
@@ -108,6 +119,9 @@ Sweep load_sweep(const std::string& path) {
   if (!base_in) throw ScenarioError(path + ": key 'base': cannot open " + sw.base_file);
   std::ostringstream buf;
   buf << base_in.rdbuf();
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(buf.str())));
+  sw.base_hash = hash;
   json base;
   try {
     base = json::parse(buf.str());
@@ -120,7 +134,7 @@ Sweep load_sweep(const std::string& path) {
       for (const auto& [by, values] : {std::pair{'e', g.es}, std::pair{'s', g.ss}})
         for (double v : values) {
           SweepConfig c;
-          c.outlet_width = D, c.by = by, c.value = v;
+          c.outlet_width = D, c.by = by, c.value = v, c.sets = g.sets;
           std::ostringstream folder;  // (not string +: g++ 12 warns falsely, -Wrestrict, on that chain)
           folder << 'D' << D << '_' << by << v;
           c.folder = folder.str();
@@ -136,7 +150,7 @@ Sweep load_sweep(const std::string& path) {
           else scenario["name"] = scenario["name"].get<std::string>() + "_" + c.folder;
           c.scenario_text = scenario.dump(2) + "\n";
           try {
-            parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
+            parse_scenario(c.scenario_text, sw.base_file, c.sets, solver_of(sw.backend));
           } catch (const ScenarioError& e) {
             throw ScenarioError(path + ": configuration " + c.folder + ": " + e.what());
           }

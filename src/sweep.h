@@ -14,6 +14,8 @@
 //    "outlet_widths": [9, 10, 11, 12, 13, 14],
 //    "e": [0, 13], "s": [0, 1, 12],             at least one of the two
 //    "backend": "native"}
+// or, instead of the top-level grid, "groups": [{"outlet_widths": ..., "e"/"s": ..., "set": [...]}],
+// each group with overrides of its own after the sweep's (a group that keeps its 2D fields).
 #include <string>
 #include <vector>
 
@@ -27,10 +29,12 @@ struct SweepConfig {
   char by = 'e';       // 'e': silo.outlet.center, 's': silo.outlet.gap_to_right_wall
   double value = 0;
   std::string scenario_text;  // the base scenario with this outlet
+  std::vector<std::string> sets;  // the sweep's overrides, then its group's
 };
 
 struct Sweep {
   std::string file, name, description, base_file, backend = "native";
+  std::string base_hash;  // of the base file's text: the same sweep from any checkout
   std::vector<std::string> sets;
   std::vector<SweepConfig> configs;
   nlohmann::json to_json() const;  // OUT/sweep.json

@@ -24,14 +24,14 @@ namespace fs = std::filesystem;
 
 Scenario config_scenario(const Sweep& sw, int config) {
   const SweepConfig& c = sw.configs.at(static_cast<std::size_t>(config));
-  return parse_scenario(c.scenario_text, sw.base_file, sw.sets, solver_of(sw.backend));
+  return parse_scenario(c.scenario_text, sw.base_file, c.sets, solver_of(sw.backend));
 }
 
 std::string config_dir(const std::string& out, const SweepConfig& c) { return (fs::path(out) / c.folder).string(); }
 std::string settled_dir(const std::string& out) { return (fs::path(out) / "settled").string(); }
 
 // A configuration's run.json, as silo run writes it: silo run --resume continues the folder.
-RunRecord run_record(const Sweep& sw, const SweepConfig& c) { return {sw.base_file, c.scenario_text, sw.backend, sw.sets}; }
+RunRecord run_record(const Sweep& sw, const SweepConfig& c) { return {sw.base_file, c.scenario_text, sw.backend, c.sets}; }
 
 // The settle task's own checkpoint, beside the settled silo it is making.
 std::string settling_checkpoint(const std::string& settled_path) {
@@ -67,9 +67,11 @@ void claim_sweep_folder(const Sweep& sw, const std::string& out) {
   if (fs::exists(record)) {
     std::ifstream in(record);
     const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
-    // The base file by its canonical path: the same sweep may be named relative to another folder
-    // (a Slurm job passes absolute paths). Records written before base_path compare "base".
-    const char* base = !old.is_discarded() && old.contains("base_path") ? "base_path" : "base";
+    // The base file by its text's hash: the same sweep may be named relative to another folder
+    // (a Slurm job passes absolute paths) or run from another checkout (a study shipped in the
+    // repository). Older records compare the canonical path, or the path as given.
+    const char* base = old.is_discarded() ? "base" : old.contains("base_hash") ? "base_hash"
+                                                   : old.contains("base_path") ? "base_path" : "base";
     for (const char* k : {"configurations", base, "set", "backend"})
       if (old.is_discarded() || !old.contains(k) || old[k] != mine[k])
         throw ScenarioError("--out " + out + " holds another sweep (" + std::string(k) +

@@ -31,6 +31,7 @@ add_executable(silo_tests
   test_block_cut.cpp
   test_startup_cpus.cpp
   test_scene_events.cpp
+  test_golden_bits.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})

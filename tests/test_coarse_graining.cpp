@@ -102,3 +102,21 @@ TEST_CASE("lucy_field_of_a_uniform_packing_is_its_solid_fraction") {
   CHECK(sums.sum_wvx[inner] / sums.sum_w[inner] == doctest::Approx(0.5));
   CHECK(sums.sum_wvy[inner] / sums.sum_w[inner] == doctest::Approx(-1.5));
 }
+
+TEST_CASE("eq5_per_snapshot_mean_and_the_pooled_mean_differ_when_a_bin_holds_unequal_numbers_of_grains") {
+  // One grain at v_y = -1 in the first snapshot, three at v_y = -3 in the second, none in the
+  // third: the paper's Eq. (5) averages the snapshots' means, (-1 - 3) / 2 = -2, over the two
+  // snapshots that hold grains; pooling all grain-samples gives (-1 - 9) / 4 = -2.5.
+  const Scenario s = parse_scenario("{}", "cg.json", {"silo.width=12", "silo.outlet.width=4", "grains.count=10"});
+  const OutletProfile p(s, SiloGeometry::from(s));
+  const std::size_t centre = bin_at(p, 0);
+  ProfileSums sums;
+  sums.resize(p.bins().size());
+  p.sample(test::grains({{0.1, 0.1, 0, -1, 0, 0.5}}), sums);
+  p.sample(test::grains({{0.1, 0.1, 0, -3, 0, 0.5}, {-0.2, 0.0, 0, -3, 0, 0.5}, {0.3, -0.2, 0, -3, 0, 0.5}}), sums);
+  p.sample(test::grains({{5.0, 3.0, 0, -5, 0, 0.5}}), sums);
+  CHECK(sums.occupied[centre] == 2);
+  CHECK(sums.sum_mean_vy[centre] / sums.occupied[centre] == doctest::Approx(-2));
+  CHECK(sums.sum_vy[centre] / sums.count[centre] == doctest::Approx(-2.5));
+  CHECK(sums.snapshots == 3);
+}

@@ -1,6 +1,7 @@
 // A sweep's tasks are independent: run one by one in any order (flow tasks before the settle
 // tasks they would have used, one of them twice), they reduce to exactly what the local sweep
 // writes; a finished task is recognised and left out of the Slurm arrays.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -153,4 +154,21 @@ TEST_CASE("the_speed_calibration_times_a_settled_flowing_silo_not_a_fresh_fillin
   // got in the budget (this test once failed under load when they were counted at the end).
   const Calibration brief = calibrate_speed(sw, 0.01);
   CHECK(brief.contacts_per_grain == cal.contacts_per_grain);
+}
+
+TEST_CASE("a_sweep_group_adds_its_own_overrides_after_the_sweeps") {
+  const std::string dir = test::scratch_path("groups");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/base.json") << R"({"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 120}})";
+  std::ofstream(dir + "/g.sweep.json") << R"({"name": "g", "base": "base.json", "set": ["sampling.field_top=0", "ensemble.members=1"],
+    "groups": [{"outlet_widths": [3], "s": [0], "set": ["sampling.field_top=5"]}, {"outlet_widths": [4], "e": [0]}]})";
+  const Sweep sw = load_sweep(dir + "/g.sweep.json");
+  REQUIRE(sw.configs.size() == 2);
+  CHECK(sw.configs[0].sets == std::vector<std::string>{"sampling.field_top=0", "ensemble.members=1", "sampling.field_top=5"});
+  CHECK(sw.configs[1].sets == std::vector<std::string>{"sampling.field_top=0", "ensemble.members=1"});
+  // The settled silo does not depend on the fields: both groups share each member's filling.
+  const auto tasks = sweep_tasks(sw);
+  CHECK(std::count_if(tasks.begin(), tasks.end(), [](const SweepTask& t) { return t.kind == SweepTask::Kind::Settle; }) == 1);
+  std::ofstream(dir + "/bad.sweep.json") << R"({"name": "b", "base": "base.json", "groups": [{"outlet_widths": [3], "s": [0], "set": "x=1"}]})";
+  CHECK_THROWS_WITH_AS(load_sweep(dir + "/bad.sweep.json"), doctest::Contains("groups[0]: key 'set' must be an array"), ScenarioError);
 }

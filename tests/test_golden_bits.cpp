@@ -1,0 +1,72 @@
+// The bits of a short native run are a fixed function of the physics version: the final grains of
+// one flowing member (settled, outlet open, reinsertion) hash to the golden value recorded for
+// kPhysicsVersion, on one thread and on two. Member files and checkpoints are reused by that
+// version (src/physics_version.h), so a change that moves any bit must bump it and record the new
+// hash here; a refactor that keeps the bits passes unchanged and keeps every finished result.
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include <doctest/doctest.h>
+
+#include "src/checkpoint.h"
+#include "src/member_run.h"
+#include "src/physics_version.h"
+#include "src/scenario.h"
+
+using namespace silo;
+
+namespace {
+
+constexpr std::uint64_t kGoldenHash = 0xe0ff2a382edbc9f3;  // of kPhysicsVersion 1
+
+// Softer grains and a longer step (the same steps per contact), so that it runs in seconds; large
+// enough for the two threads to split the pairs.
+Scenario golden_silo() {
+  return parse_scenario("{}", "golden.json",
+                        {"silo.width=30", "silo.outlet.width=8", "grains.count=3200", "reinsertion.below=1",
+                         "contact.stiffness=1e5", "time.dt=3e-4", "filling.max_settle_time=3", "time.transient=1",
+                         "time.duration=2", "ensemble.members=1", "ensemble.seed=7"});
+}
+
+template <class T>
+void append(std::string& bytes, const std::vector<T>& v) {
+  bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+std::uint64_t run_hash(int threads) {
+  const Scenario s = golden_silo();
+  MemberRun run(s, "native", 0);
+  RunControl c;
+  c.checkpoint_minutes = 0;
+  c.threads = threads;
+  REQUIRE(run.run(c));
+  const GrainState& g = run.backend().state();
+  std::string bytes;
+  append(bytes, g.x), append(bytes, g.y), append(bytes, g.vx), append(bytes, g.vy), append(bytes, g.omega), append(bytes, g.id);
+  const MemberResult& r = run.result();
+  const long counts[] = {r.settle_steps, r.reinserted, r.lost};
+  bytes.append(reinterpret_cast<const char*>(counts), sizeof counts);
+  const ProfileSums t = r.total();
+  append(bytes, t.sum_vy), append(bytes, t.count), append(bytes, t.sum_phi);
+  CHECK(r.reinserted > 0);  // the run reached reinsertion, where most of the bookkeeping is
+  return fnv1a(bytes);
+}
+
+std::string hex(std::uint64_t h) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+TEST_CASE("a_short_native_run_has_the_golden_bits_of_its_physics_version_on_one_and_two_threads") {
+  const std::uint64_t one = run_hash(1), two = run_hash(2);
+  INFO("physics version ", kPhysicsVersion, ": golden ", hex(kGoldenHash), ", one thread ", hex(one), ", two threads ",
+       hex(two), ". If the change is meant to move the bits, bump kPhysicsVersion (src/physics_version.h) and record the new "
+       "hash here; otherwise it broke bit-identity.");
+  CHECK(one == two);
+  CHECK(one == kGoldenHash);
+}
