@@ -37,56 +37,63 @@ add_custom_target(silo_version
 
 set(SILO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+# One library per layer; each links only the layers below it, so an arrow the wrong way fails
+# to link (docs/ARCHITECTURE.md; tests/layers_include_only_downward.sh checks the includes):
+#   contact <- core <- engine <- native, box2d <- sim <- analysis <- report, verify, cluster <- silo
+function(silo_layer name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+  target_compile_options(${name} PRIVATE ${SILO_WARNINGS})
+endfunction()
+
 # contact/: the force laws, header-only, shared by every backend.
 add_library(silo_contact INTERFACE)
 target_include_directories(silo_contact INTERFACE ${CMAKE_SOURCE_DIR})
 
-add_library(silo_core STATIC
-  src/scenario.cpp
-  src/silo_geometry.cpp
-  src/filling.cpp
-  src/scene_events.cpp
-  src/outlet_profile.cpp
-  src/ensemble.cpp
-  src/member_run.cpp
-  src/stability_monitor.cpp
-  src/time_step.cpp
-  src/checkpoint.cpp
-  src/atomic_file.cpp
-  src/startup_cpus.cpp
-  src/explicit_scene.cpp
-  src/trajectory.cpp
-  src/impact_theory.cpp
-  src/verification.cpp
-  src/vtk_output.cpp
-  src/movie.cpp
-  src/crosscheck.cpp
-  src/results.cpp
-  src/backend.cpp
-  src/fit.cpp
-  src/paper_fits.cpp
-  src/collapse.cpp
-  src/analysis.cpp
-  src/sweep.cpp
-  src/sweep_tasks.cpp
-  src/slurm.cpp
-  src/figures.cpp
-  src/time_series.cpp
-  src/accuracy_study.cpp
-  native_backend/native_backend.cpp
-  native_backend/cell_list.cpp
-  native_backend/step_vectors.cpp
-  box2d_backend/box2d_pairs.cpp
-  box2d_backend/box2d_backend.cpp
-  box2d_backend/box2d_rigid_backend.cpp
-)
-target_include_directories(silo_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-add_dependencies(silo_core silo_version)
-target_link_libraries(silo_core PUBLIC silo_contact nlohmann_json::nlohmann_json Threads::Threads OpenMP::OpenMP_CXX box2d::box2d Eigen3::Eigen)
-target_compile_options(silo_core PRIVATE ${SILO_WARNINGS})
+# src/core/: grains, walls, scene events, checkpoints, the Backend interface.
+silo_layer(silo_core
+  src/core/silo_geometry.cpp src/core/scene_events.cpp src/core/checkpoint.cpp src/core/atomic_file.cpp
+  src/core/startup_cpus.cpp src/core/time_step.cpp)
+target_link_libraries(silo_core PUBLIC silo_contact Threads::Threads OpenMP::OpenMP_CXX)
 
+# engine/: the soft-sphere step both soft-sphere backends instantiate.
+silo_layer(silo_engine engine/step_vectors.cpp)
+target_link_libraries(silo_engine PUBLIC silo_core)
+
+# The backends.
+silo_layer(silo_native native_backend/native_backend.cpp native_backend/cell_list.cpp)
+target_link_libraries(silo_native PUBLIC silo_engine)
+silo_layer(silo_box2d box2d_backend/box2d_pairs.cpp box2d_backend/box2d_backend.cpp box2d_backend/box2d_rigid_backend.cpp)
+target_link_libraries(silo_box2d PUBLIC silo_engine box2d::box2d)
+
+# src/sim/: scenarios, filling, a member's run, ensembles, sampling, results.
+silo_layer(silo_sim
+  src/sim/scenario.cpp src/sim/scenario_schema.cpp src/sim/scenario_checks.cpp src/sim/filling.cpp src/sim/outlet_profile.cpp src/sim/member_run.cpp
+  src/sim/ensemble.cpp src/sim/stability_monitor.cpp src/sim/results.cpp src/sim/explicit_scene.cpp
+  src/sim/trajectory.cpp src/sim/backends.cpp src/sim/time_series.cpp src/sim/vtk_output.cpp)
+target_link_libraries(silo_sim PUBLIC silo_native silo_box2d nlohmann_json::nlohmann_json)
+add_dependencies(silo_sim silo_version)
+
+# src/analysis/: the paper's fits and the collapse of the profiles.
+silo_layer(silo_analysis src/analysis/fit.cpp src/analysis/paper_fits.cpp src/analysis/collapse.cpp src/analysis/analysis.cpp)
+target_link_libraries(silo_analysis PUBLIC silo_sim Eigen3::Eigen)
+
+# src/report/, src/verify/, src/cluster/: figures and movies; theory, cross-checks, accuracy;
+# sweeps and Slurm.
+silo_layer(silo_report src/report/figures.cpp src/report/movie.cpp)
+target_link_libraries(silo_report PUBLIC silo_analysis)
+silo_layer(silo_verify src/verify/impact_theory.cpp src/verify/verification.cpp src/verify/crosscheck.cpp
+           src/verify/accuracy_study.cpp)
+target_link_libraries(silo_verify PUBLIC silo_analysis)
+silo_layer(silo_cluster src/cluster/sweep.cpp src/cluster/sweep_tasks.cpp src/cluster/slurm.cpp)
+target_link_libraries(silo_cluster PUBLIC silo_analysis)
+add_dependencies(silo_verify silo_version)
+add_dependencies(silo_cluster silo_version)
+add_dependencies(silo_report silo_version)
+
+# src/cli/ and src/main.cpp: the command line.
 add_executable(silo src/main.cpp src/cli/sweep_commands.cpp src/cli/bench_command.cpp src/cli/study_command.cpp)
-target_link_libraries(silo PRIVATE silo_core CLI11::CLI11)
+target_link_libraries(silo PRIVATE silo_report silo_verify silo_cluster CLI11::CLI11)
 target_compile_options(silo PRIVATE ${SILO_WARNINGS})
 
 enable_testing()
@@ -94,7 +101,7 @@ add_subdirectory(tests)
 
 # Benchmarks: programs that print figures (not tests).
 add_executable(silo_bench_effects bench/bench_effects.cpp)
-target_link_libraries(silo_bench_effects PRIVATE silo_core)
+target_link_libraries(silo_bench_effects PRIVATE silo_sim)
 target_compile_options(silo_bench_effects PRIVATE ${SILO_WARNINGS})
 set_target_properties(silo_bench_effects PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_executable(silo_memory_streams bench/memory_streams.cpp)

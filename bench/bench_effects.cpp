@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "native_backend/native_backend.h"
-#include "src/outlet_profile.h"
-#include "src/scene_events.h"
-#include "src/scenario.h"
-#include "src/stability_monitor.h"
+#include "src/sim/outlet_profile.h"
+#include "src/core/scene_events.h"
+#include "src/sim/scenario.h"
+#include "src/sim/stability_monitor.h"
 
 using namespace silo;
 
@@ -33,7 +33,7 @@ struct Flowing {
 // A flowing state of silo bench (--write-state), in the paper silo with `sets`.
 Flowing load(const std::string& path, const std::vector<std::string>& sets) {
   Flowing f{parse_scenario("{}", "paper_D10.json", sets), {}, {}};
-  f.geometry = SiloGeometry::from(f.s);
+  f.geometry = silo_geometry(f.s);
   f.state = read_grains_csv(path);
   return f;
 }

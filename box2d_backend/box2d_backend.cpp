@@ -1,7 +1,7 @@
 // The Box2D backend: the soft-sphere step instantiated with Box2D's broadphase.
 #include "box2d_backend/box2d_backend.h"
 
-#include "native_backend/soft_sphere_backend_impl.h"
+#include "engine/soft_sphere_backend_impl.h"
 
 namespace silo {
 

@@ -4,7 +4,7 @@
 // checks and outputs as the native backend; only the pair search, and so the order of the force
 // sums, differs.
 #include "box2d_backend/box2d_pairs.h"
-#include "native_backend/soft_sphere_backend.h"
+#include "engine/soft_sphere_backend.h"
 
 namespace silo {
 

@@ -26,7 +26,7 @@
 #include <memory>
 #include <vector>
 
-#include "src/backend.h"
+#include "src/core/backend.h"
 
 class b2World;
 class b2Body;

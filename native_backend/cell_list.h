@@ -23,14 +23,8 @@ class CellList {
   // its rows are cut into strips of kStrip cells, numbered strip by strip.
   // Why 1024: two steps a sweep over memory (soft_sphere_backend_impl.h) pay where the second
   // wave runs a row or so behind the first in L2, and not across a strip's edge (a pair across it
-  // names a grain a strip ahead, and the second wave would wait a strip behind). One core,
-  // interleaved, two steps a sweep against one: 1.07e6 grains side by side (2349 by 350 cells),
-  // by columns of 350 cells, 3.78e7 particle-steps/s against 3.19e7 (by rows in strips of 128);
-  // 356400 grains side by side (783 by 350 cells) by rows of 783 cells 3.54e7 against 3.37e7 to
-  // 3.42e7, by columns 3.83e7; 1.07e6 side by side by rows of 2349 cells 3.17e7 and 3.20e7
-  // against 3.21e7 and 3.22e7 (one step, strips of 128: the second wave out of L2). With one step
-  // a sweep, rows of 2349 cells ran as fast as strips of 128 (3.04e7 and 3.08e7 against 2.97e7
-  // and 3.05e7): wider strips cost nothing.
+  // names a grain a strip ahead, and the second wave would wait a strip behind); with one step a
+  // sweep, wider strips cost nothing (docs/PERFORMANCE.md).
   static constexpr int kStrip = 1024;
 
   // cell_size >= largest interaction distance (2 r_max).

@@ -1,7 +1,7 @@
 // The native backend: the soft-sphere step instantiated with the Verlet list.
 #include "native_backend/native_backend.h"
 
-#include "native_backend/soft_sphere_backend_impl.h"
+#include "engine/soft_sphere_backend_impl.h"
 
 namespace silo {
 

@@ -20,9 +20,9 @@
 #include <omp.h>
 
 #include "native_backend/cell_list.h"
-#include "src/checkpoint.h"
-#include "src/lane_extremes.h"
-#include "src/parallel_for.h"
+#include "src/core/checkpoint.h"
+#include "src/core/lane_extremes.h"
+#include "src/core/parallel_for.h"
 
 namespace silo {
 
@@ -30,10 +30,7 @@ class VerletList {
  public:
   static constexpr const char* kName = "native";
   static constexpr std::size_t kEdgeBlock = 1024;  // put_edges_last's blocks: the force loop's (SoftSphereBackend::kPairBlock)
-  // In d. 0.1 was 6% faster with the pair-by-pair loop, and is no faster with the batched one.
-  // With reorderings renaming the list (most rebuilds now follow a reinsertion), 0.15 and 0.1
-  // ran at 4.22e7 to 4.35e7 and 4.32e7 to 4.37e7 particle-steps/s, against 4.37e7 to 4.41e7
-  // (paper silo, one core, three interleaved rounds; 1.3 and 1.8 rebuilds per 100 steps, against 1.0).
+  // In d: the fastest of the skins tried on the paper silo (a thinner skin rebuilds more often).
   static constexpr double kSkin = 0.2;
 
   // Same signature as CellList::build; rebuilds only when needed. `moved`: whether some grain has
@@ -228,7 +225,7 @@ class VerletList {
 
   // In each block of kEdgeBlock listed pairs, those across a strip's edge (cell_list.h) go last,
   // in order. Each names a grain a strip ahead, a miss to memory above the caches; together at
-  // the block's end their misses overlap (1.07e6 grains side by side: about 2% faster, README).
+  // the block's end their misses overlap.
   // A grain such a pair names has its forces summed in another order than without this, but
   // the list is the same for every thread count and every loop over it: so are the bits.
   void put_edges_last() {

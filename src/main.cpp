@@ -1,4 +1,3 @@
-#include <xmmintrin.h>
 // silo: command-line entry point. Subcommands: run, validate, keys.
 //
 // Exit codes: 0 done; 1 failed (I/O, internal); 2 bad input (scenario, options, output folder);
@@ -16,26 +15,27 @@
 
 #include <CLI/CLI.hpp>
 
-#include "src/atomic_file.h"
-#include "src/analysis.h"
-#include "src/backend.h"
-#include "src/ensemble.h"
-#include "src/crosscheck.h"
-#include "src/explicit_scene.h"
-#include "src/figures.h"
-#include "src/movie.h"
-#include "src/results.h"
-#include "src/scenario.h"
-#include "src/startup_cpus.h"
+#include "src/core/atomic_file.h"
+#include "src/sim/backends.h"
+#include "src/analysis/analysis.h"
+#include "src/core/backend.h"
+#include "src/sim/ensemble.h"
+#include "src/verify/crosscheck.h"
+#include "src/sim/explicit_scene.h"
+#include "src/report/figures.h"
+#include "src/report/movie.h"
+#include "src/sim/results.h"
+#include "src/sim/scenario.h"
+#include "src/core/startup_cpus.h"
 #include "src/cli/bench_command.h"
 #include "src/cli/study_command.h"
 #include "src/cli/output_folder.h"
 #include "src/cli/sweep_commands.h"
-#include "src/run_record.h"
-#include "src/sweep.h"
-#include "src/stability_monitor.h"
-#include "src/time_step.h"
-#include "src/verification.h"
+#include "src/sim/run_record.h"
+#include "src/cluster/sweep.h"
+#include "src/sim/stability_monitor.h"
+#include "src/core/time_step.h"
+#include "src/verify/verification.h"
 #include "version.h"
 
 namespace {
@@ -360,7 +360,6 @@ int analyze_command(const std::string& dir) {
 
 int main(int argc, char** argv) {
   silo::remember_startup_cpus();  // for the worker threads (src/startup_cpus.h)
-  if (getenv("FTZ")) _mm_setcsr(_mm_getcsr() | 0x8040);
   CLI::App app{"silo-dem: soft-sphere DEM of granular discharge from a 2D silo (Bhateja & Jain 2021)"};
   app.set_version_flag("--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");
   app.require_subcommand(1);

@@ -33,14 +33,15 @@ add_executable(silo_tests
   test_scene_events.cpp
   test_golden_bits.cpp
 )
-target_link_libraries(silo_tests PRIVATE silo_core doctest::doctest)
+target_link_libraries(silo_tests PRIVATE silo_report silo_verify silo_cluster doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
 target_compile_definitions(silo_tests PRIVATE SILO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Threads wait passively in the tests: ctest -j2 runs two tests with OpenMP teams on two cores,
 # and spinning teams that share cores slow each other down by 10x (the determinism test and a
 # two-thread member test together: 170 s spinning, 13 s passive). The bits do not depend on it.
 set(SILO_TEST_ENVIRONMENT "OMP_WAIT_POLICY=passive")
-doctest_discover_tests(silo_tests PROPERTIES ENVIRONMENT "${SILO_TEST_ENVIRONMENT}")
+# Each case is labelled by its doctest suite, fast or slow: ctest -L fast runs the quick set.
+doctest_discover_tests(silo_tests ADD_LABELS 1 PROPERTIES ENVIRONMENT "${SILO_TEST_ENVIRONMENT}")
 
 # The command line: bad input exits non-zero with a message naming the key.
 add_test(NAME cli_rejects_bad_input
@@ -77,3 +78,19 @@ set_tests_properties(fuzz_smoke_scenario_loader_never_crashes PROPERTIES SKIP_RE
 # The same waiting for the command-line tests.
 get_property(silo_cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${silo_cli_tests} PROPERTIES ENVIRONMENT "${SILO_TEST_ENVIRONMENT}")
+
+# The layers include only downward (docs/ARCHITECTURE.md).
+add_test(NAME layers_include_only_downward
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_include_only_downward.sh ${CMAKE_SOURCE_DIR})
+
+# Labels: the quick set (ctest -L fast, under a minute on 2 cores) and the rest.
+set_tests_properties(fuzz_smoke_scenario_loader_never_crashes
+                     cli_slurm_sweep_cancelled_and_requeued_task_gives_the_local_results
+                     cli_sweep_analyze_and_plot_a_tiny_sweep
+                     cli_crosscheck_agrees_across_backends_and_catches_a_physics_change
+                     PROPERTIES LABELS slow)
+set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_gives_the_same_profile
+                     cli_explicit_scenes_trajectories_and_verify cli_dump_is_read_back_by_vtk_and_the_movie_plays
+                     cli_validates_every_shipped_scenario_and_sweep cli_study_accuracy_runs_the_variants_against_a_fine_reference
+                     cli_bench_reports_speed_phases_and_reuses_its_flowing_state layers_include_only_downward
+                     PROPERTIES LABELS fast)

@@ -3,11 +3,7 @@
 # grain; --threads reports the speed-up over one thread; the flowing state is prepared once, cached, and loaded the second time; --write-state
 # writes every grain; --tile and --stack time wider and taller silos, and both at once; --two-steps on and off count
 # the same contacts; bad input is refused with the reason.
-set -u
-silo=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 cd "$tmp"
 echo '{"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 300}, "filling": {"max_settle_time": 10},
        "time": {"transient": 1}}' > small.json

@@ -2,11 +2,7 @@
 # The cross-check harness: native and box2d agree on a small silo (exit 0), and the harness
 # reports disagreement (exit 4) when the physics differs: friction 0 for the second run; against
 # Box2D's rigid solver it reports the distance without a verdict (exit 0).
-set -u
-silo=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 echo '{"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 200}, "filling": {"max_settle_time": 1},
        "time": {"transient": 0.5, "duration": 2}, "ensemble": {"members": 4}}' > "$tmp/small.json"
 out=$("$silo" crosscheck "$tmp/small.json" --out "$tmp/same" --threads 2 2>/dev/null); rc=$?

@@ -2,11 +2,7 @@
 # VTK snapshots and the movie: a run with --dump gives the same profile as without; VTK's own
 # readers (python3-vtk9) read every snapshot back with the run's counts, fields and times; the
 # movie is a playable MP4 with one frame per snapshot. Exit 77 (skipped) without VTK or ffmpeg.
-set -u
-silo=$1 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 /usr/bin/python3 -c "import vtk" 2>/dev/null || { echo "SKIP: python3-vtk9 missing (apt-get install python3-vtk9)"; exit 77; }
 command -v ffprobe > /dev/null || { echo "SKIP: ffmpeg missing (apt-get install ffmpeg)"; exit 77; }
 

@@ -2,11 +2,7 @@
 # Explicit scenes from the command line: every verification scenario runs and writes its
 # summary and final state; --trajectory writes both files; `silo verify` writes the rebound
 # table (and its figure when gnuplot is there); misuse is refused with exit 2.
-set -u
-silo=$1 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 
 for f in "$src"/scenarios/verification/*.json; do
   name=$(basename "$f" .json)

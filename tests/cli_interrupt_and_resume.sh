@@ -2,11 +2,7 @@
 # Nothing is lost from the command line: SIGINT and SIGTERM checkpoint and exit (130, 143),
 # `silo run --resume DIR` then ends with the profile an uninterrupted run writes, byte for byte;
 # a folder holding another run's results is refused and left untouched.
-set -u
-silo=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 
 echo '{"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 300},
        "filling": {"max_settle_time": 1}, "time": {"transient": 2, "duration": 3},

@@ -1,10 +1,6 @@
 #!/usr/bin/env bash
 # The command line turns bad input into a message naming the key, and a non-zero exit.
-set -u
-silo=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 
 expect_error() {  # expect_error WANT_TEXT ARGS...
   local want=$1; shift

@@ -6,10 +6,7 @@
 # and they equal those of the same sweep run locally, bit for bit but for the timings.
 # Exit 77 (ctest: skipped) only when Slurm cannot start here, with the reason; with
 # SILO_REQUIRE_SLURM=1 (CI) that is a failure.
-set -u
-silo=$1
-src=$2
-tmp=$(mktemp -d)
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 state=$tmp/slurm
 fail() {
   echo "FAIL: $*"

@@ -2,11 +2,7 @@
 # silo study accuracy: the plan names every run and where the stability rule stops the time
 # step; a run writes the points (reference first), their differences from the reference and the
 # averaging-effort table, with what produced them; bad input is refused with the reason.
-set -u
-silo=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 cd "$tmp"
 echo '{"silo": {"width": 10, "outlet": {"width": 4}}, "grains": {"count": 200}, "filling": {"max_settle_time": 2},
        "time": {"transient": 0.5, "duration": 1}, "ensemble": {"members": 2}}' > tiny.json

@@ -4,11 +4,7 @@
 # another backend (box2d) through the same pipeline. A configuration run
 # from the shared settled silo equals the same configuration run alone, bit for bit; a rerun
 # after deleting one member's result recomputes only that member; bad sweep files are refused.
-set -u
-silo=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/cli_preamble.sh" "$@"
 cd "$tmp"
 echo '{"silo": {"width": 24, "outlet": {"width": 5}}, "grains": {"count": 300}, "filling": {"max_settle_time": 2},
        "time": {"transient": 0.5, "duration": 2}, "ensemble": {"members": 2}}' > small.json

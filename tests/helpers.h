@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "native_backend/native_backend.h"
-#include "src/filling.h"
+#include "src/sim/filling.h"
 
 namespace silo::test {
 

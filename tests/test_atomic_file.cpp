@@ -10,8 +10,10 @@
 
 #include <doctest/doctest.h>
 
-#include "src/atomic_file.h"
+#include "src/core/atomic_file.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -43,3 +45,5 @@ TEST_CASE("concurrent_writers_of_one_file_all_succeed_and_it_holds_one_whole_wri
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(path).parent_path())) ++files, (void)e;
   CHECK(files == 1);  // the temporaries were all renamed away
 }
+
+TEST_SUITE_END();

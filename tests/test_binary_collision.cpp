@@ -7,6 +7,8 @@
 
 #include "tests/helpers.h"
 
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
+
 using namespace silo;
 using namespace silo::test;
 
@@ -114,3 +116,5 @@ TEST_CASE("restitution_error_shrinks_with_the_time_step") {
   const double err_fine = std::fabs(head_on(0.5, 0.5, e, 2.5e-5).restitution - e);
   CHECK(err_fine < err_coarse / 4);
 }
+
+TEST_SUITE_END();

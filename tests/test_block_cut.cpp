@@ -5,7 +5,9 @@
 
 #include <doctest/doctest.h>
 
-#include "native_backend/block_cut.h"
+#include "engine/block_cut.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -64,3 +66,5 @@ TEST_CASE("block_cut_covers_every_block_once_in_order_for_any_weights_paces_and_
     for (std::size_t k = 0; k < T; ++k) CHECK(cut[k] <= cut[k + 1]);
   }
 }
+
+TEST_SUITE_END();

@@ -8,10 +8,12 @@
 
 #include "box2d_backend/box2d_backend.h"
 #include "native_backend/native_backend.h"
-#include "src/crosscheck.h"
-#include "src/member_run.h"
-#include "src/random.h"
+#include "src/verify/crosscheck.h"
+#include "src/sim/member_run.h"
+#include "src/core/random.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -83,3 +85,5 @@ TEST_CASE("the_crosscheck_criterion_accepts_noise_and_rejects_a_shift") {
   CHECK(std::fabs(shifted.worst_z) == doctest::Approx(3));
   CHECK_FALSE(compare_profiles(a, rate, a, MeanAndError{15, 0.5}).agree);  // the discharge rates differ by 7 sigma
 }
+
+TEST_SUITE_END();

@@ -9,9 +9,11 @@
 #include <doctest/doctest.h>
 
 #include "box2d_backend/box2d_rigid_backend.h"
-#include "src/member_run.h"
-#include "src/scenario.h"
+#include "src/sim/member_run.h"
+#include "src/sim/scenario.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -129,3 +131,5 @@ TEST_CASE("a_rigid_time_step_is_checked_by_its_own_rule") {
   CHECK_THROWS_WITH_AS(parse_scenario("{}", "s.json", {"rigid.velocity_iterations=0"}, Solver::Rigid),
                        doctest::Contains("rigid.velocity_iterations"), ScenarioError);
 }
+
+TEST_SUITE_END();

@@ -7,7 +7,9 @@
 #include <doctest/doctest.h>
 
 #include "native_backend/cell_list.h"
-#include "src/random.h"
+#include "src/core/random.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -141,3 +143,5 @@ TEST_CASE("cell_list_in_strips_of_a_wide_or_a_tall_box_finds_exactly_the_brute_f
     CHECK(first_strip > 0);
   }
 }
+
+TEST_SUITE_END();

@@ -8,10 +8,12 @@
 
 #include <doctest/doctest.h>
 
-#include "src/ensemble.h"
-#include "src/member_run.h"
-#include "src/results.h"
+#include "src/sim/ensemble.h"
+#include "src/sim/member_run.h"
+#include "src/sim/results.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -133,3 +135,5 @@ TEST_CASE("an_ensemble_rerun_reuses_finished_members_and_gives_the_same_profile"
   CHECK(run_ensemble(other, "native", o).reused == 0);
   std::filesystem::remove_all(dir);
 }
+
+TEST_SUITE_END();

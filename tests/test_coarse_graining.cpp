@@ -7,11 +7,13 @@
 
 #include <doctest/doctest.h>
 
-#include "src/coarse_graining.h"
-#include "src/outlet_profile.h"
-#include "src/scenario.h"
-#include "src/silo_geometry.h"
+#include "src/sim/coarse_graining.h"
+#include "src/sim/outlet_profile.h"
+#include "src/sim/scenario.h"
+#include "src/core/silo_geometry.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -33,7 +35,7 @@ TEST_CASE("outlet_profile_bins_count_the_right_grains_and_boundary_bins_keep_the
   // (x = -6), and its window [-6, -5] is shifted inside the silo; beside the outlet the base is a
   // boundary and the windows span y in [0, 1]; over the outlet, [-0.5, 0.5].
   const Scenario s = parse_scenario("{}", "cg.json", {"silo.width=12", "silo.outlet.width=4", "grains.count=10"});
-  const SiloGeometry g = SiloGeometry::from(s);
+  const SiloGeometry g = silo_geometry(s);
   const OutletProfile p(s, g);
   const std::size_t wall = bin_at(p, -6), centre = bin_at(p, 0), side = bin_at(p, 3);
   CHECK(p.bins()[wall].x_lo == -6);
@@ -108,7 +110,7 @@ TEST_CASE("eq5_per_snapshot_mean_and_the_pooled_mean_differ_when_a_bin_holds_une
   // third: the paper's Eq. (5) averages the snapshots' means, (-1 - 3) / 2 = -2, over the two
   // snapshots that hold grains; pooling all grain-samples gives (-1 - 9) / 4 = -2.5.
   const Scenario s = parse_scenario("{}", "cg.json", {"silo.width=12", "silo.outlet.width=4", "grains.count=10"});
-  const OutletProfile p(s, SiloGeometry::from(s));
+  const OutletProfile p(s, silo_geometry(s));
   const std::size_t centre = bin_at(p, 0);
   ProfileSums sums;
   sums.resize(p.bins().size());
@@ -120,3 +122,5 @@ TEST_CASE("eq5_per_snapshot_mean_and_the_pooled_mean_differ_when_a_bin_holds_une
   CHECK(sums.sum_vy[centre] / sums.count[centre] == doctest::Approx(-2.5));
   CHECK(sums.snapshots == 3);
 }
+
+TEST_SUITE_END();

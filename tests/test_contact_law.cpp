@@ -5,7 +5,9 @@
 #include <doctest/doctest.h>
 
 #include "contact/linear_spring_dashpot.h"
-#include "src/random.h"
+#include "src/core/random.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -65,3 +67,5 @@ TEST_CASE("normal_force_is_spring_plus_dashpot_eq1") {
   CHECK(f.normal.x == doctest::Approx(fn * n.x).epsilon(1e-14));
   CHECK(f.normal.y == doctest::Approx(fn * n.y).epsilon(1e-14));
 }
+
+TEST_SUITE_END();

@@ -1,7 +1,10 @@
 // The contact law's pass over a batch of touching pairs is compiled for SSE2 and for AVX2
 // (native_backend/contact_batch.h, native_backend/step_vectors.h), chosen by the CPU. Both give
 // the same bits: for contacts that stick and that slide, with and without damping and rotation,
-// in the vector body and the scalar tail. (A whole silo: tests/test_thread_determinism.cpp.)
+// in the vector body and the scalar tail. Both also give the bits of the law evaluated pair by
+// pair (contact/linear_spring_dashpot.h), which is what a CPU without AVX2 can check.
+// (A whole silo: tests/test_thread_determinism.cpp.)
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -9,7 +12,9 @@
 #include <doctest/doctest.h>
 
 #include "contact/linear_spring_dashpot.h"
-#include "native_backend/contact_batch.h"
+#include "engine/contact_batch.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -44,20 +49,44 @@ bool same_outputs(const ContactBatch& a, const ContactBatch& b, std::size_t coun
   return same(a.fx, b.fx) && same(a.fy, b.fy) && same(a.overlap, b.overlap) && (!torque || same(a.torque, b.torque));
 }
 
+// The law pair by pair, as the engine's pair path calls it, into `out`'s fx, fy, torque, overlap.
+template <bool kDamping, bool kRotation, bool kFriction, class Law>
+void law_pair_by_pair(const Law& law, const ContactBatch& in, ContactBatch& out) {
+  for (std::size_t k = 0; k < in.count; ++k) {
+    const double dist = std::sqrt(in.d2[k]);
+    const Vec2 nrm{in.dx[k] / dist, in.dy[k] / dist};
+    Vec2 u{0, 0};
+    if constexpr (kDamping) {
+      u = Vec2{in.ux[k], in.uy[k]};
+      if constexpr (kRotation) u = u + perp(in.rw[k], nrm);
+    }
+    out.overlap[k] = in.reach[k] - dist;
+    const ContactForce f = law.evaluate_with_damping(out.overlap[k], nrm, u, in.gamma[k]);
+    out.fx[k] = f.normal.x + f.tangential.x, out.fy[k] = f.normal.y + f.tangential.y;
+    if constexpr (kRotation && kFriction) out.torque[k] = cross(nrm, f.tangential);
+  }
+}
+
+// `avx2`: whether this CPU also runs the AVX2 pass (otherwise the SSE2 pass is checked against
+// the law pair by pair only).
 template <bool kDamping, bool kRotation, bool kFriction>
-void check_law_passes_agree(const char* what) {
+void check_law_passes_agree(const char* what, bool avx2_too) {
   INFO(what);
   ContactParams p;
   p.stiffness = 1e6, p.restitution = 0.9, p.friction = 0.5;
   const LinearSpringDashpotT<kDamping, kFriction> law(p);
-  static ContactBatch in, sse2, avx2;  // large: not on the stack
+  static ContactBatch in, sse2, avx2, scalar;  // large: not on the stack
   for (const std::size_t count : {std::size_t{1}, std::size_t{3}, std::size_t{7}, std::size_t{130}, ContactBatch::kSize}) {
     CAPTURE(count);
     fill(in, count, 17 + static_cast<unsigned>(count));
-    sse2 = in, avx2 = in;
+    sse2 = in, avx2 = in, scalar = in;
     contact_law_sse2<kDamping, kRotation, kFriction>(law, sse2);
-    contact_law_avx2<kDamping, kRotation, kFriction>(law, avx2);
-    CHECK(same_outputs(sse2, avx2, count, kRotation && kFriction));
+    law_pair_by_pair<kDamping, kRotation, kFriction>(law, in, scalar);
+    CHECK(same_outputs(sse2, scalar, count, kRotation && kFriction));
+    if (avx2_too) {
+      contact_law_avx2<kDamping, kRotation, kFriction>(law, avx2);
+      CHECK(same_outputs(sse2, avx2, count, kRotation && kFriction));
+    }
   }
   if constexpr (kFriction && kDamping) {  // the full batch holds contacts that slide and that stick
     int sliding = 0;
@@ -73,15 +102,13 @@ void check_law_passes_agree(const char* what) {
 
 }  // namespace
 
-TEST_CASE("the_contact_law_gives_the_same_bits_on_sse2_and_avx2") {
-  if (!cpu_has_avx2()) {
-    MESSAGE("this CPU has no AVX2: only the SSE2 pass runs here");
-    return;
-  }
-  check_law_passes_agree<true, true, true>("the paper: damping, friction, rotation");
-  check_law_passes_agree<true, false, true>("no rotation");
-  check_law_passes_agree<true, true, false>("no friction");
-  check_law_passes_agree<false, false, false>("springs only");
+TEST_CASE("the_contact_law_gives_the_same_bits_on_sse2_and_avx2_and_pair_by_pair") {
+  const bool avx2 = cpu_has_avx2();
+  if (!avx2) MESSAGE("this CPU has no AVX2: the AVX2 pass is skipped; SSE2 is checked against the law pair by pair");
+  check_law_passes_agree<true, true, true>("the paper: damping, friction, rotation", avx2);
+  check_law_passes_agree<true, false, true>("no rotation", avx2);
+  check_law_passes_agree<true, true, false>("no friction", avx2);
+  check_law_passes_agree<false, false, false>("springs only", avx2);
 
   SUBCASE("the check can fail: a different law differs") {
     ContactParams p, q;
@@ -90,7 +117,7 @@ TEST_CASE("the_contact_law_gives_the_same_bits_on_sse2_and_avx2") {
     fill(a, ContactBatch::kSize, 5);
     b = a;
     contact_law_sse2<true, true, true>(LinearSpringDashpotT<true, true>(p), a);
-    contact_law_avx2<true, true, true>(LinearSpringDashpotT<true, true>(q), b);
+    contact_law_sse2<true, true, true>(LinearSpringDashpotT<true, true>(q), b);
     CHECK_FALSE(same_outputs(a, b, ContactBatch::kSize, true));
   }
 }
@@ -103,3 +130,5 @@ TEST_CASE("the_step_uses_avx2_where_the_cpu_has_it") {
   if (!cpu_has_avx2()) CHECK_THROWS_AS(set_step_vectors(StepVectors::avx2), std::invalid_argument);
   set_step_vectors(before);
 }
+
+TEST_SUITE_END();

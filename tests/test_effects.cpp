@@ -6,11 +6,13 @@
 #include <doctest/doctest.h>
 
 #include "native_backend/native_backend.h"
-#include "src/explicit_scene.h"
-#include "src/filling.h"
-#include "src/member_run.h"
-#include "src/results.h"
-#include "src/scenario.h"
+#include "src/sim/explicit_scene.h"
+#include "src/sim/filling.h"
+#include "src/sim/member_run.h"
+#include "src/sim/results.h"
+#include "src/sim/scenario.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -19,7 +21,7 @@ namespace {
 // A closed 12-wide silo of 150 grains from the scenario's filling, advanced 3000 steps with the
 // given effects; returns the final state.
 GrainState run_closed(const Scenario& s, const Effects& effects) {
-  const SiloGeometry g = SiloGeometry::from(s);
+  const SiloGeometry g = silo_geometry(s);
   Rng rng(11);
   GrainState grains = fill_silo(s, g, rng);
   for (std::size_t i = 0; i < grains.size(); ++i) grains.omega[i] = 0.5 * rng.uniform(-1, 1);  // spins to start with
@@ -150,3 +152,5 @@ TEST_CASE("stated_effects_must_agree_with_their_parameters") {
   EnsembleResult e;
   CHECK(make_summary(s, "native", e, 1)["effects"]["friction"] == false);
 }
+
+TEST_SUITE_END();

@@ -7,9 +7,11 @@
 
 #include <doctest/doctest.h>
 
-#include "src/explicit_scene.h"
-#include "src/scenario.h"
+#include "src/sim/explicit_scene.h"
+#include "src/sim/scenario.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -128,3 +130,5 @@ TEST_CASE("the_trajectory_records_every_grain_and_every_contact_consistently") {
   std::filesystem::remove(path);
   std::filesystem::remove(path + ".contacts");
 }
+
+TEST_SUITE_END();

@@ -3,8 +3,10 @@
 
 #include <doctest/doctest.h>
 
-#include "src/random.h"
+#include "src/core/random.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 using namespace silo::test;
@@ -70,3 +72,5 @@ TEST_CASE("energy_is_conserved_without_damping_or_friction") {
   MESSAGE("largest relative energy error over 2e5 steps: " << worst);
   CHECK(worst < 1e-3);
 }
+
+TEST_SUITE_END();

@@ -10,10 +10,12 @@
 
 #include <doctest/doctest.h>
 
-#include "src/checkpoint.h"
-#include "src/member_run.h"
-#include "src/physics_version.h"
-#include "src/scenario.h"
+#include "src/core/checkpoint.h"
+#include "src/sim/member_run.h"
+#include "src/core/physics_version.h"
+#include "src/sim/scenario.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -70,3 +72,5 @@ TEST_CASE("a_short_native_run_has_the_golden_bits_of_its_physics_version_on_one_
   CHECK(one == two);
   CHECK(one == kGoldenHash);
 }
+
+TEST_SUITE_END();

@@ -9,13 +9,15 @@
 
 #include <doctest/doctest.h>
 
-#include "src/explicit_scene.h"
-#include "src/filling.h"
-#include "src/member_run.h"
-#include "src/results.h"
-#include "src/scenario.h"
-#include "src/time_step.h"
+#include "src/sim/explicit_scene.h"
+#include "src/sim/filling.h"
+#include "src/sim/member_run.h"
+#include "src/sim/results.h"
+#include "src/sim/scenario.h"
+#include "src/core/time_step.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 using namespace silo::test;
@@ -137,7 +139,7 @@ TEST_CASE("stiffness_1e4_and_1e8_run_stable_at_the_accuracy_bound") {
   }
 }
 
-TEST_CASE("monodisperse_discs_crystallise_and_a_wide_size_distribution_runs_stable") {
+TEST_CASE("monodisperse_discs_crystallise_and_a_wide_size_distribution_runs_stable" * doctest::test_suite("slow")) {
   const Scenario mono = hard("monodisperse");
   const Scenario poly = hard("monodisperse", {"grains.polydispersity=0.1"});
   SiloSetup a = make_silo(mono, "native", 1), b = make_silo(poly, "native", 1);
@@ -192,12 +194,12 @@ TEST_CASE("an_overlapping_filling_relaxes_without_an_explosion") {
   CHECK(rate(r.result()) > 0);
 }
 
-TEST_CASE("a_deep_static_pile_never_gains_energy_and_its_creep_dies_out") {
+TEST_CASE("a_deep_static_pile_never_gains_energy_and_its_creep_dies_out" * doctest::test_suite("slow")) {
   // The paper's tangential force is a capped dashpot (no static friction), so a loaded pile
   // creeps by small slips; what must hold is that it only loses energy and that the creep slows
   // down. A slip may come in any quarter of one pile, so the creep is judged on the mean of 8
   // fillings: the second half of the time sinks less than 0.8 of the first, and the last quarter
-  // less than 0.7 of the first. Measured (stop 15) on these 8 fillings in three realisations of
+  // less than 0.7 of the first. Measured on these 8 fillings in three realisations of
   // the round-off (this pair order, the order reversed, a skin of 0.1 d): the halves' ratio 0.43,
   // 0.42 and 0.60; the last quarter over the first 0.25, 0.32 and 0.49. Single piles sink 0.04 to
   // 0.28 d in all, and their quarters do not always fall (with 4 fillings, the mean's last quarter
@@ -247,7 +249,7 @@ TEST_CASE("the_fastest_grain_the_scene_allows_does_not_tunnel_through_the_base")
   const Scenario s = hard("fast_drop");
   const double v = s.largest_speed, r = 0.45, m = disc_mass(1, r);
   CHECK(v * s.time.dt < 0.1 * r);  // what the loader checked
-  auto b = native({{0, r + 0.01, 0, -v, 0, r}}, s.walls, s.gravity, s.time.dt, SiloGeometry::from(s).walls(true));
+  auto b = native({{0, r + 0.01, 0, -v, 0, r}}, s.walls, s.gravity, s.time.dt, silo_geometry(s).walls(true));
   double lowest = 1e9, vy_max = 0;
   for (int k = 0; k < 3000; ++k) {
     b->advance(1);
@@ -262,9 +264,9 @@ TEST_CASE("the_fastest_grain_the_scene_allows_does_not_tunnel_through_the_base")
   CHECK(vy_max / v == doctest::Approx(s.walls.restitution).epsilon(0.02));  // and it bounces back
 }
 
-TEST_CASE("an_outlet_of_three_grains_jams_and_the_run_says_so") {
+TEST_CASE("an_outlet_of_three_grains_jams_and_the_run_says_so" * doctest::test_suite("slow")) {
   // Whether one member jams within its 30 time units is a matter of chance (of round-off, for a
-  // given seed): judged on 8 members, at least 5 jam. Measured (stop 15) in three realisations
+  // given seed): judged on 8 members, at least 5 jam. Measured in three realisations
   // of the round-off: 7 of 8 with this pair order, 8 with it reversed, 7 with a skin of 0.1 d
   // (member 0 alone, which the test used to run, did not jam with that skin). Each jammed member
   // must have ended early and say when.
@@ -301,7 +303,7 @@ TEST_CASE("an_outlet_of_three_grains_jams_and_the_run_says_so") {
   CHECK(make_summary(s, "native", flowing, 1)["jammed"] == false);
 }
 
-TEST_CASE("a_long_discharge_keeps_every_grain_and_a_steady_centre_of_mass") {
+TEST_CASE("a_long_discharge_keeps_every_grain_and_a_steady_centre_of_mass" * doctest::test_suite("slow")) {
   const Scenario s = hard("long_discharge");
   SiloSetup silo = make_silo(s, "native", 4);
   Backend& b = *silo.backend;
@@ -385,3 +387,5 @@ TEST_CASE("grains_at_the_foot_of_a_side_wall_stay_in_the_corner") {
     CHECK(deepest < 0.25 * 0.5);
   }
 }
+
+TEST_SUITE_END();

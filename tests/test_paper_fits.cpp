@@ -6,10 +6,12 @@
 
 #include <doctest/doctest.h>
 
-#include "src/analysis.h"
-#include "src/collapse.h"
-#include "src/paper_fits.h"
-#include "src/random.h"
+#include "src/analysis/analysis.h"
+#include "src/analysis/collapse.h"
+#include "src/analysis/paper_fits.h"
+#include "src/core/random.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -171,3 +173,5 @@ TEST_CASE("the_collapse_metric_ranks_a_collapsing_family_above_a_non_collapsing_
   CHECK(bad.chi2_per_dof > 10 * good.chi2_per_dof);
   CHECK(good.curves == 6);
 }
+
+TEST_SUITE_END();

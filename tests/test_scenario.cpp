@@ -3,7 +3,9 @@
 
 #include <doctest/doctest.h>
 
-#include "src/scenario.h"
+#include "src/sim/scenario.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -112,3 +114,5 @@ TEST_CASE("command_line_overrides_apply_and_are_checked") {
   CHECK(contains(error_of("{}", {"grains.count"}), "expected KEY=VALUE"));
   CHECK(contains(error_of("{}", {"grains.count=lots"}), "'grains.count' must be an integer"));
 }
+
+TEST_SUITE_END();

@@ -3,7 +3,9 @@
 // small it is: one grain in a block, a crossing by 3e-9 d, a grain at either end of the state.
 #include <doctest/doctest.h>
 
-#include "src/scene_events.h"
+#include "src/core/scene_events.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -58,3 +60,5 @@ TEST_CASE("scene_events_see_every_crossing_however_small_and_wherever_it_falls")
     CHECK(s.y[2999] > 0);  // on top again
   }
 }
+
+TEST_SUITE_END();

@@ -6,10 +6,12 @@
 
 #include <doctest/doctest.h>
 
-#include "src/backend.h"
-#include "src/ensemble.h"
-#include "src/filling.h"
-#include "src/results.h"
+#include "src/core/backend.h"
+#include "src/sim/ensemble.h"
+#include "src/sim/filling.h"
+#include "src/sim/results.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -50,7 +52,7 @@ EnsembleOptions threads(int n) {
 // normal forces alone balance it. A settled pile therefore keeps compacting, very slowly, by
 // slips. What must hold: the mechanical energy (kinetic + gravitational + springs) never
 // increases, the grains stay nearly at rest, and the column sinks by a small fraction of a
-// diameter. The bounds come from 16 realisations (stop 15: seeds 5 to 12, each also with the
+// diameter. The bounds come from 16 realisations (seeds 5 to 12, each also with the
 // pair order reversed): the largest kinetic energy per grain 1.1e-5 to 2.8e-4 (speeds of 3% of
 // sqrt(g d) at most), the sinking 0.004 to 0.031 d in 5 time units. Bounds set on the one
 // realisation of seed 5 (1e-4 and 0.02) failed for 6 and 3 of them. (With a skin of 0.1 d,
@@ -85,7 +87,7 @@ TEST_CASE("settled_pile_never_gains_energy_and_only_compacts_slowly") {
   CHECK(events.lost == 0);
 }
 
-TEST_CASE("grains_are_conserved_through_reinsertion_and_never_leave_through_a_wall") {
+TEST_CASE("grains_are_conserved_through_reinsertion_and_never_leave_through_a_wall" * doctest::test_suite("slow")) {
   const Scenario s = small_silo();
   SiloSetup silo = make_silo(s, "native", 9);
   Backend* b = silo.backend.get();
@@ -159,3 +161,5 @@ TEST_CASE("same_seed_gives_identical_results_for_any_thread_count") {
                                           "time.transient=1", "time.duration=1", "ensemble.seed=2"});
   CHECK(csv != profile_csv(ensemble_profile(other_seed, run_ensemble(other_seed, "native", threads(2)))));
 }
+
+TEST_SUITE_END();

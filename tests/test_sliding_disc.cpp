@@ -6,6 +6,8 @@
 
 #include "tests/helpers.h"
 
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
+
 using namespace silo;
 using namespace silo::test;
 
@@ -28,3 +30,5 @@ TEST_CASE("sliding_disc_decelerates_at_mu_g_and_rolls_at_two_thirds_speed") {
   CHECK(s.vx[0] + s.omega[0] * r == doctest::Approx(0).epsilon(1e-6));  // contact point at rest
   CHECK(std::fabs(s.vy[0]) < 1e-6);  // still resting on the base
 }
+
+TEST_SUITE_END();

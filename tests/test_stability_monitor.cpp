@@ -6,9 +6,11 @@
 
 #include <doctest/doctest.h>
 
-#include "src/member_run.h"
-#include "src/stability_monitor.h"
+#include "src/sim/member_run.h"
+#include "src/sim/stability_monitor.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 using namespace silo::test;
@@ -118,3 +120,5 @@ TEST_CASE("energy_gained_without_input_is_reported_and_reinsertion_is_not_mistak
   CHECK(what.find("mechanical energy grew") != std::string::npos);
   CHECK(what.find("fastest grain 1") != std::string::npos);
 }
+
+TEST_SUITE_END();

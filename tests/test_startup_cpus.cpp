@@ -7,7 +7,9 @@
 
 #include <doctest/doctest.h>
 
-#include "src/startup_cpus.h"
+#include "src/core/startup_cpus.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 namespace {
 int cpus_of_this_thread() {
@@ -54,3 +56,5 @@ TEST_CASE("a_worker_started_from_a_thread_bound_to_one_core_runs_on_every_startu
   CHECK(pool_cpus[1] == all);
   CHECK(single_cpus == 1);
 }
+
+TEST_SUITE_END();

@@ -8,11 +8,13 @@
 
 #include <doctest/doctest.h>
 
-#include "src/member_run.h"
-#include "src/scenario.h"
-#include "src/slurm.h"
-#include "src/sweep_tasks.h"
+#include "src/sim/member_run.h"
+#include "src/sim/scenario.h"
+#include "src/cluster/slurm.h"
+#include "src/cluster/sweep_tasks.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 namespace fs = std::filesystem;
@@ -172,3 +174,5 @@ TEST_CASE("a_sweep_group_adds_its_own_overrides_after_the_sweeps") {
   std::ofstream(dir + "/bad.sweep.json") << R"({"name": "b", "base": "base.json", "groups": [{"outlet_widths": [3], "s": [0], "set": "x=1"}]})";
   CHECK_THROWS_WITH_AS(load_sweep(dir + "/bad.sweep.json"), doctest::Contains("groups[0]: key 'set' must be an array"), ScenarioError);
 }
+
+TEST_SUITE_END();

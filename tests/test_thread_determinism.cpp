@@ -10,11 +10,13 @@
 #include <doctest/doctest.h>
 
 #include "helpers.h"
-#include "native_backend/step_vectors.h"
+#include "engine/step_vectors.h"
 #include "native_backend/native_backend.h"
-#include "src/checkpoint.h"
-#include "src/member_run.h"
-#include "src/scenario.h"
+#include "src/core/checkpoint.h"
+#include "src/sim/member_run.h"
+#include "src/sim/scenario.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -102,7 +104,7 @@ Outcome run_on(const Scenario& s, std::initializer_list<int> threads, TwoSteps t
 
 }  // namespace
 
-TEST_CASE("a_silo_on_any_number_of_threads_takes_the_same_steps_bit_for_bit") {
+TEST_CASE("a_silo_on_any_number_of_threads_takes_the_same_steps_bit_for_bit" * doctest::test_suite("slow")) {
   const Scenario s = flowing_silo();
   const Outcome one = run_on(s, {1, 1, 1, 1});
   REQUIRE(one.reinserted > 20);  // the discharge and the reinsertion were exercised
@@ -221,7 +223,7 @@ TEST_CASE("a_draining_silo_takes_the_same_steps_two_a_sweep_or_one") {
 // a grain completed before its last pair would change the run. So the fused step, on one and on
 // two threads, and two steps a sweep take the steps of the separate passes (a recorded run), bit
 // for bit.
-TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_any_thread_count") {
+TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_any_thread_count" * doctest::test_suite("slow")) {
   const Scenario s = parse_scenario("{}", "strips.json",
                                     {"silo.width=200", "silo.outlet.width=8", "grains.count=5800", "reinsertion.below=1",
                                      "contact.stiffness=1e5", "time.dt=3e-4"});
@@ -250,20 +252,23 @@ TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_an
 // The step's loops compiled for SSE2 and for AVX2 (native_backend/step_vectors.h: the contact
 // law, the kicks and drift): the same silo, settling and discharging, takes the same steps with
 // either.
+// Without AVX2 the SSE2 step is checked on one and two threads, and the AVX2 run is skipped.
 TEST_CASE("a_silo_takes_the_same_steps_on_sse2_or_avx2") {
-  if (!cpu_has_avx2()) {
-    MESSAGE("this CPU has no AVX2: only the SSE2 pass runs here");
-    return;
-  }
   const Scenario s = flowing_silo();
   const StepVectors before = step_vectors();
   set_step_vectors(StepVectors::sse2);
   const Outcome sse2 = run_on(s, {1, 1, 1, 1});
   const Outcome sse2_threads = run_on(s, {2, 2, 2, 2});
-  set_step_vectors(StepVectors::avx2);
-  const Outcome avx2 = run_on(s, {1, 1, 1, 1});
-  set_step_vectors(before);
   REQUIRE(sse2.reinserted > 20);
-  check_same(sse2, avx2);
   check_same(sse2, sse2_threads);
+  if (!cpu_has_avx2()) {
+    MESSAGE("this CPU has no AVX2: the AVX2 run is skipped; SSE2 was checked on one and two threads");
+  } else {
+    set_step_vectors(StepVectors::avx2);
+    const Outcome avx2 = run_on(s, {1, 1, 1, 1});
+    check_same(sse2, avx2);
+  }
+  set_step_vectors(before);
 }
+
+TEST_SUITE_END();

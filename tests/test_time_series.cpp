@@ -5,8 +5,10 @@
 
 #include <doctest/doctest.h>
 
-#include "src/random.h"
-#include "src/time_series.h"
+#include "src/core/random.h"
+#include "src/sim/time_series.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -43,3 +45,5 @@ TEST_CASE("an_uncorrelated_series_has_autocorrelation_time_one_half") {
   CHECK(st.effective_samples == doctest::Approx(100000).epsilon(0.1));
   CHECK(st.stderr_ == doctest::Approx(st.stderr_naive).epsilon(0.1));
 }
+
+TEST_SUITE_END();

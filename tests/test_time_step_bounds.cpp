@@ -6,10 +6,12 @@
 
 #include <doctest/doctest.h>
 
-#include "src/scenario.h"
-#include "src/stability_monitor.h"
-#include "src/time_step.h"
+#include "src/sim/scenario.h"
+#include "src/sim/stability_monitor.h"
+#include "src/core/time_step.h"
 #include "tests/helpers.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 using namespace silo::test;
@@ -115,3 +117,5 @@ TEST_CASE("loader_refuses_a_step_that_lets_the_fastest_grain_tunnel") {
   const Scenario s = parse_scenario("{}", "x.json");
   CHECK(s.largest_speed * s.time.dt < kMaxStepTravel * 0.45);
 }
+
+TEST_SUITE_END();

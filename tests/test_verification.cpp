@@ -9,12 +9,14 @@
 
 #include <doctest/doctest.h>
 
-#include "src/explicit_scene.h"
-#include "src/impact_theory.h"
-#include "src/verification.h"
+#include "src/sim/explicit_scene.h"
+#include "src/verify/impact_theory.h"
+#include "src/verify/verification.h"
 #include "contact/vec2.h"
 #include "tests/helpers.h"
 #include <array>
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -180,3 +182,5 @@ TEST_CASE("a_sliding_disc_rolls_at_two_thirds_of_its_speed") {
   CHECK(g.vx[0] == doctest::Approx(2.0 / 3.0).epsilon(1e-3));
   CHECK(std::fabs(g.vx[0] + g.radius[0] * g.omega[0]) < 1e-3);  // rolling: no slip
 }
+
+TEST_SUITE_END();

@@ -8,9 +8,11 @@
 #include <doctest/doctest.h>
 
 #include "native_backend/verlet_list.h"
-#include "src/member_run.h"
-#include "src/scenario.h"
-#include "src/silo_geometry.h"
+#include "src/sim/member_run.h"
+#include "src/sim/scenario.h"
+#include "src/core/silo_geometry.h"
+
+TEST_SUITE_BEGIN("fast");  // ctest -L fast; the slow cases say so (doctest::test_suite("slow"))
 
 using namespace silo;
 
@@ -130,3 +132,5 @@ TEST_CASE("a_renumbered_verlet_list_is_the_list_a_rebuild_in_the_new_order_gives
     CHECK(fresh.in_cell_order());
   }
 }
+
+TEST_SUITE_END();

@@ -1,4 +1,5 @@
 #include "src/cli/bench_command.h"
+#include "src/sim/backends.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -13,19 +14,18 @@
 
 #include <nlohmann/json.hpp>
 
-#include "native_backend/native_backend.h"
-#include "native_backend/step_vectors.h"
-#include "src/atomic_file.h"
-#include "src/backend.h"
-#include "src/checkpoint.h"
-#include "src/coarse_graining.h"
-#include "src/member_run.h"
-#include "src/outlet_profile.h"
-#include "src/random.h"
-#include "src/scenario.h"
-#include "src/silo_geometry.h"
-#include "src/stability_monitor.h"
-#include "src/startup_cpus.h"
+#include "engine/step_vectors.h"
+#include "src/core/atomic_file.h"
+#include "src/core/backend.h"
+#include "src/core/checkpoint.h"
+#include "src/sim/coarse_graining.h"
+#include "src/sim/member_run.h"
+#include "src/sim/outlet_profile.h"
+#include "src/core/random.h"
+#include "src/sim/scenario.h"
+#include "src/core/silo_geometry.h"
+#include "src/sim/stability_monitor.h"
+#include "src/core/startup_cpus.h"
 #include "version.h"
 
 namespace silo::cli {
@@ -53,7 +53,7 @@ struct Repetition {
   std::vector<double> thread_seconds;  // native backend on threads: each thread's time on its pairs
 };
 
-using TwoSteps = NativeBackend::TwoSteps;
+using TwoSteps = SweepSteps;
 
 // The silo around `grains`, with `walls` added to its own (--tile, --stack), on `threads` threads;
 // `two`: whether the native backend's sweeps over the grains may take two steps.
@@ -66,7 +66,7 @@ SiloSetup silo_with(const Scenario& s, const std::string& backend, const GrainSt
     silo.backend->set_walls(all);
   }
   silo.backend->set_threads(threads);
-  if (auto* native = dynamic_cast<NativeBackend*>(silo.backend.get())) native->set_two_steps(two);
+  silo.backend->set_sweep_steps(two);
   return silo;
 }
 
@@ -76,12 +76,9 @@ SiloSetup silo_with(const Scenario& s, const std::string& backend, const GrainSt
 //   the order of its cells every 100 steps (SoftSphereBackend::reorder_by_cell), as any simulation
 //   has them after its first 100 steps. Timed in copy order, a wide silo's cost misleads: strips
 //   of cells that cross two or three copies, and pairs across the strips' edges that copy order
-//   keeps near (stop 19: 1.06e6 grains side by side ran at the same speed with strips of 64 or 128
-//   columns in copy order, 6% faster with 128 in cell order).
+//   keeps near.
 // - The tiling's transient. The resting copies' former jets fall onto their closed bases, and the
-//   fastest of those grains drove the Verlet list's rebuilds: 3 per 100 steps after 100 steps,
-//   1 (the reordering's) after 1000 (stop 19: 81 copies stacked, 3.27e7 against 3.53e7
-//   particle-steps/s, the same 1.68 contacts per grain).
+//   fastest of those grains drive the Verlet list's rebuilds for the first few hundred steps.
 constexpr long kSettleSteps = 1000;
 
 GrainState settled_copies(const Scenario& s, const std::string& backend, const GrainState& grains,
@@ -97,7 +94,7 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
                       TwoSteps two, bool phases, const std::vector<WallSegment>& walls) {
   SiloSetup silo = silo_with(s, backend, grains, walls, threads, two);
   Backend& b = *silo.backend;
-  const OutletProfile profile(s, SiloGeometry::from(s));
+  const OutletProfile profile(s, silo_geometry(s));
   ProfileSums sums;
   sums.resize(profile.bins().size());
   const FieldSampler field(field_grid(s), s.sampling.field_kernel);
@@ -124,9 +121,9 @@ Repetition time_steps(const Scenario& s, const std::string& backend, const Grain
   r.wall_contacts = b.wall_contact_count();
   r.backend_bytes = b.memory_bytes();
   r.grains = b.state().size();
-  if (const auto* native = dynamic_cast<const NativeBackend*>(&b))
-    r.two_step_sweeps = native->two_step_sweeps(), r.two_steps_declined = native->two_steps_declined(),
-    r.thread_seconds = native->thread_pair_seconds();
+  const SweepCounts sweeps = b.sweep_counts();
+  r.two_step_sweeps = sweeps.two_step_sweeps, r.two_steps_declined = sweeps.two_steps_declined;
+  r.thread_seconds = sweeps.thread_pair_seconds;
   return r;
 }
 
@@ -288,7 +285,7 @@ int bench_command(const BenchOptions& o) {
   // --stack K: K copies one above the other (stacked()), in a silo as wide and K times as tall.
   // Both: a row of --tile copies stacked K times (a wider and taller silo; the copies' walls
   // reach through every level). The copies settle once before they are timed (settled_copies).
-  const SiloGeometry geometry = SiloGeometry::from(s);
+  const SiloGeometry geometry = silo_geometry(s);
   if (o.tile > 1) {
     walls = copy_walls(geometry, o.tile);
     grains = tiled(grains, geometry, o.tile);

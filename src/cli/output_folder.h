@@ -2,8 +2,8 @@
 // The output folder must be writable before any work is done; otherwise it is bad input (exit 2).
 #include <string>
 
-#include "src/atomic_file.h"
-#include "src/scenario.h"
+#include "src/core/atomic_file.h"
+#include "src/sim/scenario.h"
 
 namespace silo::cli {
 

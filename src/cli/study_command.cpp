@@ -7,11 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "src/accuracy_study.h"
-#include "src/atomic_file.h"
+#include "src/verify/accuracy_study.h"
+#include "src/core/atomic_file.h"
 #include "src/cli/output_folder.h"
-#include "src/figures.h"
-#include "src/scenario.h"
+#include "src/report/figures.h"
+#include "src/sim/scenario.h"
 #include "version.h"
 
 namespace silo::cli {

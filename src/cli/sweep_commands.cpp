@@ -6,8 +6,8 @@
 #include <thread>
 
 #include "src/cli/output_folder.h"
-#include "src/scenario.h"
-#include "src/sweep_tasks.h"
+#include "src/sim/scenario.h"
+#include "src/cluster/sweep_tasks.h"
 
 namespace silo::cli {
 namespace {

@@ -11,7 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "src/slurm.h"
+#include "src/cluster/slurm.h"
 
 namespace silo::cli {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "src/scenario.h"
+#include "src/sim/scenario.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);

@@ -1,0 +1,302 @@
+#include "src/analysis/analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "src/analysis/collapse.h"
+#include "src/core/csv_numbers.h"
+#include "src/sim/scenario.h"
+#include "version.h"
+
+namespace silo {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::vector<ProfileRow> read_profile_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  std::getline(in, line);  // header: x,xhat,vy,vy_stderr,phi,phi_stderr,samples
+  if (line.rfind("x,xhat,vy,vy_stderr,phi,phi_stderr,samples", 0) != 0)
+    throw std::runtime_error(path + ": not a silo-dem profile (header '" + line + "')");
+  std::vector<ProfileRow> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    double v[7];
+    if (!read_csv_numbers(line, v, 7)) throw std::runtime_error(path + ": unreadable row '" + line + "'");
+    rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6]});
+  }
+  return rows;
+}
+
+std::string key_of(char by, double v) {
+  std::ostringstream o;
+  o << by << "=" << v;
+  return o.str();
+}
+
+// The families' configurations, by e or s value, sorted.
+std::map<double, std::vector<const ConfigResult*>> family(const std::vector<FamilyMember>& m, char by) {
+  std::map<double, std::vector<const ConfigResult*>> f;
+  for (const auto& x : m)
+    if (x.by == by) f[x.value].push_back(&x.result);
+  return f;
+}
+
+Curve curve_of(const ScaledPoints& p) {
+  Curve c{p.x, p.y, p.sigma};
+  std::vector<std::size_t> order(c.x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.x[a] < c.x[b]; });
+  Curve sorted;
+  for (std::size_t i : order) sorted.x.push_back(c.x[i]), sorted.y.push_back(c.y[i]), sorted.sigma.push_back(c.sigma[i]);
+  return sorted;
+}
+
+json parameter(double value, double error) {
+  return {{"value", std::isfinite(value) ? json(value) : json(nullptr)}, {"error", std::isfinite(error) ? json(error) : json(nullptr)}};
+}
+
+// A fit of y(s) on the per-s values of one parameter of the per-s fits.
+FitResult fit_of_s(const std::string& name, std::vector<std::string> params, std::vector<double> start, Model m,
+                   const std::vector<double>& s, const std::vector<double>& y, const std::vector<double>& err) {
+  return fit({name, std::move(params), std::move(start), std::move(m), s, y, floored_sigmas(err)});
+}
+
+double number(const json& v) { return v.is_number() ? v.get<double>() : NAN; }
+
+double threshold_of(int dof) { return dof > 0 ? 1 + 3 * std::sqrt(2.0 / dof) : NAN; }
+
+}  // namespace
+
+json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+ConfigResult read_config_result(const std::string& folder, const std::string& label) {
+  const json summary = read_json_file(folder + "/summary.json");
+  ConfigResult c;
+  c.label = label;
+  const json& sc = summary.at("scenario");
+  c.W = sc.at("silo").at("width").get<double>();
+  c.D = sc.at("silo").at("outlet").at("width").get<double>();
+  c.e = sc.at("silo").at("outlet").at("center").get<double>();
+  c.s = sc.at("silo").at("outlet").at("gap_to_right_wall").get<double>();
+  c.gravity = sc.at("gravity").get<double>();
+  c.diameter = sc.at("grains").at("diameter").get<double>();
+  c.rate.mean = summary.at("discharge_rate").at("value").get<double>();
+  c.rate.stderr_ = summary.at("discharge_rate").at("stderr").get<double>();
+  c.profile = read_profile_csv(folder + "/profile.csv");
+  return c;
+}
+
+std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::string>* missing) {
+  std::vector<FamilyMember> out;
+  const std::string record = dir + "/sweep.json";
+  if (!fs::exists(record)) {
+    if (!fs::exists(dir + "/summary.json"))
+      throw std::runtime_error(dir + ": neither a sweep (sweep.json) nor a run's results (summary.json)");
+    FamilyMember m{read_config_result(dir, fs::path(dir).filename().string()), 'e', 0};
+    m.value = m.result.e;
+    out.push_back(m);
+    return out;
+  }
+  const json sweep = read_json_file(record);
+  for (const auto& c : sweep.at("configurations")) {
+    const std::string folder = dir + "/" + c.at("folder").get<std::string>();
+    if (!fs::exists(folder + "/summary.json") || !fs::exists(folder + "/profile.csv")) {
+      if (missing) missing->push_back(c.at("folder").get<std::string>());
+      continue;
+    }
+    FamilyMember m{read_config_result(folder, c.at("folder").get<std::string>()), c.at("by").get<std::string>().at(0),
+                   c.at("value").get<double>()};
+    out.push_back(m);
+  }
+  return out;
+}
+
+json analyze(const std::vector<FamilyMember>& members) {
+  json out = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"configurations", members.size()}};
+  json params = json::object(), fits = json::object();
+  const auto by_e = family(members, 'e'), by_s = family(members, 's');
+
+  // Centric outlets: Eqs. (7), (11) and the Beverloo law.
+  double nu = NAN;
+  if (by_e.count(0.0)) {
+    const auto& centric = by_e.at(0.0);
+    const FitResult f7 = fit_eq7(centric);
+    fits["eq7"] = f7.to_json();
+    for (const char* p : {"alpha1", "alpha2", "nu"}) params[p] = parameter(f7.at(p), f7.error_of(p));
+    nu = f7.at("nu");
+    const FitResult f11 = fit_eq11(centric);
+    fits["eq11"] = f11.to_json();
+    params["eta"] = parameter(f11.at("eta"), f11.error_of("eta"));
+    if (centric.size() >= 3) {
+      const FitResult fb = fit_beverloo(centric);
+      fits["beverloo"] = fb.to_json();
+      params["beverloo_C"] = parameter(fb.at("C"), fb.error_of("C"));
+      params["beverloo_k"] = parameter(fb.at("k"), fb.error_of("k"));
+    }
+  }
+
+  // Eccentric outlets by s: Eqs. (8) and (12) per s, then Eqs. (9), (10), (13), (14) across s.
+  std::vector<double> s_all, alpha, alpha_err, mu, mu_err, beta, beta_err, gamma, gamma_err;
+  std::vector<double> s_pos, xi, xi_err, C, C_err;
+  json per_s = json::object();
+  for (const auto& [s, configs] : by_s) {
+    const FitResult f8 = fit_eq8(configs, "Eq. (8), " + key_of('s', s));
+    const FitResult f12 = fit_eq12(configs, "Eq. (12), " + key_of('s', s));
+    per_s[key_of('s', s)] = {{"eq8", f8.to_json()}, {"eq12", f12.to_json()}, {"outlet_widths", configs.size()}};
+    if (f8.converged) {
+      s_all.push_back(s);
+      alpha.push_back(f8.at("alpha")), alpha_err.push_back(f8.error_of("alpha"));
+      mu.push_back(f8.at("mu")), mu_err.push_back(f8.error_of("mu"));
+      beta.push_back(f8.at("beta")), beta_err.push_back(f8.error_of("beta"));
+      gamma.push_back(f8.at("gamma")), gamma_err.push_back(f8.error_of("gamma"));
+    }
+    if (f12.converged) {
+      if (s == 0) {
+        params["xi_s0"] = parameter(f12.at("xi"), f12.error_of("xi"));
+        params["C_s0"] = parameter(f12.at("C"), f12.error_of("C"));
+      } else {
+        s_pos.push_back(s);
+        xi.push_back(f12.at("xi")), xi_err.push_back(f12.error_of("xi"));
+        C.push_back(f12.at("C")), C_err.push_back(f12.error_of("C"));
+      }
+    }
+  }
+  fits["per_s"] = per_s;
+  auto mean_with_error = [](const std::vector<double>& v, const std::vector<double>& e) {
+    double m = 0, var = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) m += v[i], var += e[i] * e[i];
+    const double n = static_cast<double>(v.size());
+    return std::pair{m / n, std::sqrt(var) / n};
+  };
+  if (!beta.empty()) {
+    const auto [bm, be] = mean_with_error(beta, beta_err);
+    const auto [gm, ge] = mean_with_error(gamma, gamma_err);
+    params["beta"] = parameter(bm, be), params["gamma"] = parameter(gm, ge);
+  }
+  if (s_all.size() >= 4) {
+    const FitResult f9 = fit_of_s("Eq. (9)", {"a", "b", "c"}, {0.4, 1.0, 0.05}, eq9_alpha_of_s, s_all, alpha, alpha_err);
+    fits["eq9"] = f9.to_json();
+    for (const char* p : {"a", "b", "c"}) params[p] = parameter(f9.at(p), f9.error_of(p));
+  }
+  if (s_all.size() >= 3 && std::isfinite(nu)) {
+    const FitResult f10 = fit_eq10(s_all, mu, mu_err, nu);
+    fits["eq10"] = f10.to_json();
+    for (const char* p : {"A", "B"}) params[p] = parameter(f10.at(p), f10.error_of(p));
+  }
+  if (s_pos.size() >= 4) {
+    const FitResult f13 = fit_of_s("Eq. (13)", {"c1", "d1", "lambda1"}, {0.025, 0.0005, 1.5}, power_law_decrease, s_pos, C, C_err);
+    const FitResult f14 = fit_of_s("Eq. (14)", {"c2", "d2", "lambda2"}, {0.17, 0.05, 0.2}, power_law_decrease, s_pos, xi, xi_err);
+    fits["eq13"] = f13.to_json(), fits["eq14"] = f14.to_json();
+    for (const char* p : {"c1", "d1", "lambda1"}) params[p] = parameter(f13.at(p), f13.error_of(p));
+    for (const char* p : {"c2", "d2", "lambda2"}) params[p] = parameter(f14.at(p), f14.error_of(p));
+  }
+  out["parameters"] = params;
+  out["fits"] = fits;
+
+  // The collapse metric for every e and every s with at least two outlet widths.
+  json collapse = json::object();
+  for (const auto& [by, fam] : {std::pair{'e', by_e}, std::pair{'s', by_s}}) {
+    for (const auto& [v, configs] : fam) {
+      if (configs.size() < 2) continue;
+      std::vector<Curve> vel, phi;
+      for (const auto* c : configs) vel.push_back(curve_of(scaled_velocity(*c))), phi.push_back(curve_of(scaled_solid_fraction(*c)));
+      const CollapseScore cv = collapse_score(vel), cp = collapse_score(phi);
+      collapse[key_of(by, v)] = {{"by", std::string(1, by)}, {"value", v}, {"outlet_widths", configs.size()},
+                                 {"velocity", cv.to_json()}, {"solid_fraction", cp.to_json()},
+                                 {"velocity_collapses", cv.chi2_per_dof < threshold_of(cv.dof)},
+                                 {"solid_fraction_collapses", cp.chi2_per_dof < threshold_of(cp.dof)}};
+    }
+  }
+  out["collapse"] = collapse;
+  out["collapse_criterion"] = "chi2/dof of the scaled profiles about their common curve below 1 + 3 sqrt(2/dof)";
+  return out;
+}
+
+std::string analysis_report(const json& fits) {
+  std::ostringstream r;
+  r.precision(4);
+  r << "# silo-dem analysis\n\n" << fits.at("configurations").get<int>() << " configurations; silo-dem "
+    << fits.at("git").get<std::string>() << ".\n\n";
+  r << "## Parameters against the published values\n\n"
+    << "Within error: |ours - published| <= 2 standard errors of ours (the published values carry no error).\n\n"
+    << "| parameter | equation | published | ours +- error | within error? |\n|---|---|---|---|---|\n";
+  const json& p = fits.at("parameters");
+  for (const auto& pub : published_values()) {
+    r << "| " << pub.name << " | " << pub.equation << " | " << pub.value << " | ";
+    if (!p.contains(pub.name) || p[pub.name]["value"].is_null()) {
+      r << "not measured | - |\n";
+      continue;
+    }
+    const double v = p[pub.name]["value"].get<double>();
+    const double e = p[pub.name]["error"].is_null() ? NAN : p[pub.name]["error"].get<double>();
+    r << v << " +- " << e << " | ";
+    const double z = std::fabs(v - pub.value) / e;
+    if (std::isfinite(z)) r << (z <= 2 ? "yes" : "no") << " (" << z << " sigma)";
+    else r << "no error";
+    r << " |\n";
+  }
+  if (p.contains("beverloo_C"))
+    r << "\nBeverloo (2D): Q = C sqrt(g) (D - k d)^(3/2) with C = " << number(p["beverloo_C"]["value"]) << " +- "
+      << number(p["beverloo_C"]["error"]) << " grains per unit time, k = " << number(p["beverloo_k"]["value"]) << " +- "
+      << number(p["beverloo_k"]["error"]) << ".\n";
+
+  r << "\n## Collapse of the scaled profiles\n\n" << fits.at("collapse_criterion").get<std::string>() << ".\n\n"
+    << "| family | outlet widths | v_y chi2/dof | collapses? | v_y rms spread | phi chi2/dof | collapses? | phi rms spread |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  std::vector<double> e_scores, s_scores, e_spread, s_spread;
+  std::vector<std::string> e_fail;
+  std::vector<std::pair<std::string, json>> rows;  // by family, then by value (not the keys' text order)
+  for (const auto& [k, c] : fits.at("collapse").items()) rows.emplace_back(k, c);
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+    return std::pair{a.second["by"].template get<std::string>(), a.second["value"].template get<double>()} <
+           std::pair{b.second["by"].template get<std::string>(), b.second["value"].template get<double>()};
+  });
+  for (const auto& [k, c] : rows) {
+    const double v = c["velocity"]["chi2_per_dof"].is_null() ? NAN : c["velocity"]["chi2_per_dof"].get<double>();
+    const double f = c["solid_fraction"]["chi2_per_dof"].is_null() ? NAN : c["solid_fraction"]["chi2_per_dof"].get<double>();
+    const double vs = number(c["velocity"]["rms_spread"]), fs = number(c["solid_fraction"]["rms_spread"]);
+    r << "| " << k << " | " << c["outlet_widths"] << " | " << v << " | " << (c["velocity_collapses"].get<bool>() ? "yes" : "no")
+      << " | " << 100 * vs << "% | " << f << " | " << (c["solid_fraction_collapses"].get<bool>() ? "yes" : "no") << " | "
+      << 100 * fs << "% |\n";
+    (c["by"] == "e" ? e_scores : s_scores).push_back(v);
+    (c["by"] == "e" ? e_spread : s_spread).push_back(vs);
+    if (c["by"] == "e" && !c["velocity_collapses"].get<bool>()) e_fail.push_back(k);
+  }
+  auto median = [](std::vector<double> v) -> double {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  if (!e_scores.empty() && !s_scores.empty()) {
+    const double me = median(e_scores), ms = median(s_scores);
+    r << "\nMedian v_y chi2/dof: " << me << " over the e family, " << ms << " over the s family: "
+      << (ms < me ? "s collapses the velocity profiles better than e" : "s does not collapse the velocity profiles better than e")
+      << ".\nMedian v_y rms spread: " << 100 * median(e_spread) << "% over the e family, " << 100 * median(s_spread)
+      << "% over the s family (no error bars involved).\n";
+  }
+  if (!e_fail.empty()) {
+    r << "By e, the velocity profiles fail to collapse at:";
+    for (const auto& k : e_fail) r << " " << k;
+    r << ".\n";
+  }
+  return r.str();
+}
+
+}  // namespace silo

@@ -1,0 +1,140 @@
+#include "src/analysis/paper_fits.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace silo {
+namespace {
+
+double xbar_of(const ConfigResult& c, const ProfileRow& r) { return 2 * (r.x - c.e) / c.D; }
+
+// s = 0: the outlet touches the right wall; the paper leaves out the bins "up to the distance of
+// one mean particle diameter from the side wall", that one included.
+bool near_wall_excluded(const ConfigResult& c, const ProfileRow& r) {
+  return c.s < 0.5 * c.diameter && r.x >= c.W / 2 - c.diameter - 1e-9;
+}
+
+double positive_power(double base, double exponent) { return base > 0 ? std::pow(base, exponent) : 0.0; }
+
+void append(ScaledPoints& all, const ScaledPoints& p) {
+  all.x.insert(all.x.end(), p.x.begin(), p.x.end());
+  all.y.insert(all.y.end(), p.y.begin(), p.y.end());
+  all.sigma.insert(all.sigma.end(), p.sigma.begin(), p.sigma.end());
+}
+
+FitProblem problem_of(const std::string& name, std::vector<std::string> params, std::vector<double> start, Model model,
+                      const ScaledPoints& p) {
+  return {name, std::move(params), std::move(start), std::move(model), p.x, p.y, floored_sigmas(p.sigma)};
+}
+
+}  // namespace
+
+ScaledPoints scaled_velocity(const ConfigResult& c) {
+  ScaledPoints p;
+  const double scale = std::sqrt(c.gravity * c.D);
+  for (const auto& r : c.profile) {
+    const double xb = xbar_of(c, r);
+    if (std::fabs(xb) > 1 + 1e-9 || near_wall_excluded(c, r) || r.samples <= 0) continue;
+    p.x.push_back(xb), p.y.push_back(-r.vy / scale), p.sigma.push_back(r.vy_stderr / scale);
+  }
+  return p;
+}
+
+double centre_solid_fraction(const ConfigResult& c) {
+  // The bins nearest the centre on each side; their linear interpolation at xbar = 0.
+  const ProfileRow* left = nullptr;
+  const ProfileRow* right = nullptr;
+  for (const auto& r : c.profile) {
+    const double xb = xbar_of(c, r);
+    if (xb <= 1e-12 && (!left || xb > xbar_of(c, *left))) left = &r;
+    if (xb >= -1e-12 && (!right || xb < xbar_of(c, *right))) right = &r;
+  }
+  if (!left || !right) return NAN;
+  const double xl = xbar_of(c, *left), xr = xbar_of(c, *right);
+  if (xr - xl < 1e-12) return left->phi;
+  return left->phi + (right->phi - left->phi) * (0 - xl) / (xr - xl);
+}
+
+ScaledPoints scaled_solid_fraction(const ConfigResult& c) {
+  ScaledPoints p;
+  const double phi0 = centre_solid_fraction(c);
+  if (!(phi0 > 0)) return p;
+  for (const auto& r : c.profile) {
+    const double xb = xbar_of(c, r);
+    if (std::fabs(xb) >= 1 - 1e-9 || near_wall_excluded(c, r) || r.samples <= 0) continue;
+    p.x.push_back(xb), p.y.push_back(r.phi / phi0), p.sigma.push_back(r.phi_stderr / phi0);
+  }
+  return p;
+}
+
+double eq7_centric_velocity(const std::vector<double>& p, double x) { return p[0] * positive_power(1 - p[1] * x * x, p[2]); }
+
+double eq8_eccentric_velocity(const std::vector<double>& p, double x) {
+  return p[0] * x + p[1] * positive_power(1 - p[2] * x * x, p[3]);
+}
+
+double eq9_alpha_of_s(const std::vector<double>& p, double s) { return p[0] / (1 + p[1] * s) * std::exp(-p[2] * s); }
+
+double eq11_centric_solid_fraction(const std::vector<double>& p, double x) { return positive_power(1 - x * x, p[0]); }
+
+double eq12_eccentric_solid_fraction(const std::vector<double>& p, double x) {
+  return positive_power(1 - x * x, p[0]) * std::exp(-p[1] * x);
+}
+
+double power_law_decrease(const std::vector<double>& p, double s) { return p[0] - p[1] * std::pow(s, p[2]); }
+
+double beverloo_2d(const std::vector<double>& p, double D) { return p[0] * positive_power(D - p[1], 1.5); }
+
+FitResult fit_eq7(const std::vector<const ConfigResult*>& centric) {
+  ScaledPoints all;
+  for (const auto* c : centric) append(all, scaled_velocity(*c));
+  return fit(problem_of("Eq. (7)", {"alpha1", "alpha2", "nu"}, {1.9, 0.95, 0.5}, eq7_centric_velocity, all));
+}
+
+FitResult fit_eq11(const std::vector<const ConfigResult*>& centric) {
+  ScaledPoints all;
+  for (const auto* c : centric) append(all, scaled_solid_fraction(*c));
+  return fit(problem_of("Eq. (11)", {"eta"}, {0.1}, eq11_centric_solid_fraction, all));
+}
+
+FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::string& name) {
+  ScaledPoints all;
+  for (const auto* c : same_s) append(all, scaled_velocity(*c));
+  return fit(problem_of(name, {"alpha", "beta", "gamma", "mu"}, {0.1, 1.9, 0.95, 0.45}, eq8_eccentric_velocity, all));
+}
+
+FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name) {
+  ScaledPoints all;
+  for (const auto* c : same_s) append(all, scaled_solid_fraction(*c));
+  return fit(problem_of(name, {"xi", "C"}, {0.1, 0.0}, eq12_eccentric_solid_fraction, all));
+}
+
+FitResult fit_beverloo(const std::vector<const ConfigResult*>& centric) {
+  ScaledPoints p;
+  for (const auto* c : centric) {
+    p.x.push_back(c->D);
+    p.y.push_back(c->rate.mean / std::sqrt(c->gravity));
+    p.sigma.push_back(c->rate.stderr_ / std::sqrt(c->gravity));
+  }
+  return fit(problem_of("Beverloo 2D", {"C", "k"}, {1.0, 1.0}, beverloo_2d, p));
+}
+
+FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu) {
+  Model m = [nu](const std::vector<double>& p, double x) { return nu - p[0] * std::exp(-p[1] * x); };
+  return fit({"Eq. (10)", {"A", "B"}, {0.2, 0.5}, m, s, mu, floored_sigmas(mu_err)});
+}
+
+const std::vector<Published>& published_values() {
+  static const std::vector<Published> v = {
+      {"alpha1", "Eq. (7)", 1.88},   {"alpha2", "Eq. (7)", 0.98},    {"nu", "Eq. (7)", 0.49},
+      {"beta", "Eq. (8), mean over s", 1.86}, {"gamma", "Eq. (8), mean over s", 0.98},
+      {"a", "Eq. (9)", 0.42},        {"b", "Eq. (9)", 1.07},         {"c", "Eq. (9)", 0.046},
+      {"A", "Eq. (10)", 0.17},       {"B", "Eq. (10)", 0.59},        {"eta", "Eq. (11)", 0.083},
+      {"xi_s0", "Eq. (12), s = 0", 0.089}, {"C_s0", "Eq. (12), s = 0", -0.0425},
+      {"c1", "Eq. (13)", 0.025},     {"d1", "Eq. (13)", 0.0005},     {"lambda1", "Eq. (13)", 1.5},
+      {"c2", "Eq. (14)", 0.17},      {"d2", "Eq. (14)", 0.053},      {"lambda2", "Eq. (14)", 0.2},
+  };
+  return v;
+}
+
+}  // namespace silo

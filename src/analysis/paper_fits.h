@@ -1,0 +1,60 @@
+#pragma once
+// The paper's fits (Bhateja & Jain 2021, Eqs. 7-14) and the 2D Beverloo law, on outlet profiles.
+//
+// Scalings: vbar = -v_y / sqrt(g D) (downward positive), against xhat = xbar = 2 (x - e) / D;
+// phibar = phi / phi0 with phi0 the solid fraction at the outlet centre (linearly interpolated
+// between the two central bins when no bin sits on it, odd D / w). Points used: the bins within
+// the outlet, |xbar| <= 1 for the velocity and |xbar| < 1 for the solid fraction (Eqs. 11 and 12
+// vanish at the corners, where the measured phi does not); for s = 0 the bins within one mean
+// diameter of the wall are left out, as in the paper.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "src/analysis/fit.h"
+#include "src/sim/results.h"
+
+namespace silo {
+
+// One configuration's ensemble result, as `silo analyze` reads it from a results folder.
+struct ConfigResult {
+  std::string label;  // folder name, e.g. "D10_e0"
+  double D = 10, e = 0, s = 15, W = 40, gravity = 1, diameter = 1;
+  std::vector<ProfileRow> profile;
+  MeanAndError rate;  // discharge rate, grains per unit time
+};
+
+// Points of one configuration, scaled as above.
+struct ScaledPoints {
+  std::vector<double> x, y, sigma;
+};
+ScaledPoints scaled_velocity(const ConfigResult& c);
+ScaledPoints scaled_solid_fraction(const ConfigResult& c);
+double centre_solid_fraction(const ConfigResult& c);  // phi0
+
+// The models, p in the order of the names.
+double eq7_centric_velocity(const std::vector<double>& p, double xhat);     // alpha1, alpha2, nu
+double eq8_eccentric_velocity(const std::vector<double>& p, double xbar);   // alpha, beta, gamma, mu
+double eq9_alpha_of_s(const std::vector<double>& p, double s);              // a, b, c
+double eq11_centric_solid_fraction(const std::vector<double>& p, double xhat);  // eta
+double eq12_eccentric_solid_fraction(const std::vector<double>& p, double xbar);  // xi, C
+double power_law_decrease(const std::vector<double>& p, double s);          // Eqs. 13, 14: c - d s^lambda
+double beverloo_2d(const std::vector<double>& p, double D);                 // C, k: Q = C sqrt(g) (D - k)^(3/2)
+
+FitResult fit_eq7(const std::vector<const ConfigResult*>& centric);
+FitResult fit_eq11(const std::vector<const ConfigResult*>& centric);
+FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::string& name);
+FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name);
+FitResult fit_beverloo(const std::vector<const ConfigResult*>& centric);
+// Eq. (10): mu(s) = nu - A exp(-B s), with nu from Eq. (7) held fixed.
+FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu);
+
+// The published values (Bhateja & Jain 2021, Eqs. 7-14), by the paper's names.
+struct Published {
+  std::string name, equation;
+  double value;
+};
+const std::vector<Published>& published_values();
+
+}  // namespace silo

@@ -1,0 +1,28 @@
+#pragma once
+// The silo as straight wall segments: two side walls and the base on both sides of the outlet.
+// A segment's end points are real corners: a disc hanging over the outlet touches the outlet
+// corner (the closest point of the base segment is its end), not a phantom continuation.
+// Coordinates: x = 0 at the base centre, base at y = 0, side walls at x = -W/2 and x = +W/2.
+#include <vector>
+
+#include "contact/vec2.h"
+
+namespace silo {
+
+struct WallSegment {
+  Vec2 a, b;
+};
+
+struct SiloGeometry {
+  double width = 40;
+  double outlet_left = -5;   // x of the outlet's left corner, e - D/2
+  double outlet_right = 5;   // x of the outlet's right corner, e + D/2
+  double wall_top = 1e6;     // side walls reach this high (far above any grain)
+
+  // Walls of the silo; with `outlet_closed` a lid spans the outlet (filling and settling).
+  std::vector<WallSegment> walls(bool outlet_closed) const;
+
+  bool over_outlet(double x) const { return x >= outlet_left && x <= outlet_right; }
+};
+
+}  // namespace silo

@@ -1,0 +1,315 @@
+#include "src/report/figures.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
+
+#include "src/analysis/analysis.h"
+#include "src/core/atomic_file.h"
+
+namespace silo {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
+}
+
+double param(const json& fit, const std::string& p) {
+  return fit.at("parameters").at(p).at("value").is_number() ? fit["parameters"][p]["value"].get<double>() : NAN;
+}
+
+void draw(const std::string& base, const std::string& script, const std::string& size) { draw_gnuplot(base, script, size); }
+
+struct Config {
+  std::string folder;
+  double D;
+  double phi0;  // solid fraction at the outlet centre (the scaling of Eqs. 11 and 12)
+};
+
+// The configurations of one family value, by outlet width.
+std::vector<Config> family(const json& sweep, char by, double value, const std::string& dir) {
+  std::vector<Config> out;
+  for (const auto& c : sweep.at("configurations"))
+    if (c.at("by").get<std::string>()[0] == by && std::fabs(c.at("value").get<double>() - value) < 1e-9 &&
+        fs::exists(dir + "/" + c.at("folder").get<std::string>() + "/profile.csv")) {
+      const std::string folder = c.at("folder").get<std::string>();
+      out.push_back({folder, c.at("outlet_width").get<double>(), centre_solid_fraction(read_config_result(dir + "/" + folder, folder))});
+    }
+  return out;
+}
+
+// One panel: a column of each configuration's profile.csv against xbar (column 2).
+// `y` is a gnuplot expression of the columns with D substituted.
+std::string profile_plot(const std::vector<Config>& cs, const std::string& dir, const std::string& y,
+                         const std::string& err, const std::string& extra) {
+  std::string s = "plot ";
+  int k = 1;
+  for (const auto& c : cs) {
+    std::string yy = y, ee = err;
+    for (auto* t : {&yy, &ee}) {
+      for (std::size_t p; (p = t->find("PHI0_")) != std::string::npos;) t->replace(p, 5, num(c.phi0));
+      for (std::size_t p; (p = t->find("D_")) != std::string::npos;) t->replace(p, 2, num(c.D));
+    }
+    s += "'" + dir + "/" + c.folder + "/profile.csv' skip 1 using 2:(" + yy + "):(" + ee + ") with yerrorbars pt " +
+         std::to_string(4 + (k % 10)) + " ps 0.7 lc " + std::to_string(k) + " title 'D = " + num(c.D) + "', ";
+    ++k;
+  }
+  s += extra.empty() ? "1/0 notitle\n" : extra + "\n";
+  return s;
+}
+
+// pw: the models' power of a base that is negative outside the outlet; 0 there, and only |x| <= 1 drawn.
+const char* kCommon = "set datafile separator ','\nset key top right spacing 1.1 font ',9'\nset grid\nset samples 400\n"
+                      "pw(b, e) = (b > 0 ? b**e : 0)\nin(x) = (abs(x) <= 1 ? 1 : 1/0)\n";
+
+}  // namespace
+
+std::string streamlines(const std::string& path, double step, int max_points) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> xs, ys, vx, vy;
+  while (std::getline(in, line)) {
+    double v[4];
+    const char* p = line.c_str();
+    for (double& x : v) {
+      char* end;
+      x = std::strtod(p, &end);
+      p = *end ? end + 1 : end;
+    }
+    xs.push_back(v[0]), ys.push_back(v[1]), vx.push_back(v[2]), vy.push_back(v[3]);
+  }
+  if (xs.size() < 4) return "";
+  // The grid: row-major, x fastest.
+  const double x0 = xs.front(), y0 = ys.front();
+  std::size_t nx = 1;
+  while (nx < xs.size() && ys[nx] == y0) ++nx;
+  const std::size_t ny = xs.size() / nx;
+  const double w = xs[1] - x0;
+  auto velocity = [&](double x, double y, double& u, double& v) {
+    const double fx = (x - x0) / w, fy = (y - y0) / w;
+    if (fx < 0 || fy < 0 || fx > static_cast<double>(nx - 1) || fy > static_cast<double>(ny - 1)) return false;
+    const auto i = std::min(static_cast<std::size_t>(fx), nx - 2), j = std::min(static_cast<std::size_t>(fy), ny - 2);
+    const double tx = fx - static_cast<double>(i), ty = fy - static_cast<double>(j);
+    auto at = [&](const std::vector<double>& f, std::size_t a, std::size_t b) { return f[b * nx + a]; };
+    auto lerp = [&](const std::vector<double>& f) {
+      return (1 - ty) * ((1 - tx) * at(f, i, j) + tx * at(f, i + 1, j)) + ty * ((1 - tx) * at(f, i, j + 1) + tx * at(f, i + 1, j + 1));
+    };
+    u = lerp(vx), v = lerp(vy);
+    return std::isfinite(u) && std::isfinite(v) && std::hypot(u, v) > 1e-6;
+  };
+  std::ostringstream out;
+  const double top = y0 + static_cast<double>(ny - 1) * w;
+  for (double sx = x0 + w; sx < x0 + static_cast<double>(nx - 1) * w; sx += 2 * w) {
+    double x = sx, y = top - 0.5 * w;
+    for (int k = 0; k < max_points; ++k) {
+      out << x << ',' << y << '\n';
+      double u, v, u2, v2;
+      if (!velocity(x, y, u, v)) break;
+      const double s = step / std::hypot(u, v);  // fixed arc length per step
+      if (!velocity(x + 0.5 * s * u, y + 0.5 * s * v, u2, v2)) break;
+      const double s2 = step / std::hypot(u2, v2);
+      x += s2 * u2, y += s2 * v2;
+    }
+    out << "\n\n";
+  }
+  return out.str();
+}
+
+// Draws `script` (no terminal set) twice: PNG and SVG.
+void draw_gnuplot(const std::string& base, const std::string& script, const std::string& size) {
+  write_file_atomically(base + ".gp", script);
+  for (const auto& [term, ext] : {std::pair{"pngcairo size " + size + " font ',10'", ".png"},
+                                  std::pair{"svg size " + size + " font 'Sans,10'", ".svg"}}) {
+    const std::string cmd = "gnuplot -e \"set terminal " + term + "; set output '" + base + ext + "'\" '" + base + ".gp'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + base + ".gp");
+  }
+}
+
+PlotResult plot_results(const std::string& dir) {
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+    throw std::runtime_error("silo plot needs gnuplot (apt-get install gnuplot-nox)");
+  const json sweep = fs::exists(dir + "/sweep.json") ? read_json_file(dir + "/sweep.json") : json{{"configurations", json::array()}};
+  const json fits = read_json_file(dir + "/fits.json");
+  const std::string out = dir + "/figures";
+  fs::create_directories(out);
+  PlotResult r;
+  const json& F = fits.at("fits");
+
+  // Fig. 2 and 3: v_y and scaled v_y for e = 0 (with Eq. 7) and e = 13.
+  for (double e : {0.0, 13.0}) {
+    const auto cs = family(sweep, 'e', e, dir);
+    const std::string name = "velocity_e" + num(e);
+    if (cs.empty()) {
+      r.skipped.push_back(name + ": no configuration with e = " + num(e));
+      continue;
+    }
+    std::string fit;
+    if (e == 0 && F.contains("eq7"))
+      fit = "in(x)*" + num(param(F["eq7"], "alpha1")) + "*pw(1-" + num(param(F["eq7"], "alpha2")) + "*x**2, " +
+            num(param(F["eq7"], "nu")) + ") with lines lw 2 lc rgb 'black' title 'Eq. (7)'";
+    const std::string s = std::string(kCommon) + "set multiplot layout 1,2\nset xrange [-1.1:1.1]\nset xlabel 'x̂ = 2(x - e)/D'\n"
+                          "set ylabel '-v_y'\nset title '(a) e = " + num(e) + "'\n" +
+                          profile_plot(cs, dir, "-$3", "$4", "") + "set ylabel '-v_y / (gD)^{1/2}'\nset title '(b) scaled'\n" +
+                          profile_plot(cs, dir, "-$3/sqrt(D_)", "$4/sqrt(D_)", fit) + "unset multiplot\n";
+    draw(out + "/" + name, s, "1000,420");
+    r.drawn.push_back(out + "/" + name);
+  }
+
+  // Fig. 5: s = 0, 1, 12, v_y and scaled with the Eq. (8) fits.
+  {
+    std::string s, bottom;
+    int panels = 0;
+    for (double sv : {0.0, 1.0, 12.0}) {
+      const auto cs = family(sweep, 's', sv, dir);
+      if (cs.empty()) continue;
+      ++panels;
+      s += "set ylabel '-v_y'\nset title 's = " + num(sv) + "'\n" + profile_plot(cs, dir, "-$3", "$4", "");
+      std::string fit;
+      const std::string key = "s=" + num(sv);
+      if (F.contains("per_s") && F["per_s"].contains(key)) {
+        const json& f = F["per_s"][key]["eq8"];
+        fit = "in(x)*(" + num(param(f, "alpha")) + "*x+" + num(param(f, "beta")) + "*pw(1-" + num(param(f, "gamma")) +
+              "*x**2, " + num(param(f, "mu")) + ")) with lines lw 2 lc rgb 'black' title 'Eq. (8)'";
+      }
+      bottom += "set ylabel '-v_y / (gD)^{1/2}'\nset title 's = " + num(sv) + ", scaled'\n" +
+                profile_plot(cs, dir, "-$3/sqrt(D_)", "$4/sqrt(D_)", fit);
+    }
+    if (panels == 0) r.skipped.push_back("velocity_s: no configuration with s = 0, 1 or 12");
+    else {
+      const std::string head = std::string(kCommon) + "set multiplot layout 2," + std::to_string(panels) +
+                               "\nset xrange [-1.1:1.1]\nset xlabel 'x̄ = 2(x - e)/D'\n";
+      draw(out + "/velocity_s", head + s + bottom + "unset multiplot\n", std::to_string(430 * panels) + ",800");
+      r.drawn.push_back(out + "/velocity_s");
+    }
+  }
+
+  // Figs. 6 and 10: alpha(s), mu(s), C(s), xi(s) with Eqs. (9), (10), (13), (14).
+  if (F.contains("per_s") && !F["per_s"].empty()) {
+    std::ostringstream data;
+    data << "s,alpha,alpha_err,mu,mu_err,C,C_err,xi,xi_err\n";
+    for (const auto& [key, f] : F["per_s"].items()) {
+      const double sv = std::stod(key.substr(2));
+      auto pe = [&](const char* eq, const char* p) {
+        const json& q = f[eq]["parameters"][p];
+        return num(q["value"].is_number() ? q["value"].get<double>() : NAN) + "," +
+               num(q["error"].is_number() ? q["error"].get<double>() : NAN);
+      };
+      data << sv << ',' << pe("eq8", "alpha") << ',' << pe("eq8", "mu") << ',' << pe("eq12", "C") << ',' << pe("eq12", "xi") << '\n';
+    }
+    write_file_atomically(out + "/parameters_of_s.csv", data.str());
+    auto curve = [&](const char* eq, const std::string& expr) { return F.contains(eq) ? expr : std::string("1/0 notitle"); };
+    const double nu = F.contains("eq7") ? param(F["eq7"], "nu") : NAN;
+    const std::string csv = "'" + out + "/parameters_of_s.csv' skip 1 using 1:";
+    std::string s = std::string(kCommon) + "set multiplot layout 2,2\nset xlabel 's'\nset xrange [-0.5:12.5]\n"
+                    "set ylabel 'α'\nplot " + csv + "2:3 with yerrorbars pt 7 title 'fits of Eq. (8)', " +
+                    curve("eq9", F.contains("eq9") ? num(param(F["eq9"], "a")) + "/(1+" + num(param(F["eq9"], "b")) + "*x)*exp(-" +
+                                                         num(param(F["eq9"], "c")) + "*x) lw 2 lc rgb 'black' title 'Eq. (9)'" : "") +
+                    "\nset ylabel 'μ'\nplot " + csv + "4:5 with yerrorbars pt 7 title 'fits of Eq. (8)', " +
+                    curve("eq10", F.contains("eq10") ? num(nu) + "-" + num(param(F["eq10"], "A")) + "*exp(-" +
+                                                           num(param(F["eq10"], "B")) + "*x) lw 2 lc rgb 'black' title 'Eq. (10)'" : "") +
+                    "\nset ylabel 'C'\nplot " + csv + "6:7 with yerrorbars pt 7 title 'fits of Eq. (12)', " +
+                    curve("eq13", F.contains("eq13") ? "(x >= 1 ? " + num(param(F["eq13"], "c1")) + "-" + num(param(F["eq13"], "d1")) +
+                                                           "*x**" + num(param(F["eq13"], "lambda1")) + " : 1/0) lw 2 lc rgb 'black' title 'Eq. (13)'" : "") +
+                    "\nset ylabel 'ξ'\nplot " + csv + "8:9 with yerrorbars pt 7 title 'fits of Eq. (12)', " +
+                    curve("eq14", F.contains("eq14") ? "(x >= 1 ? " + num(param(F["eq14"], "c2")) + "-" + num(param(F["eq14"], "d2")) +
+                                                           "*x**" + num(param(F["eq14"], "lambda2")) + " : 1/0) lw 2 lc rgb 'black' title 'Eq. (14)'" : "") +
+                    "\nunset multiplot\n";
+    draw(out + "/parameters_of_s", s, "1000,800");
+    r.drawn.push_back(out + "/parameters_of_s");
+  } else {
+    r.skipped.push_back("parameters_of_s: no s family");
+  }
+
+  // Figs. 7 and 8: phi and phi / phi0 for e = 0, 13 and s = 0, 1, 12 (Eqs. 11, 12).
+  {
+    std::string s, bottom;
+    int panels = 0;
+    const double eta = F.contains("eq11") ? param(F["eq11"], "eta") : NAN;
+    for (const auto& [by, v] : {std::pair{'e', 0.0}, {'e', 13.0}, {'s', 0.0}, {'s', 1.0}, {'s', 12.0}}) {
+      const auto cs = family(sweep, by, v, dir);
+      if (cs.empty()) continue;
+      ++panels;
+      const std::string label = std::string(1, by) + " = " + num(v);
+      s += "set ylabel 'φ'\nset title '" + label + "'\n" + profile_plot(cs, dir, "$5", "$6", "");
+      // phi0 of each configuration: the profile at its centre, from the analysis (phibar panels use the data's own centre).
+      std::string fit;
+      if (by == 'e' && v == 0 && std::isfinite(eta)) fit = "pw(1-x**2, " + num(eta) + ") lw 2 lc rgb 'black' title 'Eq. (11)'";
+      const std::string key = "s=" + num(v);
+      if (by == 's' && F.contains("per_s") && F["per_s"].contains(key)) {
+        const json& f = F["per_s"][key]["eq12"];
+        fit = "pw(1-x**2, " + num(param(f, "xi")) + ")*exp(-(" + num(param(f, "C")) + ")*x) lw 2 lc rgb 'black' title 'Eq. (12)'";
+        if (std::isfinite(eta)) fit += ", pw(1-x**2, " + num(eta) + ") lw 1 lc rgb 'red' title 'C = 0, ξ = η'";
+      }
+      bottom += "set ylabel 'φ / φ_0'\nset title '" + label + ", scaled'\n" +
+                profile_plot(cs, dir, "$5/PHI0_", "$6/PHI0_", fit);
+    }
+    if (panels == 0) r.skipped.push_back("solid_fraction: no configuration with e = 0, 13 or s = 0, 1, 12");
+    else {
+      const std::string head = std::string(kCommon) + "set multiplot layout 2," + std::to_string(panels) +
+                               "\nset xrange [-1.1:1.1]\nset xlabel 'x̂, x̄'\n";
+      draw(out + "/solid_fraction", head + s + bottom + "unset multiplot\n", std::to_string(360 * panels) + ",750");
+      r.drawn.push_back(out + "/solid_fraction");
+    }
+  }
+
+  // Fig. 4: the velocity magnitude near the outlet with streamlines, up to y = 60.
+  for (const auto& [D, by, v] : {std::tuple{9.0, 'e', 13.0}, {14.0, 'e', 13.0}, {9.0, 's', 0.0}}) {
+    std::ostringstream f;
+    f << 'D' << D << '_' << by << v;
+    const std::string folder = f.str(), field = dir + "/" + folder + "/field.csv";
+    const std::string name = "field_" + folder;
+    if (!fs::exists(field)) {
+      r.skipped.push_back(name + ": no " + field);
+      continue;
+    }
+    write_file_atomically(out + "/" + name + "_streamlines.dat", streamlines(field));
+    const std::string s = "set datafile separator ','\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\n"
+                          "set cblabel 'v = (v_x^2 + v_y^2)^{1/2}'\nset palette rgb 33,13,10\nset title '" + folder +
+                          ": velocity magnitude and streamlines'\nplot '" + field + "' skip 1 using 1:2:5 with image notitle, '" +
+                          out + "/" + name + "_streamlines.dat' using 1:2 with lines lc rgb 'white' lw 1 notitle\n";
+    draw(out + "/" + name, s, "700,900");
+    r.drawn.push_back(out + "/" + name);
+  }
+
+  // Fig. 1(b): the grains of one member coloured by speed.
+  std::string snap;
+  for (const char* f : {"D10_e0", "D9_e0"})
+    if (fs::exists(dir + "/" + f + "/snapshot.csv")) {
+      snap = f;
+      break;
+    }
+  if (snap.empty())
+    for (const auto& c : sweep.at("configurations"))
+      if (fs::exists(dir + "/" + c.at("folder").get<std::string>() + "/snapshot.csv")) {
+        snap = c.at("folder").get<std::string>();
+        break;
+      }
+  if (snap.empty() && fs::exists(dir + "/snapshot.csv")) snap = ".";
+  if (snap.empty()) {
+    r.skipped.push_back("snapshot: no snapshot.csv");
+  } else {
+    const std::string s = "set datafile separator ','\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\nunset key\n"
+                          "set cblabel 'speed'\nset palette rgb 33,13,10\nset style fill solid noborder\nset title '" + snap +
+                          ": member 0 at the end of sampling'\nplot '" + dir + "/" + snap +
+                          "/snapshot.csv' skip 1 using 2:3:7:(sqrt($4**2+$5**2)) with circles lc palette\n";
+    draw(out + "/snapshot", s, "600,1400");
+    r.drawn.push_back(out + "/snapshot");
+  }
+  return r;
+}
+
+}  // namespace silo

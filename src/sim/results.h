@@ -1,0 +1,51 @@
+#pragma once
+// Turning an ensemble into results: the averaged outlet profile with error bars, the discharge
+// rate, and the provenance. Files are written atomically (temporary file, then rename), so an
+// interrupted run never leaves a half-written result behind.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "src/core/atomic_file.h"
+#include "src/sim/ensemble.h"
+#include "src/sim/scenario.h"
+
+namespace silo {
+
+struct ProfileRow {
+  double x = 0, xhat = 0;
+  double vy = 0, vy_stderr = 0;  // vy < 0: downwards (y points up)
+  double phi = 0, phi_stderr = 0;
+  double samples = 0;  // grain-samples counted in the bin, all members
+};
+
+struct MeanAndError {
+  double mean = 0, stderr_ = 0;
+};
+
+// Standard error over members when there are several; over the time blocks of the single
+// member otherwise. `method` says which.
+struct ErrorMethod {
+  bool over_members = true;
+  int groups = 0;
+  std::string describe() const;
+};
+
+ErrorMethod error_method(const EnsembleResult& e);
+std::vector<ProfileRow> ensemble_profile(const Scenario& s, const EnsembleResult& e);
+MeanAndError discharge_rate(const EnsembleResult& e);
+
+// Autocorrelation times and block averages of each member's snapshot series (src/time_series.h),
+// and the discharge rate's error per cost: these members against one long run.
+nlohmann::json time_series_summary(const Scenario& s, const EnsembleResult& e);
+
+nlohmann::json make_summary(const Scenario& s, const std::string& backend, const EnsembleResult& e, int threads);
+
+std::string profile_csv(const std::vector<ProfileRow>& rows);
+
+// The 2D field (x, y, v_x, v_y, |v|, phi, standard errors over members, samples), pooled over
+// the members; "" when the scenario samples no field.
+std::string field_csv(const Scenario& s, const EnsembleResult& e);
+
+}  // namespace silo

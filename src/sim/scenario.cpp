@@ -1,0 +1,438 @@
+#include "src/sim/scenario.h"
+
+#include "src/sim/scenario_schema.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "src/sim/filling.h"
+#include "src/core/grain_state.h"
+#include "src/core/time_step.h"
+
+namespace silo {
+namespace {
+
+using namespace scenario_detail;
+
+// Parses JSON, rejecting duplicate keys (nlohmann would silently keep the last one).
+json parse_json_text(const std::string& text, const std::string& origin) {
+  std::vector<std::set<std::string>> keys_at_depth;
+  std::string duplicate;
+  auto cb = [&](int depth, json::parse_event_t event, json& parsed) {
+    const auto d = static_cast<std::size_t>(depth);
+    if (event == json::parse_event_t::object_start) {
+      if (keys_at_depth.size() <= d) keys_at_depth.resize(d + 1);
+      keys_at_depth[d].clear();
+    } else if (event == json::parse_event_t::key && d >= 1 && d - 1 < keys_at_depth.size()) {
+      if (!keys_at_depth[d - 1].insert(parsed.get<std::string>()).second && duplicate.empty())
+        duplicate = parsed.get<std::string>();
+    }
+    return true;
+  };
+  json j;
+  try {
+    j = json::parse(text, cb);
+  } catch (const json::parse_error& e) {
+    // Convert the byte offset into line and column.
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') ++line, col = 1;
+      else ++col;
+    }
+    std::string what = e.what();
+    if (auto pos = what.find("syntax error"); pos != std::string::npos) what = what.substr(pos);
+    throw ScenarioError(origin + ":" + std::to_string(line) + ":" + std::to_string(col) + ": malformed JSON: " + what);
+  } catch (const json::exception& e) {  // e.g. out_of_range: a number too large for a double
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    throw ScenarioError(origin + ": malformed JSON: " + what);
+  }
+  if (!duplicate.empty()) throw ScenarioError(origin + ": key '" + duplicate + "' appears twice in the same section");
+  if (!j.is_object()) throw ScenarioError(origin + ": a scenario must be a JSON object, got " + type_name(j));
+  return j;
+}
+
+void apply_override(json& user, const std::string& assignment) {
+  const std::string origin = "--set " + assignment;
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError(origin + ": expected KEY=VALUE, e.g. --set grains.count=2000");
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  const Key* key = find_key(path);
+  if (!key) {
+    if (is_object_prefix(path)) throw ScenarioError(origin + ": '" + path + "' is a section, not a key");
+    throw ScenarioError(origin + ": " + unknown_key_message(path));
+  }
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::out_of_range&) {
+    throw ScenarioError(origin + ": the value of '" + path + "' is a number too large for a double");
+  } catch (const json::parse_error&) {
+    value = text;  // a bare word is a string
+    try {
+      (void)value.dump();  // results are JSON: the text must be valid UTF-8
+    } catch (const json::type_error&) {
+      throw ScenarioError(origin + ": the value of '" + path + "' is not valid UTF-8 text");
+    }
+  }
+  check_type(*key, value, origin);
+  user[pointer_of(path)] = value;
+}
+
+ContactParams contact_from(const json& j, const std::string& section, const ContactParams* fallback) {
+  auto get = [&](const std::string& name, double ContactParams::*field) {
+    const json& v = j.at(pointer_of(section + "." + name));
+    return v.is_null() ? fallback->*field : v.get<double>();
+  };
+  ContactParams p;
+  p.stiffness = get("stiffness", &ContactParams::stiffness);
+  p.restitution = get("restitution", &ContactParams::restitution);
+  p.friction = get("friction", &ContactParams::friction);
+  p.tangential_damping_ratio = get("tangential_damping_ratio", &ContactParams::tangential_damping_ratio);
+  return p;
+}
+
+void validate_contact(const ContactParams& p, const std::string& section, const std::string& origin) {
+  require(p.stiffness > 0, origin, section + ".stiffness", "must be > 0, got " + num(p.stiffness));
+  require(p.restitution > 0 && p.restitution <= 1, origin, section + ".restitution",
+          "must be in (0, 1], got " + num(p.restitution));
+  require(p.friction >= 0, origin, section + ".friction", "must be >= 0, got " + num(p.friction));
+  require(p.tangential_damping_ratio >= 0, origin, section + ".tangential_damping_ratio",
+          "must be >= 0, got " + num(p.tangential_damping_ratio));
+}
+
+// The explicit scene: its grains, walls and box, and the silo keys it must not be given.
+void parse_scene(const json& user, const json& r, Scenario& s, const std::string& origin) {
+  // Keys of the silo protocol have no meaning here; giving one is a mistake worth naming.
+  for (const auto& k : schema()) {
+    const bool silo_only = k.path.rfind("silo.", 0) == 0 || k.path.rfind("filling.", 0) == 0 ||
+                           k.path.rfind("reinsertion.", 0) == 0 || k.path.rfind("sampling.", 0) == 0 ||
+                           k.path == "grains.count" || k.path == "grains.polydispersity" || k.path == "time.transient" ||
+                           k.path == "time.sample_every" || k.path == "time.jam_after" || k.path == "ensemble.members" ||
+                           k.path == "ensemble.seed";
+    if (silo_only && user.contains(pointer_of(k.path)))
+      throw ScenarioError(origin + ": key '" + k.path + "' belongs to the silo protocol and does not apply to an "
+                          "explicit scene (scene.*); remove it");
+  }
+  const json& grains = r.at(pointer_of("scene.grains"));
+  require(grains.is_array() && !grains.empty(), origin, "scene.grains", "must list at least one grain in an explicit scene");
+  std::set<std::uint32_t> ids;
+  for (std::size_t k = 0; k < grains.size(); ++k) {
+    const json& g = grains[k];
+    const std::string at = "scene.grains[" + std::to_string(k) + "]";
+    SceneGrain sg;
+    sg.x = g.at("x").get<double>(), sg.y = g.at("y").get<double>();
+    sg.vx = g.value("vx", 0.0), sg.vy = g.value("vy", 0.0), sg.omega = g.value("omega", 0.0);
+    sg.diameter = g.value("diameter", s.grains.diameter);
+    require(sg.diameter > 0, origin, at + ".diameter", "must be > 0, got " + num(sg.diameter));
+    const std::uint64_t id = g.contains("id") ? g.at("id").get<std::uint64_t>() : k;
+    require(id <= 0xffffffffULL, origin, at + ".id", "must fit in 32 bits");
+    sg.id = static_cast<std::uint32_t>(id);
+    require(ids.insert(sg.id).second, origin, at + ".id", "= " + std::to_string(sg.id) + " is used twice");
+    s.scene.grains.push_back(sg);
+  }
+  const json& walls = r.at(pointer_of("scene.walls"));
+  if (walls.is_array())
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      const json& w = walls[k];
+      SceneWall sw{w["from"][0].get<double>(), w["from"][1].get<double>(), w["to"][0].get<double>(), w["to"][1].get<double>()};
+      require(sw.x0 != sw.x1 || sw.y0 != sw.y1, origin, "scene.walls[" + std::to_string(k) + "]",
+              "has zero length (from and to are the same point)");
+      s.scene.walls.push_back(sw);
+    }
+  int sides = 0;
+  for (const char* side : {"left", "right", "bottom", "top"}) sides += !r.at(pointer_of(std::string("scene.box.") + side)).is_null();
+  if (sides > 0) {
+    require(sides == 4, origin, "scene.box", "needs all four of left, right, bottom and top");
+    const double l = number_at(r, "scene.box.left"), rt = number_at(r, "scene.box.right");
+    const double b = number_at(r, "scene.box.bottom"), tp = number_at(r, "scene.box.top");
+    require(l < rt, origin, "scene.box.right", "must be greater than scene.box.left");
+    require(b < tp, origin, "scene.box.top", "must be greater than scene.box.bottom");
+    for (std::size_t k = 0; k < s.scene.grains.size(); ++k) {
+      const SceneGrain& g = s.scene.grains[k];
+      require(g.x > l && g.x < rt && g.y > b && g.y < tp, origin, "scene.grains[" + std::to_string(k) + "]",
+              "lies outside scene.box");
+    }
+    s.scene.walls.push_back({l, b, rt, b});
+    s.scene.walls.push_back({rt, b, rt, tp});
+    s.scene.walls.push_back({rt, tp, l, tp});
+    s.scene.walls.push_back({l, tp, l, b});
+  }
+  s.grains.count = static_cast<int>(s.scene.grains.size());
+  s.ensemble.members = 1;
+}
+
+// Effects: each inferred from its parameters, or stated; a stated effect must agree with them.
+// Off, an effect's coefficient is set to its neutral value in the resolved scenario (restitution
+// 1, friction 0, gravity 0, polydispersity 0), so what is written is what ran.
+void resolve_effects(const json& user, json& r, Scenario& s, const std::string& origin) {
+  auto stated = [&](const char* name) -> std::optional<bool> {
+    const auto ptr = pointer_of(std::string("effects.") + name);
+    if (!user.contains(ptr) || user.at(ptr).is_null()) return std::nullopt;
+    return user.at(ptr).get<bool>();
+  };
+  auto user_gave = [&](const std::string& path) { return user.contains(pointer_of(path)) && !user.at(pointer_of(path)).is_null(); };
+  // An effect stated on against its parameters, or stated off while its parameters are given.
+  auto settle = [&](const char* name, bool inferred, const std::string& why_off, const std::vector<std::string>& params) {
+    const auto st = stated(name);
+    if (!st) return inferred;
+    if (*st && !inferred)
+      throw ScenarioError(origin + ": key 'effects." + name + "' is on, but " + why_off);
+    if (!*st)
+      for (const auto& p : params)
+        if (user_gave(p))
+          throw ScenarioError(origin + ": key 'effects." + name + "' is off, but '" + p +
+                              "' is given for it; remove one of the two");
+    return *st;
+  };
+  Effects& fx = s.effects;
+  const bool scene = s.scene.given;
+  fx.gravity = settle("gravity", s.gravity > 0, "gravity is 0", {"gravity"});
+  const bool damped = s.contact.restitution < 1 || s.walls.restitution < 1;
+  fx.normal_damping = settle("normal_damping", damped, "every restitution is 1 (no damping)",
+                             {"contact.restitution", "walls.restitution"});
+  auto has_friction = [&](const ContactParams& p) { return p.friction > 0 && p.tangential_damping_ratio > 0 && p.restitution < 1; };
+  const bool rubs = fx.normal_damping && (has_friction(s.contact) || has_friction(s.walls));
+  fx.friction = settle("friction", rubs,
+                       "there is no tangential force: it needs friction > 0, tangential_damping_ratio > 0 and normal "
+                       "damping (gamma_t = ratio x gamma_n in the paper's law)",
+                       {"contact.friction", "walls.friction", "contact.tangential_damping_ratio", "walls.tangential_damping_ratio"});
+  fx.rotation = settle("rotation", fx.friction, "nothing exerts a torque without a tangential force (effects.friction)", {});
+  bool unequal = s.grains.polydispersity > 0;
+  if (scene)
+    for (const auto& g : s.scene.grains) unequal = unequal || g.diameter != s.scene.grains.front().diameter;
+  fx.polydispersity = settle("polydispersity", unequal, "every grain has the same diameter", {"grains.polydispersity"});
+  if (scene && unequal && !fx.polydispersity)
+    throw ScenarioError(origin + ": key 'effects.polydispersity' is off, but the scene's grains differ in diameter");
+  fx.walls = settle("walls", !scene || !s.scene.walls.empty(), "the scene has no walls", {"scene.walls", "scene.box.left"});
+  if (!scene && !fx.walls) throw ScenarioError(origin + ": key 'effects.walls' cannot be off in a silo: the silo is its walls");
+  for (const char* silo_only : {"outlet", "reinsertion", "sampling"})
+    if (scene && stated(silo_only))
+      throw ScenarioError(origin + ": key 'effects." + std::string(silo_only) + "' belongs to the silo protocol, not to an explicit scene");
+  fx.outlet = !scene && stated("outlet").value_or(true);
+  fx.reinsertion = !scene && stated("reinsertion").value_or(true);
+  fx.sampling = !scene && stated("sampling").value_or(true);
+
+  // What ran is what is written: neutral coefficients for the effects that are off.
+  if (!fx.gravity) s.gravity = 0;
+  if (!fx.normal_damping) s.contact.restitution = s.walls.restitution = 1;
+  if (!fx.friction) s.contact.friction = s.walls.friction = 0;
+  if (!fx.polydispersity && !scene) s.grains.polydispersity = 0;
+  r["gravity"] = s.gravity;
+  r["contact"]["restitution"] = s.contact.restitution, r["walls"]["restitution"] = s.walls.restitution;
+  r["contact"]["friction"] = s.contact.friction, r["walls"]["friction"] = s.walls.friction;
+  if (!scene) r["grains"]["polydispersity"] = s.grains.polydispersity;
+  r["effects"] = effects_json(fx);
+  if (scene) {
+    auto& e = r["effects"];
+    e.erase("outlet"), e.erase("reinsertion"), e.erase("sampling");
+  }
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& origin, const std::vector<std::string>& overrides,
+                        Solver solver) {
+  json user = parse_json_text(text, origin);
+  check_tree(user, "", origin);
+  for (const auto& o : overrides) apply_override(user, o);
+
+  // Both ways of giving a quantity at once is a contradiction, not a preference.
+  auto given = [&](const std::string& p) { return user.contains(pointer_of(p)) && !user.at(pointer_of(p)).is_null(); };
+  if (given("silo.outlet.center") && given("silo.outlet.gap_to_right_wall"))
+    throw ScenarioError(origin + ": keys 'silo.outlet.center' (e) and 'silo.outlet.gap_to_right_wall' (s) are both given; "
+                        "give exactly one, they are related by e = (W - D)/2 - s");
+  if (given("silo.fill_height") && given("grains.count"))
+    throw ScenarioError(origin + ": keys 'silo.fill_height' and 'grains.count' are both given; give one, the other follows");
+
+  json r;  // resolved: defaults overlaid by the user's values
+  for (const auto& k : schema()) r[pointer_of(k.path)] = k.default_value;
+  for (const auto& k : schema())
+    if (user.contains(pointer_of(k.path))) r[pointer_of(k.path)] = user.at(pointer_of(k.path));
+
+  Scenario s;
+  s.scene.given = given("scene.grains") || given("scene.walls") || given("scene.box.left") || given("scene.box.right") ||
+                  given("scene.box.bottom") || given("scene.box.top");
+  s.name = r["name"].get<std::string>();
+  if (s.name.empty()) s.name = std::filesystem::path(origin).stem().string();
+  r["name"] = s.name;
+
+  s.silo.width = number_at(r, "silo.width");
+  require(s.silo.width > 0 && s.silo.width <= kMaxSiloWidth, origin, "silo.width",
+          "must be in (0, " + num(kMaxSiloWidth) + "] grain diameters, got " + num(s.silo.width));
+  auto& out = s.silo.outlet;
+  out.width = number_at(r, "silo.outlet.width");
+  require(out.width > 0, origin, "silo.outlet.width", "must be > 0, got " + num(out.width));
+  require(out.width <= s.silo.width, origin, "silo.outlet.width",
+          "(" + num(out.width) + ") is wider than the silo (silo.width = " + num(s.silo.width) + ")");
+  const double half_room = (s.silo.width - out.width) / 2;  // largest |e| that keeps the outlet on the base
+  if (given("silo.outlet.gap_to_right_wall")) {
+    out.gap_to_right_wall = number_at(r, "silo.outlet.gap_to_right_wall");
+    require(out.gap_to_right_wall >= 0, origin, "silo.outlet.gap_to_right_wall",
+            "must be >= 0 (s = 0: outlet flush with the right wall), got " + num(out.gap_to_right_wall));
+    out.center = half_room - out.gap_to_right_wall;
+    require(out.center >= -half_room, origin, "silo.outlet.gap_to_right_wall",
+            "= " + num(out.gap_to_right_wall) + " puts the outlet beyond the left wall (largest s is W - D = " +
+                num(2 * half_room) + ")");
+  } else {
+    out.center = given("silo.outlet.center") ? number_at(r, "silo.outlet.center") : 0.0;
+    require(std::fabs(out.center) <= half_room, origin, "silo.outlet.center",
+            "= " + num(out.center) + " puts the outlet outside the base: |e| + D/2 must be <= W/2, so |e| <= " +
+                num(half_room));
+    out.gap_to_right_wall = half_room - out.center;
+  }
+  r["silo"]["outlet"]["center"] = out.center;
+  r["silo"]["outlet"]["gap_to_right_wall"] = out.gap_to_right_wall;
+
+  s.grains.diameter = number_at(r, "grains.diameter");
+  require(s.grains.diameter > 0, origin, "grains.diameter", "must be > 0, got " + num(s.grains.diameter));
+  s.grains.polydispersity = number_at(r, "grains.polydispersity");
+  require(s.grains.polydispersity >= 0 && s.grains.polydispersity < 1, origin, "grains.polydispersity",
+          "must be in [0, 1), got " + num(s.grains.polydispersity));
+  s.grains.density = number_at(r, "grains.density");
+  require(s.grains.density > 0, origin, "grains.density", "must be > 0, got " + num(s.grains.density));
+
+  // <d^2> for diameters uniform in d(1 +- p) is d^2 (1 + p^2/3).
+  const double mean_disc_area =
+      std::numbers::pi / 4 * s.grains.diameter * s.grains.diameter * (1 + s.grains.polydispersity * s.grains.polydispersity / 3);
+  if (given("silo.fill_height")) {
+    s.silo.fill_height = number_at(r, "silo.fill_height");
+    require(s.silo.fill_height > 0, origin, "silo.fill_height", "must be > 0, got " + num(s.silo.fill_height));
+    const double count = std::round(kSettledSolidFraction * s.silo.width * s.silo.fill_height / mean_disc_area);
+    require(count >= 1, origin, "silo.fill_height", "is too low to hold a single grain");
+    require(count <= kMaxGrains, origin, "silo.fill_height", "holds " + num(count) + " grains; at most 1e9 are allowed");
+    s.grains.count = static_cast<int>(count);
+  } else {
+    const double count = number_at(r, "grains.count");
+    require(count >= 1 && count <= kMaxGrains, origin, "grains.count", "must be in [1, 1e9], got " + num(count));
+    s.grains.count = static_cast<int>(count);
+    s.silo.fill_height = s.grains.count * mean_disc_area / (kSettledSolidFraction * s.silo.width);
+  }
+  r["grains"]["count"] = s.grains.count;
+  r["silo"]["fill_height"] = s.silo.fill_height;
+
+  s.contact = contact_from(r, "contact", &s.contact);  // never null: Kind::Number
+  validate_contact(s.contact, "contact", origin);
+  s.walls = contact_from(r, "walls", &s.contact);
+  validate_contact(s.walls, "walls", origin);
+  r["walls"] = {{"stiffness", s.walls.stiffness},
+                {"restitution", s.walls.restitution},
+                {"friction", s.walls.friction},
+                {"tangential_damping_ratio", s.walls.tangential_damping_ratio}};
+
+  s.gravity = number_at(r, "gravity");
+  require(s.gravity >= 0, origin, "gravity", "must be >= 0 (it points down, -y), got " + num(s.gravity));
+
+  for (auto [key, field] : {std::pair{"rigid.velocity_iterations", &s.rigid.velocity_iterations},
+                             std::pair{"rigid.position_iterations", &s.rigid.position_iterations}}) {
+    const double v = number_at(r, key);
+    require(v >= 1 && v <= 1000, origin, key, "must be an integer in [1, 1000], got " + num(v));
+    *field = static_cast<int>(v);
+  }
+  s.rigid.restitution_threshold = number_at(r, "rigid.restitution_threshold");
+  require(s.rigid.restitution_threshold >= 0, origin, "rigid.restitution_threshold",
+          "must be >= 0 (a speed), got " + num(s.rigid.restitution_threshold));
+
+  s.time.dt = number_at(r, "time.dt");
+  require(s.time.dt > 0, origin, "time.dt", "must be > 0, got " + num(s.time.dt));
+  s.time.transient = number_at(r, "time.transient");
+  require(s.time.transient >= 0, origin, "time.transient", "must be >= 0, got " + num(s.time.transient));
+  s.time.duration = number_at(r, "time.duration");
+  require(s.time.duration >= 0, origin, "time.duration", "must be >= 0, got " + num(s.time.duration));
+  const double sample_every = number_at(r, "time.sample_every");
+  require(sample_every >= 1 && sample_every <= 1e9, origin, "time.sample_every", "must be an integer >= 1, got " + num(sample_every));
+  s.time.sample_every = static_cast<int>(sample_every);
+
+  s.filling.max_settle_time = number_at(r, "filling.max_settle_time");
+  require(s.filling.max_settle_time >= 0, origin, "filling.max_settle_time", "must be >= 0");
+  s.filling.settled_kinetic_energy = number_at(r, "filling.settled_kinetic_energy");
+  require(s.filling.settled_kinetic_energy >= 0, origin, "filling.settled_kinetic_energy", "must be >= 0");
+
+  s.time.jam_after = number_at(r, "time.jam_after");
+  require(s.time.jam_after > 0, origin, "time.jam_after", "must be > 0, got " + num(s.time.jam_after));
+  s.filling.lattice_spacing = number_at(r, "filling.lattice_spacing");
+  require(s.filling.lattice_spacing >= 0.7 && s.filling.lattice_spacing <= 3, origin, "filling.lattice_spacing",
+          "must be in [0.7, 3] (below 1 the discs overlap by up to 1 - spacing of a diameter), got " +
+              num(s.filling.lattice_spacing));
+  s.filling.relax_speed = number_at(r, "filling.relax_speed");
+  require(s.filling.relax_speed > 0, origin, "filling.relax_speed", "must be > 0, got " + num(s.filling.relax_speed));
+  require(s.silo.width >= s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity), origin,
+          "silo.width", "(" + num(s.silo.width) + ") is narrower than one grain of the filling");
+
+  s.reinsertion.below = number_at(r, "reinsertion.below");
+  require(s.reinsertion.below > 0, origin, "reinsertion.below", "must be > 0 (h_e, a depth below the outlet), got " + num(s.reinsertion.below));
+
+  s.sampling.bin_width = number_at(r, "sampling.bin_width");
+  require(s.sampling.bin_width > 0 && s.sampling.bin_width <= s.silo.width, origin, "sampling.bin_width",
+          "must be in (0, silo.width], got " + num(s.sampling.bin_width));
+  s.sampling.profile_height = number_at(r, "sampling.profile_height");
+  require(s.sampling.profile_height > -s.reinsertion.below, origin, "sampling.profile_height",
+          "must lie above the reinsertion depth -reinsertion.below");
+  s.sampling.field_top = number_at(r, "sampling.field_top");
+  require(s.sampling.field_top >= 0 && s.sampling.field_top <= 1e5, origin, "sampling.field_top",
+          "must be in [0, 1e5] (0: no field), got " + num(s.sampling.field_top));
+  s.sampling.field_kernel = r.at(pointer_of("sampling.field_kernel")).get<std::string>();
+  require(s.sampling.field_kernel == "heaviside" || s.sampling.field_kernel == "lucy", origin, "sampling.field_kernel",
+          "must be heaviside or lucy, got '" + s.sampling.field_kernel + "'");
+
+  const double members = number_at(r, "ensemble.members");
+  require(members >= 1 && members <= 1e6, origin, "ensemble.members", "must be an integer >= 1, got " + num(members));
+  s.ensemble.members = static_cast<int>(members);
+  const json& seed = r.at(pointer_of("ensemble.seed"));
+  require(!seed.is_number_integer() || seed.is_number_unsigned() || seed.get<long long>() >= 0, origin, "ensemble.seed", "must be >= 0");
+  s.ensemble.seed = seed.is_number_float() ? static_cast<std::uint64_t>(seed.get<double>()) : seed.get<std::uint64_t>();
+
+  if (s.scene.given) {
+    parse_scene(user, r, s, origin);
+    for (const char* silo_only : {"silo", "filling", "reinsertion", "sampling"}) r.erase(silo_only);
+    r["grains"].erase("count"), r["grains"].erase("polydispersity");
+    for (const char* k : {"transient", "sample_every", "jam_after"}) r["time"].erase(k);
+    r.erase("ensemble");
+  } else {
+    r.erase("scene");
+  }
+
+  resolve_effects(user, r, s, origin);
+
+  check_time_step_and_speeds(s, origin, solver);
+  s.resolved = r;
+  return s;
+}
+
+SiloGeometry silo_geometry(const Scenario& s) {
+  SiloGeometry g;
+  g.width = s.silo.width;
+  g.outlet_left = s.silo.outlet.center - s.silo.outlet.width / 2;
+  g.outlet_right = s.silo.outlet.center + s.silo.outlet.width / 2;
+  g.wall_top = std::max(1e4, 100 * s.silo.fill_height);
+  return g;
+}
+
+json effects_json(const Effects& e) {
+  return {{"gravity", e.gravity}, {"normal_damping", e.normal_damping}, {"friction", e.friction},
+          {"rotation", e.rotation}, {"polydispersity", e.polydispersity}, {"walls", e.walls},
+          {"outlet", e.outlet}, {"reinsertion", e.reinsertion}, {"sampling", e.sampling}};
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_scenario(path, overrides, Solver::SoftContact);
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides, Solver solver) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open scenario file");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return parse_scenario(buf.str(), path, overrides, solver);
+}
+
+}  // namespace silo

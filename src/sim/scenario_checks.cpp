@@ -1,0 +1,81 @@
+#include <algorithm>
+#include <cmath>
+
+#include "src/core/time_step.h"
+#include "src/sim/filling.h"
+#include "src/sim/scenario_schema.h"
+
+namespace silo::scenario_detail {
+
+void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver solver) {
+  // The time step: refused at or above the stability bound, a warning above the accuracy bound
+  // (src/time_step.h derives both).
+  double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
+  if (s.scene.given) {
+    r_min = 1e300;
+    for (const auto& g : s.scene.grains) r_min = std::min(r_min, g.diameter / 2);
+  }
+  s.smallest_radius = r_min;
+  if (solver == Solver::SoftContact) {
+    const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
+    require(s.time.dt < tb.stability, origin, "time.dt",
+            "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
+                tb.stability_limited_by + " (velocity-Verlet diverges there, README 'Time step'); use dt <= " +
+                num(std::min(tb.accuracy, 0.9 * tb.stability)) + " (" + num(kMinStepsPerContact) +
+                " steps per contact, and below the bound)");
+    if (s.time.dt > tb.accuracy)
+      s.warnings.push_back("time.dt = " + num(s.time.dt) + " resolves the shortest contact (t_c = " +
+                           num(tb.shortest_contact()) + ") with " + num(tb.shortest_contact() / s.time.dt) +
+                           " steps, fewer than " + num(kMinStepsPerContact) +
+                           ": the restitution that comes out may be off by more than 1.5% (README 'Time step'); "
+                           "dt <= " + num(tb.accuracy) + " avoids this");
+    else if (s.time.dt > 0.9 * tb.stability)
+      s.warnings.push_back("time.dt = " + num(s.time.dt) + " is within 10% of the stability bound " + num(tb.stability) +
+                           " (" + tb.stability_limited_by + "): a denser local packing than assumed may diverge");
+  }
+
+  // The fastest a grain can move in this scene: free fall from the top of the initial filling to
+  // the reinsertion depth. It must move a small fraction of the smallest radius per step (no
+  // tunnelling through the base), and its impact overlap sqrt(m / k) v should stay small.
+  double top, v_max;
+  if (s.scene.given) {
+    // Explicit scene: the fastest initial grain falling from the highest grain to the lowest
+    // wall point (or grain) of the scene.
+    double y_hi = -1e300, y_lo = 1e300, v2 = 0;
+    for (const auto& g : s.scene.grains) {
+      y_hi = std::max(y_hi, g.y), y_lo = std::min(y_lo, g.y);
+      v2 = std::max(v2, g.vx * g.vx + g.vy * g.vy + (g.omega * g.diameter / 2) * (g.omega * g.diameter / 2));
+    }
+    for (const auto& w : s.scene.walls) y_lo = std::min({y_lo, w.y0, w.y1});
+    top = y_hi;
+    v_max = std::sqrt(v2 + 2 * s.gravity * std::max(0.0, y_hi - y_lo));
+  } else {
+    const double a = s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity);
+    top = lattice_fill_top(s.silo.width, s.grains.count, a);
+    v_max = std::sqrt(2 * s.gravity * (top + s.reinsertion.below));
+  }
+  s.largest_speed = v_max;
+  if (solver == Solver::Rigid) {
+    // A rigid solver has no contact time to resolve; what it must not do is step over a wall
+    // (continuous collision is off) or past Box2D's per-step translation clamp of 2 length units.
+    const double travel = std::min(r_min, kRigidMaxTranslation);
+    require(v_max * s.time.dt < travel, origin, "time.dt",
+            "= " + num(s.time.dt) + " lets the fastest grain (from y = " + num(top) + ") at v = " + num(v_max) +
+                " move " + num(v_max * s.time.dt) + " per step; box2d_rigid allows less than " + num(travel) +
+                " (the smallest radius, and Box2D's clamp of 2 per step): it could pass through a wall");
+    return;
+  }
+  require(v_max * s.time.dt < kMaxStepTravel * r_min, origin, "time.dt",
+          "= " + num(s.time.dt) + " lets the fastest grain (from y = " + num(top) +
+              ") at v = " + num(v_max) + " move " + num(v_max * s.time.dt / r_min) +
+              " smallest radii per step; at most " + num(kMaxStepTravel) + " is allowed (it could pass through a wall)");
+  const double impact_overlap = v_max * std::sqrt(disc_mass(s.grains.density, r_min) / s.walls.stiffness);
+  if (impact_overlap > kMaxOverlapFraction / 2 * r_min)
+    s.warnings.push_back("a grain falling from the top of the filling at v = " + num(v_max) +
+                         " would overlap a wall by " + num(impact_overlap / r_min) +
+                         " of its radius on impact (walls.stiffness = " + num(s.walls.stiffness) +
+                         " is soft for this height); the run stops if an overlap exceeds " +
+                         num(kMaxOverlapFraction) + " of a radius");
+}
+
+}  // namespace silo::scenario_detail

@@ -1,0 +1,45 @@
+#pragma once
+// The scenario schema engine, shared by the parser (scenario.cpp) and the physical checks
+// (scenario_checks.cpp): every key with its kind, default and help; key lookup with "did you
+// mean"; type checks of the user's JSON. Internal to src/sim/.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "src/sim/scenario.h"
+
+namespace silo::scenario_detail {
+
+using nlohmann::json;
+
+enum class Kind { Number, Integer, String, OptionalNumber, OptionalBool, GrainList, WallList };
+
+struct Key {
+  std::string path;
+  Kind kind;
+  json default_value;
+  std::string help;
+};
+
+// Every key the parser accepts. Defaults are the paper's values (Bhateja & Jain 2021, Sec. II).
+const std::vector<Key>& schema();
+const Key* find_key(const std::string& path);   // null: not a key
+bool is_object_prefix(const std::string& path);  // a section such as "silo.outlet"
+std::string unknown_key_message(const std::string& path);  // with the nearest key's name
+void check_type(const Key& key, const json& v, const std::string& origin);
+// Walks the user's JSON: every leaf must be a known key of the right type.
+void check_tree(const json& node, const std::string& prefix, const std::string& origin);
+json::json_pointer pointer_of(const std::string& path);  // "silo.width" -> /silo/width
+double number_at(const json& j, const std::string& path);
+// Throws ScenarioError "origin: key 'path' why" unless ok.
+void require(bool ok, const std::string& origin, const std::string& path, const std::string& why);
+std::string num(double v);  // shortest readable form, for messages
+std::string type_name(const json& v);  // "number", "string", ...
+
+// The physical checks of a parsed scenario: the time step against the stability and accuracy
+// bounds, the fastest grain's travel per step and its impact overlap (scenario_checks.cpp). Sets
+// s.smallest_radius and s.largest_speed, and adds warnings.
+void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver solver);
+
+}  // namespace silo::scenario_detail
