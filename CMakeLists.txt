@@ -16,16 +16,16 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # branch, vectorises. The values are the same.
 add_compile_options(-fno-math-errno -fno-trapping-math)
 # No fused multiply-adds, whatever the instructions a function is compiled for: the loops also
-# compiled for AVX2 (native_backend/step_vectors.h) must round as their SSE2 versions do.
+# compiled for AVX2 (engine/step_vectors.h) must round as their SSE2 versions do.
 add_compile_options(-ffp-contract=off)
 
 find_package(box2d REQUIRED)      # used by box2d_backend/ (its own issue)
-find_package(Eigen3 REQUIRED)     # fits: Levenberg-Marquardt from Eigen's unsupported modules (src/fit.h)
+find_package(Eigen3 REQUIRED)     # fits: Levenberg-Marquardt from Eigen's unsupported modules (src/analysis/fit.h)
 find_package(CLI11 REQUIRED)
 find_package(doctest REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenMP REQUIRED)   # threads inside one member (src/parallel_for.h); libgomp comes with g++
+find_package(OpenMP REQUIRED)   # threads inside one member (src/core/parallel_for.h); libgomp comes with g++
 
 # Program version: project version plus the git commit, so results name what produced them.
 # Regenerated at every build (cmake/version.cmake), not just when CMake configures.

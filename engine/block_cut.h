@@ -1,5 +1,5 @@
 #pragma once
-// Where the force loop's threads cut the listed pairs (native_backend/soft_sphere_backend_impl.h):
+// Where the force loop's threads cut the listed pairs (engine/soft_sphere_backend_impl.h):
 // thread k computes the pair blocks [cut[k], cut[k + 1]). The cut aims at equal time. A cost model
 // weighs each block (its pairs and contacts), and each thread's pace, measured over the last cut,
 // corrects the model where it is wrong: more grains per pair in the silo's loose top, grains

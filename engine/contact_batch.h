@@ -34,7 +34,7 @@ struct ContactBatch {
 };
 
 // The contact law over a batch's touching pairs: contiguous and branch-free, so vectorised.
-// Compiled for SSE2 and for AVX2, the same bits (native_backend/step_vectors.h).
+// Compiled for SSE2 and for AVX2, the same bits (engine/step_vectors.h).
 
 template <bool kDamping, bool kRotation, bool kFriction, class Law>
 [[gnu::always_inline]] inline void contact_law_body(const Law& law, ContactBatch& b) {

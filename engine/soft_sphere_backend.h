@@ -149,7 +149,7 @@ class SoftSphereBackend final : public Backend {
   bool record_ = false;
   std::vector<ContactRecord> contacts_;
   long pair_contacts_ = 0, wall_contacts_ = 0;
-  // Threads (src/parallel_for.h, compute_forces_impl): each thread computes a range of pair
+  // Threads (src/core/parallel_for.h, compute_forces_impl): each thread computes a range of pair
   // blocks (block_cut_), sums the grains it owns in place (and completes them, in the fused
   // step), and leaves the pairs of grains that straddle two ranges in slots (pair_fx_...),
   // summed afterwards in list order.
@@ -176,7 +176,7 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::vector<std::uint32_t>> shared_pairs_;  // per thread: its pairs with a grain it does not own
   std::vector<std::size_t> block_cut_;  // thread k computes the pair blocks [cut[k], cut[k + 1])
   static constexpr double kContactCost = 6;
-  // The cut's feedback (native_backend/block_cut.h): the seconds each thread spent on its pair
+  // The cut's feedback (engine/block_cut.h): the seconds each thread spent on its pair
   // blocks since the last cut (one cache line each), and the cost model's weight of those
   // blocks. Their ratio, each thread's pace, corrects the model at the next cut.
   struct alignas(64) ThreadClock {

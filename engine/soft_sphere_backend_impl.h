@@ -207,7 +207,7 @@ template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero>
   }
 }
 
-// Compiled for SSE2 and for AVX2, the same bits (native_backend/step_vectors.h).
+// Compiled for SSE2 and for AVX2, the same bits (engine/step_vectors.h).
 template <int kKicks, bool kDrift, bool kGravity, bool kRotation, bool kZero>
 [[gnu::target("avx2")]] void kick_drift_avx2(std::size_t i0, std::size_t i1, double* x, double* y, double* vx, double* vy,
                                              double* w, double* fx, double* fy, double* tq, const double* im,
@@ -416,7 +416,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   };
 
   // The contacts among the listed pairs [p0, p1) (at most ContactBatch::kSize) and their forces,
-  // in list order: the arithmetic of touch(), in branch-free passes (native_backend/contact_batch.h).
+  // in list order: the arithmetic of touch(), in branch-free passes (engine/contact_batch.h).
   // listed: gamma_n per listed pair, or null (compute it).
   const StepVectors vectors = step_vectors();
   auto evaluate_batch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma, vectors](const std::pair<std::uint32_t, std::uint32_t>* pair,
@@ -846,7 +846,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
       const std::size_t np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock, ngb = (n + kGrainBlock - 1) / kGrainBlock;
       pair_fx_.resize(np), pair_fy_.resize(np);
       if constexpr (kRotation && kFriction) pair_torque_.resize(np);
-      // The cut of the pair blocks among the threads (native_backend/block_cut.h), fixed from
+      // The cut of the pair blocks among the threads (engine/block_cut.h), fixed from
       // one rebuild or renaming of the list to the next: equal time by a cost model, each block weighed by
       // the last evaluation's contacts in it (a touching pair costs about kContactCost untouching
       // ones; the bottom of a silo is denser than its top), corrected by each thread's pace since

@@ -1,4 +1,4 @@
-// Which compilation of the step's vectorised loops runs (native_backend/step_vectors.h).
+// Which compilation of the step's vectorised loops runs (engine/step_vectors.h).
 #include "engine/step_vectors.h"
 
 #include <atomic>

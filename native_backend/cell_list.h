@@ -50,7 +50,7 @@ class CellList {
         // Across a strip's edge every pair is listed by the strip on the left (its last column
         // takes the cell below right instead of the strip on the right taking the one above
         // left): then each grain's pairs are all listed by the time its own strip has passed its
-        // row, and the fused step (native_backend/soft_sphere_backend_impl.h) completes it a row
+        // row, and the fused step (engine/soft_sphere_backend_impl.h) completes it a row
         // behind, not a strip.
         const bool strip_left = cx == x0, strip_right = cx == x0 + width - 1;
         const int neigh[5] = {cx + 1 < nx_ ? index(cx + 1, cy) : -1,

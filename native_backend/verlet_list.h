@@ -58,7 +58,7 @@ class VerletList {
   void forget_bound() { bound_ = kUnknown; }
 
   // The largest squared displacement of the grains [i0, i1) since the list was built, and the
-  // bound above which the list must be rebuilt. Four grains an iteration (src/lane_extremes.h),
+  // bound above which the list must be rebuilt. Four grains an iteration (src/core/lane_extremes.h),
   // without an early exit: nearly every step every grain has to be visited anyway.
   static constexpr double kMoveLimit2 = (kSkin / 2) * (kSkin / 2);
   double largest_displacement2(const double* x, const double* y, std::size_t i0, std::size_t i1) const {

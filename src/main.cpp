@@ -256,7 +256,7 @@ int verify(const std::string& file, const std::vector<std::string>& sets, const 
 }
 
 // silo crosscheck: the scenario on two backends (or one backend with a variant), compared
-// statistically (src/crosscheck.h). Exit 0 when they agree, 4 when they do not.
+// statistically (src/verify/crosscheck.h). Exit 0 when they agree, 4 when they do not.
 struct CrosscheckOptions {
   std::string file, out, backends = "native,box2d";
   std::vector<std::string> sets, second_sets;
@@ -359,7 +359,7 @@ int analyze_command(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  silo::remember_startup_cpus();  // for the worker threads (src/startup_cpus.h)
+  silo::remember_startup_cpus();  // for the worker threads (src/core/startup_cpus.h)
   CLI::App app{"silo-dem: soft-sphere DEM of granular discharge from a 2D silo (Bhateja & Jain 2021)"};
   app.set_version_flag("--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");
   app.require_subcommand(1);

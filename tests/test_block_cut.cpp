@@ -1,4 +1,4 @@
-// The threads' cut of the pair blocks (native_backend/block_cut.h) balances time, not the model:
+// The threads' cut of the pair blocks (engine/block_cut.h) balances time, not the model:
 // each cut at the boundary nearest its share, a thread measured slower given less, a wild pace
 // clamped, and any weights, paces or team sizes give a cut that covers every block once.
 #include <random>

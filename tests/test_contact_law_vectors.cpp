@@ -1,5 +1,5 @@
 // The contact law's pass over a batch of touching pairs is compiled for SSE2 and for AVX2
-// (native_backend/contact_batch.h, native_backend/step_vectors.h), chosen by the CPU. Both give
+// (engine/contact_batch.h, engine/step_vectors.h), chosen by the CPU. Both give
 // the same bits: for contacts that stick and that slide, with and without damping and rotation,
 // in the vector body and the scalar tail. Both also give the bits of the law evaluated pair by
 // pair (contact/linear_spring_dashpot.h), which is what a CPU without AVX2 can check.

@@ -1,7 +1,7 @@
 // The bits of a short native run are a fixed function of the physics version: the final grains of
 // one flowing member (settled, outlet open, reinsertion) hash to the golden value recorded for
 // kPhysicsVersion, on one thread and on two. Member files and checkpoints are reused by that
-// version (src/physics_version.h), so a change that moves any bit must bump it and record the new
+// version (src/core/physics_version.h), so a change that moves any bit must bump it and record the new
 // hash here; a refactor that keeps the bits passes unchanged and keeps every finished result.
 #include <cstdint>
 #include <cstdio>
@@ -67,7 +67,7 @@ std::string hex(std::uint64_t h) {
 TEST_CASE("a_short_native_run_has_the_golden_bits_of_its_physics_version_on_one_and_two_threads") {
   const std::uint64_t one = run_hash(1), two = run_hash(2);
   INFO("physics version ", kPhysicsVersion, ": golden ", hex(kGoldenHash), ", one thread ", hex(one), ", two threads ",
-       hex(two), ". If the change is meant to move the bits, bump kPhysicsVersion (src/physics_version.h) and record the new "
+       hex(two), ". If the change is meant to move the bits, bump kPhysicsVersion (src/core/physics_version.h) and record the new "
        "hash here; otherwise it broke bit-identity.");
   CHECK(one == two);
   CHECK(one == kGoldenHash);

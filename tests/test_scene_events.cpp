@@ -1,4 +1,4 @@
-// The scene's events (src/scene_events.h) are found by a scan that passes over whole blocks of
+// The scene's events (src/core/scene_events.h) are found by a scan that passes over whole blocks of
 // grains in which none can need handling. A crossing must be seen wherever it falls and however
 // small it is: one grain in a block, a crossing by 3e-9 d, a grain at either end of the state.
 #include <doctest/doctest.h>

@@ -1,5 +1,5 @@
 // A worker thread started from a thread bound to one core (as OMP_PROC_BIND binds the first
-// thread as libgomp loads) runs on every CPU the process started with (src/startup_cpus.h):
+// thread as libgomp loads) runs on every CPU the process started with (src/core/startup_cpus.h):
 // an ensemble's members, a sweep's tasks and the bench's copies do not share one core.
 #include <sched.h>
 

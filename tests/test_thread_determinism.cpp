@@ -143,7 +143,7 @@ TEST_CASE("a_silo_saved_on_two_threads_resumes_on_three_bit_for_bit") {
 }
 
 // Recording the contacts (trajectories of explicit scenes) runs the pair-by-pair kernel, and
-// production runs the batched one (native_backend/contact_batch.h): the same arithmetic, so a
+// production runs the batched one (engine/contact_batch.h): the same arithmetic, so a
 // recorded run takes the same steps, bit for bit.
 TEST_CASE("recording_the_contacts_changes_no_bit_of_the_run") {
   const Scenario s = flowing_silo();
@@ -157,7 +157,7 @@ TEST_CASE("recording_the_contacts_changes_no_bit_of_the_run") {
   check_same(plain, outcome_of(silo));
 }
 
-// A sweep over the grains that takes two steps (native_backend/soft_sphere_backend_impl.h: a
+// A sweep over the grains that takes two steps (engine/soft_sphere_backend_impl.h: a
 // second wave of pairs behind the first) takes the steps of two sweeps, bit for bit. It takes
 // two only where its first step is sure to end needing neither a new list nor the scene (a
 // reinserted grain, a grain crossing the outlet): had that bound been wrong, the second wave would
@@ -219,7 +219,7 @@ TEST_CASE("a_draining_silo_takes_the_same_steps_two_a_sweep_or_one") {
 
 // Where the grid's shorter side is longer than a strip (CellList::kStrip; 8 cells here, in a silo
 // 25 cells tall and 170 wide), the cells are numbered in strips, and the fused step completes each
-// grain while the pairs of its strip go on (native_backend/soft_sphere_backend_impl.h, find_runs):
+// grain while the pairs of its strip go on (engine/soft_sphere_backend_impl.h, find_runs):
 // a grain completed before its last pair would change the run. So the fused step, on one and on
 // two threads, and two steps a sweep take the steps of the separate passes (a recorded run), bit
 // for bit.
@@ -249,7 +249,7 @@ TEST_CASE("a_silo_of_several_cell_strips_takes_the_same_steps_fused_or_not_on_an
   check_same(separate, run(1, false, TwoSteps::always));  // the pairs across the strips' edges
 }
 
-// The step's loops compiled for SSE2 and for AVX2 (native_backend/step_vectors.h: the contact
+// The step's loops compiled for SSE2 and for AVX2 (engine/step_vectors.h: the contact
 // law, the kicks and drift): the same silo, settling and discharging, takes the same steps with
 // either.
 // Without AVX2 the SSE2 step is checked on one and two threads, and the AVX2 run is skipped.

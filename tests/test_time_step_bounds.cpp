@@ -1,4 +1,4 @@
-// The time-step bounds of src/time_step.h are the real ones: an isolated contact integrated just
+// The time-step bounds of src/core/time_step.h are the real ones: an isolated contact integrated just
 // below its bound stays bounded and just above it diverges, for the normal spring-dashpot (light
 // and heavy damping) and for the tangential dashpot; the accuracy bound delivers the restitution
 // it promises; and the scenario loader refuses, or warns, with the bound in the message.

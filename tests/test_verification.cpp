@@ -1,6 +1,6 @@
 // The classic particle-level verification experiments (scenarios/verification/), run as explicit
 // scenes through the same backend as the silo and measured from their trajectory files, against
-// the analytic answers of this contact law (src/impact_theory.h).
+// the analytic answers of this contact law (src/verify/impact_theory.h).
 #include <cmath>
 #include <filesystem>
 #include <fstream>

@@ -31,7 +31,7 @@ struct BenchOptions {
   std::vector<std::string> sets;
   long steps = 2000;
   int repeats = 5, threads = 1, copies = 1, tile = 1, stack = 1;
-  std::string vectors;  // sse2 or avx2 (native_backend/step_vectors.h); empty: the CPU's best
+  std::string vectors;  // sse2 or avx2 (engine/step_vectors.h); empty: the CPU's best
   std::string two_steps = "auto";  // auto, on or off (native backend: SoftSphereBackend::set_two_steps)
   bool json = false;
 };

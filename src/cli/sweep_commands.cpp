@@ -72,7 +72,7 @@ int print_reduction(const std::vector<ConfigReduction>& report, const std::strin
 
 SweepCommands add_sweep_commands(CLI::App& app, SweepCommandOptions& o) {
   SweepCommands c{};
-  c.sweep = app.add_subcommand("sweep", "run a base scenario over outlet widths x eccentricities (src/sweep.h) as "
+  c.sweep = app.add_subcommand("sweep", "run a base scenario over outlet widths x eccentricities (src/cluster/sweep.h) as "
                                         "independent tasks, locally or on a Slurm cluster; rerun to continue");
   c.sweep->add_option("sweep", o.file, "sweep JSON file, e.g. scenarios/paper/quick.sweep.json")->required();
   c.sweep->add_option("--out", o.out, "folder (default results/<sweep name>)");

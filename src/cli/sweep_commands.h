@@ -1,5 +1,5 @@
 #pragma once
-// The sweep commands of the silo CLI (src/sweep_tasks.h, src/slurm.h):
+// The sweep commands of the silo CLI (src/cluster/sweep_tasks.h, src/cluster/slurm.h):
 //   silo sweep SWEEP [--plan] [--slurm [--submit]]   all tasks locally, or list them, or as Slurm arrays
 //   silo task SWEEP --index I                         one task (what a Slurm array task runs)
 //   silo reduce SWEEP                                 per-configuration results from finished tasks

@@ -1,6 +1,6 @@
 #pragma once
 // A sweep on a cluster under Slurm (silo sweep SWEEP --slurm): job arrays over the sweep's tasks
-// (src/sweep_tasks.h), written into OUT/slurm/ and submitted by OUT/slurm/submit.sh:
+// (src/cluster/sweep_tasks.h), written into OUT/slurm/ and submitted by OUT/slurm/submit.sh:
 //   settle.sbatch   array over the settle tasks
 //   flow.sbatch     array over the flow tasks, after the settle array (afterany: a flow task
 //                   settles its member itself if its settle task failed)

@@ -1,7 +1,7 @@
 #pragma once
 // Running minima and maxima over arrays of doubles, two lanes at a time with SSE2 (part of every
 // x86-64; plain scalar code elsewhere). For the scans that decide, each step, whether anything
-// needs doing at all: the scene's events (src/scene_events.cpp) and the Verlet list's
+// needs doing at all: the scene's events (src/core/scene_events.cpp) and the Verlet list's
 // displacement check. GCC 12 does not vectorise a min or max reduction of doubles without
 // -ffinite-math-only, and the scalar chain of minsd costs ~1 ns per grain.
 //

@@ -2,7 +2,7 @@
 // How the step uses several threads: a range of independent items cut into one contiguous piece
 // per thread (an OpenMP team). Callers give each item its own output, or sums whose order does
 // not depend on the cut, so the results are the same bits for any thread count. The force loop
-// (native_backend/soft_sphere_backend_impl.h) runs one team of its own through all its phases.
+// (engine/soft_sphere_backend_impl.h) runs one team of its own through all its phases.
 #include <cstddef>
 
 #include <omp.h>

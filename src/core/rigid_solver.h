@@ -13,7 +13,7 @@ struct RigidSolverParams {
 inline constexpr double kRigidMaxTranslation = 2.0;  // Box2D's b2_maxTranslation, in d
 
 // Which time-step rule a scenario is checked against: the soft-contact stability and accuracy
-// bounds (src/time_step.h), or, for a rigid solver, only how far a grain may move per step.
+// bounds (src/core/time_step.h), or, for a rigid solver, only how far a grain may move per step.
 enum class Solver { SoftContact, Rigid };
 
 }  // namespace silo

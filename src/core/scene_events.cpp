@@ -32,7 +32,7 @@ SceneEvents::Extremes SceneEvents::extremes(const GrainState& s, std::size_t i0,
   const double* __restrict vxs = s.vx.data();
   const double* __restrict vys = s.vy.data();
   const double k = 1 + 1e-9;
-  // Four grains an iteration, in two independent pairs of lanes (src/lane_extremes.h).
+  // Four grains an iteration, in two independent pairs of lanes (src/core/lane_extremes.h).
   Lanes lowest[2] = {Lanes::all(INFINITY), Lanes::all(INFINITY)}, nearest[2] = {lowest[0], lowest[0]};
   Lanes outer[2] = {Lanes::all(-INFINITY), Lanes::all(-INFINITY)};
   const Lanes k2 = Lanes::all(k), dt2 = Lanes::all(dt);

@@ -37,7 +37,7 @@ class SceneEvents {
 
   void after_drift(GrainState& s);
   // after_drift() in two halves, for a backend that scans the grains itself while they are in
-  // cache (native_backend/soft_sphere_backend_impl.h): it tests each range of grains it drifted
+  // cache (engine/soft_sphere_backend_impl.h): it tests each range of grains it drifted
   // with any_needs_handling() and, where that says maybe, each grain with needs_handling(); then
   // hands the grains found, in ascending order, to handle_found(). The same grains, handled in
   // the same order, as after_drift().
@@ -63,7 +63,7 @@ class SceneEvents {
   bool moves(double y) const { return y < -reinsert_below_; }
   // Whether some grain may be moved or removed after one more step in which none drifts farther
   // than `drift`, from the extremes of every grain now: false rules it out (a sweep of two
-  // steps, native_backend/soft_sphere_backend_impl.h, needs to know before it starts).
+  // steps, engine/soft_sphere_backend_impl.h, needs to know before it starts).
   bool may_move_grains_after(const Extremes& e, double drift) const {
     return !(e.lowest_y - (drift + 1e-12 * (1 + std::fabs(e.lowest_y))) >= -reinsert_below_);
   }

@@ -9,7 +9,7 @@
 
 namespace silo {
 
-// Which time-step rule a backend's scenario is checked against (src/rigid_solver.h).
+// Which time-step rule a backend's scenario is checked against (src/core/rigid_solver.h).
 Solver solver_of(const std::string& backend);
 
 // "native" (the reference soft-sphere DEM), "box2d" (the same with Box2D's broadphase) or

@@ -9,7 +9,7 @@
 // phi is the disc area in the bin over its area and v the plain mean of its grains' velocities,
 // Eqs. (5)-(6). The grid tiles the silo between its side walls from y = 0 up, so no bin crosses a
 // boundary. A new kernel is a struct with support() and weight(); nothing else changes.
-// (The outlet profile, src/outlet_profile.h, is the paper's Heaviside row at y = 0 with its
+// (The outlet profile, src/sim/outlet_profile.h, is the paper's Heaviside row at y = 0 with its
 // boundary windows.)
 #include <cmath>
 #include <numbers>

@@ -1,5 +1,5 @@
 #pragma once
-// An ensemble of members (src/member_run.h) run in parallel, one per thread; each member is
+// An ensemble of members (src/sim/member_run.h) run in parallel, one per thread; each member is
 // deterministic in its own seed, so results do not depend on the thread count.
 //
 // With a results folder, each finished member is written at once (members/member_NNNN.json,

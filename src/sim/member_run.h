@@ -88,7 +88,7 @@ SiloSetup silo_around(const Scenario& s, const std::string& backend, std::uint64
 FieldGrid field_grid(const Scenario& s);
 
 // What a checkpoint or a finished member's file must match: scenario, backend, member, and the
-// physics and sampling versions (src/physics_version.h), not the program's commit.
+// physics and sampling versions (src/core/physics_version.h), not the program's commit.
 std::string member_fingerprint(const Scenario& s, const std::string& backend, int member);
 
 // What a shared settled silo must match: the scenario without what only matters once the outlet
@@ -111,7 +111,7 @@ struct RunControl {
   std::string settled_dir;               // "" : off; else the settled silo is shared through this folder
   bool until_settled = false;            // stop once the settled silo is in settled_dir (a sweep's settle task)
   bool until_flowing = false;            // stop when the transient is over and sampling would begin (silo bench)
-  std::string dump_dir;                  // "" : no VTK snapshots (src/vtk_output.h)
+  std::string dump_dir;                  // "" : no VTK snapshots (src/sim/vtk_output.h)
   long dump_every = 0;                   // steps between snapshots
   int threads = 1;                       // threads inside the member; the results are the same bits for any count
 };

@@ -36,7 +36,7 @@ ErrorMethod error_method(const EnsembleResult& e);
 std::vector<ProfileRow> ensemble_profile(const Scenario& s, const EnsembleResult& e);
 MeanAndError discharge_rate(const EnsembleResult& e);
 
-// Autocorrelation times and block averages of each member's snapshot series (src/time_series.h),
+// Autocorrelation times and block averages of each member's snapshot series (src/sim/time_series.h),
 // and the discharge rate's error per cost: these members against one long run.
 nlohmann::json time_series_summary(const Scenario& s, const EnsembleResult& e);
 

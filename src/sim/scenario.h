@@ -91,7 +91,7 @@ struct Scenario {
     double bin_width = 1;       // w, Heaviside bins
     double profile_height = 0;  // y of the outlet profile
     double field_top = 60;      // the 2D field spans the silo from y = 0 to here (0: no field)
-    std::string field_kernel = "heaviside";  // or "lucy" (src/coarse_graining.h)
+    std::string field_kernel = "heaviside";  // or "lucy" (src/sim/coarse_graining.h)
   } sampling;
 
   struct Ensemble {

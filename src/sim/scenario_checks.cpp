@@ -9,7 +9,7 @@ namespace silo::scenario_detail {
 
 void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver solver) {
   // The time step: refused at or above the stability bound, a warning above the accuracy bound
-  // (src/time_step.h derives both).
+  // (src/core/time_step.h derives both).
   double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
   if (s.scene.given) {
     r_min = 1e300;
