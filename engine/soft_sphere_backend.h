@@ -35,6 +35,7 @@
 
 #include "contact/linear_spring_dashpot.h"
 #include "engine/contact_batch.h"
+#include "engine/contact_kernels.h"
 #include "src/core/backend.h"
 #include "src/core/scene_events.h"
 
@@ -111,6 +112,29 @@ class SoftSphereBackend final : public Backend {
   void compute_forces(bool kick = false);
   template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord, bool kKick>
   void compute_forces_impl();
+  // Its stages (soft_sphere_backend_impl.h), each over one evaluation's ForceStep.
+  template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord, bool kKick>
+  struct ForceStep;
+  struct ThreadShare {  // one thread's share of a threaded evaluation
+    std::size_t me = 0, team = 1;  // this thread, and the team's size
+    std::size_t g0 = 0, g1 = 0;    // its grains [g0, g1), whose forces it zeroes and whose straddlers it sums
+    std::size_t b0 = 0, b1 = 0;    // its pair blocks [b0, b1)
+    bool balanced = false;         // the team is as large as the cut (block_cut_)
+  };
+  template <class S> void find_listed(S& st);
+  template <class S> void serial_schedule(S& st);
+  template <class S> bool plan_second_wave(const S& st);
+  template <class S> void serial_waves(S& st, OverlapRecord& deepest);
+  template <class S> void threaded_schedule(S& st);
+  template <class S> void find_owners(const S& st, const ThreadShare& t, std::size_t nb);
+  template <class S> void find_shared(const S& st, const ThreadShare& t);
+  template <class S> void thread_pairs(S& st, const ThreadShare& t, long& wall_contacts, OverlapRecord& wall_deepest);
+  template <class S> void sum_straddlers(S& st, const ThreadShare& t, long& wall_contacts, OverlapRecord& wall_deepest);
+  template <class S>
+  void listed_walls_of(const S& st, std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest, double* delta2,
+                       std::size_t& hint);
+  template <class S>
+  void complete_grains(S& st, std::size_t i0, std::size_t i1, std::size_t me, long& contacts, OverlapRecord& deepest, int wave = 0);
   template <class F>
   void for_each_grain_near_wall(std::size_t k, F&& f) const;
   void find_wall_candidates();
@@ -156,6 +180,7 @@ class SoftSphereBackend final : public Backend {
   static constexpr std::size_t kPairBlock = 1024;  // a listing pair finder puts its edge pairs in these blocks (kEdgeBlock)
   static constexpr std::size_t kMaxPieces = 254;  // threads that share one force loop (254, 255: marks)
   static constexpr std::size_t kGrainBlock = 256;  // grains per block: the threads' grain ranges, and (no list) the walls' energy sum
+  static constexpr std::uint8_t kStraddles = 255, kNoPairs = 254;  // owner_ of a grain no thread owns, of one without pairs
   struct PairBlock {
     long contacts = 0;
     double overlap2 = 0;

@@ -356,6 +356,29 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
   }
 }
 
+// One force evaluation's state, shared by its stages: the per-contact kernels (contact_kernels.h)
+// and the running sums.
+template <class P>
+template <bool kD, bool kF, bool kR, bool kPo, bool kRec, bool kK>
+struct SoftSphereBackend<P>::ForceStep {
+  static constexpr bool kDamping = kD, kFriction = kF, kRotation = kR, kPoly = kPo, kRecord = kRec, kKick = kK;
+  std::size_t n;
+  PairKernel<kD, kF, kR, kPo> pairs;
+  ForceSums<kR, kF> sums;
+  WallKernel<kD, kF, kR, kPo, kRec> walls;
+  bool threaded = false;     // the pairs on several threads (threaded_schedule)
+  bool check_likely = true;  // this step will likely run the list's displacement check (complete_grains)
+  long pair_contacts = 0, wall_contacts = 0;
+  double pair_overlap2 = 0;  // the pairs' sum of delta^2, taken in blocks of kPairBlock pairs
+};
+
+// The force evaluation, in stages: the neighbours (find_pairs), the pairs and walls on one thread
+// (serial_schedule) or several (threaded_schedule), each grain completed as soon as its forces
+// are (complete_grains), then the elastic energy.
+// The elastic energy's sums of delta^2 are taken in blocks (of kPairBlock listed pairs; the
+// walls' per candidate, or per block of kGrainBlock grains without a list), the blocks summed in
+// order: the threaded schedule adds the same numbers in the same order. The deepest overlap is a
+// maximum with ties broken by grain ids (deeper()), which does not depend on the order either.
 template <class P>
 template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord, bool kKick>
 void SoftSphereBackend<P>::compute_forces_impl() {
@@ -367,6 +390,7 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   const double* w = s_.omega.data();
   const double* r = s_.radius.data();
   const double* m = s_.mass.data();
+  const std::uint32_t* ids = s_.id.data();
   double* fx = fx_.data();
   double* fy = fy_.data();
   double* tq = torque_.data();
@@ -376,707 +400,675 @@ void SoftSphereBackend<P>::compute_forces_impl() {
   else cells_.build(x, y, n, cell_size_, x_min_, x_max_);
   known_moved_ = -1;
   lap(times_.neighbour_search);
-  long pair_contacts = 0, wall_contacts = 0;
   const LinearSpringDashpotT<kDamping, kFriction> law(grain_params_), wall_law(wall_params_);
   const Uniform uni = uniform_;
-  const double pair_gamma = law.damping(uni.pair_mass), wall_gamma = wall_law.damping(uni.wall_mass);
-  double pair_overlap2 = 0, wall_overlap2 = 0;  // sums of delta^2, for the elastic energy
+  ForceStep<kDamping, kFriction, kRotation, kPoly, kRecord, kKick> st{
+      n,
+      {x, y, vx, vy, w, r, m, uni.reach, law, law.damping(uni.pair_mass), step_vectors()},
+      {fx, fy, tq, r, ids},
+      {walls_.data(), x, y, vx, vy, w, r, m, ids, fx, fy, tq, wall_law, wall_law.damping(uni.wall_mass), &contacts_}};
   if constexpr (kRecord) contacts_.clear();
   wall_cursor_.resize(static_cast<std::size_t>(threads_) + 1);  // a slot per thread, and the second wave's
-
-  // One pair: false when i and j do not touch.
-  struct Hit {
-    double overlap;
-    Vec2 nrm, total;  // total: normal + tangential force on i
-    ContactForce f;
-    double torque;    // n x F_t: the torque on each grain is its radius times this
-  };
-  // Captured by value: inside a loop the compiler then knows that no store to a force changes them.
-  // listed_gamma: gamma_n of Eq. (4) for this pair where it was found beforehand (a listed pair
-  // of unequal grains); < 0: compute it here.
-  auto touch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma](std::uint32_t i, std::uint32_t j, double listed_gamma, Hit& h) {
-    const double dx = x[j] - x[i], dy = y[j] - y[i];
-    const double reach = kPoly ? r[i] + r[j] : uni.reach;
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= reach * reach || d2 == 0) return false;
-    const double dist = std::sqrt(d2);
-    h.nrm = Vec2{dx / dist, dy / dist};
-    Vec2 u{0, 0};  // relative velocity at the contact, only where a dashpot needs it
-    if constexpr (kDamping) {
-      u = Vec2{vx[i] - vx[j], vy[i] - vy[j]};
-      if constexpr (kRotation) u = u + perp(r[i] * w[i] + r[j] * w[j], h.nrm);
-    }
-    h.overlap = reach - dist;
-    const double gamma = !kPoly ? pair_gamma : listed_gamma >= 0 ? listed_gamma : law.damping(m[i] * m[j] / (m[i] + m[j]));
-    h.f = law.evaluate_with_damping(h.overlap, h.nrm, u, gamma);
-    h.total = h.f.normal + h.f.tangential;
-    // Torque about each centre from the tangential force at the contact point (arm R n).
-    if constexpr (kRotation && kFriction) h.torque = cross(h.nrm, h.f.tangential);
-    return true;
-  };
-
-  // The contacts among the listed pairs [p0, p1) (at most ContactBatch::kSize) and their forces,
-  // in list order: the arithmetic of touch(), in branch-free passes (engine/contact_batch.h).
-  // listed: gamma_n per listed pair, or null (compute it).
-  const StepVectors vectors = step_vectors();
-  auto evaluate_batch = [x, y, vx, vy, w, r, m, uni, law, pair_gamma, vectors](const std::pair<std::uint32_t, std::uint32_t>* pair,
-                                                                     const double* listed, std::size_t p0, std::size_t p1,
-                                                                     ContactBatch& b) {
-    std::size_t k = 0;
-    for (std::size_t p = p0; p < p1; ++p) {  // every pair is written, only a touching one is kept
-      const auto [i, j] = pair[p];
-      const double dx = x[j] - x[i], dy = y[j] - y[i];
-      const double reach = kPoly ? r[i] + r[j] : uni.reach;
-      const double d2 = dx * dx + dy * dy;
-      b.pair[k] = static_cast<std::uint32_t>(p), b.dx[k] = dx, b.dy[k] = dy, b.d2[k] = d2, b.reach[k] = reach;
-      k += (d2 < reach * reach) & (d2 != 0);
-    }
-    b.count = k;
-    for (k = 0; k < b.count; ++k) {
-      const auto [i, j] = pair[b.pair[k]];
-      if constexpr (kDamping) {
-        b.ux[k] = vx[i] - vx[j], b.uy[k] = vy[i] - vy[j];
-        if constexpr (kRotation) b.rw[k] = r[i] * w[i] + r[j] * w[j];
-      }
-      b.gamma[k] = !kPoly ? pair_gamma : listed ? listed[b.pair[k]] : law.damping(m[i] * m[j] / (m[i] + m[j]));
-    }
-    evaluate_contacts<kDamping, kRotation, kFriction>(law, b, vectors);  // the law, vectorised
-  };
-
-  // A batch's contacts added to both grains' forces, in list order: the energy's sum of delta^2
-  // and the deepest overlap too. Used by the serial loop, and by a thread for a batch whose grains
-  // it owns all of, so both add the same numbers in the same order.
-  const std::uint32_t* ids = s_.id.data();
-  auto add_batch = [fx, fy, tq, r, ids](const std::pair<std::uint32_t, std::uint32_t>* pair, const ContactBatch& b,
-                                        OverlapRecord& deepest, double& overlap2) {
-    for (std::size_t k = 0; k < b.count; ++k) {
-      const auto [i, j] = pair[b.pair[k]];
-      const double overlap = b.overlap[k], tx = b.fx[k], ty = b.fy[k];
-      if (overlap >= deepest.overlap) deepest = deeper(deepest, {overlap, ids[i], static_cast<long>(ids[j])});
-      overlap2 += overlap * overlap;
-      fx[i] += tx, fy[i] += ty;
-      fx[j] -= tx, fy[j] -= ty;
-      if constexpr (kRotation && kFriction) tq[i] += r[i] * b.torque[k], tq[j] += r[j] * b.torque[k];
-    }
-  };
-
-  bool threaded = false;
-  if constexpr (ListsPairs<P> && !kRecord) threaded = worth_threads(threads_, n);
-
-  // One grain-wall contact: the closest point of segment k (an end point is a corner). Returns
-  // delta^2 (0 where the grain does not touch), for the elastic energy. listed_gamma: gamma_n of
-  // Eq. (4) for the grain where it was found beforehand (a listed wall candidate); < 0: compute it.
-  auto wall_contact = [&](std::uint32_t i, std::size_t k, double listed_gamma, long& contacts, OverlapRecord& deepest) {
-    const WallSegment& wall = walls_[k];
-    const Vec2 ab = wall.b - wall.a;
-    const double len2 = dot(ab, ab);
-    const double inv_len2 = len2 > 0 ? 1 / len2 : 0;
-    const Vec2 p{x[i], y[i]};
-    const double t = std::clamp(dot(p - wall.a, ab) * inv_len2, 0.0, 1.0);
-    const Vec2 d = (wall.a + t * ab) - p;
-    const double d2 = dot(d, d);
-    if (d2 >= r[i] * r[i] || d2 == 0) return 0.0;
-    const double dist = std::sqrt(d2);
-    const Vec2 nrm = (1 / dist) * d;
-    Vec2 u{0, 0};
-    if constexpr (kDamping) {
-      u = Vec2{vx[i], vy[i]};
-      if constexpr (kRotation) u = u + perp(r[i] * w[i], nrm);
-    }
-    const double overlap = r[i] - dist;
-    ++contacts;
-    // Only a contact at least as deep can be the deepest: the id, an array no other part of the
-    // step reads, is loaded only then (above the caches, a miss per wall contact).
-    if (overlap >= deepest.overlap) deepest = deeper(deepest, {overlap, s_.id[i], -1});
-    const double gamma = !kPoly ? wall_gamma : listed_gamma >= 0 ? listed_gamma : wall_law.damping(m[i]);
-    const ContactForce f = wall_law.evaluate_with_damping(overlap, nrm, u, gamma);
-    if constexpr (kRecord)
-      contacts_.push_back({s_.id[i], -1, static_cast<long>(k), overlap, -dot(f.normal, nrm),
-                           dot(f.tangential, perp(1, nrm)), nrm.x, nrm.y});
-    fx[i] += f.normal.x + f.tangential.x;
-    fy[i] += f.normal.y + f.tangential.y;
-    if constexpr (kRotation && kFriction) tq[i] += r[i] * cross(nrm, f.tangential);
-    return overlap * overlap;
-  };
-
-  // Grain-wall contacts of the grains [i0, i1), pair finders without a list (Box2D): the grains
-  // near each wall (for_each_grain_near_wall). Each grain gets at most one force per wall, added in
-  // wall order. delta^2 goes to the sum of the grain's block of
-  // kGrainBlock grains.
-  auto walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest) {
-    for (std::size_t k = 0; k < walls_.size(); ++k)
-      for_each_grain_near_wall(k, [&](std::uint32_t i) {
-        if (i >= i0 && i < i1) wall_blocks_[i / kGrainBlock] += wall_contact(i, k, -1, contacts, deepest);
-      });
-  };
+  if constexpr (ListsPairs<P> && !kRecord) st.threaded = worth_threads(threads_, n);
   if constexpr (!ListsPairs<P>) wall_blocks_.assign((n + kGrainBlock - 1) / kGrainBlock, 0.0);
-
-  // With a list: the grains near each wall are the same from one rebuild to the next (the cells
-  // hold the grains where they were at the rebuild), listed once in grain order, then wall order
-  // (find_wall_candidates). The grains [i0, i1) meet their walls in that order: each grain's
-  // forces are added in wall order, as walls_of adds them, and each candidate keeps its delta^2.
-  auto listed_walls_of = [&](std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest, double* delta2, std::size_t& hint) {
-    const std::uint32_t* grain = wall_grain_.data();
-    const std::size_t nc = wall_grain_.size();
-    std::size_t c = hint;
-    if (c > nc || (c < nc && grain[c] < i0) || (c > 0 && grain[c - 1] >= i0))
-      c = static_cast<std::size_t>(std::lower_bound(grain, grain + nc, static_cast<std::uint32_t>(i0)) - grain);
-    const double* gamma = wall_gamma_.data();
-    for (; c < nc && grain[c] < i1; ++c) delta2[c] = wall_contact(grain[c], wall_index_[c], kPoly ? gamma[c] : -1, contacts, deepest);
-    hint = c;
-  };
-  if constexpr (ListsPairs<P>)
-    if (wall_rebuild_ != cells_.version()) {
-      find_wall_candidates();
-      // gamma_n of each candidate, found with it, as listed_gamma for the pairs: the same
-      // arithmetic, so the same bits, and the mass, which nothing else in a step reads, is not
-      // loaded (above the caches, a miss per wall contact).
-      wall_gamma_.assign(wall_grain_.size(), -1.0);
-      if constexpr (kPoly)
-        for (std::size_t c = 0; c < wall_grain_.size(); ++c) wall_gamma_[c] = wall_law.damping(m[wall_grain_[c]]);
-    }
-
-  // The grains [i0, i1), whose forces are complete: their walls, then (kKick, advance()'s fused
-  // step) the rest of their step while they are in cache: the second half kick, the next step's
-  // first half kick and drift (kick_drift_range, the same arithmetic), forces set to zero for the
-  // next evaluation, the scene's test of who crossed what, and the Verlet list's displacement
-  // check. `me`: the calling thread. `wave` 1: the second step of a sweep that takes two (below):
-  // its own slot for the scene's grains and the check, and its own walls' delta^2.
-  // Whether this step will likely run the list's displacement check (its bound is within two of
-  // the last step's drifts of kCheckFrom): then the reference positions are prefetched too.
-  bool check_likely = true;
-  if constexpr (ListsPairs<P>) check_likely = cells_.displacement_bound() + 2 * last_farthest_ >= P::kCheckFrom;
-  auto complete = [&](std::size_t i0, std::size_t i1, std::size_t me, long& contacts, OverlapRecord& deepest, int wave = 0) {
-    if (i0 >= i1) return;
-    listed_walls_of(i0, i1, contacts, deepest, wave == 0 ? wall_delta2_.data() : second_wall_delta2_.data(),
-                    wall_cursor_[wave == 0 ? me : static_cast<std::size_t>(threads_)].c);
-    if constexpr (kKick) {
-      // The arrays the pair loop does not touch come in bursts, a run at a time: above the
-      // caches, ask for the next run's lines now (in the caches it only costs).
-      if (n >= kPrefetchFrom)
-        for (std::size_t g = i1, e = std::min(n, i1 + kRunLength); g < e; g += 64 / sizeof(double)) {
-          __builtin_prefetch(inv_mass_.data() + g);
-          if constexpr (kRotation) __builtin_prefetch(inv_inertia_.data() + g);
-          if constexpr (ListsPairs<P>)
-            if (check_likely) __builtin_prefetch(cells_.reference_x() + g), __builtin_prefetch(cells_.reference_y() + g);
-        }
-      const bool clock = me == 0 && !threaded && wave == 0;  // the second wave is clocked with the pairs
-      const std::size_t slot = wave == 0 ? me : static_cast<std::size_t>(threads_);
-      if (clock) lap(times_.wall_forces);
-      double* sx = s_.x.data();
-      double* sy = s_.y.data();
-      const double dt = cfg_.dt, h = dt / 2, g = cfg_.gravity;  // as advance_impl has them
-      if (cfg_.effects.gravity)
-        kick_drift_range<2, true, true, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
-                                                         tq, inv_mass_.data(), inv_inertia_.data(), h, g, dt);
-      else
-        kick_drift_range<2, true, false, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
-                                                          tq, inv_mass_.data(), inv_inertia_.data(), h, g, dt);
-      if (clock) lap(times_.integration);
-      if (events_) {
-        const SceneEvents::Extremes e = events_->extremes(s_, i0, i1);
-        farthest_[slot].extremes.fold(e);
-        if (events_->may_need_handling(e))
-          for (std::size_t i = i0; i < i1; ++i)
-            if (events_->needs_handling(s_, i)) {
-              found_[slot].push_back(i);
-              if (wave == 0 && keep_first_found_) first_found_.push_back({i, s_.x[i], s_.y[i], s_.vx[i], s_.vy[i]});
-            }
-      }
-      if (clock) lap(times_.scene_events);
-      // The Verlet list's check, where its bound cannot rule out a grain skin / 2 away: every
-      // grain of the run drifted at most dt times the run's largest speed. The second wave does not
-      // know the first's farthest drift yet: it takes the last step's, and a run it did not check
-      // for that is checked again at the sweep's end (unchecked_, advance_impl).
-      if constexpr (ListsPairs<P>) {
-        const double farthest = dt * std::sqrt(largest_square_sum(s_.vx.data(), s_.vy.data(), i0, i1));
-        const double bound = cells_.displacement_bound() + (wave == 0 ? 0 : last_farthest_);
-        // How far the run's grains may be from where the list was built (a bound, or exact where
-        // checked), for the next sweep's choice of two steps.
-        double displaced = bound + farthest;
-        if (bound + farthest < P::kCheckFrom) {
-          if (wave != 0) unchecked_ = std::max(unchecked_, farthest), displaced = 0;  // bounded at the sweep's end
-        } else {
-          const double d2 = cells_.largest_displacement2(x, y, i0, i1);
-          if (d2 > P::kMoveLimit2) moved_[slot] = 1;
-          displaced = std::sqrt(d2);
-        }
-        farthest_[slot].distance = std::max(farthest_[slot].distance, farthest);
-        farthest_[slot].displaced = std::max(farthest_[slot].displaced, displaced);
-      }
-      if (clock) lap(times_.neighbour_search);
-    }
-  };
-
-  // The elastic energy's sums of delta^2 are taken in blocks (of kPairBlock listed pairs; the
-  // walls' per candidate, or per block of kGrainBlock grains without a list), the blocks summed
-  // in order: the threaded loop adds the same numbers in the same order. The deepest overlap is
-  // a maximum with ties broken by grain ids (deeper()), which does not depend on the order either.
-  // Threads (`threaded`, above) only where there is work for them, a few hundred grains each:
-  // the bits are the same.
-
-  // gamma_n of each listed pair of unequal grains, found once per rebuild of the list (the masses
-  // do not change in between): a sqrt and a division less per contact. The same
-  // arithmetic as computing it per step, so the same bits.
-  std::vector<double>& listed_gamma = listed_gamma_;
   if constexpr (ListsPairs<P>) {
-    const auto& pairs = cells_.pairs();
-    if (!kPoly) {
-      listed_gamma.resize(pairs.size());  // not read: equal grains share pair_gamma
-    } else if (gamma_rebuild_ != cells_.rebuilds() || listed_gamma.size() != pairs.size()) {  // renamed grains keep their pairs' gamma_n
-      listed_gamma.resize(pairs.size());
-      parallel_for(threads_, pairs.size(), [&, law](std::size_t p0, std::size_t p1) {
-        for (std::size_t p = p0; p < p1; ++p) {
-          const auto [i, j] = pairs[p];
-          listed_gamma[p] = law.damping(m[i] * m[j] / (m[i] + m[j]));
-        }
-      });
-      gamma_rebuild_ = cells_.rebuilds();
-    }
+    find_listed(st);
+    // Whether this step will likely run the list's displacement check (its bound is within two of
+    // the last step's drifts of kCheckFrom): then the reference positions are prefetched too.
+    st.check_likely = cells_.displacement_bound() + 2 * last_farthest_ >= P::kCheckFrom;
   }
-  if (!threaded) {
-    if (!kKick || !forces_zeroed_) {  // a fused step leaves them zero (complete)
-      std::fill(fx_.begin(), fx_.end(), 0.0);
-      std::fill(fy_.begin(), fy_.end(), 0.0);
-      if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
+
+  if (!st.threaded) serial_schedule(st);
+  if constexpr (ListsPairs<P> && !kRecord)
+    if (st.threaded) threaded_schedule(st);
+
+  double wall_overlap2 = 0;
+  if constexpr (ListsPairs<P>)
+    for (double d2 : wall_delta2_) wall_overlap2 += d2;
+  else
+    for (double b : wall_blocks_) wall_overlap2 += b;
+  elastic_energy_ = 0.5 * (law.stiffness() * st.pair_overlap2 + wall_law.stiffness() * wall_overlap2);
+  pair_contacts_ = st.pair_contacts, wall_contacts_ = st.wall_contacts;
+  lap(times_.wall_forces);
+}
+
+// What a list keeps from one rebuild to the next, found again after one: the grains near each
+// wall with their gamma_n (find_wall_candidates), and gamma_n of each listed pair of unequal
+// grains (the masses do not change in between: a sqrt and a division less per contact). The
+// same arithmetic as computing them per step, so the same bits; and the mass, which nothing else
+// in a step reads, is not loaded.
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::find_listed(S& st) {
+  const double* m = s_.mass.data();
+  if (wall_rebuild_ != cells_.version()) {
+    find_wall_candidates();
+    wall_gamma_.assign(wall_grain_.size(), -1.0);
+    if constexpr (S::kPoly)
+      for (std::size_t c = 0; c < wall_grain_.size(); ++c) wall_gamma_[c] = st.walls.law.damping(m[wall_grain_[c]]);
+  }
+  std::vector<double>& listed_gamma = listed_gamma_;
+  const auto& pairs = cells_.pairs();
+  if (!S::kPoly) {
+    listed_gamma.resize(pairs.size());  // not read: equal grains share pair_gamma
+  } else if (gamma_rebuild_ != cells_.rebuilds() || listed_gamma.size() != pairs.size()) {  // renamed grains keep their pairs' gamma_n
+    listed_gamma.resize(pairs.size());
+    const auto pk = st.pairs;
+    parallel_for(threads_, pairs.size(), [&, pk](std::size_t p0, std::size_t p1) {
+      for (std::size_t p = p0; p < p1; ++p) listed_gamma[p] = pk.gamma(pairs[p].first, pairs[p].second);
+    });
+    gamma_rebuild_ = cells_.rebuilds();
+  }
+}
+
+// With a list: the grains near each wall are the same from one rebuild to the next (the cells
+// hold the grains where they were at the rebuild), listed once in grain order, then wall order
+// (find_wall_candidates). The grains [i0, i1) meet their walls in that order: each grain's
+// forces are added in wall order, and each candidate keeps its delta^2. `hint`: where the last
+// call ended (the runs come in grain order).
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::listed_walls_of(const S& st, std::size_t i0, std::size_t i1, long& contacts, OverlapRecord& deepest,
+                                           double* delta2, std::size_t& hint) {
+  const std::uint32_t* grain = wall_grain_.data();
+  const std::size_t nc = wall_grain_.size();
+  std::size_t c = hint;
+  if (c > nc || (c < nc && grain[c] < i0) || (c > 0 && grain[c - 1] >= i0))
+    c = static_cast<std::size_t>(std::lower_bound(grain, grain + nc, static_cast<std::uint32_t>(i0)) - grain);
+  const double* gamma = wall_gamma_.data();
+  const auto wk = st.walls;
+  for (; c < nc && grain[c] < i1; ++c) delta2[c] = wk.contact(grain[c], wall_index_[c], S::kPoly ? gamma[c] : -1, contacts, deepest);
+  hint = c;
+}
+
+// The grains [i0, i1), whose forces are complete: their walls, then (kKick, advance()'s fused
+// step) the rest of their step while they are in cache: the second half kick, the next step's
+// first half kick and drift (kick_drift_range, the same arithmetic), forces set to zero for the
+// next evaluation, the scene's test of who crossed what, and the Verlet list's displacement
+// check. `me`: the calling thread. `wave` 1: the second step of a sweep that takes two
+// (serial_waves): its own slot for the scene's grains and the check, and its own walls' delta^2.
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::complete_grains(S& st, std::size_t i0, std::size_t i1, std::size_t me, long& contacts,
+                                           OverlapRecord& deepest, int wave) {
+  constexpr bool kRotation = S::kRotation;
+  if (i0 >= i1) return;
+  listed_walls_of(st, i0, i1, contacts, deepest, wave == 0 ? wall_delta2_.data() : second_wall_delta2_.data(),
+                  wall_cursor_[wave == 0 ? me : static_cast<std::size_t>(threads_)].c);
+  if constexpr (S::kKick) {
+    const std::size_t n = st.n;
+    // The arrays the pair loop does not touch come in bursts, a run at a time: above the
+    // caches, ask for the next run's lines now (in the caches it only costs).
+    if (n >= kPrefetchFrom)
+      for (std::size_t g = i1, e = std::min(n, i1 + kRunLength); g < e; g += 64 / sizeof(double)) {
+        __builtin_prefetch(inv_mass_.data() + g);
+        if constexpr (kRotation) __builtin_prefetch(inv_inertia_.data() + g);
+        if constexpr (ListsPairs<P>)
+          if (st.check_likely) __builtin_prefetch(cells_.reference_x() + g), __builtin_prefetch(cells_.reference_y() + g);
+      }
+    const bool clock = me == 0 && !st.threaded && wave == 0;  // the second wave is clocked with the pairs
+    const std::size_t slot = wave == 0 ? me : static_cast<std::size_t>(threads_);
+    if (clock) lap(times_.wall_forces);
+    double* sx = s_.x.data();
+    double* sy = s_.y.data();
+    double* fx = fx_.data();
+    double* fy = fy_.data();
+    double* tq = torque_.data();
+    const double dt = cfg_.dt, h = dt / 2, g = cfg_.gravity;  // as advance_impl has them
+    if (cfg_.effects.gravity)
+      kick_drift_range<2, true, true, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
+                                                       tq, inv_mass_.data(), inv_inertia_.data(), h, g, dt);
+    else
+      kick_drift_range<2, true, false, kRotation, true>(i0, i1, sx, sy, s_.vx.data(), s_.vy.data(), s_.omega.data(), fx, fy,
+                                                        tq, inv_mass_.data(), inv_inertia_.data(), h, g, dt);
+    if (clock) lap(times_.integration);
+    if (events_) {
+      const SceneEvents::Extremes e = events_->extremes(s_, i0, i1);
+      farthest_[slot].extremes.fold(e);
+      if (events_->may_need_handling(e))
+        for (std::size_t i = i0; i < i1; ++i)
+          if (events_->needs_handling(s_, i)) {
+            found_[slot].push_back(i);
+            if (wave == 0 && keep_first_found_) first_found_.push_back({i, s_.x[i], s_.y[i], s_.vx[i], s_.vy[i]});
+          }
     }
+    if (clock) lap(times_.scene_events);
+    // The Verlet list's check, where its bound cannot rule out a grain skin / 2 away: every
+    // grain of the run drifted at most dt times the run's largest speed. The second wave does not
+    // know the first's farthest drift yet: it takes the last step's, and a run it did not check
+    // for that is checked again at the sweep's end (unchecked_, advance_impl).
+    if constexpr (ListsPairs<P>) {
+      const double farthest = dt * std::sqrt(largest_square_sum(s_.vx.data(), s_.vy.data(), i0, i1));
+      const double bound = cells_.displacement_bound() + (wave == 0 ? 0 : last_farthest_);
+      // How far the run's grains may be from where the list was built (a bound, or exact where
+      // checked), for the next sweep's choice of two steps.
+      double displaced = bound + farthest;
+      if (bound + farthest < P::kCheckFrom) {
+        if (wave != 0) unchecked_ = std::max(unchecked_, farthest), displaced = 0;  // bounded at the sweep's end
+      } else {
+        const double d2 = cells_.largest_displacement2(s_.x.data(), s_.y.data(), i0, i1);
+        if (d2 > P::kMoveLimit2) moved_[slot] = 1;
+        displaced = std::sqrt(d2);
+      }
+      farthest_[slot].distance = std::max(farthest_[slot].distance, farthest);
+      farthest_[slot].displaced = std::max(farthest_[slot].displaced, displaced);
+    }
+    if (clock) lap(times_.neighbour_search);
+  }
+}
+
+// One thread: the listed pairs by batches (serial_waves), or pair by pair (recording the
+// contacts, or a pair finder without a list), then the walls.
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::serial_schedule(S& st) {
+  constexpr bool kRotation = S::kRotation, kFriction = S::kFriction;
+  const std::size_t n = st.n;
+  double* fx = fx_.data();
+  double* fy = fy_.data();
+  double* tq = torque_.data();
+  const double* r = s_.radius.data();
+  if (!S::kKick || !forces_zeroed_) {  // a fused step leaves them zero (complete_grains)
+    std::fill(fx_.begin(), fx_.end(), 0.0);
+    std::fill(fy_.begin(), fy_.end(), 0.0);
+    if constexpr (kRotation) std::fill(torque_.begin(), torque_.end(), 0.0);
+  }
+  OverlapRecord deepest = deepest_;
+  if constexpr (ListsPairs<P> && !S::kRecord) {
+    serial_waves(st, deepest);
+  } else {
     double block = 0;
     std::size_t in_block = 0;
-    OverlapRecord deepest = deepest_;
+    long pair_contacts = 0;
     // A local copy of the kernel: read through a reference, its constants are reloaded after
     // every store to a force (they are doubles too).
-    const auto touch_here = touch;
+    const auto pk = st.pairs;
     auto one_pair = [&](std::uint32_t i, std::uint32_t j, double gamma_ij) {
       Hit h;
-      if (touch_here(i, j, gamma_ij, h)) {
+      if (pk.touch(i, j, gamma_ij, h)) {
         ++pair_contacts;
         // A contact can only be the deepest when at least as deep: this saves loading two ids.
         if (h.overlap >= deepest.overlap) deepest = deeper(deepest, {h.overlap, s_.id[i], static_cast<long>(s_.id[j])});
         block += h.overlap * h.overlap;
-        if constexpr (kRecord)
+        if constexpr (S::kRecord)
           contacts_.push_back({s_.id[i], static_cast<long>(s_.id[j]), -1, h.overlap, -dot(h.f.normal, h.nrm),
                                dot(h.f.tangential, perp(1, h.nrm)), h.nrm.x, h.nrm.y});
         fx[i] += h.total.x, fy[i] += h.total.y;
         fx[j] -= h.total.x, fy[j] -= h.total.y;
         if constexpr (kRotation && kFriction) tq[i] += r[i] * h.torque, tq[j] += r[j] * h.torque;
       }
-      if (++in_block == kPairBlock) pair_overlap2 += block, block = 0, in_block = 0;
+      if (++in_block == kPairBlock) st.pair_overlap2 += block, block = 0, in_block = 0;
     };
-    if constexpr (ListsPairs<P> && !kRecord) {
-      // By batches of listed pairs; the forces are added in list order, as one_pair adds them.
-      static_assert(kPairBlock % ContactBatch::kSize == 0, "the energy's blocks end at batch ends");
+    if constexpr (ListsPairs<P>) {
       const auto* pair = cells_.pairs().data();
-      const double* gamma = kPoly ? listed_gamma.data() : nullptr;
-      ContactBatch& batch = batches_.at(0);
-      const auto add_serial = add_batch;  // a local copy, as touch_here: its captures stay in registers
-      // Fused (kKick): after each block of pairs, the grains whose pairs are all done complete their
-      // step (find_runs): about one row of cells behind the pairs, so still in cache.
-      if (kKick && runs_rebuild_ != cells_.version()) {
-        const std::uint32_t* first = cells_.first_pair().data();
-        const std::uint32_t* last = cells_.last_pair().data();
-        find_runs(serial_runs_, serial_late_, n, 0, [](std::size_t) { return true; },
-                  [first, last](std::size_t i) { return first[i] > last[i] ? 0u : last[i] + 1; });
-        serial_late_order_.clear();
-        for (const std::uint32_t g : serial_late_) serial_late_order_.push_back({last[g] + 1, g});
-        std::sort(serial_late_order_.begin(), serial_late_order_.end());
-        runs_rebuild_ = cells_.version();
-      }
-      // Two steps in this sweep (two_steps_, set by advance_impl): a second wave of pairs, for the
-      // next step, runs behind the first. Its pair block b may go once the first wave has
-      // completed every grain the block names (block_need_; and block_late_ for a late grain,
-      // one reinserted since the last reordering, which completes once its last pair is done: a
-      // wave held until the first's end lost all its gain), and a grain completes its second
-      // step once its second-wave pairs are done, a block or two of pairs behind the first
-      // wave's: each grain is read from memory once per two steps. The arithmetic is each
-      // step's, in the same order, so the bits are those of two sweeps. Only where the first
-      // step is sure to end needing neither a new list nor a grain moved by the scene (first_step_needs_nothing):
-      // a step between the two would change the second's list or grains.
-      const std::size_t np = cells_.pairs().size();
-      const std::size_t nb = (np + kPairBlock - 1) / kPairBlock;
-      const auto& runs = serial_runs_;
-      const auto& late = serial_late_order_;
-      const std::size_t normal_runs = runs.size() - late.size();  // the late grains' runs come last
-      bool two = kKick && two_steps_;
-      std::size_t next_run = 0, next_late = 0;
-      std::size_t done = 0;  // the first wave completed the grains [0, done), but for the late ones
-      std::size_t late_done = 0;  // ... and the late ones waiting for fewer pairs than this
-      bool first_done = false;  // ... and all of them
-      struct Second {
-        std::size_t block = 0, run = 0;  // the next pair block and run of grains
-        double overlap2 = 0;
-        long contacts = 0, wall_contacts = 0;
-        OverlapRecord deepest{-INFINITY, 0, -1};  // never deeper than a contact
-      } second;
-      if (two) {
-        if (need_rebuild_ != cells_.version() || block_need_.size() != nb) {
-          block_need_.assign(nb, 0);
-          for (std::size_t p = 0; p < np; ++p) {
-            std::uint32_t& need = block_need_[p / kPairBlock];
-            need = std::max(need, std::max(pair[p].first, pair[p].second) + 1);
-          }
-          // The late grains' blocks, those from the grain's first pair to its last, wait for the
-          // grain's own completion in the first wave (when its last pair is done), not for the
-          // completed grains to reach its place in the grain order.
-          block_late_.assign(nb, 0);
-          const std::uint32_t* first = cells_.first_pair().data();
-          for (const auto& [wait, g] : late)
-            for (std::size_t b = first[g] / kPairBlock; b <= (wait - 1) / kPairBlock; ++b) block_late_[b] = std::max(block_late_[b], wait);
-          auto is_late = [&](std::uint32_t i) { return std::binary_search(serial_late_.begin(), serial_late_.end(), i); };
-          for (std::size_t b = 0; b < nb; ++b) {
-            if (block_late_[b] == 0) continue;
-            std::uint32_t need = 0;
-            for (std::size_t p = b * kPairBlock, e = std::min(np, p + kPairBlock); p < e; ++p) {
-              if (!is_late(pair[p].first)) need = std::max(need, pair[p].first + 1);
-              if (!is_late(pair[p].second)) need = std::max(need, pair[p].second + 1);
-            }
-            block_need_[b] = need;
-          }
-          need_rebuild_ = cells_.version();
-          // A pair across a strip's edge (cell_list.h) names a grain a strip ahead: the second wave
-          // would wait a strip behind the first, out of the caches, and the sweep takes one step.
-          second_wave_pays_ = true;
-          for (std::size_t b = 0; b < nb; ++b)
-            if (block_late_[b] == 0 && block_need_[b] > pair[b * kPairBlock].first + kSecondWaveReach) second_wave_pays_ = false;
-        }
-        if (second_wave_pays_) {
-          if (first_step_needs_nothing(law.stiffness(), wall_law.stiffness(), law.damping(mass_max_ / 2), wall_law.damping(mass_max_)))
-            second_wall_delta2_.resize(wall_delta2_.size());
-          else
-            two = false, ++two_steps_declined_;
-        }
-        two = two && second_wave_pays_;
-      }
-      keep_first_found_ = two;
-      auto second_wave = [&] {  // as far as the first wave's completed grains allow
-        while (true) {
-          const std::size_t pairs_done = std::min(np, second.block * kPairBlock);
-          for (; second.run < runs.size() && runs[second.run].after <= pairs_done && runs[second.run].end <= done; ++second.run)
-            complete(runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
-          if (second.block == nb || ((block_need_[second.block] > done || block_late_[second.block] > late_done) && !first_done)) break;
-          const std::size_t q0 = second.block * kPairBlock, q1 = std::min(np, q0 + kPairBlock);
-          double block2 = 0;  // the energy's block, as the first wave's
-          for (std::size_t q = q0; q < q1; q += ContactBatch::kSize) {
-            evaluate_batch(pair, gamma, q, std::min(q1, q + ContactBatch::kSize), batch);
-            add_serial(pair, batch, second.deepest, block2);
-            second.contacts += static_cast<long>(batch.count);
-          }
-          second.overlap2 += block2;
-          ++second.block;
-        }
-      };
-      // The first wave's grains whose pairs below p are all done (every grain's, at p = np: a
-      // grain waits for 1 + its last pair at most).
-      auto first_wave_through = [&](std::size_t p) {
-        for (; next_run < normal_runs && runs[next_run].after <= p; ++next_run)
-          complete(runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
-        for (; next_late < late.size() && late[next_late].first <= p; ++next_late)
-          complete(late[next_late].second, late[next_late].second + 1, 0, wall_contacts, deepest);
-      };
-      for (std::size_t p0 = 0; p0 < np; p0 += ContactBatch::kSize) {
-        const std::size_t p1 = std::min(np, p0 + ContactBatch::kSize);
-        evaluate_batch(pair, gamma, p0, p1, batch);
-        add_serial(pair, batch, deepest, block);
-        pair_contacts += static_cast<long>(batch.count);
-        if (p1 % kPairBlock == 0) {
-          pair_overlap2 += block, block = 0;  // the energy's blocks, as one_pair's
-          if constexpr (kKick) {
-            lap(times_.pair_forces);
-            first_wave_through(p1);
-            if (two) {
-              done = next_run == 0 ? 0 : runs[next_run - 1].end, late_done = p1;
-              second_wave();
-            }
-          }
-        }
-      }
-      pair_overlap2 += block;
-      lap(times_.pair_forces);
-      if constexpr (kKick) {
-        first_wave_through(np);
-        if (two) {
-          done = n, first_done = true;
-          // first_step_needs_nothing ruled these out; had it been wrong, the second wave's grains
-          // would have taken a step they must not take.
-          bool moves = moved_[0] != 0;
-          for (const FoundState& f : first_found_) moves = moves || events_->moves(f.y);
-          if (moves) throw std::logic_error("two steps a sweep: the first step needed a new list or moved grains, which was ruled out");
-          second_wave();
-          for (; second.run < runs.size(); ++second.run)  // the late grains
-            complete(runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
-          // The sweep's results are its second step's, as after two sweeps.
-          pair_overlap2 = second.overlap2, pair_contacts = second.contacts, wall_contacts = second.wall_contacts;
-          deepest = deeper(deepest, second.deepest);
-          wall_delta2_.swap(second_wall_delta2_);
-          second_done_ = true, keep_first_found_ = false;
-          ++two_step_sweeps_, two_step_late_grains_ += static_cast<long>(late.size());
-          lap(times_.pair_forces);
-        }
-      } else {
-        complete(0, n, 0, wall_contacts, deepest);
-      }
-    } else if constexpr (ListsPairs<P>) {
-      const auto* pair = cells_.pairs().data();
-      const double* gamma = listed_gamma.data();
+      const double* gamma = listed_gamma_.data();
       for (std::size_t p = 0, np = cells_.pairs().size(); p < np; ++p) one_pair(pair[p].first, pair[p].second, gamma[p]);
-      pair_overlap2 += block;
+      st.pair_overlap2 += block;
+      st.pair_contacts += pair_contacts;
       lap(times_.pair_forces);
-      complete(0, n, 0, wall_contacts, deepest);
+      complete_grains(st, 0, n, 0, st.wall_contacts, deepest);
     } else {
       cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) { one_pair(i, j, -1); });
-      pair_overlap2 += block;
+      st.pair_overlap2 += block;
+      st.pair_contacts += pair_contacts;
       lap(times_.pair_forces);
-      walls_of(0, n, wall_contacts, deepest);
+      // Grain-wall contacts without a list (Box2D): the grains near each wall. Each grain gets at
+      // most one force per wall, added in wall order; delta^2 goes to its block of kGrainBlock grains.
+      const auto wk = st.walls;
+      for (std::size_t k = 0; k < walls_.size(); ++k)
+        for_each_grain_near_wall(k, [&](std::uint32_t i) {
+          if (i < n) wall_blocks_[i / kGrainBlock] += wk.contact(i, k, -1, st.wall_contacts, deepest);
+        });
     }
-    deepest_ = deepest;
   }
-  if constexpr (ListsPairs<P> && !kRecord) {
-    if (threaded) {
-      // One team for the whole evaluation. Each thread owns a contiguous range of pairs (by
-      // blocks) and one of grains (by grain blocks). A grain whose pairs all lie in one pair range
-      // (most: the list runs in cell order) gets its force summed there, as the serial loop sums
-      // it. A grain whose pairs straddle ranges gets each pair's force from a slot of its own,
-      // summed afterwards over its pairs in list order: again the serial loop's additions. Then
-      // each thread adds the walls' forces to its own grains. The bits do not depend on the
-      // number of threads.
-      const auto& pairs = cells_.pairs();
-      const std::uint32_t* first = cells_.first_pair().data();
-      const std::uint32_t* last = cells_.last_pair().data();
-      constexpr std::uint8_t kStraddles = 255, kNoPairs = 254;
-      constexpr std::size_t kLine = 64 / sizeof(double);
-      const std::size_t np = pairs.size(), nb = (np + kPairBlock - 1) / kPairBlock, ngb = (n + kGrainBlock - 1) / kGrainBlock;
-      pair_fx_.resize(np), pair_fy_.resize(np);
-      if constexpr (kRotation && kFriction) pair_torque_.resize(np);
-      // The cut of the pair blocks among the threads (engine/block_cut.h), fixed from
-      // one rebuild or renaming of the list to the next: equal time by a cost model, each block weighed by
-      // the last evaluation's contacts in it (a touching pair costs about kContactCost untouching
-      // ones; the bottom of a silo is denser than its top), corrected by each thread's pace since
-      // the last cut. The model alone left the paper silo's first thread a block behind for
-      // hundreds of steps, and had no answer to a core slowed by its host.
-      const bool stale = owner_rebuild_ != cells_.version() || owner_.size() != n;
-      if (stale) {
-        const auto T = static_cast<std::size_t>(threads_);
-        std::vector<double> weight(nb, static_cast<double>(kPairBlock));
-        if (blocks_.size() == nb)
-          for (std::size_t b = 0; b < nb; ++b) weight[b] += kContactCost * static_cast<double>(blocks_[b].contacts);
-        std::vector<double> pace;
-        if (thread_busy_.size() == T && thread_weight_.size() == T)
-          for (std::size_t k = 0; k < T; ++k) pace.push_back(thread_weight_[k] > 0 ? thread_busy_[k].busy / thread_weight_[k] : 0.0);
-        block_cut_ = cut_blocks(weight, T, block_cut_, pace);
-        if (thread_busy_.size() != T) thread_busy_.assign(T, ThreadClock{});
-        for (ThreadClock& c : thread_busy_) c.busy = 0;
-        thread_weight_.assign(T, 0.0);
-        for (std::size_t k = 0; k < T; ++k)
-          for (std::size_t b = block_cut_[k]; b < block_cut_[k + 1]; ++b) thread_weight_[k] += weight[b];
+  deepest_ = deepest;
+}
+
+// Whether this sweep takes two steps (serial_waves), and what the second wave waits for: pair
+// block b may go once the first wave has completed every grain the block names (block_need_; and
+// block_late_ for a late grain, one reinserted since the last reordering, which completes once
+// its last pair is done). Only where the first step is sure to end needing neither a new list nor
+// a grain moved by the scene (first_step_needs_nothing): a step between the two would change the
+// second's list or grains.
+template <class P>
+template <class S>
+bool SoftSphereBackend<P>::plan_second_wave(const S& st) {
+  const auto* pair = cells_.pairs().data();
+  const std::size_t np = cells_.pairs().size();
+  const std::size_t nb = (np + kPairBlock - 1) / kPairBlock;
+  if (need_rebuild_ != cells_.version() || block_need_.size() != nb) {
+    block_need_.assign(nb, 0);
+    for (std::size_t p = 0; p < np; ++p) {
+      std::uint32_t& need = block_need_[p / kPairBlock];
+      need = std::max(need, std::max(pair[p].first, pair[p].second) + 1);
+    }
+    // The late grains' blocks, those from the grain's first pair to its last, wait for the
+    // grain's own completion in the first wave (when its last pair is done), not for the
+    // completed grains to reach its place in the grain order.
+    block_late_.assign(nb, 0);
+    const std::uint32_t* first = cells_.first_pair().data();
+    for (const auto& [wait, g] : serial_late_order_)
+      for (std::size_t b = first[g] / kPairBlock; b <= (wait - 1) / kPairBlock; ++b) block_late_[b] = std::max(block_late_[b], wait);
+    auto is_late = [&](std::uint32_t i) { return std::binary_search(serial_late_.begin(), serial_late_.end(), i); };
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (block_late_[b] == 0) continue;
+      std::uint32_t need = 0;
+      for (std::size_t p = b * kPairBlock, e = std::min(np, p + kPairBlock); p < e; ++p) {
+        if (!is_late(pair[p].first)) need = std::max(need, pair[p].first + 1);
+        if (!is_late(pair[p].second)) need = std::max(need, pair[p].second + 1);
       }
-      blocks_.assign(nb, PairBlock{});
-      thread_walls_.assign(static_cast<std::size_t>(threads_), PairBlock{});
-      double* pfx = pair_fx_.data();
-      double* pfy = pair_fy_.data();
-      double* ptq = pair_torque_.data();
-      const std::pair<std::uint32_t, std::uint32_t>* pair = pairs.data();
-      PairBlock* block_out = blocks_.data();
-      PairBlock* wall_out = thread_walls_.data();
-      // Which thread owns each grain's force (kStraddles: none) depends on the list and the team:
-      // found again after a rebuild of the list, by each thread for its own grains.
-      if (stale) {
-        owner_.resize(n);
-        // The straddlers' index (below) tags a pair's index with kSecond; checked once per list.
-        if (np >= kSecond) throw std::length_error("Verlet list: too many pairs for 31-bit indices");
+      block_need_[b] = need;
+    }
+    need_rebuild_ = cells_.version();
+    // A pair across a strip's edge (a pair finder's strips) names a grain a strip ahead: the
+    // second wave would wait a strip behind the first, out of the caches, and the sweep takes one step.
+    second_wave_pays_ = true;
+    for (std::size_t b = 0; b < nb; ++b)
+      if (block_late_[b] == 0 && block_need_[b] > pair[b * kPairBlock].first + kSecondWaveReach) second_wave_pays_ = false;
+  }
+  if (!second_wave_pays_) return false;
+  const auto& law = st.pairs.law;
+  const auto& wall_law = st.walls.law;
+  if (!first_step_needs_nothing(law.stiffness(), wall_law.stiffness(), law.damping(mass_max_ / 2), wall_law.damping(mass_max_))) {
+    ++two_steps_declined_;
+    return false;
+  }
+  second_wall_delta2_.resize(wall_delta2_.size());
+  return true;
+}
+
+// One thread, the listed pairs by batches; the forces are added in list order, as one pair at a
+// time would add them. Fused (kKick): after each block of pairs, the grains whose pairs are all
+// done complete their step (find_runs): about one row of cells behind the pairs, so still in
+// cache. Two steps in this sweep (two_steps_, set by advance_impl; plan_second_wave): a second
+// wave of pairs, for the next step, runs behind the first, and a grain completes its second step
+// once its second-wave pairs are done, a block or two of pairs behind the first wave's: each
+// grain is read from memory once per two steps. The arithmetic is each step's, in the same
+// order, so the bits are those of two sweeps.
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::serial_waves(S& st, OverlapRecord& deepest) {
+  static_assert(kPairBlock % ContactBatch::kSize == 0, "the energy's blocks end at batch ends");
+  const std::size_t n = st.n;
+  const auto* pair = cells_.pairs().data();
+  const double* gamma = S::kPoly ? listed_gamma_.data() : nullptr;
+  ContactBatch& batch = batches_.at(0);
+  const auto evaluate = st.pairs;  // local copies: their constants stay in registers
+  const auto add_serial = st.sums;
+  if (S::kKick && runs_rebuild_ != cells_.version()) {
+    const std::uint32_t* first = cells_.first_pair().data();
+    const std::uint32_t* last = cells_.last_pair().data();
+    find_runs(serial_runs_, serial_late_, n, 0, [](std::size_t) { return true; },
+              [first, last](std::size_t i) { return first[i] > last[i] ? 0u : last[i] + 1; });
+    serial_late_order_.clear();
+    for (const std::uint32_t g : serial_late_) serial_late_order_.push_back({last[g] + 1, g});
+    std::sort(serial_late_order_.begin(), serial_late_order_.end());
+    runs_rebuild_ = cells_.version();
+  }
+  const std::size_t np = cells_.pairs().size();
+  const std::size_t nb = (np + kPairBlock - 1) / kPairBlock;
+  const auto& runs = serial_runs_;
+  const auto& late = serial_late_order_;
+  const std::size_t normal_runs = runs.size() - late.size();  // the late grains' runs come last
+  const bool two = S::kKick && two_steps_ && plan_second_wave(st);
+  long pair_contacts = 0, wall_contacts = 0;
+  double overlap2 = 0, block = 0;
+  std::size_t next_run = 0, next_late = 0;
+  std::size_t done = 0;       // the first wave completed the grains [0, done), but for the late ones
+  std::size_t late_done = 0;  // ... and the late ones waiting for fewer pairs than this
+  bool first_done = false;    // ... and all of them
+  struct Second {
+    std::size_t block = 0, run = 0;  // the next pair block and run of grains
+    double overlap2 = 0;
+    long contacts = 0, wall_contacts = 0;
+    OverlapRecord deepest{-INFINITY, 0, -1};  // never deeper than a contact
+  } second;
+  keep_first_found_ = two;
+  auto second_wave = [&] {  // as far as the first wave's completed grains allow
+    while (true) {
+      const std::size_t pairs_done = std::min(np, second.block * kPairBlock);
+      for (; second.run < runs.size() && runs[second.run].after <= pairs_done && runs[second.run].end <= done; ++second.run)
+        complete_grains(st, runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
+      if (second.block == nb || ((block_need_[second.block] > done || block_late_[second.block] > late_done) && !first_done)) break;
+      const std::size_t q0 = second.block * kPairBlock, q1 = std::min(np, q0 + kPairBlock);
+      double block2 = 0;  // the energy's block, as the first wave's
+      for (std::size_t q = q0; q < q1; q += ContactBatch::kSize) {
+        evaluate.evaluate_batch(pair, gamma, q, std::min(q1, q + ContactBatch::kSize), batch);
+        add_serial.add_batch(pair, batch, second.deepest, block2);
+        second.contacts += static_cast<long>(batch.count);
       }
-      straddlers_.resize(static_cast<std::size_t>(threads_));
-      straddler_start_.resize(static_cast<std::size_t>(threads_)), straddler_pairs_.resize(static_cast<std::size_t>(threads_));
-      straddler_cursor_.resize(static_cast<std::size_t>(threads_));
-      shared_pairs_.resize(static_cast<std::size_t>(threads_));
-      runs_.resize(static_cast<std::size_t>(threads_)), late_.resize(static_cast<std::size_t>(threads_));
-      std::uint8_t* owner = owner_.data();
-      std::size_t team_used = 0;
-      const bool zero_forces = !kKick || !forces_zeroed_;  // a fused step leaves them zero (complete)
+      second.overlap2 += block2;
+      ++second.block;
+    }
+  };
+  // The first wave's grains whose pairs below p are all done (every grain's, at p = np: a grain
+  // waits for 1 + its last pair at most).
+  auto first_wave_through = [&](std::size_t p) {
+    for (; next_run < normal_runs && runs[next_run].after <= p; ++next_run)
+      complete_grains(st, runs[next_run].begin, runs[next_run].end, 0, wall_contacts, deepest);
+    for (; next_late < late.size() && late[next_late].first <= p; ++next_late)
+      complete_grains(st, late[next_late].second, late[next_late].second + 1, 0, wall_contacts, deepest);
+  };
+  for (std::size_t p0 = 0; p0 < np; p0 += ContactBatch::kSize) {
+    const std::size_t p1 = std::min(np, p0 + ContactBatch::kSize);
+    evaluate.evaluate_batch(pair, gamma, p0, p1, batch);
+    add_serial.add_batch(pair, batch, deepest, block);
+    pair_contacts += static_cast<long>(batch.count);
+    if (p1 % kPairBlock == 0) {
+      overlap2 += block, block = 0;  // the energy's blocks
+      if constexpr (S::kKick) {
+        lap(times_.pair_forces);
+        first_wave_through(p1);
+        if (two) {
+          done = next_run == 0 ? 0 : runs[next_run - 1].end, late_done = p1;
+          second_wave();
+        }
+      }
+    }
+  }
+  overlap2 += block;
+  lap(times_.pair_forces);
+  if constexpr (S::kKick) {
+    first_wave_through(np);
+    if (two) {
+      done = n, first_done = true;
+      // first_step_needs_nothing ruled these out; had it been wrong, the second wave's grains
+      // would have taken a step they must not take.
+      bool moves = moved_[0] != 0;
+      for (const FoundState& f : first_found_) moves = moves || events_->moves(f.y);
+      if (moves) throw std::logic_error("two steps a sweep: the first step needed a new list or moved grains, which was ruled out");
+      second_wave();
+      for (; second.run < runs.size(); ++second.run)  // the late grains
+        complete_grains(st, runs[second.run].begin, runs[second.run].end, 0, second.wall_contacts, second.deepest, 1);
+      // The sweep's results are its second step's, as after two sweeps.
+      overlap2 = second.overlap2, pair_contacts = second.contacts, wall_contacts = second.wall_contacts;
+      deepest = deeper(deepest, second.deepest);
+      wall_delta2_.swap(second_wall_delta2_);
+      second_done_ = true, keep_first_found_ = false;
+      ++two_step_sweeps_, two_step_late_grains_ += static_cast<long>(late.size());
+      lap(times_.pair_forces);
+    }
+  } else {
+    complete_grains(st, 0, n, 0, wall_contacts, deepest);
+  }
+  st.pair_overlap2 += overlap2, st.pair_contacts += pair_contacts, st.wall_contacts += wall_contacts;
+}
+
+// Several threads, one team for the whole evaluation. Each thread owns a contiguous range of
+// pairs (by blocks) and one of grains (by grain blocks). A grain whose pairs all lie in one pair
+// range (most: the list runs in cell order) gets its force summed there, as the serial schedule
+// sums it. A grain whose pairs straddle ranges gets each pair's force from a slot of its own,
+// summed afterwards over its pairs in list order: again the serial additions. Then each thread
+// adds the walls' forces to its own grains. The bits do not depend on the number of threads.
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::threaded_schedule(S& st) {
+  const std::size_t n = st.n;
+  const std::size_t np = cells_.pairs().size(), nb = (np + kPairBlock - 1) / kPairBlock, ngb = (n + kGrainBlock - 1) / kGrainBlock;
+  pair_fx_.resize(np), pair_fy_.resize(np);
+  if constexpr (S::kRotation && S::kFriction) pair_torque_.resize(np);
+  // The cut of the pair blocks among the threads (engine/block_cut.h), fixed from one rebuild or
+  // renaming of the list to the next: equal time by a cost model, each block weighed by the last
+  // evaluation's contacts in it (a touching pair costs about kContactCost untouching ones; the
+  // bottom of a silo is denser than its top), corrected by each thread's pace since the last cut.
+  const bool stale = owner_rebuild_ != cells_.version() || owner_.size() != n;
+  if (stale) {
+    const auto T = static_cast<std::size_t>(threads_);
+    std::vector<double> weight(nb, static_cast<double>(kPairBlock));
+    if (blocks_.size() == nb)
+      for (std::size_t b = 0; b < nb; ++b) weight[b] += kContactCost * static_cast<double>(blocks_[b].contacts);
+    std::vector<double> pace;
+    if (thread_busy_.size() == T && thread_weight_.size() == T)
+      for (std::size_t k = 0; k < T; ++k) pace.push_back(thread_weight_[k] > 0 ? thread_busy_[k].busy / thread_weight_[k] : 0.0);
+    block_cut_ = cut_blocks(weight, T, block_cut_, pace);
+    if (thread_busy_.size() != T) thread_busy_.assign(T, ThreadClock{});
+    for (ThreadClock& c : thread_busy_) c.busy = 0;
+    thread_weight_.assign(T, 0.0);
+    for (std::size_t k = 0; k < T; ++k)
+      for (std::size_t b = block_cut_[k]; b < block_cut_[k + 1]; ++b) thread_weight_[k] += weight[b];
+  }
+  blocks_.assign(nb, PairBlock{});
+  thread_walls_.assign(static_cast<std::size_t>(threads_), PairBlock{});
+  // Which thread owns each grain's force (kStraddles: none) depends on the list and the team:
+  // found again after a rebuild of the list, by each thread for its own grains.
+  if (stale) {
+    owner_.resize(n);
+    // The straddlers' index (find_shared) tags a pair's index with kSecond; checked once per list.
+    if (np >= kSecond) throw std::length_error("Verlet list: too many pairs for 31-bit indices");
+  }
+  const auto T = static_cast<std::size_t>(threads_);
+  straddlers_.resize(T), straddler_start_.resize(T), straddler_pairs_.resize(T), straddler_cursor_.resize(T);
+  shared_pairs_.resize(T), runs_.resize(T), late_.resize(T);
+  std::size_t team_used = 0;
+  const bool zero_forces = !S::kKick || !forces_zeroed_;  // a fused step leaves them zero (complete_grains)
 #pragma omp parallel num_threads(threads_)
-      {
-        const auto me = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
-        const std::size_t g0 = std::min(n, piece_begin(ngb, me, team) * kGrainBlock);
-        const std::size_t g1 = std::min(n, piece_begin(ngb, me + 1, team) * kGrainBlock);
-        if (zero_forces) {
-          std::fill(fx + g0, fx + g1, 0.0), std::fill(fy + g0, fy + g1, 0.0);
-          if constexpr (kRotation) std::fill(tq + g0, tq + g1, 0.0);
-        }
-        std::vector<std::uint32_t>& straddlers = straddlers_[me];
-        // The team may be smaller than asked (OMP_THREAD_LIMIT): then equal numbers of blocks.
-        const bool balanced = team + 1 == block_cut_.size();
-        auto block_begin = [&](std::size_t k) { return balanced ? block_cut_[k] : piece_begin(nb, k, team); };
-        const bool recut = stale || team != owner_team_;
-        if (recut) {
-          std::size_t cut[kMaxPieces + 1];
-          for (std::size_t k = 0; k <= team; ++k) cut[k] = std::min(np, block_begin(k) * kPairBlock);
-          straddlers.clear();
-          // By groups of kLine grains (a cache line of forces): a group that two threads would
-          // write in the pair phase is summed from the slots instead, so no line is written by two
-          // cores at once. Grains without pairs are written by nobody and do not count.
-          for (std::size_t i0 = g0; i0 < g1; i0 += kLine) {
-            const std::size_t i1 = std::min(g1, i0 + kLine);
-            std::uint8_t group = kNoPairs;
-            for (std::size_t i = i0; i < i1; ++i) {
-              if (first[i] > last[i]) {
-                owner[i] = kNoPairs;
-                continue;
-              }
-              std::size_t k = 0;  // the pair range of the grain's first pair
-              while (k + 1 < team && cut[k + 1] <= first[i]) ++k;
-              owner[i] = last[i] < cut[k + 1] ? static_cast<std::uint8_t>(k) : kStraddles;
-              group = group == kNoPairs || group == owner[i] ? owner[i] : kStraddles;
-            }
-            for (std::size_t i = i0; i < i1; ++i)
-              if (owner[i] != kNoPairs && group == kStraddles) owner[i] = kStraddles, straddlers.push_back(static_cast<std::uint32_t>(i));
-          }
-        }
-        if (me == 0) team_used = team;
-        // Every thread must see the owners and the zeroed forces before the pairs. With neither
-        // new (the same cut, forces left zero by the last fused step), there is nothing to wait for.
-        if (recut || zero_forces) {
-#pragma omp barrier
-        }
-        const double started = omp_get_wtime();  // this thread's pair blocks (thread_busy_)
-        const std::size_t b0 = block_begin(me), b1 = block_begin(me + 1);
-        const auto mine = static_cast<std::uint8_t>(me);
-        // The pairs of this thread's range with a grain it does not own: their forces go to slots.
-        std::vector<std::uint32_t>& shared = shared_pairs_[me];
-        // This thread's runs of grains, completed by this thread as soon as their pairs are done
-        // (complete): the grains it owns, and those of its grain range without pairs.
-        std::vector<Run>& runs = runs_[me];
-        if (recut) {
-          shared.clear();
-          for (std::size_t p = b0 * kPairBlock, e = std::min(np, b1 * kPairBlock); p < e; ++p)
-            if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
-          find_runs(runs, late_[me], n, static_cast<std::uint32_t>(std::min(np, b0 * kPairBlock)), [&](std::size_t i) { return owner[i] == mine || (owner[i] == kNoPairs && i >= g0 && i < g1); },
-                    [&](std::size_t i) { return owner[i] == mine ? last[i] + 1 : 0u; });
-          // Each of its straddlers' pairs, in list order: a counting sort of the pairs from the
-          // first straddler's first pair to the last one's last (a few rows of cells, mostly).
-          std::vector<std::uint32_t>& sstart = straddler_start_[me];
-          std::vector<std::uint32_t>& spairs = straddler_pairs_[me];
-          std::vector<std::uint32_t>& cursor = straddler_cursor_[me];
-          sstart.assign(straddlers.size() + 1, 0);
-          std::uint32_t p_lo = 0xffffffffu, p_hi = 0;
-          for (const std::uint32_t i : straddlers) p_lo = std::min(p_lo, first[i]), p_hi = std::max(p_hi, last[i]);
-          // f(k, entry) for each end of those pairs that is straddler k: entry is the pair's index,
-          // with kSecond where the straddler is the pair's second grain.
-          auto each_straddler_end = [&](auto&& f) {
-            auto visit = [&](std::uint32_t g, std::uint32_t entry) {
-              if (owner[g] != kStraddles || g < g0 || g >= g1) return;
-              f(static_cast<std::size_t>(std::lower_bound(straddlers.begin(), straddlers.end(), g) - straddlers.begin()), entry);
-            };
-            for (std::uint32_t p = p_lo; p <= p_hi && p < np; ++p) visit(pair[p].first, p), visit(pair[p].second, p | kSecond);
-          };
-          each_straddler_end([&](std::size_t k, std::uint32_t) { ++sstart[k + 1]; });
-          for (std::size_t k = 0; k < straddlers.size(); ++k) sstart[k + 1] += sstart[k];
-          spairs.resize(sstart.back());
-          cursor.assign(sstart.begin(), sstart.end() - 1);
-          each_straddler_end([&](std::size_t k, std::uint32_t entry) { spairs[cursor[k]++] = entry; });
-        }
-        std::size_t next_run = 0;
-        // Kept here and stored once at the end: the threads' entries share a cache line.
-        long my_wall_contacts = 0;
-        OverlapRecord my_wall_deepest;
-        std::size_t next_shared = 0;
-        const double* gamma = kPoly ? listed_gamma.data() : nullptr;
-        ContactBatch& batch = batches_[me];
-        const auto evaluate_here = evaluate_batch;  // this thread's copies: their constants in registers
-        const auto add_here = add_batch;
-        for (std::size_t b = b0; b < b1; ++b) {
-          PairBlock acc;
-          const std::size_t e = std::min(np, (b + 1) * kPairBlock);
-          for (std::size_t q0 = b * kPairBlock; q0 < e; q0 += ContactBatch::kSize) {
-            const std::size_t q1 = std::min(e, q0 + ContactBatch::kSize);
-            // The slot of a pair with a grain this thread does not own holds its force, or zero
-            // where the pair does not touch (adding a zero leaves a sum unchanged: a sum from +0 is
-            // never -0).
-            const std::size_t first_shared = next_shared;
-            for (; next_shared < shared.size() && shared[next_shared] < q1; ++next_shared) {
-              const std::uint32_t p = shared[next_shared];
-              pfx[p] = 0, pfy[p] = 0;
-              if constexpr (kRotation && kFriction) ptq[p] = 0;
-            }
-            evaluate_here(pair, gamma, q0, q1, batch);
-            acc.contacts += static_cast<long>(batch.count);
-            // Most batches hold no pair with a grain of another thread: then the serial loop's
-            // additions, without asking who owns each grain (a cost even for a team of one).
-            if (next_shared == first_shared) {
-              add_here(pair, batch, acc.deepest, acc.overlap2);
-              continue;
-            }
-            for (std::size_t k = 0; k < batch.count; ++k) {
-              const std::uint32_t p = batch.pair[k];
-              const auto [i, j] = pair[p];
-              const bool own_i = owner[i] == mine, own_j = owner[j] == mine;
-              const double overlap = batch.overlap[k], tx = batch.fx[k], ty = batch.fy[k];
-              if (overlap >= acc.deepest.overlap) acc.deepest = deeper(acc.deepest, {overlap, ids[i], static_cast<long>(ids[j])});
-              acc.overlap2 += overlap * overlap;
-              if (own_i) {
-                fx[i] += tx, fy[i] += ty;
-                if constexpr (kRotation && kFriction) tq[i] += r[i] * batch.torque[k];
-              }
-              if (own_j) {
-                fx[j] -= tx, fy[j] -= ty;
-                if constexpr (kRotation && kFriction) tq[j] += r[j] * batch.torque[k];
-              }
-              if (!own_i || !own_j) {
-                pfx[p] = tx, pfy[p] = ty;
-                if constexpr (kRotation && kFriction) ptq[p] = batch.torque[k];
-              }
-            }
-          }
-          block_out[b] = acc;
-          if constexpr (kKick)
-            for (; next_run < runs.size() && runs[next_run].after <= e; ++next_run)
-              complete(runs[next_run].begin, runs[next_run].end, me, my_wall_contacts, my_wall_deepest);
-        }
-        for (; next_run < runs.size(); ++next_run)  // all pairs of the grains it owns lie in its range
-          complete(runs[next_run].begin, runs[next_run].end, me, my_wall_contacts, my_wall_deepest);
-        if (balanced) {
-          const double seconds = omp_get_wtime() - started;
-          thread_busy_[me].busy += seconds, thread_busy_[me].total += seconds;
-        }
-#pragma omp barrier
-        // This thread's straddling grains: each pair's force from its slot, in list order.
-        const std::uint32_t* sstart = straddler_start_[me].data();
-        const std::uint32_t* spairs = straddler_pairs_[me].data();
-        for (std::size_t s = 0; s < straddlers.size(); ++s) {
-          const std::uint32_t i = straddlers[s];
-          double sx = 0, sy = 0, st = 0;
-          for (std::uint32_t k = sstart[s], e = sstart[s + 1]; k < e; ++k) {
-            const std::uint32_t p = spairs[k] & ~kSecond;
-            if (spairs[k] & kSecond) sx -= pfx[p], sy -= pfy[p];
-            else sx += pfx[p], sy += pfy[p];
-            if constexpr (kRotation && kFriction) st += r[i] * ptq[p];
-          }
-          fx[i] = sx, fy[i] = sy;
-          if constexpr (kRotation) tq[i] = st;
-        }
-        // Then completed by runs of consecutive indices (they come in groups of a cache line).
-        for (std::size_t a = 0, b = 0; a < straddlers.size(); a = b) {
-          for (b = a + 1; b < straddlers.size() && straddlers[b] == straddlers[b - 1] + 1;) ++b;
-          complete(straddlers[a], straddlers[b - 1] + std::size_t{1}, me, my_wall_contacts, my_wall_deepest);
-        }
-        wall_out[me] = {my_wall_contacts, 0, my_wall_deepest};
-      }
-      owner_rebuild_ = cells_.version(), owner_team_ = team_used;
-      OverlapRecord deepest = deepest_;
-      for (const PairBlock& acc : blocks_) {
-        pair_contacts += acc.contacts;
-        pair_overlap2 += acc.overlap2;
-        deepest = deeper(deepest, acc.deepest);
-      }
-      for (const PairBlock& acc : thread_walls_) wall_contacts += acc.contacts, deepest = deeper(deepest, acc.deepest);
-      deepest_ = deepest;
-      lap(times_.pair_forces);  // walls included
+  {
+    ThreadShare t;
+    t.me = static_cast<std::size_t>(omp_get_thread_num()), t.team = static_cast<std::size_t>(omp_get_num_threads());
+    t.g0 = std::min(n, piece_begin(ngb, t.me, t.team) * kGrainBlock);
+    t.g1 = std::min(n, piece_begin(ngb, t.me + 1, t.team) * kGrainBlock);
+    if (zero_forces) {
+      std::fill(fx_.data() + t.g0, fx_.data() + t.g1, 0.0), std::fill(fy_.data() + t.g0, fy_.data() + t.g1, 0.0);
+      if constexpr (S::kRotation) std::fill(torque_.data() + t.g0, torque_.data() + t.g1, 0.0);
     }
+    // The team may be smaller than asked (OMP_THREAD_LIMIT): then equal numbers of blocks.
+    t.balanced = t.team + 1 == block_cut_.size();
+    t.b0 = t.balanced ? block_cut_[t.me] : piece_begin(nb, t.me, t.team);
+    t.b1 = t.balanced ? block_cut_[t.me + 1] : piece_begin(nb, t.me + 1, t.team);
+    const bool recut = stale || t.team != owner_team_;
+    if (recut) find_owners(st, t, nb);
+    if (t.me == 0) team_used = t.team;
+    // Every thread must see the owners and the zeroed forces before the pairs. With neither
+    // new (the same cut, forces left zero by the last fused step), there is nothing to wait for.
+    if (recut || zero_forces) {
+#pragma omp barrier
+    }
+    if (recut) find_shared(st, t);
+    long wall_contacts = 0;  // kept here and stored once at the end: the threads' entries share a cache line
+    OverlapRecord wall_deepest;
+    thread_pairs(st, t, wall_contacts, wall_deepest);
+#pragma omp barrier
+    sum_straddlers(st, t, wall_contacts, wall_deepest);
+    thread_walls_[t.me] = {wall_contacts, 0, wall_deepest};
   }
-  if constexpr (ListsPairs<P>)
-    for (double d2 : wall_delta2_) wall_overlap2 += d2;
-  else
-    for (double b : wall_blocks_) wall_overlap2 += b;
-  elastic_energy_ = 0.5 * (law.stiffness() * pair_overlap2 + wall_law.stiffness() * wall_overlap2);
-  pair_contacts_ = pair_contacts, wall_contacts_ = wall_contacts;
-  lap(times_.wall_forces);
+  owner_rebuild_ = cells_.version(), owner_team_ = team_used;
+  OverlapRecord deepest = deepest_;
+  for (const PairBlock& acc : blocks_) {
+    st.pair_contacts += acc.contacts;
+    st.pair_overlap2 += acc.overlap2;
+    deepest = deeper(deepest, acc.deepest);
+  }
+  for (const PairBlock& acc : thread_walls_) st.wall_contacts += acc.contacts, deepest = deeper(deepest, acc.deepest);
+  deepest_ = deepest;
+  lap(times_.pair_forces);  // walls included
+}
+
+// Thread t's grains' owners, by groups of kLine grains (a cache line of forces): a group that two
+// threads would write in the pair phase is summed from the slots instead (a straddler), so no
+// line is written by two cores at once. Grains without pairs are written by nobody.
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::find_owners(const S& /*st*/, const ThreadShare& t, std::size_t nb) {
+  constexpr std::size_t kLine = 64 / sizeof(double);
+  const std::size_t np = cells_.pairs().size();
+  const std::uint32_t* first = cells_.first_pair().data();
+  const std::uint32_t* last = cells_.last_pair().data();
+  std::uint8_t* owner = owner_.data();
+  std::size_t cut[kMaxPieces + 1];
+  for (std::size_t k = 0; k <= t.team; ++k)
+    cut[k] = std::min(np, (t.balanced ? block_cut_[k] : piece_begin(nb, k, t.team)) * kPairBlock);
+  std::vector<std::uint32_t>& straddlers = straddlers_[t.me];
+  straddlers.clear();
+  for (std::size_t i0 = t.g0; i0 < t.g1; i0 += kLine) {
+    const std::size_t i1 = std::min(t.g1, i0 + kLine);
+    std::uint8_t group = kNoPairs;
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (first[i] > last[i]) {
+        owner[i] = kNoPairs;
+        continue;
+      }
+      std::size_t k = 0;  // the pair range of the grain's first pair
+      while (k + 1 < t.team && cut[k + 1] <= first[i]) ++k;
+      owner[i] = last[i] < cut[k + 1] ? static_cast<std::uint8_t>(k) : kStraddles;
+      group = group == kNoPairs || group == owner[i] ? owner[i] : kStraddles;
+    }
+    for (std::size_t i = i0; i < i1; ++i)
+      if (owner[i] != kNoPairs && group == kStraddles) owner[i] = kStraddles, straddlers.push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+// After every thread's owners: thread t's pairs with a grain it does not own (their forces go to
+// slots), its runs of grains completed as soon as their pairs are done (the grains it owns, and
+// those of its grain range without pairs), and each of its straddlers' pairs in list order (a
+// counting sort of the pairs from the first straddler's first pair to the last one's last).
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::find_shared(const S& /*st*/, const ThreadShare& t) {
+  const std::size_t n = s_.size(), np = cells_.pairs().size();
+  const auto* pair = cells_.pairs().data();
+  const std::uint32_t* first = cells_.first_pair().data();
+  const std::uint32_t* last = cells_.last_pair().data();
+  const std::uint8_t* owner = owner_.data();
+  const auto mine = static_cast<std::uint8_t>(t.me);
+  const std::vector<std::uint32_t>& straddlers = straddlers_[t.me];
+  std::vector<std::uint32_t>& shared = shared_pairs_[t.me];
+  shared.clear();
+  for (std::size_t p = t.b0 * kPairBlock, e = std::min(np, t.b1 * kPairBlock); p < e; ++p)
+    if (owner[pair[p].first] != mine || owner[pair[p].second] != mine) shared.push_back(static_cast<std::uint32_t>(p));
+  find_runs(runs_[t.me], late_[t.me], n, static_cast<std::uint32_t>(std::min(np, t.b0 * kPairBlock)),
+            [&](std::size_t i) { return owner[i] == mine || (owner[i] == kNoPairs && i >= t.g0 && i < t.g1); },
+            [&](std::size_t i) { return owner[i] == mine ? last[i] + 1 : 0u; });
+  std::vector<std::uint32_t>& sstart = straddler_start_[t.me];
+  std::vector<std::uint32_t>& spairs = straddler_pairs_[t.me];
+  std::vector<std::uint32_t>& cursor = straddler_cursor_[t.me];
+  sstart.assign(straddlers.size() + 1, 0);
+  std::uint32_t p_lo = 0xffffffffu, p_hi = 0;
+  for (const std::uint32_t i : straddlers) p_lo = std::min(p_lo, first[i]), p_hi = std::max(p_hi, last[i]);
+  // f(k, entry) for each end of those pairs that is straddler k: entry is the pair's index, with
+  // kSecond where the straddler is the pair's second grain.
+  auto each_straddler_end = [&](auto&& f) {
+    auto visit = [&](std::uint32_t g, std::uint32_t entry) {
+      if (owner[g] != kStraddles || g < t.g0 || g >= t.g1) return;
+      f(static_cast<std::size_t>(std::lower_bound(straddlers.begin(), straddlers.end(), g) - straddlers.begin()), entry);
+    };
+    for (std::uint32_t p = p_lo; p <= p_hi && p < np; ++p) visit(pair[p].first, p), visit(pair[p].second, p | kSecond);
+  };
+  each_straddler_end([&](std::size_t k, std::uint32_t) { ++sstart[k + 1]; });
+  for (std::size_t k = 0; k < straddlers.size(); ++k) sstart[k + 1] += sstart[k];
+  spairs.resize(sstart.back());
+  cursor.assign(sstart.begin(), sstart.end() - 1);
+  each_straddler_end([&](std::size_t k, std::uint32_t entry) { spairs[cursor[k]++] = entry; });
+}
+
+// Thread t's pair blocks. A pair whose grains it owns both is added in place, as the serial
+// schedule adds it; a pair with a grain of another thread leaves its force in its slot, or zero
+// where it does not touch (adding a zero leaves a sum unchanged: a sum from +0 is never -0). Its
+// runs of grains complete as their pairs are done (kKick).
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::thread_pairs(S& st, const ThreadShare& t, long& wall_contacts, OverlapRecord& wall_deepest) {
+  constexpr bool kTorque = S::kRotation && S::kFriction;
+  const double started = omp_get_wtime();  // this thread's pair blocks (thread_busy_)
+  const std::size_t np = cells_.pairs().size();
+  const auto* pair = cells_.pairs().data();
+  const std::uint8_t* owner = owner_.data();
+  const std::uint32_t* ids = s_.id.data();
+  const double* r = s_.radius.data();
+  double* fx = fx_.data();
+  double* fy = fy_.data();
+  double* tq = torque_.data();
+  double* pfx = pair_fx_.data();
+  double* pfy = pair_fy_.data();
+  double* ptq = pair_torque_.data();
+  const auto mine = static_cast<std::uint8_t>(t.me);
+  const std::vector<std::uint32_t>& shared = shared_pairs_[t.me];
+  const std::vector<Run>& runs = runs_[t.me];
+  const double* gamma = S::kPoly ? listed_gamma_.data() : nullptr;
+  ContactBatch& batch = batches_[t.me];
+  const auto evaluate_here = st.pairs;  // this thread's copies: their constants in registers
+  const auto add_here = st.sums;
+  std::size_t next_run = 0, next_shared = 0;
+  for (std::size_t b = t.b0; b < t.b1; ++b) {
+    PairBlock acc;
+    const std::size_t e = std::min(np, (b + 1) * kPairBlock);
+    for (std::size_t q0 = b * kPairBlock; q0 < e; q0 += ContactBatch::kSize) {
+      const std::size_t q1 = std::min(e, q0 + ContactBatch::kSize);
+      const std::size_t first_shared = next_shared;
+      for (; next_shared < shared.size() && shared[next_shared] < q1; ++next_shared) {
+        const std::uint32_t p = shared[next_shared];
+        pfx[p] = 0, pfy[p] = 0;
+        if constexpr (kTorque) ptq[p] = 0;
+      }
+      evaluate_here.evaluate_batch(pair, gamma, q0, q1, batch);
+      acc.contacts += static_cast<long>(batch.count);
+      // Most batches hold no pair with a grain of another thread: then the serial additions,
+      // without asking who owns each grain (a cost even for a team of one).
+      if (next_shared == first_shared) {
+        add_here.add_batch(pair, batch, acc.deepest, acc.overlap2);
+        continue;
+      }
+      for (std::size_t k = 0; k < batch.count; ++k) {
+        const std::uint32_t p = batch.pair[k];
+        const auto [i, j] = pair[p];
+        const bool own_i = owner[i] == mine, own_j = owner[j] == mine;
+        const double overlap = batch.overlap[k], tx = batch.fx[k], ty = batch.fy[k];
+        if (overlap >= acc.deepest.overlap) acc.deepest = deeper(acc.deepest, {overlap, ids[i], static_cast<long>(ids[j])});
+        acc.overlap2 += overlap * overlap;
+        if (own_i) {
+          fx[i] += tx, fy[i] += ty;
+          if constexpr (kTorque) tq[i] += r[i] * batch.torque[k];
+        }
+        if (own_j) {
+          fx[j] -= tx, fy[j] -= ty;
+          if constexpr (kTorque) tq[j] += r[j] * batch.torque[k];
+        }
+        if (!own_i || !own_j) {
+          pfx[p] = tx, pfy[p] = ty;
+          if constexpr (kTorque) ptq[p] = batch.torque[k];
+        }
+      }
+    }
+    blocks_[b] = acc;
+    if constexpr (S::kKick)
+      for (; next_run < runs.size() && runs[next_run].after <= e; ++next_run)
+        complete_grains(st, runs[next_run].begin, runs[next_run].end, t.me, wall_contacts, wall_deepest);
+  }
+  for (; next_run < runs.size(); ++next_run)  // all pairs of the grains it owns lie in its range
+    complete_grains(st, runs[next_run].begin, runs[next_run].end, t.me, wall_contacts, wall_deepest);
+  if (t.balanced) {
+    const double seconds = omp_get_wtime() - started;
+    thread_busy_[t.me].busy += seconds, thread_busy_[t.me].total += seconds;
+  }
+}
+
+// After every thread's pairs: thread t's straddling grains, each pair's force from its slot in
+// list order, then completed by runs of consecutive indices (they come in groups of a cache line).
+template <class P>
+template <class S>
+void SoftSphereBackend<P>::sum_straddlers(S& st, const ThreadShare& t, long& wall_contacts, OverlapRecord& wall_deepest) {
+  const std::vector<std::uint32_t>& straddlers = straddlers_[t.me];
+  const std::uint32_t* sstart = straddler_start_[t.me].data();
+  const std::uint32_t* spairs = straddler_pairs_[t.me].data();
+  const double* pfx = pair_fx_.data();
+  const double* pfy = pair_fy_.data();
+  const double* ptq = pair_torque_.data();
+  const double* r = s_.radius.data();
+  for (std::size_t s = 0; s < straddlers.size(); ++s) {
+    const std::uint32_t i = straddlers[s];
+    double sx = 0, sy = 0, sq = 0;
+    for (std::uint32_t k = sstart[s], e = sstart[s + 1]; k < e; ++k) {
+      const std::uint32_t p = spairs[k] & ~kSecond;
+      if (spairs[k] & kSecond) sx -= pfx[p], sy -= pfy[p];
+      else sx += pfx[p], sy += pfy[p];
+      if constexpr (S::kRotation && S::kFriction) sq += r[i] * ptq[p];
+    }
+    fx_[i] = sx, fy_[i] = sy;
+    if constexpr (S::kRotation) torque_[i] = sq;
+  }
+  for (std::size_t a = 0, b = 0; a < straddlers.size(); a = b) {
+    for (b = a + 1; b < straddlers.size() && straddlers[b] == straddlers[b - 1] + 1;) ++b;
+    complete_grains(st, straddlers[a], straddlers[b - 1] + std::size_t{1}, t.me, wall_contacts, wall_deepest);
+  }
 }
 
 // Only grains within r_max of a segment's box can touch it: those in the cells around it.
