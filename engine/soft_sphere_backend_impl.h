@@ -687,8 +687,10 @@ bool SoftSphereBackend<P>::plan_second_wave(const S& st) {
 // order, so the bits are those of two sweeps.
 template <class P>
 template <class S>
-void SoftSphereBackend<P>::serial_waves(S& st, OverlapRecord& deepest) {
+void SoftSphereBackend<P>::serial_waves(S& st, OverlapRecord& deepest_so_far) {
   static_assert(kPairBlock % ContactBatch::kSize == 0, "the energy's blocks end at batch ends");
+  // A local: through the reference, every store to a force could change it, and it is read per contact.
+  OverlapRecord deepest = deepest_so_far;
   const std::size_t n = st.n;
   const auto* pair = cells_.pairs().data();
   const double* gamma = S::kPoly ? listed_gamma_.data() : nullptr;
@@ -792,6 +794,7 @@ void SoftSphereBackend<P>::serial_waves(S& st, OverlapRecord& deepest) {
     complete_grains(st, 0, n, 0, wall_contacts, deepest);
   }
   st.pair_overlap2 += overlap2, st.pair_contacts += pair_contacts, st.wall_contacts += wall_contacts;
+  deepest_so_far = deepest;
 }
 
 // Several threads, one team for the whole evaluation. Each thread owns a contiguous range of
