@@ -92,7 +92,9 @@ add_dependencies(silo_cluster silo_version)
 add_dependencies(silo_report silo_version)
 
 # src/cli/ and src/main.cpp: the command line.
-add_executable(silo src/main.cpp src/cli/sweep_commands.cpp src/cli/bench_command.cpp src/cli/study_command.cpp)
+add_executable(silo src/main.cpp src/cli/common.cpp src/cli/run_command.cpp src/cli/validate_commands.cpp
+  src/cli/crosscheck_command.cpp src/cli/verify_command.cpp src/cli/analysis_commands.cpp src/cli/sweep_commands.cpp
+  src/cli/bench_command.cpp src/cli/study_command.cpp)
 target_link_libraries(silo PRIVATE silo_report silo_verify silo_cluster CLI11::CLI11)
 target_compile_options(silo PRIVATE ${SILO_WARNINGS})
 

@@ -1,0 +1,75 @@
+#include "src/cli/analysis_commands.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "src/analysis/analysis.h"
+#include "src/core/atomic_file.h"
+#include "src/report/figures.h"
+#include "src/sim/scenario.h"
+
+namespace silo::cli {
+
+CLI::App* add_analyze_command(CLI::App& app, std::string& dir) {
+  auto* c = app.add_subcommand("analyze", "fit the paper's equations (7)-(14) and the Beverloo law, measure the "
+                                          "collapse; writes DIR/fits.json and DIR/report.md");
+  c->add_option("results", dir, "a sweep's folder (or one run's)")->required();
+  return c;
+}
+
+// silo analyze: the paper's fits and the collapse metric over a sweep (or one run).
+int analyze_command(const std::string& dir) {
+  std::vector<std::string> missing;
+  const auto members = read_results(dir, &missing);
+  if (members.empty()) throw ScenarioError(dir + ": no finished configuration to analyze");
+  nlohmann::json fits = analyze(members);
+  fits["source"] = dir;
+  fits["missing"] = missing;
+  write_file_atomically(dir + "/fits.json", fits.dump(2) + "\n");
+  std::string report = analysis_report(fits);
+  if (!missing.empty()) {
+    report += "\nNot finished yet, left out:";
+    for (const auto& m : missing) report += " " + m;
+    report += "\n";
+  }
+  write_file_atomically(dir + "/report.md", report);
+  std::printf("%s", report.c_str());
+  std::printf("\nfits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
+  return 0;
+}
+
+CLI::App* add_plot_command(CLI::App& app, std::string& dir) {
+  auto* c = app.add_subcommand("plot", "draw the paper's figures (PNG and SVG, gnuplot) into DIR/figures from a "
+                                       "sweep's results (runs silo analyze first when fits.json is missing)");
+  c->add_option("results", dir, "a sweep's folder (or one run's)")->required();
+  return c;
+}
+
+int plot_command(const std::string& dir) {
+  if (!std::filesystem::exists(dir + "/fits.json")) analyze_command(dir);
+  const PlotResult r = plot_results(dir);
+  for (const auto& f : r.drawn) std::printf("figure: %s.png (.svg, .gp)\n", f.c_str());
+  for (const auto& f : r.skipped) std::printf("skipped %s\n", f.c_str());
+  return 0;
+}
+
+CLI::App* add_movie_command(CLI::App& app, MovieCommandOptions& o) {
+  auto* c = app.add_subcommand("movie", "render DIR/dump (a run with --dump) into DIR/movie.mp4 and DIR/last_frame.png");
+  c->add_option("results", o.dir, "results folder of silo run --dump")->required();
+  c->add_option("--fps", o.movie.fps, "frames per second (default 25)")->check(CLI::PositiveNumber);
+  c->add_option("--from", o.movie.from, "first simulated time shown");
+  c->add_option("--to", o.movie.to, "last simulated time shown");
+  c->add_option("--height", o.movie.height, "frame height in pixels (default 720)")->check(CLI::Range(64, 4320));
+  c->add_option("--top", o.movie.top, "highest y shown (default: the first frame's top grain + 2)");
+  return c;
+}
+
+int movie_command(const MovieCommandOptions& o) {
+  const MovieResult m = make_movie(o.dir, o.movie);
+  std::printf("movie: %s (%d frames, %dx%d, %g frames/s)\nlast frame: %s\n", m.mp4.c_str(), m.frames, m.width, m.height,
+              o.movie.fps, m.png.c_str());
+  return 0;
+}
+
+}  // namespace silo::cli
