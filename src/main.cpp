@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   using namespace silo::cli;
   silo::remember_startup_cpus();  // for the worker threads (src/core/startup_cpus.h)
   CLI::App app{"silo-dem: soft-sphere DEM of granular discharge from a 2D silo (Bhateja & Jain 2021)"};
-  app.set_version_flag("--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");
+  app.set_version_flag("-V,--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");
   app.require_subcommand(1);
 
   RunOptions run_opt;

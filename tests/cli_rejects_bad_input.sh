@@ -33,4 +33,15 @@ out=$("$silo" run "$tmp/ok.json" --out "$tmp/a_file/results" 2>&1); rc=$?
 grep -qF -- "--out: output folder" <<<"$out" || fail "unwritable --out said: $out"
 expect_error "no run.json there" run --resume "$tmp"
 "$silo" validate "$tmp/ok.json" > /dev/null || fail "a valid scenario was refused"
+
+# The same key twice in --set is refused, as a duplicate key in a file is.
+expect_error "key 'grains.count' is set twice" validate "$tmp/ok.json" --set grains.count=10 --set grains.count=20
+# --set of s replaces a file's e (and e a file's s, H a file's N): e = (W - D)/2 - s.
+echo '{"silo": {"outlet": {"width": 10, "center": 0}}, "grains": {"count": 500}}' > "$tmp/e.json"
+out=$("$silo" validate "$tmp/e.json" --set silo.outlet.gap_to_right_wall=0 2>&1) || fail "--set s over a file's e: $out"
+grep -q "e = 15, s = 0" <<<"$out" || fail "--set s did not replace the file's e: $out"
+out=$("$silo" validate "$tmp/e.json" --set silo.fill_height=20 2>&1) || fail "--set H over a file's N: $out"
+grep -q "fill height ~ 20.0" <<<"$out" || fail "--set H did not replace the file's N: $out"
+# -V is --version.
+[[ $("$silo" -V) == $("$silo" --version) && -n $("$silo" -V) ]] || fail "-V does not print the version"
 echo "ok"

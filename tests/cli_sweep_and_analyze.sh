@@ -38,6 +38,12 @@ grep -q '| s=0 |' out/report.md || fail "report lacks the collapse table"
 for f in velocity_e0 velocity_s parameters_of_s solid_fraction snapshot; do
   [[ -s out/figures/$f.png && -s out/figures/$f.svg && -s out/figures/$f.gp ]] || fail "figure $f missing"
 done
+
+# One run's folder (no sweep): its profile, its field and its grains.
+"$silo" plot alone > plot_run.log 2>&1 || fail "plot of one run: $(tail -3 plot_run.log)"
+for f in profile field snapshot; do
+  [[ -s alone/figures/$f.png ]] || fail "one run's figure $f missing: $(cat plot_run.log)"
+done
 grep -q "skipped velocity_e13" plot.log || fail "plot does not say what it skipped"
 
 # Bad sweep files: a clear error naming the field, exit 2.

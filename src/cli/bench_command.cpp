@@ -242,6 +242,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
 int bench_command(const BenchOptions& o) {
   make_backend(o.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails first
   if (o.tile % 2 == 0) throw std::invalid_argument("--tile: K must be odd (the middle copy flows through the outlet), got " + std::to_string(o.tile));
+  refuse_repeated_keys(o.sets);
   const Scenario s = load_scenario(o.file, o.sets, solver_of(o.backend));
   if (s.scene.given) throw ScenarioError(o.file + ": silo bench times a silo; this is an explicit scene");
   if (o.vectors == "avx2" && !cpu_has_avx2()) throw std::invalid_argument("--vectors avx2: this CPU has no AVX2");

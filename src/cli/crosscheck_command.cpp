@@ -39,6 +39,8 @@ int crosscheck_command(const CrosscheckOptions& o) {
   }
   if (names.size() == 1) names.push_back(names.front());
   if (names.size() != 2) throw ScenarioError("--backends: give two, e.g. native,box2d (or one, with --second-set)");
+  refuse_repeated_keys(o.sets);
+  refuse_repeated_keys(o.second_sets, "--second-set");
   const std::string text = read_text(o.file);
   std::vector<std::string> second = o.sets;
   second.insert(second.end(), o.second_sets.begin(), o.second_sets.end());

@@ -71,6 +71,7 @@ int run_command(RunOptions o) {
     o.out_dir = o.resume_dir;
   } else {
     if (o.file.empty()) throw ScenarioError("run: give a scenario file, or --resume DIR");
+    refuse_repeated_keys(o.sets);
     record = {o.file, o.scenario_text.empty() ? read_text(o.file) : o.scenario_text, o.backend, o.sets};
   }
   make_backend(record.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // an unknown backend fails before any work

@@ -33,6 +33,7 @@ CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
 }
 
 int study_command(const StudyCommandOptions& o) {
+  refuse_repeated_keys(o.sets);
   const StudyPlan plan = accuracy_plan(o.file, o.sets, o.only);
   const Scenario base = load_scenario(o.file, o.sets);
   if (o.plan) {

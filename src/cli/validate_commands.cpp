@@ -57,6 +57,7 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
 
 int validate_command(const ValidateOptions& o) {
   make_backend(o.backend, GrainState{}, BackendConfig{}, {}, nullptr);  // names the choices if unknown
+  refuse_repeated_keys(o.sets);
   const Scenario s = load_scenario(o.file, o.sets, solver_of(o.backend));
   print_warnings(s);
   std::printf("%s: valid\n", o.file.c_str());

@@ -33,6 +33,7 @@ int verify_command(const VerifyOptions& o) {
   const std::string& backend = o.backend;
   std::string dir = o.out;
   const double step_deg = o.step;
+  refuse_repeated_keys(sets);
   const Scenario s = load_scenario(file, sets, solver_of(backend));
   print_warnings(s);
   if (dir.empty()) dir = "results/" + s.name;

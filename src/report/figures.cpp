@@ -139,12 +139,57 @@ void draw_gnuplot(const std::string& base, const std::string& script, const std:
   }
 }
 
+namespace {
+
+// One run's folder: its outlet profile (v_y and phi against xhat, with their errors), its field
+// near the outlet with streamlines, and member 0's grains.
+PlotResult plot_run(const std::string& dir, const std::string& out) {
+  fs::create_directories(out);
+  PlotResult r;
+  const std::string profile = "'" + dir + "/profile.csv' skip 1";
+  draw(out + "/profile",
+       std::string(kCommon) + "set multiplot layout 1,2\nset xlabel 'x̂ = 2(x - e)/D'\nset xrange [-1.5:1.5]\n"
+           "set ylabel '-v_y'\nset title 'outlet velocity'\nplot " + profile +
+           " using 2:(-$3):4 with yerrorlines pt 7 title '-v_y'\n"
+           "set ylabel 'φ'\nset title 'outlet solid fraction'\nplot " + profile +
+           " using 2:5:6 with yerrorlines pt 7 title 'φ'\nunset multiplot\n",
+       "1000,420");
+  r.drawn.push_back(out + "/profile");
+  const std::string field = dir + "/field.csv";
+  if (fs::exists(field)) {
+    write_file_atomically(out + "/field_streamlines.dat", streamlines(field));
+    draw(out + "/field", "set datafile separator ','\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\n"
+                         "set cblabel 'v = (v_x^2 + v_y^2)^{1/2}'\nset palette rgb 33,13,10\n"
+                         "set title 'velocity magnitude and streamlines'\nplot '" + field +
+                         "' skip 1 using 1:2:5 with image notitle, '" + out +
+                         "/field_streamlines.dat' using 1:2 with lines lc rgb 'white' lw 1 notitle\n",
+         "700,900");
+    r.drawn.push_back(out + "/field");
+  } else {
+    r.skipped.push_back("field: no field.csv (sampling.field_top = 0)");
+  }
+  if (fs::exists(dir + "/snapshot.csv")) {
+    draw(out + "/snapshot", "set datafile separator ','\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\nunset key\n"
+                            "set cblabel 'speed'\nset palette rgb 33,13,10\nset style fill solid noborder\n"
+                            "set title 'member 0 at the end of sampling'\nplot '" + dir +
+                            "/snapshot.csv' skip 1 using 2:3:7:(sqrt($4**2+$5**2)) with circles lc palette\n",
+         "600,1000");
+    r.drawn.push_back(out + "/snapshot");
+  } else {
+    r.skipped.push_back("snapshot: no snapshot.csv");
+  }
+  return r;
+}
+
+}  // namespace
+
 PlotResult plot_results(const std::string& dir) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
     throw std::runtime_error("silo plot needs gnuplot (apt-get install gnuplot-nox)");
+  const std::string out = dir + "/figures";
+  if (!fs::exists(dir + "/sweep.json") && fs::exists(dir + "/profile.csv")) return plot_run(dir, out);
   const json sweep = fs::exists(dir + "/sweep.json") ? read_json_file(dir + "/sweep.json") : json{{"configurations", json::array()}};
   const json fits = read_json_file(dir + "/fits.json");
-  const std::string out = dir + "/figures";
   fs::create_directories(out);
   PlotResult r;
   const json& F = fits.at("fits");

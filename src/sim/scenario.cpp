@@ -59,7 +59,8 @@ json parse_json_text(const std::string& text, const std::string& origin) {
   return j;
 }
 
-void apply_override(json& user, const std::string& assignment) {
+// `overridden`: the keys earlier overrides set (they are the user's too, not the file's).
+void apply_override(json& user, const std::string& assignment, std::set<std::string>& overridden) {
   const std::string origin = "--set " + assignment;
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -85,7 +86,20 @@ void apply_override(json& user, const std::string& assignment) {
     }
   }
   check_type(*key, value, origin);
+  // Two keys that give one quantity two ways: an override of one replaces the file's other, as a
+  // sweep's outlet replaces the base's (e = (W - D)/2 - s; the fill height sets the count).
+  static const std::pair<const char*, const char*> kEitherOr[] = {
+      {"silo.outlet.center", "silo.outlet.gap_to_right_wall"}, {"silo.fill_height", "grains.count"}};
+  for (const auto& [a, b] : kEitherOr)
+    for (const auto& [mine, other] : {std::pair{a, b}, std::pair{b, a}})
+      if (path == mine && !value.is_null() && user.contains(pointer_of(other)) && !overridden.count(other)) {
+        const std::string o = other;
+        const auto dot = o.rfind('.');
+        json& parent = dot == std::string::npos ? user : user.at(pointer_of(o.substr(0, dot)));
+        parent.erase(o.substr(dot == std::string::npos ? 0 : dot + 1));
+      }
   user[pointer_of(path)] = value;
+  overridden.insert(path);
 }
 
 ContactParams contact_from(const json& j, const std::string& section, const ContactParams* fallback) {
@@ -244,7 +258,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
                         Solver solver) {
   json user = parse_json_text(text, origin);
   check_tree(user, "", origin);
-  for (const auto& o : overrides) apply_override(user, o);
+  std::set<std::string> overridden;
+  for (const auto& o : overrides) apply_override(user, o, overridden);
 
   // Both ways of giving a quantity at once is a contradiction, not a preference.
   auto given = [&](const std::string& p) { return user.contains(pointer_of(p)) && !user.at(pointer_of(p)).is_null(); };
@@ -406,6 +421,15 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   check_time_step_and_speeds(s, origin, solver);
   s.resolved = r;
   return s;
+}
+
+void refuse_repeated_keys(const std::vector<std::string>& overrides, const std::string& option) {
+  std::set<std::string> seen;
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (!seen.insert(key).second)
+      throw ScenarioError(option + " " + o + ": key '" + key + "' is set twice; give each key once");
+  }
 }
 
 SiloGeometry silo_geometry(const Scenario& s) {

@@ -137,6 +137,11 @@ struct KeyInfo {
 };
 const std::vector<KeyInfo>& scenario_keys();
 
+// The command line's --set list: the same key twice is refused (ScenarioError), as a duplicate key
+// in a file is, since which one was meant is unclear. (Overrides applied later, a sweep group's
+// after its sweep's, replace earlier ones on purpose; parse_scenario takes the last.)
+void refuse_repeated_keys(const std::vector<std::string>& overrides, const std::string& option = "--set");
+
 // The silo's walls and outlet as the scenario places them (x = 0 at the base centre).
 SiloGeometry silo_geometry(const Scenario& s);
 
