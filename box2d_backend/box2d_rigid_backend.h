@@ -19,7 +19,7 @@
 // not saved; a resumed run continues from the saved positions and velocities).
 //
 // Box2D's state is float32: the positions here are Box2D's, read back into the double state
-// after each step (README "Precision"); the scene events write to that state and the changed
+// after each step (docs/USER_GUIDE.md, "Box2D's rigid solver"); the scene events write to that state and the changed
 // grains are written back. Sleeping and continuous collision are off, as in the Box2D pairs
 // backend; b2_maxTranslation (2 d per step) is checked by the scenario loader.
 #include <cstdint>

@@ -26,7 +26,7 @@
 int main(int argc, char** argv) {
   using namespace silo::cli;
   silo::remember_startup_cpus();  // for the worker threads (src/core/startup_cpus.h)
-  CLI::App app{"silo-dem: soft-sphere DEM of granular discharge from a 2D silo (Bhateja & Jain 2021)"};
+  CLI::App app{"silo-dem: soft-sphere DEM of granular discharge from a 2D silo (Bhateja & Jain 2021)", "silo"};
   app.set_version_flag("-V,--version", std::string(silo::kVersion) + " (" + silo::kGitDescribe + ")");
   app.require_subcommand(1);
 
@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
   auto* run_cmd = add_run_command(app, run_opt);
   ValidateOptions validate_opt;
   auto* validate_cmd = add_validate_command(app, validate_opt);
-  auto* keys_cmd = add_keys_command(app);
+  bool keys_markdown = false;
+  auto* keys_cmd = add_keys_command(app, keys_markdown);
   CrosscheckOptions cc_opt;
   auto* cc_cmd = add_crosscheck_command(app, cc_opt);
   MovieCommandOptions movie_opt;
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) return run_command(run_opt);
     if (validate_cmd->parsed()) return validate_command(validate_opt);
-    if (keys_cmd->parsed()) return keys_command();
+    if (keys_cmd->parsed()) return keys_command(keys_markdown);
     if (verify_cmd->parsed()) return verify_command(verify_opt);
     if (cc_cmd->parsed()) return crosscheck_command(cc_opt);
     if (sweep_cmds.sweep->parsed() || sweep_cmds.task->parsed()) {

@@ -94,3 +94,11 @@ set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_
                      cli_validates_every_shipped_scenario_and_sweep cli_study_accuracy_runs_the_variants_against_a_fine_reference
                      cli_bench_reports_speed_phases_and_reuses_its_flowing_state layers_include_only_downward
                      PROPERTIES LABELS fast)
+
+# docs/SCENARIO_KEYS.md is what `silo keys --markdown` prints, and docs/CLI.md holds every
+# subcommand's --help: regenerate them (see each page's first lines) when a key or option changes.
+add_test(NAME docs_scenario_keys_page_matches_the_schema
+         COMMAND bash -c "$<TARGET_FILE:silo> keys --markdown | diff -u ${CMAKE_SOURCE_DIR}/docs/SCENARIO_KEYS.md -")
+add_test(NAME docs_cli_page_matches_every_subcommands_help
+         COMMAND bash ${CMAKE_SOURCE_DIR}/docs/make_cli_page.sh $<TARGET_FILE:silo> --check ${CMAKE_SOURCE_DIR}/docs/CLI.md)
+set_tests_properties(docs_scenario_keys_page_matches_the_schema docs_cli_page_matches_every_subcommands_help PROPERTIES LABELS fast)

@@ -97,7 +97,7 @@ TEST_CASE("restitution_1_conserves_energy_to_the_integrator_error_and_never_spin
   const double coarse = energy_error_closed_silo(s, s.time.dt), fine = energy_error_closed_silo(s, s.time.dt / 2);
   MESSAGE("largest energy error: " << coarse / scale << " N m g d at dt, " << fine / scale << " at dt/2");
   // Grains fall from the lattice and collide at up to ~5 sqrt(g d); each contact that begins
-  // inside a step costs O(dt) of its energy (README 'Time step'), so the error falls with dt.
+  // inside a step costs O(dt) of its energy (docs/USER_GUIDE.md, 'Time step'), so the error falls with dt.
   CHECK(coarse < 3e-3 * scale);
   CHECK(fine < 0.5 * coarse);
   CHECK(run(s).lost == 0);
@@ -107,7 +107,7 @@ TEST_CASE("restitution_0_05_runs_stable_at_its_own_bound_and_restitutes_5_percen
   const Scenario s = hard("restitution_005");
   CHECK(rate(run(s)) > 0);
   // A head-on pair at this dt: the restitution that comes out (first order in dt: absolute
-  // error ~0.03 at 15 steps per contact, README 'Time step').
+  // error ~0.03 at 15 steps per contact, docs/USER_GUIDE.md, 'Time step').
   const double v = 0.5;
   auto b = native({{-0.51, 0, v, 0, 0, 0.5}, {0.51, 0, -v, 0, 0, 0.5}}, s.contact, 0, s.time.dt);
   b->advance(2000);

@@ -12,7 +12,7 @@
 //    alternate with repetitions on one thread, and the median ratio is the speed-up.
 //  - --tile K times K copies of the flowing state side by side in a K times wider silo (K odd):
 //    the middle copy flows through the outlet, the others rest on the closed base. The cost per
-//    particle-step from 1e4 to 1e6 grains (README, scaling).
+//    particle-step from 1e4 to 1e6 grains (docs/PERFORMANCE.md).
 //  - --stack K times K copies one above the other in the same silo, each on a closed floor but
 //    the lowest, which flows: a K times taller silo, for the same table. With --tile, K rows of
 //    its copies: a wider and taller silo.

@@ -15,7 +15,9 @@ struct ValidateOptions {
 
 CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o);
 int validate_command(const ValidateOptions& o);
-CLI::App* add_keys_command(CLI::App& app);
-int keys_command();
+// silo keys [--markdown]: a table for the terminal, or docs/SCENARIO_KEYS.md (a test keeps that
+// page equal to this output).
+CLI::App* add_keys_command(CLI::App& app, bool& markdown);
+int keys_command(bool markdown);
 
 }  // namespace silo::cli

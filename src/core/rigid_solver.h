@@ -1,7 +1,7 @@
 #pragma once
 // Settings of a rigid-body (impulse) solver: the backend "box2d_rigid" runs Box2D's own solver
 // instead of the soft-sphere law. They have no meaning for the soft-sphere backends; the
-// scenario's rigid.* keys set them (README "Box2D's rigid solver").
+// scenario's rigid.* keys set them (docs/USER_GUIDE.md, "Box2D's rigid solver").
 namespace silo {
 
 struct RigidSolverParams {

@@ -16,7 +16,7 @@
 //
 // Accuracy. The dissipative part is first order in dt: the restitution that comes out differs
 // from the input by a worst case (over the phase of the contact onset) that falls as 1/steps per
-// contact (measured, README "Time step"). Below kMinStepsPerContact steps per contact a warning
+// contact (measured, docs/USER_GUIDE.md, "Time step"). Below kMinStepsPerContact steps per contact a warning
 // is given.
 #include <algorithm>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // A scenario: everything a run needs, read from JSON with the paper's values as defaults.
 //
-// The key names below are a contract with scripts and other tools (see README "Scenario keys").
+// The key names below are a contract with scripts and other tools (docs/SCENARIO_KEYS.md).
 // Parsing is strict: unknown keys are errors with a "did you mean" hint, wrong types and
 // out-of-range values are errors naming the key path. Everything is nondimensional in d, rho, g.
 #include <cstdint>

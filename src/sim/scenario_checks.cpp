@@ -20,14 +20,14 @@ void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver s
     const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
     require(s.time.dt < tb.stability, origin, "time.dt",
             "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
-                tb.stability_limited_by + " (velocity-Verlet diverges there, README 'Time step'); use dt <= " +
+                tb.stability_limited_by + " (velocity-Verlet diverges there, docs/USER_GUIDE.md, 'Time step'); use dt <= " +
                 num(std::min(tb.accuracy, 0.9 * tb.stability)) + " (" + num(kMinStepsPerContact) +
                 " steps per contact, and below the bound)");
     if (s.time.dt > tb.accuracy)
       s.warnings.push_back("time.dt = " + num(s.time.dt) + " resolves the shortest contact (t_c = " +
                            num(tb.shortest_contact()) + ") with " + num(tb.shortest_contact() / s.time.dt) +
                            " steps, fewer than " + num(kMinStepsPerContact) +
-                           ": the restitution that comes out may be off by more than 1.5% (README 'Time step'); "
+                           ": the restitution that comes out may be off by more than 1.5% (docs/USER_GUIDE.md, 'Time step'); "
                            "dt <= " + num(tb.accuracy) + " avoids this");
     else if (s.time.dt > 0.9 * tb.stability)
       s.warnings.push_back("time.dt = " + num(s.time.dt) + " is within 10% of the stability bound " + num(tb.stability) +

@@ -11,7 +11,7 @@
 //  - the mechanical energy (kinetic + gravitational + elastic) did not grow by more than the
 //    energy that reinsertion put in plus a tolerance (0.05 m g d per grain + 5% of the kinetic
 //    energy at the last check): contacts only dissipate, but a contact that begins inside a step
-//    changes the energy by O(dt) of its own (README 'Time step'), and the elastic part is taken
+//    changes the energy by O(dt) of its own (docs/USER_GUIDE.md, 'Time step'), and the elastic part is taken
 //    at the last force evaluation, half a step from the velocities. An instability grows
 //    exponentially and passes the tolerance within a few checks.
 #include <stdexcept>

@@ -1,6 +1,6 @@
 #pragma once
 // The analytic answers of this contact law for an isolated impact, the reference the
-// verification experiments are checked against (scenarios/verification/, README).
+// verification experiments are checked against (scenarios/verification/, docs/USER_GUIDE.md).
 //
 // Normal: the overlap of a damped linear oscillator, m_e delta'' = -k delta - gamma_n delta',
 // delta(0) = 0, delta'(0) = v_n, is delta = (v_n / w_d) exp(-zeta w t) sin(w_d t); the contact
