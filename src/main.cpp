@@ -52,7 +52,12 @@ int main(int argc, char** argv) {
   auto* analyze_cmd = add_analyze_command(app, analyze_dir);
   auto* plot_cmd = add_plot_command(app, plot_dir);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints the message, or the help or version asked for
+    return rc == 0 ? 0 : 2;      // every usage error is bad input
+  }
   try {
     if (run_cmd->parsed()) return run_command(run_opt);
     if (validate_cmd->parsed()) return validate_command(validate_opt);

@@ -42,6 +42,25 @@ out=$("$silo" validate "$tmp/e.json" --set silo.outlet.gap_to_right_wall=0 2>&1)
 grep -q "e = 15, s = 0" <<<"$out" || fail "--set s did not replace the file's e: $out"
 out=$("$silo" validate "$tmp/e.json" --set silo.fill_height=20 2>&1) || fail "--set H over a file's N: $out"
 grep -q "fill height ~ 20.0" <<<"$out" || fail "--set H did not replace the file's N: $out"
+# Usage errors exit 2 with a short message naming the option: CLI11's own and the range checks.
+expect_exit2() {  # expect_exit2 WANT_TEXT ARGS...
+  local want=$1; shift
+  out=$("$silo" "$@" 2>&1); rc=$?
+  [[ $rc -eq 2 ]] || fail "'$*' exited $rc, not 2: $out"
+  grep -qF -- "$want" <<<"$out" || fail "'$*' said: $out (wanted: $want)"
+  (( ${#out} < 400 )) || fail "'$*' said too much: $out"
+}
+expect_exit2 "not expected: --bogus" run "$tmp/ok.json" --bogus
+expect_exit2 "--threads: must be a whole number in [1, 4096], got 0" run "$tmp/ok.json" --threads 0
+expect_exit2 "--threads: must be a whole number in [1, 4096], got -2" sweep "$tmp/ok.json" --threads -2
+expect_exit2 "--dump: must be in [1" run "$tmp/ok.json" --dump 0
+expect_exit2 "--every requires --trajectory" run "$tmp/ok.json" --every 5
+expect_exit2 "--checkpoint-steps: must be in [0" run "$tmp/ok.json" --checkpoint-steps -1
+# Every time key has an upper bound; a run that samples nothing says so.
+expect_exit2 "at most 1e+13 steps are allowed" run "$tmp/ok.json" --set time.duration=1e300 --out "$tmp/never"
+[[ ! -e "$tmp/never" ]] || fail "a refused run wrote its folder"
+out=$("$silo" validate "$tmp/ok.json" --set time.duration=0 2>&1) || fail "duration 0 refused: $out"
+grep -q "samples nothing" <<<"$out" || fail "a run that samples nothing does not warn: $out"
 # -V is --version.
 [[ $("$silo" -V) == $("$silo" --version) && -n $("$silo" -V) ]] || fail "-V does not print the version"
 echo "ok"

@@ -1,4 +1,5 @@
 #include "src/cli/bench_command.h"
+#include "src/cli/common.h"
 #include "src/sim/backends.h"
 
 #include <algorithm>
@@ -223,7 +224,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("--steps", o.steps, "steps timed per repetition (default 2000)")->check(CLI::PositiveNumber);
   c->add_option("--repeats", o.repeats, "repetitions (default 5); the median is reported")->check(CLI::PositiveNumber);
   c->add_option("--threads", o.threads, "threads inside the one silo (default 1); above 1, one-thread repetitions "
-                                        "alternate with them and the speed-up is reported")->check(CLI::PositiveNumber);
+                                        "alternate with them and the speed-up is reported")->check(thread_count());
   c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(CLI::PositiveNumber);
   c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo (K odd), the middle one flowing through its outlet, "
                                   "timed after 1000 untimed steps that put the grains in the cells' order and let the others come to rest (the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);

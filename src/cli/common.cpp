@@ -3,7 +3,9 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <cstdlib>
 #include <sstream>
+#include <thread>
 
 namespace silo::cli {
 namespace {
@@ -27,6 +29,34 @@ void catch_stop_signals() {
 const std::atomic<bool>& stop_flag() { return g_stop; }
 
 int stop_exit_code(int rc) { return rc == 130 && g_signal == SIGTERM ? 143 : rc; }
+
+CLI::Validator in_range(double lo, double hi) {
+  std::ostringstream name;
+  name << "in [" << lo << ", " << hi << "]";
+  return CLI::Validator(
+      [lo, hi, what = name.str()](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0' || !(x >= lo && x <= hi)) return "must be " + what + ", got " + v;
+        return "";
+      },
+      name.str());
+}
+
+CLI::Validator thread_count() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        char* end = nullptr;
+        const long n = std::strtol(v.c_str(), &end, 10);
+        if (end == v.c_str() || *end != '\0' || n < 1 || n > 4096) return "must be a whole number in [1, 4096], got " + v;
+        const unsigned cores = std::thread::hardware_concurrency();
+        if (cores > 0 && static_cast<unsigned long>(n) > 4ul * cores)
+          std::fprintf(stderr, "silo: warning: --threads %ld is more than 4x this machine's %u cores: they will share them\n", n,
+                       cores);
+        return "";
+      },
+      "THREADS");
+}
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -3,6 +3,8 @@
 #include <atomic>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "src/sim/scenario.h"
 
 namespace silo::cli {
@@ -12,6 +14,11 @@ namespace silo::cli {
 void catch_stop_signals();
 const std::atomic<bool>& stop_flag();
 int stop_exit_code(int rc);
+
+// Option checks with short messages: a number in [lo, hi] ("must be in [1, 1024], got 0"), and a
+// thread count (at least 1; more than the cores is allowed, with a warning on stderr).
+CLI::Validator in_range(double lo, double hi);
+CLI::Validator thread_count();
 
 std::string read_text(const std::string& path);  // bad input (ScenarioError) when unreadable
 void print_warnings(const Scenario& s);           // on stderr, "silo: warning: ..."

@@ -25,7 +25,7 @@ CLI::App* add_crosscheck_command(CLI::App& app, CrosscheckOptions& o) {
   c->add_option("--set", o.sets, "override a scenario key for both runs (repeatable)");
   c->add_option("--second-set", o.second_sets, "override a key for the second run only (a variant)");
   c->add_option("--out", o.out, "folder (default results/crosscheck_<name>)");
-  c->add_option("--threads", o.threads, "members in parallel (default: all cores)");
+  c->add_option("--threads", o.threads, "members in parallel (default: all cores)")->check(thread_count());
   return c;
 }
 

@@ -25,15 +25,17 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
   run_cmd->add_option("--out", o.out_dir, "results folder (default: results/<scenario name>); rerunning into it "
                                           "keeps finished members and continues checkpointed ones");
   run_cmd->add_option("--resume", o.resume_dir, "continue the interrupted run in this results folder");
-  run_cmd->add_option("--threads", o.threads, "threads (default: all cores): members run in parallel, and with fewer members than threads the rest go inside the members (the same results for any count)");
+  run_cmd->add_option("--threads", o.threads, "threads (default: all cores): members run in parallel, and with fewer members than threads the rest go inside the members (the same results for any count)")
+      ->check(thread_count());
   run_cmd->add_option("--checkpoint-minutes", o.checkpoint_minutes, "checkpoint each running member this often (0: off)")
-      ->default_val(10)->check(CLI::NonNegativeNumber);
+      ->default_val(10)->check(in_range(0, 1e6));
   run_cmd->add_option("--checkpoint-steps", o.checkpoint_steps, "also checkpoint every N steps (0: off)")
-      ->default_val(0)->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--trajectory", o.trajectory, "explicit scenes: write every grain's state to FILE and every "
-                                                    "contact's forces to FILE.contacts (CSV)");
-  run_cmd->add_option("--every", o.every, "steps between trajectory records (default 1)");
-  run_cmd->add_option("--dump", o.dump_every, "member 0 writes VTK snapshots (ParaView: DIR/dump/grains.pvd) every N steps");
+      ->default_val(0)->check(in_range(0, 1e15));
+  auto* trajectory = run_cmd->add_option("--trajectory", o.trajectory, "explicit scenes: write every grain's state to FILE and every "
+                                                                       "contact's forces to FILE.contacts (CSV)");
+  run_cmd->add_option("--every", o.every, "steps between trajectory records (default 1)")->check(in_range(1, 1e15))->needs(trajectory);
+  run_cmd->add_option("--dump", o.dump_every, "member 0 writes VTK snapshots (ParaView: DIR/dump/grains.pvd) every N steps")
+      ->check(in_range(1, 1e15));
   run_cmd->add_flag("--quiet", o.quiet, "no progress on stderr");
   return run_cmd;
 }

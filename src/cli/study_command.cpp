@@ -9,6 +9,7 @@
 
 #include "src/verify/accuracy_study.h"
 #include "src/core/atomic_file.h"
+#include "src/cli/common.h"
 #include "src/cli/output_folder.h"
 #include "src/report/figures.h"
 #include "src/sim/scenario.h"
@@ -26,7 +27,7 @@ CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
   c->add_option("--only", o.only, "only these groups: time, stiffness, backend (repeatable; default all)")
       ->check(CLI::IsMember({"time", "stiffness", "backend"}));
   c->add_option("--out", o.out, "folder (default results/study_accuracy_<name>)");
-  c->add_option("--threads", o.threads, "threads (default: all cores)");
+  c->add_option("--threads", o.threads, "threads (default: all cores)")->check(thread_count());
   c->add_flag("--plan", o.plan, "list the runs and stop");
   c->add_flag("--quiet", o.quiet, "no progress on stderr");
   return c;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "src/cli/common.h"
 #include "src/cli/output_folder.h"
 #include "src/sim/scenario.h"
 #include "src/cluster/sweep_tasks.h"
@@ -76,7 +77,7 @@ SweepCommands add_sweep_commands(CLI::App& app, SweepCommandOptions& o) {
                                         "independent tasks, locally or on a Slurm cluster; rerun to continue");
   c.sweep->add_option("sweep", o.file, "sweep JSON file, e.g. scenarios/paper/quick.sweep.json")->required();
   c.sweep->add_option("--out", o.out, "folder (default results/<sweep name>)");
-  c.sweep->add_option("--threads", o.threads, "tasks in parallel (default: all cores)");
+  c.sweep->add_option("--threads", o.threads, "tasks in parallel (default: all cores)")->check(thread_count());
   c.sweep->add_flag("--quiet", o.quiet, "no progress on stderr");
   c.sweep->add_flag("--plan", o.plan, "list the tasks, their cost in core-hours and what is done; run nothing");
   c.sweep->add_option("--speed", o.speed, "particle-steps per second per core for the estimates (default: measured here)");

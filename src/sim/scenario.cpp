@@ -374,6 +374,17 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
 
   s.time.jam_after = number_at(r, "time.jam_after");
   require(s.time.jam_after > 0, origin, "time.jam_after", "must be > 0, got " + num(s.time.jam_after));
+  // Every time is a whole number of steps: at most kMaxSteps of them, which no run reaches and
+  // which a step counter holds exactly.
+  for (const auto& [key, time] : {std::pair{"time.transient", s.time.transient}, {"time.duration", s.time.duration},
+                                  {"time.jam_after", s.time.jam_after}, {"filling.max_settle_time", s.filling.max_settle_time}})
+    require(time / s.time.dt <= kMaxSteps, origin, key,
+            "= " + num(time) + " is " + num(time / s.time.dt) + " steps of time.dt = " + num(s.time.dt) + "; at most " +
+                num(kMaxSteps) + " steps are allowed");
+  if (!s.scene.given && s.time.duration < s.time.dt * s.time.sample_every)
+    s.warnings.push_back("time.duration = " + num(s.time.duration) + " is shorter than one snapshot (time.sample_every = " +
+                         std::to_string(s.time.sample_every) + " steps of " + num(s.time.dt) +
+                         "): the run samples nothing, and its profile will be empty");
   s.filling.lattice_spacing = number_at(r, "filling.lattice_spacing");
   require(s.filling.lattice_spacing >= 0.7 && s.filling.lattice_spacing <= 3, origin, "filling.lattice_spacing",
           "must be in [0.7, 3] (below 1 the discs overlap by up to 1 - spacing of a diameter), got " +

@@ -121,6 +121,9 @@ inline constexpr double kMaxGrains = 1e9;
 // exact in double precision (the filling lattice, the cell grid).
 inline constexpr double kMaxSiloWidth = 1e6;
 
+// The most steps any time key may take (time.duration / time.dt and the others).
+inline constexpr double kMaxSteps = 1e13;
+
 // Reads a scenario file, applies "key=value" overrides (the CLI's --set), validates everything.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 // Same from JSON text (tests, and scenarios built in code); `origin` names it in messages.
