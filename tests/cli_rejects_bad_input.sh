@@ -61,6 +61,21 @@ expect_exit2 "at most 1e+13 steps are allowed" run "$tmp/ok.json" --set time.dur
 [[ ! -e "$tmp/never" ]] || fail "a refused run wrote its folder"
 out=$("$silo" validate "$tmp/ok.json" --set time.duration=0 2>&1) || fail "duration 0 refused: $out"
 grep -q "samples nothing" <<<"$out" || fail "a run that samples nothing does not warn: $out"
+# A scenario that is a directory, a FIFO or unreadable is refused with the reason, without hanging.
+expect_exit2 "(it is a directory)" validate "$tmp"
+mkfifo "$tmp/fifo.json"
+out=$(timeout 10 "$silo" validate "$tmp/fifo.json" 2>&1); rc=$?
+[[ $rc -eq 2 ]] || fail "a FIFO as the scenario exited $rc (124: it hung): $out"
+grep -qF "not a regular file" <<<"$out" || fail "a FIFO as the scenario said: $out"
+expect_exit2 "(Not a directory)" validate "$tmp/a_file/x.json"
+expect_exit2 "(it is a directory)" sweep "$tmp" --plan
+# A filling cut short by filling.max_settle_time warns, on stderr and in summary.json.
+echo '{"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 200}, "filling": {"max_settle_time": 0.3},
+       "time": {"transient": 0.1, "duration": 0.2}, "ensemble": {"members": 1}}' > "$tmp/unsettled.json"
+out=$("$silo" run "$tmp/unsettled.json" --out "$tmp/unsettled" --quiet 2>&1) || fail "the unsettled run failed: $out"
+grep -q "warning: member 0: filling.max_settle_time = 0.3 was reached before the grains settled" <<<"$out" ||
+  fail "no warning on stderr for a filling that did not settle: $out"
+grep -q "was reached before the grains settled" "$tmp/unsettled/summary.json" || fail "no warning in summary.json"
 # -V is --version.
 [[ $("$silo" -V) == $("$silo" --version) && -n $("$silo" -V) ]] || fail "-V does not print the version"
 echo "ok"

@@ -58,13 +58,7 @@ CLI::Validator thread_count() {
       "THREADS");
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open scenario file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
+std::string read_text(const std::string& path) { return read_input_file(path, "scenario file"); }
 
 void print_warnings(const Scenario& s) {
   for (const auto& w : s.warnings) std::fprintf(stderr, "silo: warning: %s\n", w.c_str());

@@ -126,6 +126,8 @@ int run_command(RunOptions o) {
     return stop_exit_code(130);
   }
   const auto summary = make_summary(s, record.backend, e, o.threads);
+  for (std::size_t k = s.warnings.size(); k < summary["warnings"].size(); ++k)  // the scenario's were printed already
+    std::fprintf(stderr, "silo: warning: %s\n", summary["warnings"][k].get<std::string>().c_str());
   if (s.effects.sampling) write_file_atomically(o.out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
   if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(o.out_dir + "/field.csv", field);
   write_file_atomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");

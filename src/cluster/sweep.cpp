@@ -45,11 +45,10 @@ json Sweep::to_json() const {
 }
 
 Sweep load_sweep(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open sweep file");
+  const std::string text = read_input_file(path, "sweep file");
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw ScenarioError(path + ": not valid JSON: " + e.what());
   }
@@ -116,10 +115,12 @@ Sweep load_sweep(const std::string& path) {
     read_group(top, "");
   }
 
-  std::ifstream base_in(sw.base_file, std::ios::binary);
-  if (!base_in) throw ScenarioError(path + ": key 'base': cannot open " + sw.base_file);
   std::ostringstream buf;
-  buf << base_in.rdbuf();
+  try {
+    buf << read_input_file(sw.base_file, "base scenario");
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(path + ": key 'base': " + e.what());
+  }
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(buf.str())));
   sw.base_hash = hash;

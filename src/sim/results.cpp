@@ -123,6 +123,21 @@ nlohmann::json time_series_summary(const Scenario& s, const EnsembleResult& e) {
   return out;
 }
 
+std::vector<std::string> run_warnings(const Scenario& s, const EnsembleResult& e) {
+  std::vector<std::string> out = s.warnings;
+  const long settle_max = std::llround(s.filling.max_settle_time / s.time.dt);
+  for (const auto& m : e.members)
+    if (!s.scene.given && m.settle_steps >= settle_max && m.settled_kinetic_energy >= s.filling.settled_kinetic_energy) {
+      char w[320];
+      std::snprintf(w, sizeof w,
+                    "member %d: filling.max_settle_time = %g was reached before the grains settled (mean kinetic energy "
+                    "%.3g per grain, above filling.settled_kinetic_energy = %g): the outlet opened on a moving packing",
+                    m.member, s.filling.max_settle_time, m.settled_kinetic_energy, s.filling.settled_kinetic_energy);
+      out.push_back(w);
+    }
+  return out;
+}
+
 nlohmann::json make_summary(const Scenario& s, const std::string& backend, const EnsembleResult& e, int threads) {
   using nlohmann::json;
   long steps = 0, reinserted = 0, lost = 0;
@@ -188,7 +203,7 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
       {"jammed_members", jammed},
       {"jam_rule", "a member is jammed when no grain passes the open outlet for time.jam_after; it then ends, "
                    "and jam_time is when its last grain passed, after the outlet opened"},
-      {"warnings", s.warnings},
+      {"warnings", run_warnings(s, e)},
       {"members_reused", e.reused},
       {"members_resumed_from_checkpoint", e.resumed},
       {"grains_reinserted", reinserted},

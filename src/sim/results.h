@@ -40,6 +40,10 @@ MeanAndError discharge_rate(const EnsembleResult& e);
 // and the discharge rate's error per cost: these members against one long run.
 nlohmann::json time_series_summary(const Scenario& s, const EnsembleResult& e);
 
+// The scenario's warnings, and each member whose filling reached filling.max_settle_time before
+// it settled.
+std::vector<std::string> run_warnings(const Scenario& s, const EnsembleResult& e);
+
 nlohmann::json make_summary(const Scenario& s, const std::string& backend, const EnsembleResult& e, int threads);
 
 std::string profile_csv(const std::vector<ProfileRow>& rows);

@@ -3,6 +3,8 @@
 #include "src/sim/scenario_schema.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -462,12 +464,25 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   return load_scenario(path, overrides, Solver::SoftContact);
 }
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides, Solver solver) {
+std::string read_input_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st))
+    throw ScenarioError(path + ": cannot open " + what + " (" + (ec ? ec.message() : std::string("No such file or directory")) + ")");
+  if (std::filesystem::is_directory(st)) throw ScenarioError(path + ": cannot open " + what + " (it is a directory)");
+  if (!std::filesystem::is_regular_file(st))
+    throw ScenarioError(path + ": cannot open " + what + " (not a regular file: a FIFO, socket or device is not read)");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open scenario file");
+  if (!in) throw ScenarioError(path + ": cannot open " + what + " (" + std::strerror(errno ? errno : EACCES) + ")");
   std::ostringstream buf;
   buf << in.rdbuf();
-  return parse_scenario(buf.str(), path, overrides, solver);
+  if (in.bad()) throw ScenarioError(path + ": cannot read " + what + " (" + std::strerror(errno ? errno : EIO) + ")");
+  return buf.str();
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides, Solver solver) {
+  return parse_scenario(read_input_file(path, "scenario file"), path, overrides, solver);
 }
 
 }  // namespace silo

@@ -124,6 +124,11 @@ inline constexpr double kMaxSiloWidth = 1e6;
 // The most steps any time key may take (time.duration / time.dt and the others).
 inline constexpr double kMaxSteps = 1e13;
 
+// The text of an input file (a scenario, a sweep): a directory, a FIFO or anything but a regular
+// file is refused without opening it (a FIFO would block), and an unreadable one with the
+// system's reason. `what` names it in the message ("scenario file").
+std::string read_input_file(const std::string& path, const std::string& what);
+
 // Reads a scenario file, applies "key=value" overrides (the CLI's --set), validates everything.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 // Same from JSON text (tests, and scenarios built in code); `origin` names it in messages.
