@@ -76,6 +76,12 @@ out=$("$silo" run "$tmp/unsettled.json" --out "$tmp/unsettled" --quiet 2>&1) || 
 grep -q "warning: member 0: filling.max_settle_time = 0.3 was reached before the grains settled" <<<"$out" ||
   fail "no warning on stderr for a filling that did not settle: $out"
 grep -q "was reached before the grains settled" "$tmp/unsettled/summary.json" || fail "no warning in summary.json"
+# Explicit scenes: two grains at one point, or overlapping deeper than the run allows, are refused
+# naming both.
+echo '{"gravity": 0, "time": {"duration": 0.01}, "scene": {"grains": [{"x": 0, "y": 0, "id": 4}, {"x": 3, "y": 0, "id": 7}, {"x": 0, "y": 0, "id": 9}]}}' > "$tmp/same.json"
+expect_exit2 "scene.grains[0] (id 4) and scene.grains[2] (id 9) are at the same point" validate "$tmp/same.json"
+echo '{"gravity": 0, "time": {"duration": 0.01}, "scene": {"grains": [{"x": 0, "y": 0}, {"x": 0.5, "y": 0}]}}' > "$tmp/deep.json"
+expect_exit2 "scene.grains[0] (id 0) and scene.grains[1] (id 1) overlap by 0.5" validate "$tmp/deep.json"
 # -V is --version.
 [[ $("$silo" -V) == $("$silo" --version) && -n $("$silo" -V) ]] || fail "-V does not print the version"
 echo "ok"

@@ -156,6 +156,27 @@ void parse_scene(const json& user, const json& r, Scenario& s, const std::string
     require(ids.insert(sg.id).second, origin, at + ".id", "= " + std::to_string(sg.id) + " is used twice");
     s.scene.grains.push_back(sg);
   }
+  // Two grains at one point have no contact normal, and an overlap deeper than the stability
+  // monitor allows stops the run at its first check: both are refused here, naming the pair.
+  // Sweep and prune along x: only grains closer in x than the largest diameter are compared.
+  std::vector<std::size_t> by_x(s.scene.grains.size());
+  double d_max = 0;
+  for (std::size_t k = 0; k < by_x.size(); ++k) by_x[k] = k, d_max = std::max(d_max, s.scene.grains[k].diameter);
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return s.scene.grains[a].x < s.scene.grains[b].x; });
+  for (std::size_t a = 0; a < by_x.size(); ++a)
+    for (std::size_t b = a + 1; b < by_x.size() && s.scene.grains[by_x[b]].x - s.scene.grains[by_x[a]].x < d_max; ++b) {
+      const std::size_t i = std::min(by_x[a], by_x[b]), j = std::max(by_x[a], by_x[b]);
+      const SceneGrain &gi = s.scene.grains[i], &gj = s.scene.grains[j];
+      const double dist = std::hypot(gj.x - gi.x, gj.y - gi.y);
+      const double overlap = (gi.diameter + gj.diameter) / 2 - dist;
+      const double allowed = kMaxOverlapFraction * std::min(gi.diameter, gj.diameter) / 2;
+      const std::string pair = "scene.grains[" + std::to_string(i) + "] (id " + std::to_string(gi.id) + ") and scene.grains[" +
+                               std::to_string(j) + "] (id " + std::to_string(gj.id) + ")";
+      if (dist == 0) throw ScenarioError(origin + ": " + pair + " are at the same point (" + num(gi.x) + ", " + num(gi.y) + ")");
+      if (overlap > allowed)
+        throw ScenarioError(origin + ": " + pair + " overlap by " + num(overlap) + ", more than " + num(kMaxOverlapFraction) +
+                            " of the smaller radius (" + num(allowed) + "): the run would stop at once");
+    }
   const json& walls = r.at(pointer_of("scene.walls"));
   if (walls.is_array())
     for (std::size_t k = 0; k < walls.size(); ++k) {
