@@ -71,11 +71,19 @@ expect_exit2 "(Not a directory)" validate "$tmp/a_file/x.json"
 expect_exit2 "(it is a directory)" sweep "$tmp" --plan
 # A filling cut short by filling.max_settle_time warns, on stderr and in summary.json.
 echo '{"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 200}, "filling": {"max_settle_time": 0.3},
-       "time": {"transient": 0.1, "duration": 0.2}, "ensemble": {"members": 1}}' > "$tmp/unsettled.json"
+       "time": {"transient": 0.5, "duration": 1.5}, "ensemble": {"members": 1}}' > "$tmp/unsettled.json"
 out=$("$silo" run "$tmp/unsettled.json" --out "$tmp/unsettled" --quiet 2>&1) || fail "the unsettled run failed: $out"
 grep -q "warning: member 0: filling.max_settle_time = 0.3 was reached before the grains settled" <<<"$out" ||
   fail "no warning on stderr for a filling that did not settle: $out"
 grep -q "was reached before the grains settled" "$tmp/unsettled/summary.json" || fail "no warning in summary.json"
+# Printed output: "1 member", a rate rounded to its error, and no stale speed for a reused run.
+out=$("$silo" run "$tmp/unsettled.json" --out "$tmp/unsettled_talk" --threads 1 2>&1) || fail "run: $out"
+grep -q "1 member on 1 thread," <<<"$out" || fail "no '1 member on 1 thread': $out"
+grep -Eq "discharge rate -?[0-9]+(\.[0-9]+)? \+- [0-9]+(\.[0-9]+)? grains/time" <<<"$out" || fail "the rate is not rounded to its error: $out"
+grep -Eq "discharge rate [0-9.]{9,}" <<<"$out" && fail "the rate carries more digits than its error: $out"
+out=$("$silo" run "$tmp/unsettled.json" --out "$tmp/unsettled_talk" --threads 1 2>&1) || fail "rerun: $out"
+grep -q "every member reused" <<<"$out" || fail "a reused run does not say so: $out"
+grep -q "particle-steps/s" <<<"$out" && fail "a reused run prints a stale speed: $out"
 # Explicit scenes: two grains at one point, or overlapping deeper than the run allows, are refused
 # naming both.
 echo '{"gravity": 0, "time": {"duration": 0.01}, "scene": {"grains": [{"x": 0, "y": 0, "id": 4}, {"x": 3, "y": 0, "id": 7}, {"x": 0, "y": 0, "id": 9}]}}' > "$tmp/same.json"

@@ -20,6 +20,11 @@ int stop_exit_code(int rc);
 CLI::Validator in_range(double lo, double hi);
 CLI::Validator thread_count();
 
+// "1 member", "2 members".
+std::string count_of(long n, const std::string& one, const std::string& many);
+// A value rounded to its error: "29.12 +- 0.48" (the error to two significant digits).
+std::string with_error(double value, double error);
+
 std::string read_text(const std::string& path);  // bad input (ScenarioError) when unreadable
 void print_warnings(const Scenario& s);           // on stderr, "silo: warning: ..."
 

@@ -105,9 +105,9 @@ int run_command(RunOptions o) {
 
   catch_stop_signals();
   if (!o.quiet)
-    std::fprintf(stderr, "[silo] %s: %d grains, D = %g, e = %g, %d member(s) on %d thread(s), backend %s\n", s.name.c_str(),
-                 s.grains.count, s.silo.outlet.width, s.silo.outlet.center, s.ensemble.members, o.threads,
-                 record.backend.c_str());
+    std::fprintf(stderr, "[silo] %s: %d grains, D = %g, e = %g, %s on %s, backend %s\n", s.name.c_str(), s.grains.count,
+                 s.silo.outlet.width, s.silo.outlet.center, count_of(s.ensemble.members, "member", "members").c_str(),
+                 count_of(o.threads, "thread", "threads").c_str(), record.backend.c_str());
   EnsembleOptions opt;
   opt.threads = o.threads;
   opt.verbose = !o.quiet;
@@ -132,10 +132,22 @@ int run_command(RunOptions o) {
   if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(o.out_dir + "/field.csv", field);
   write_file_atomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");
   const auto& rate = summary["discharge_rate"];
-  std::fprintf(stderr, "[silo] done in %.1f s: %.3g particle-steps/s per member, discharge rate %s +- %s grains/time%s\n",
-               e.wall_seconds, summary["particle_steps_per_second"].get<double>(), rate["value"].dump().c_str(),
-               rate["stderr"].dump().c_str(), summary["jammed"].get<bool>() ? ", JAMMED (see summary.json)" : "");
-  std::fprintf(stderr, "[silo] error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
+  const auto number = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+  if (!o.quiet) {
+    // A run whose members were all reused computed nothing: no speed to report.
+    const bool computed = e.reused < static_cast<int>(e.members.size());
+    std::string speed = computed ? ", " : "";
+    if (computed) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.3g particle-steps/s per member", summary["particle_steps_per_second"].get<double>());
+      speed += buf;
+    }
+    std::fprintf(stderr, "[silo] done in %.1f s%s%s: discharge rate %s grains/time%s\n", e.wall_seconds, speed.c_str(),
+                 computed ? "" : " (every member reused from this folder)",
+                 with_error(number(rate["value"]), number(rate["stderr"])).c_str(),
+                 summary["jammed"].get<bool>() ? ", JAMMED (see summary.json)" : "");
+    std::fprintf(stderr, "[silo] error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
+  }
   if (s.effects.sampling) std::printf("profile: %s/profile.csv\n", o.out_dir.c_str());
   std::printf("summary: %s/summary.json\n", o.out_dir.c_str());
   return 0;
