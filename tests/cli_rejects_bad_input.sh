@@ -84,6 +84,8 @@ grep -Eq "discharge rate [0-9.]{9,}" <<<"$out" && fail "the rate carries more di
 out=$("$silo" run "$tmp/unsettled.json" --out "$tmp/unsettled_talk" --threads 1 2>&1) || fail "rerun: $out"
 grep -q "every member reused" <<<"$out" || fail "a reused run does not say so: $out"
 grep -q "particle-steps/s" <<<"$out" && fail "a reused run prints a stale speed: $out"
+"$silo" analyze "$tmp/unsettled_talk" > "$tmp/analyze.log" 2>&1 || fail "analyze of one run: $(cat "$tmp/analyze.log")"
+grep -q "^1 configuration; " "$tmp/analyze.log" || fail "the report does not say '1 configuration': $(head -3 "$tmp/analyze.log")"
 # Explicit scenes: two grains at one point, or overlapping deeper than the run allows, are refused
 # naming both.
 echo '{"gravity": 0, "time": {"duration": 0.01}, "scene": {"grains": [{"x": 0, "y": 0, "id": 4}, {"x": 3, "y": 0, "id": 7}, {"x": 0, "y": 0, "id": 9}]}}' > "$tmp/same.json"

@@ -232,7 +232,8 @@ json analyze(const std::vector<FamilyMember>& members) {
 std::string analysis_report(const json& fits) {
   std::ostringstream r;
   r.precision(4);
-  r << "# silo-dem analysis\n\n" << fits.at("configurations").get<int>() << " configurations; silo-dem "
+  const int configurations = fits.at("configurations").get<int>();
+  r << "# silo-dem analysis\n\n" << configurations << (configurations == 1 ? " configuration" : " configurations") << "; silo-dem "
     << fits.at("git").get<std::string>() << ".\n\n";
   r << "## Parameters against the published values\n\n"
     << "Within error: |ours - published| <= 2 standard errors of ours (the published values carry no error).\n\n"
