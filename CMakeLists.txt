@@ -53,7 +53,7 @@ target_include_directories(silo_contact INTERFACE ${CMAKE_SOURCE_DIR})
 # src/core/: grains, walls, scene events, checkpoints, the Backend interface.
 silo_layer(silo_core
   src/core/silo_geometry.cpp src/core/scene_events.cpp src/core/checkpoint.cpp src/core/atomic_file.cpp
-  src/core/startup_cpus.cpp src/core/time_step.cpp)
+  src/core/startup_cpus.cpp src/core/time_step.cpp src/core/console.cpp)
 target_link_libraries(silo_core PUBLIC silo_contact Threads::Threads OpenMP::OpenMP_CXX)
 
 # engine/: the soft-sphere step both soft-sphere backends instantiate.
@@ -80,7 +80,7 @@ target_link_libraries(silo_analysis PUBLIC silo_sim Eigen3::Eigen)
 
 # src/report/, src/verify/, src/cluster/: figures and movies; theory, cross-checks, accuracy;
 # sweeps and Slurm.
-silo_layer(silo_report src/report/figures.cpp src/report/movie.cpp)
+silo_layer(silo_report src/report/figures.cpp src/report/movie.cpp src/report/export.cpp)
 target_link_libraries(silo_report PUBLIC silo_analysis)
 silo_layer(silo_verify src/verify/impact_theory.cpp src/verify/verification.cpp src/verify/crosscheck.cpp
            src/verify/accuracy_study.cpp)

@@ -10,6 +10,7 @@ packages=(build-essential cmake git libbox2d-dev libeigen3-dev libcli11-dev doct
           clang libclang-rt-14-dev  # clang: the fuzz smoke test (libFuzzer)
           gnuplot-nox               # figures (silo verify)
           python3-vtk9 ffmpeg       # the VTK read-back test and silo movie
+          python3-numpy python3-matplotlib  # examples/
           slurm-wlm munge)          # the cluster test: a single-node Slurm (tests/slurm/)
 missing=()
 for p in "${packages[@]}"; do

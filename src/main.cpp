@@ -18,6 +18,7 @@
 #include "src/cli/sweep_commands.h"
 #include "src/cli/validate_commands.h"
 #include "src/cli/verify_command.h"
+#include "src/core/console.h"
 #include "src/core/startup_cpus.h"
 #include "src/sim/scenario.h"
 #include "src/sim/stability_monitor.h"
@@ -48,9 +49,12 @@ int main(int argc, char** argv) {
   auto* bench_cmd = add_bench_command(app, bench_opt);
   StudyCommandOptions study_opt;
   auto* study_cmd = add_study_command(app, study_opt);
-  std::string analyze_dir, plot_dir;
+  std::string analyze_dir, plot_dir, export_dir;
   auto* analyze_cmd = add_analyze_command(app, analyze_dir);
   auto* plot_cmd = add_plot_command(app, plot_dir);
+  auto* export_cmd = add_export_command(app, export_dir);
+  for (auto* command : app.get_subcommands({})) add_quiet_flag(command);
+  silo::console::set_command_line(argc, argv);
 
   try {
     app.parse(argc, argv);
@@ -73,15 +77,16 @@ int main(int argc, char** argv) {
     if (study_cmd->parsed()) return study_command(study_opt);
     if (analyze_cmd->parsed()) return analyze_command(analyze_dir);
     if (plot_cmd->parsed()) return plot_command(plot_dir);
+    if (export_cmd->parsed()) return export_command(export_dir);
     if (movie_cmd->parsed()) return movie_command(movie_opt);
   } catch (const silo::ScenarioError& e) {
-    std::fprintf(stderr, "silo: error: %s\n", e.what());
+    silo::console::error("%s\n", e.what());
     return 2;
   } catch (const silo::InstabilityError& e) {
-    std::fprintf(stderr, "silo: error: numerically unstable: %s\n", e.what());
+    silo::console::error("numerically unstable: %s\n", e.what());
     return 3;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "silo: error: %s\n", e.what());
+    silo::console::error("%s\n", e.what());
     return 1;
   }
   return 0;

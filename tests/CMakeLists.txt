@@ -46,6 +46,10 @@ doctest_discover_tests(silo_tests ADD_LABELS 1 PROPERTIES ENVIRONMENT "${SILO_TE
 # The command line: bad input exits non-zero with a message naming the key.
 add_test(NAME cli_rejects_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects_bad_input.sh $<TARGET_FILE:silo> ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME cli_quiet_prints_only_errors_and_every_results_folder_keeps_a_run_log
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_quiet_and_run_log.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli_export_writes_the_scaled_profiles_and_the_field_and_the_example_plots_them
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_export.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_interrupt_checkpoints_and_resume_gives_the_same_profile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt_and_resume.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_explicit_scenes_trajectories_and_verify
@@ -93,6 +97,8 @@ set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_
                      cli_explicit_scenes_trajectories_and_verify cli_dump_is_read_back_by_vtk_and_the_movie_plays
                      cli_validates_every_shipped_scenario_and_sweep cli_study_accuracy_runs_the_variants_against_a_fine_reference
                      cli_bench_reports_speed_phases_and_reuses_its_flowing_state layers_include_only_downward
+                     cli_quiet_prints_only_errors_and_every_results_folder_keeps_a_run_log
+                     cli_export_writes_the_scaled_profiles_and_the_field_and_the_example_plots_them
                      PROPERTIES LABELS fast)
 
 # docs/SCENARIO_KEYS.md is what `silo keys --markdown` prints, and docs/CLI.md holds every

@@ -21,5 +21,5 @@ duration=$(ffprobe -v error -show_entries format=duration -of csv=p=0 "$tmp/dump
 awk -v d="$duration" -v n="$snapshots" 'BEGIN { exit !(d > 0.95 * n / 20 && d < 1.05 * n / 20 + 0.1) }' || fail "movie lasts $duration s"
 [[ -s "$tmp/dumped/last_frame.png" ]] || fail "no last frame"
 out=$("$silo" movie "$tmp/plain" 2>&1); rc=$?
-[[ $rc -ne 0 ]] && grep -q "no snapshots" <<<"$out" || fail "movie of a run without snapshots: $rc $out"
+[[ $rc -eq 2 ]] && grep -q "it has no dump/grains.pvd" <<<"$out" || fail "movie of a run without snapshots: $rc $out"
 echo ok

@@ -12,7 +12,7 @@ echo '{"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 300},
 
 interrupt_and_resume() {  # SIGNAL EXPECTED_RC
   local dir="$tmp/run_$1"
-  "$silo" run "$tmp/small.json" --out "$dir" --threads 2 --quiet --checkpoint-steps 1000 > /dev/null 2> "$tmp/err" &
+  "$silo" run "$tmp/small.json" --out "$dir" --threads 2 --checkpoint-steps 1000 > /dev/null 2> "$tmp/err" &
   local pid=$!
   for _ in $(seq 1 200); do [[ -n "$(ls "$dir/checkpoints" 2>/dev/null)" ]] && break; sleep 0.05; done
   kill "-$1" "$pid"

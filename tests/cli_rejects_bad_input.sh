@@ -43,13 +43,6 @@ grep -q "e = 15, s = 0" <<<"$out" || fail "--set s did not replace the file's e:
 out=$("$silo" validate "$tmp/e.json" --set silo.fill_height=20 2>&1) || fail "--set H over a file's N: $out"
 grep -q "fill height ~ 20.0" <<<"$out" || fail "--set H did not replace the file's N: $out"
 # Usage errors exit 2 with a short message naming the option: CLI11's own and the range checks.
-expect_exit2() {  # expect_exit2 WANT_TEXT ARGS...
-  local want=$1; shift
-  out=$("$silo" "$@" 2>&1); rc=$?
-  [[ $rc -eq 2 ]] || fail "'$*' exited $rc, not 2: $out"
-  grep -qF -- "$want" <<<"$out" || fail "'$*' said: $out (wanted: $want)"
-  (( ${#out} < 400 )) || fail "'$*' said too much: $out"
-}
 expect_exit2 "not expected: --bogus" run "$tmp/ok.json" --bogus
 expect_exit2 "--threads: must be a whole number in [1, 4096], got 0" run "$tmp/ok.json" --threads 0
 expect_exit2 "--threads: must be a whole number in [1, 4096], got -2" sweep "$tmp/ok.json" --threads -2
@@ -72,7 +65,7 @@ expect_exit2 "(it is a directory)" sweep "$tmp" --plan
 # A filling cut short by filling.max_settle_time warns, on stderr and in summary.json.
 echo '{"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 200}, "filling": {"max_settle_time": 0.3},
        "time": {"transient": 0.5, "duration": 1.5}, "ensemble": {"members": 1}}' > "$tmp/unsettled.json"
-out=$("$silo" run "$tmp/unsettled.json" --out "$tmp/unsettled" --quiet 2>&1) || fail "the unsettled run failed: $out"
+out=$("$silo" run "$tmp/unsettled.json" --out "$tmp/unsettled" 2>&1) || fail "the unsettled run failed: $out"
 grep -q "warning: member 0: filling.max_settle_time = 0.3 was reached before the grains settled" <<<"$out" ||
   fail "no warning on stderr for a filling that did not settle: $out"
 grep -q "was reached before the grains settled" "$tmp/unsettled/summary.json" || fail "no warning in summary.json"

@@ -13,7 +13,7 @@ grep -q "^stiffness .*contact.stiffness=100000" plan.txt || fail "no k_n = 1e5: 
 grep -q "^backend .*box2d_rigid" plan.txt || fail "no rigid backend: $(cat plan.txt)"
 grep -q "^refused: dt x 8: .*stability bound" plan.txt || fail "the stability bound is not named: $(cat plan.txt)"
 
-"$silo" study accuracy tiny.json --only time --out out --threads 2 --quiet > table.md 2> err.log || fail "study: $(cat err.log)"
+"$silo" study accuracy tiny.json --only time --out out --threads 2 > table.md 2> err.log || fail "study: $(cat err.log)"
 /usr/bin/python3 - out/accuracy.json << 'PY' || fail "accuracy.json"
 import json, math, sys
 j = json.load(open(sys.argv[1]))

@@ -23,7 +23,7 @@ cmp -s alone/profile.csv out/D5_s2/profile.csv || fail "sharing the settled silo
 
 # Rerun after deleting one member's result: only that member is computed again.
 rm out/D5_e0/members/member_0001.json
-"$silo" sweep tiny.json --out out --threads 2 --quiet > rerun.log 2>&1 || fail "rerun: $(tail -3 rerun.log)"
+"$silo" sweep tiny.json --out out --threads 2 > rerun.log 2>&1 || fail "rerun: $(tail -3 rerun.log)"
 grep -q '^tasks: 1 run, 43 already done$' rerun.log || fail "the rerun should compute 1 task of 44: $(grep tasks: rerun.log)"
 cmp -s alone/profile.csv out/D5_s2/profile.csv || fail "the rerun changed another configuration's profile"
 

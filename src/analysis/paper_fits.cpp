@@ -29,13 +29,20 @@ FitProblem problem_of(const std::string& name, std::vector<std::string> params, 
 
 }  // namespace
 
+bool in_velocity_fit(const ConfigResult& c, const ProfileRow& r) {
+  return std::fabs(xbar_of(c, r)) <= 1 + 1e-9 && !near_wall_excluded(c, r) && r.samples > 0;
+}
+
+bool in_solid_fraction_fit(const ConfigResult& c, const ProfileRow& r) {
+  return std::fabs(xbar_of(c, r)) < 1 - 1e-9 && !near_wall_excluded(c, r) && r.samples > 0;
+}
+
 ScaledPoints scaled_velocity(const ConfigResult& c) {
   ScaledPoints p;
   const double scale = std::sqrt(c.gravity * c.D);
   for (const auto& r : c.profile) {
-    const double xb = xbar_of(c, r);
-    if (std::fabs(xb) > 1 + 1e-9 || near_wall_excluded(c, r) || r.samples <= 0) continue;
-    p.x.push_back(xb), p.y.push_back(-r.vy / scale), p.sigma.push_back(r.vy_stderr / scale);
+    if (!in_velocity_fit(c, r)) continue;
+    p.x.push_back(xbar_of(c, r)), p.y.push_back(-r.vy / scale), p.sigma.push_back(r.vy_stderr / scale);
   }
   return p;
 }
@@ -60,9 +67,8 @@ ScaledPoints scaled_solid_fraction(const ConfigResult& c) {
   const double phi0 = centre_solid_fraction(c);
   if (!(phi0 > 0)) return p;
   for (const auto& r : c.profile) {
-    const double xb = xbar_of(c, r);
-    if (std::fabs(xb) >= 1 - 1e-9 || near_wall_excluded(c, r) || r.samples <= 0) continue;
-    p.x.push_back(xb), p.y.push_back(r.phi / phi0), p.sigma.push_back(r.phi_stderr / phi0);
+    if (!in_solid_fraction_fit(c, r)) continue;
+    p.x.push_back(xbar_of(c, r)), p.y.push_back(r.phi / phi0), p.sigma.push_back(r.phi_stderr / phi0);
   }
   return p;
 }

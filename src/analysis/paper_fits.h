@@ -29,6 +29,10 @@ struct ConfigResult {
 struct ScaledPoints {
   std::vector<double> x, y, sigma;
 };
+// Whether a bin is one of the points the velocity fits (Eqs. 7, 8) and the solid-fraction fits
+// (Eqs. 11, 12) use, by the rules above.
+bool in_velocity_fit(const ConfigResult& c, const ProfileRow& r);
+bool in_solid_fraction_fit(const ConfigResult& c, const ProfileRow& r);
 ScaledPoints scaled_velocity(const ConfigResult& c);
 ScaledPoints scaled_solid_fraction(const ConfigResult& c);
 double centre_solid_fraction(const ConfigResult& c);  // phi0

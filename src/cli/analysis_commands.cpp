@@ -5,7 +5,11 @@
 #include <vector>
 
 #include "src/analysis/analysis.h"
+#include "src/cli/common.h"
+#include "src/cli/output_folder.h"
 #include "src/core/atomic_file.h"
+#include "src/core/console.h"
+#include "src/report/export.h"
 #include "src/report/figures.h"
 #include "src/sim/scenario.h"
 
@@ -20,6 +24,7 @@ CLI::App* add_analyze_command(CLI::App& app, std::string& dir) {
 
 // silo analyze: the paper's fits and the collapse metric over a sweep (or one run).
 int analyze_command(const std::string& dir) {
+  require_results_folder(dir, {"sweep.json", "summary.json"}, "a sweep's or a run's results");
   std::vector<std::string> missing;
   const auto members = read_results(dir, &missing);
   if (members.empty()) throw ScenarioError(dir + ": no finished configuration to analyze");
@@ -34,8 +39,8 @@ int analyze_command(const std::string& dir) {
     report += "\n";
   }
   write_file_atomically(dir + "/report.md", report);
-  std::printf("%s", report.c_str());
-  std::printf("\nfits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
+  console::out("%s", report.c_str());
+  console::out("\nfits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
   return 0;
 }
 
@@ -47,10 +52,11 @@ CLI::App* add_plot_command(CLI::App& app, std::string& dir) {
 }
 
 int plot_command(const std::string& dir) {
+  require_results_folder(dir, {"sweep.json", "summary.json"}, "a sweep's or a run's results");
   if (!std::filesystem::exists(dir + "/fits.json")) analyze_command(dir);
   const PlotResult r = plot_results(dir);
-  for (const auto& f : r.drawn) std::printf("figure: %s.png (.svg, .gp)\n", f.c_str());
-  for (const auto& f : r.skipped) std::printf("skipped %s\n", f.c_str());
+  for (const auto& f : r.drawn) console::out("figure: %s.png (.svg, .gp)\n", f.c_str());
+  for (const auto& f : r.skipped) console::out("skipped %s\n", f.c_str());
   return 0;
 }
 
@@ -66,9 +72,26 @@ CLI::App* add_movie_command(CLI::App& app, MovieCommandOptions& o) {
 }
 
 int movie_command(const MovieCommandOptions& o) {
+  require_results_folder(o.dir, {"dump/grains.pvd"}, "a run with VTK snapshots (silo run --dump N)");
   const MovieResult m = make_movie(o.dir, o.movie);
-  std::printf("movie: %s (%d frames, %dx%d, %g frames/s)\nlast frame: %s\n", m.mp4.c_str(), m.frames, m.width, m.height,
+  console::out("movie: %s (%d frames, %dx%d, %g frames/s)\nlast frame: %s\n", m.mp4.c_str(), m.frames, m.width, m.height,
               o.movie.fps, m.png.c_str());
+  return 0;
+}
+
+CLI::App* add_export_command(CLI::App& app, std::string& dir) {
+  auto* c = app.add_subcommand("export", "write DIR/export/profiles.csv (every configuration's outlet profile, one tidy table "
+                                         "with the paper's scalings) and each time-averaged field as DIR/export/field_*.vti (ParaView)");
+  c->add_option("results", dir, "a sweep's folder (or one run's)")->required();
+  return c;
+}
+
+int export_command(const std::string& dir) {
+  require_results_folder(dir, {"sweep.json", "summary.json"}, "a sweep's or a run's results");
+  const ExportResult r = export_results(dir);
+  console::out("profiles: %s (%s, %ld rows)\n",
+               r.profiles.c_str(), count_of(r.configurations, "configuration", "configurations").c_str(), r.rows);
+  for (const auto& f : r.fields) console::out("field: %s\n", f.c_str());
   return 0;
 }
 

@@ -1,5 +1,6 @@
 #include "src/cli/bench_command.h"
 #include "src/cli/common.h"
+#include "src/core/console.h"
 #include "src/sim/backends.h"
 
 #include <algorithm>
@@ -261,7 +262,7 @@ int bench_command(const BenchOptions& o) {
     prepared = {{"path", cache}, {"loaded", true}};
   } else {
     // Filling, settling and the transient of member 0: the state every repetition starts from.
-    if (!o.json) std::fprintf(stderr, "[silo] bench: preparing the flowing state of %s (cached in %s)\n", s.name.c_str(), cache.c_str());
+    if (!o.json) console::progress("bench: preparing the flowing state of %s (cached in %s)\n", s.name.c_str(), cache.c_str());
     const auto t0 = clock_type::now();
     MemberRun run(s, o.backend, 0);
     RunControl c;
@@ -395,45 +396,45 @@ int bench_command(const BenchOptions& o) {
       {"flowing_state", prepared},
   };
   if (o.json) {
-    std::printf("%s\n", out.dump(2).c_str());
+    console::out("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::printf("bench: %s, %zu grains, backend %s, %ld steps x %d repetitions, %d thread(s) per silo, %d cop%s at once\n",
+  console::out("bench: %s, %zu grains, backend %s, %ld steps x %d repetitions, %d thread(s) per silo, %d cop%s at once\n",
               s.name.c_str(), last.grains, o.backend.c_str(), o.steps, o.repeats, o.threads, o.copies, o.copies == 1 ? "y" : "ies");
-  std::printf("machine: %s, %u hardware threads, g++ %s; step vectors %s\n", cpu_model().c_str(), std::thread::hardware_concurrency(),
+  console::out("machine: %s, %u hardware threads, g++ %s; step vectors %s\n", cpu_model().c_str(), std::thread::hardware_concurrency(),
               __VERSION__, vectors);
-  std::printf("flowing state: %s (%s)\n", cache.c_str(),
+  console::out("flowing state: %s (%s)\n", cache.c_str(),
               prepared["loaded"].get<bool>() ? "loaded" : ("prepared in " + std::to_string(static_cast<int>(prepared["seconds"].get<double>())) + " s").c_str());
-  std::printf("particle-steps/s per copy: median %.3g (min %.3g, max %.3g)\n", med, out["particle_steps_per_second_min"].get<double>(),
+  console::out("particle-steps/s per copy: median %.3g (min %.3g, max %.3g)\n", med, out["particle_steps_per_second_min"].get<double>(),
               out["particle_steps_per_second_max"].get<double>());
   if (!speedups.empty())
-    std::printf("speed-up on %d threads over one: median %.2fx (min %.2f, max %.2f; one-thread repetitions alternated)\n",
+    console::out("speed-up on %d threads over one: median %.2fx (min %.2f, max %.2f; one-thread repetitions alternated)\n",
                 o.threads, median(speedups), *std::min_element(speedups.begin(), speedups.end()),
                 *std::max_element(speedups.begin(), speedups.end()));
   if (!speedups.empty())
-    std::printf("one thread: median %.3g (min %.3g, max %.3g); the fastest repetitions' ratio %.2fx\n", median(one_thread_speeds),
+    console::out("one thread: median %.3g (min %.3g, max %.3g); the fastest repetitions' ratio %.2fx\n", median(one_thread_speeds),
                 *std::min_element(one_thread_speeds.begin(), one_thread_speeds.end()),
                 *std::max_element(one_thread_speeds.begin(), one_thread_speeds.end()), fastest_speedup);
-  std::printf("time per step: %.3g ms", 1e3 * n / med);
+  console::out("time per step: %.3g ms", 1e3 * n / med);
   if (split) {
-    std::printf("; by phase (one repetition with the phase clock, %.1f%% slower):\n", 100 * (med / timed_speed - 1));
-    for (const auto& [k, v] : phases) std::printf("  %-17s %8.3f ms  %5.1f%%\n", k, 1e3 * v / steps, 100 * v / timed.seconds);
+    console::out("; by phase (one repetition with the phase clock, %.1f%% slower):\n", 100 * (med / timed_speed - 1));
+    for (const auto& [k, v] : phases) console::out("  %-17s %8.3f ms  %5.1f%%\n", k, 1e3 * v / steps, 100 * v / timed.seconds);
   } else {
-    std::printf(" (this backend has no phase clock; sampling %.1f%%)\n", 100 * timed.sampling_seconds / timed.seconds);
+    console::out(" (this backend has no phase clock; sampling %.1f%%)\n", 100 * timed.sampling_seconds / timed.seconds);
   }
   if (last.contacts >= 0)
-    std::printf("contacts per grain: %.3f (of which walls %.3f)\n", static_cast<double>(last.contacts) / n,
+    console::out("contacts per grain: %.3f (of which walls %.3f)\n", static_cast<double>(last.contacts) / n,
                 static_cast<double>(last.wall_contacts) / n);
   if (!thread_ms_per_step.empty() && thread_mean > 0) {
-    std::printf("threads' pairs a step:");
-    for (double t : thread_ms_per_step) std::printf(" %.3f", t);
-    std::printf(" ms (the slowest %.3fx the mean)\n", thread_max / thread_mean);
+    console::out("threads' pairs a step:");
+    for (double t : thread_ms_per_step) console::out(" %.3f", t);
+    console::out(" ms (the slowest %.3fx the mean)\n", thread_max / thread_mean);
   }
-  if (last.rebuilds >= 0) std::printf("neighbour list rebuilds: %.1f per 100 steps\n", 100.0 * static_cast<double>(last.rebuilds) / steps);
+  if (last.rebuilds >= 0) console::out("neighbour list rebuilds: %.1f per 100 steps\n", 100.0 * static_cast<double>(last.rebuilds) / steps);
   if (last.two_step_sweeps >= 0)
-    std::printf("two steps a sweep (%s): %ld of the %ld steps; %ld sweeps kept to one step (its end might have needed a new list or the scene)\n",
+    console::out("two steps a sweep (%s): %ld of the %ld steps; %ld sweeps kept to one step (its end might have needed a new list or the scene)\n",
                 o.two_steps.c_str(), 2 * last.two_step_sweeps, o.steps, last.two_steps_declined);
-  std::printf("memory: %.0f bytes per grain in the backend; peak resident %.1f MiB (%.0f bytes per grain, all included)\n",
+  console::out("memory: %.0f bytes per grain in the backend; peak resident %.1f MiB (%.0f bytes per grain, all included)\n",
               static_cast<double>(last.backend_bytes) / n, peak_rss / (1 << 20), peak_rss / n);
   return 0;
 }

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <cstdlib>
 #include <sstream>
 #include <thread>
+#include "src/core/console.h"
 
 namespace silo::cli {
 namespace {
@@ -53,7 +53,7 @@ CLI::Validator thread_count() {
         if (end == v.c_str() || *end != '\0' || n < 1 || n > 4096) return "must be a whole number in [1, 4096], got " + v;
         const unsigned cores = std::thread::hardware_concurrency();
         if (cores > 0 && static_cast<unsigned long>(n) > 4ul * cores)
-          std::fprintf(stderr, "silo: warning: --threads %ld is more than 4x this machine's %u cores: they will share them\n", n,
+          console::warning("--threads %ld is more than 4x this machine's %u cores: they will share them\n", n,
                        cores);
         return "";
       },
@@ -76,10 +76,15 @@ std::string with_error(double value, double error) {
   return buf;
 }
 
+void add_quiet_flag(CLI::App* command) {
+  command->add_flag_callback("-q,--quiet", [] { console::set_quiet(true); },
+                             "print nothing but errors (run.log in the results folder still records everything)");
+}
+
 std::string read_text(const std::string& path) { return read_input_file(path, "scenario file"); }
 
 void print_warnings(const Scenario& s) {
-  for (const auto& w : s.warnings) std::fprintf(stderr, "silo: warning: %s\n", w.c_str());
+  for (const auto& w : s.warnings) console::warning("%s\n", w.c_str());
 }
 
 }  // namespace silo::cli

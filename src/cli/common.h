@@ -25,6 +25,9 @@ std::string count_of(long n, const std::string& one, const std::string& many);
 // A value rounded to its error: "29.12 +- 0.48" (the error to two significant digits).
 std::string with_error(double value, double error);
 
+// -q, --quiet on a subcommand: nothing but errors on the terminal (src/core/console.h).
+void add_quiet_flag(CLI::App* command);
+
 std::string read_text(const std::string& path);  // bad input (ScenarioError) when unreadable
 void print_warnings(const Scenario& s);           // on stderr, "silo: warning: ..."
 

@@ -9,6 +9,7 @@
 #include "src/cli/common.h"
 #include "src/cli/output_folder.h"
 #include "src/core/atomic_file.h"
+#include "src/core/console.h"
 #include "src/sim/backends.h"
 #include "src/sim/ensemble.h"
 #include "src/sim/results.h"
@@ -59,7 +60,7 @@ int crosscheck_command(const CrosscheckOptions& o) {
     EnsembleOptions opt;
     opt.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     opt.dir = sub;
-    std::fprintf(stderr, "[silo] crosscheck: %s on %s (%d members) ...\n", s.name.c_str(), names[static_cast<std::size_t>(k)].c_str(),
+    console::progress("crosscheck: %s on %s (%d members) ...\n", s.name.c_str(), names[static_cast<std::size_t>(k)].c_str(),
                  s.ensemble.members);
     const EnsembleResult e = run_ensemble(s, names[static_cast<std::size_t>(k)], opt);
     const auto summary = make_summary(s, names[static_cast<std::size_t>(k)], e, opt.threads);
@@ -94,13 +95,13 @@ int crosscheck_command(const CrosscheckOptions& o) {
                             "', '" + report["runs"][1]["folder"].get<std::string>() + "/profile.csv' skip 1 using 2:3:4 with yerrorlines title '" +
                             names[1] + (o.second_sets.empty() ? "" : " (variant)") + "'\n");
   if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) (void)!std::system(("gnuplot '" + gp + "'").c_str());
-  std::printf("crosscheck: chi2/dof = %.3g over %d bins (threshold %.3g), worst %s (z = %.2f), discharge rate z = %.2f: %s\n",
+  console::out("crosscheck: chi2/dof = %.3g over %d bins (threshold %.3g), worst %s (z = %.2f), discharge rate z = %.2f: %s\n",
               c.chi2_per_dof, c.dof, c.threshold, c.worst_bin.c_str(), c.worst_z, c.rate_z,
               rigid ? "DISTANCE (rigid solver: no verdict)" : c.agree ? "AGREE" : "DISAGREE");
-  std::printf("distance: discharge rate %+.1f%%, outlet v_y rms %.3g (%.1f%%), outlet phi rms %.3g (%.1f%%)\n",
+  console::out("distance: discharge rate %+.1f%%, outlet v_y rms %.3g (%.1f%%), outlet phi rms %.3g (%.1f%%)\n",
               100 * c.rate_relative_difference, c.vy_rms_difference, 100 * c.vy_rms_relative, c.phi_rms_difference,
               100 * c.phi_rms_relative);
-  std::printf("report: %s/crosscheck.json\n", dir.c_str());
+  console::out("report: %s/crosscheck.json\n", dir.c_str());
   return rigid || c.agree ? 0 : 4;
 }
 

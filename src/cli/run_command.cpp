@@ -8,6 +8,7 @@
 #include "src/cli/common.h"
 #include "src/cli/output_folder.h"
 #include "src/core/atomic_file.h"
+#include "src/core/console.h"
 #include "src/sim/backends.h"
 #include "src/sim/ensemble.h"
 #include "src/sim/explicit_scene.h"
@@ -19,7 +20,7 @@ namespace silo::cli {
 CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
   auto* run_cmd = app.add_subcommand("run", "run a scenario and write DIR/profile.csv and DIR/summary.json");
   run_cmd->add_option("scenario", o.file, "scenario JSON file");
-  run_cmd->add_option("--backend", o.backend, "native (the reference soft-sphere DEM, default), box2d (the same law, "
+  run_cmd->add_option_function<std::string>("--backend", [&o](const std::string& b) { o.backend = b, o.backend_given = true; }, "native (the reference soft-sphere DEM, default), box2d (the same law, "
                                               "Box2D's broadphase) or box2d_rigid (Box2D's own rigid-body solver)");
   run_cmd->add_option("--set", o.sets, "override a scenario key, e.g. --set grains.count=2000 (repeatable)");
   run_cmd->add_option("--out", o.out_dir, "results folder (default: results/<scenario name>); rerunning into it "
@@ -36,7 +37,6 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
   run_cmd->add_option("--every", o.every, "steps between trajectory records (default 1)")->check(in_range(1, 1e15))->needs(trajectory);
   run_cmd->add_option("--dump", o.dump_every, "member 0 writes VTK snapshots (ParaView: DIR/dump/grains.pvd) every N steps")
       ->check(in_range(1, 1e15));
-  run_cmd->add_flag("--quiet", o.quiet, "no progress on stderr");
   return run_cmd;
 }
 
@@ -50,15 +50,15 @@ int run_scene(const Scenario& s, const RunOptions& o) {
   if (o.every < 1) throw ScenarioError("--every must be >= 1, got " + std::to_string(o.every));
   const std::string dir = o.out_dir.empty() ? "results/" + s.name : o.out_dir;
   require_output_folder(dir);
+  console::open_log(dir + "/run.log");
   const TrajectoryOptions traj{o.trajectory, o.every};
   const SceneResult r = run_explicit_scene(s, o.backend, traj);
   write_file_atomically(dir + "/summary.json", scene_summary(s, o.backend, r, traj).dump(2) + "\n");
   write_file_atomically(dir + "/final_state.csv", grains_csv(r.final_state));
-  if (!o.quiet)
-    std::fprintf(stderr, "[silo] scene %s: %ld steps in %.2f s, energy %.10g -> %.10g\n", s.name.c_str(), r.steps,
+  console::progress("scene %s: %ld steps in %.2f s, energy %.10g -> %.10g\n", s.name.c_str(), r.steps,
                  r.wall_seconds, r.energy_initial, r.energy_final);
-  std::printf("summary: %s/summary.json\nfinal state: %s/final_state.csv\n", dir.c_str(), dir.c_str());
-  if (!o.trajectory.empty()) std::printf("trajectory: %s and %s.contacts\n", o.trajectory.c_str(), o.trajectory.c_str());
+  console::out("summary: %s/summary.json\nfinal state: %s/final_state.csv\n", dir.c_str(), dir.c_str());
+  if (!o.trajectory.empty()) console::out("trajectory: %s and %s.contacts\n", o.trajectory.c_str(), o.trajectory.c_str());
   return 0;
 }
 
@@ -69,7 +69,12 @@ int run_command(RunOptions o) {
   if (!o.resume_dir.empty()) {
     if (!o.file.empty() || !o.sets.empty())
       throw ScenarioError("--resume " + o.resume_dir + ": the scenario comes from the folder; give no scenario file or --set");
+    if (!o.out_dir.empty() && o.out_dir != o.resume_dir)
+      throw ScenarioError("--resume " + o.resume_dir + " continues in that folder; --out " + o.out_dir + " names another");
     record = RunRecord::read(o.resume_dir);
+    if (o.backend_given && o.backend != record.backend)
+      throw ScenarioError("--resume " + o.resume_dir + ": that run uses backend " + record.backend + ", not --backend " +
+                          o.backend + "; start a new run in another folder to change it");
     o.out_dir = o.resume_dir;
   } else {
     if (o.file.empty()) throw ScenarioError("run: give a scenario file, or --resume DIR");
@@ -90,6 +95,7 @@ int run_command(RunOptions o) {
   if (o.out_dir.empty()) o.out_dir = "results/" + s.name;
   if (o.threads <= 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   require_output_folder(o.out_dir);
+  console::open_log(o.out_dir + "/run.log");
 
   // One folder, one run: a folder holding another run's results is never mixed or overwritten.
   const std::string run_json = (std::filesystem::path(o.out_dir) / "run.json").string();
@@ -99,18 +105,17 @@ int run_command(RunOptions o) {
     if (previous.resolved != s.resolved || old.backend != record.backend)
       throw ScenarioError("--out " + o.out_dir + " holds the results of a different run (" + old.scenario_file +
                           ", backend " + old.backend + "); choose another folder or remove that one");
-    if (!o.quiet) std::fprintf(stderr, "[silo] %s already holds this run: finished members are kept, the rest continues\n", o.out_dir.c_str());
+    console::progress("%s already holds this run: finished members are kept, the rest continues\n", o.out_dir.c_str());
   }
   record.write(o.out_dir);
 
   catch_stop_signals();
-  if (!o.quiet)
-    std::fprintf(stderr, "[silo] %s: %d grains, D = %g, e = %g, %s on %s, backend %s\n", s.name.c_str(), s.grains.count,
+  console::progress("%s: %d grains, D = %g, e = %g, %s on %s, backend %s\n", s.name.c_str(), s.grains.count,
                  s.silo.outlet.width, s.silo.outlet.center, count_of(s.ensemble.members, "member", "members").c_str(),
                  count_of(o.threads, "thread", "threads").c_str(), record.backend.c_str());
   EnsembleOptions opt;
   opt.threads = o.threads;
-  opt.verbose = !o.quiet;
+  opt.verbose = true;
   opt.dir = o.out_dir;
   opt.checkpoint_minutes = o.checkpoint_minutes;
   opt.checkpoint_steps = o.checkpoint_steps;
@@ -120,20 +125,20 @@ int run_command(RunOptions o) {
   if (!o.settled_dir.empty()) std::filesystem::create_directories(o.settled_dir);
   const EnsembleResult e = run_ensemble(s, record.backend, opt);
   if (e.interrupted) {
-    std::fprintf(stderr, "[silo] interrupted: %zu of %d members finished, the running ones are checkpointed in %s; "
+    console::progress("interrupted: %zu of %d members finished, the running ones are checkpointed in %s; "
                  "continue with: silo run --resume %s\n", e.members.size(), s.ensemble.members, o.out_dir.c_str(),
                  o.out_dir.c_str());
     return stop_exit_code(130);
   }
   const auto summary = make_summary(s, record.backend, e, o.threads);
   for (std::size_t k = s.warnings.size(); k < summary["warnings"].size(); ++k)  // the scenario's were printed already
-    std::fprintf(stderr, "silo: warning: %s\n", summary["warnings"][k].get<std::string>().c_str());
+    console::warning("%s\n", summary["warnings"][k].get<std::string>().c_str());
   if (s.effects.sampling) write_file_atomically(o.out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
   if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(o.out_dir + "/field.csv", field);
   write_file_atomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");
   const auto& rate = summary["discharge_rate"];
   const auto number = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
-  if (!o.quiet) {
+  {
     // A run whose members were all reused computed nothing: no speed to report.
     const bool computed = e.reused < static_cast<int>(e.members.size());
     std::string speed = computed ? ", " : "";
@@ -142,14 +147,14 @@ int run_command(RunOptions o) {
       std::snprintf(buf, sizeof buf, "%.3g particle-steps/s per member", summary["particle_steps_per_second"].get<double>());
       speed += buf;
     }
-    std::fprintf(stderr, "[silo] done in %.1f s%s%s: discharge rate %s grains/time%s\n", e.wall_seconds, speed.c_str(),
+    console::progress("done in %.1f s%s%s: discharge rate %s grains/time%s\n", e.wall_seconds, speed.c_str(),
                  computed ? "" : " (every member reused from this folder)",
                  with_error(number(rate["value"]), number(rate["stderr"])).c_str(),
                  summary["jammed"].get<bool>() ? ", JAMMED (see summary.json)" : "");
-    std::fprintf(stderr, "[silo] error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
+    console::progress("error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
   }
-  if (s.effects.sampling) std::printf("profile: %s/profile.csv\n", o.out_dir.c_str());
-  std::printf("summary: %s/summary.json\n", o.out_dir.c_str());
+  if (s.effects.sampling) console::out("profile: %s/profile.csv\n", o.out_dir.c_str());
+  console::out("summary: %s/summary.json\n", o.out_dir.c_str());
   return 0;
 }
 

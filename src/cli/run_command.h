@@ -13,7 +13,7 @@ struct RunOptions {
   std::string file, backend = "native", out_dir, resume_dir;
   std::vector<std::string> sets;
   int threads = 0;
-  bool quiet = false;
+  bool backend_given = false;  // --resume refuses a --backend other than the folder's
   double checkpoint_minutes = 10;
   long checkpoint_steps = 0;
   std::string trajectory;

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/core/console.h"
 #include "src/verify/accuracy_study.h"
 #include "src/core/atomic_file.h"
 #include "src/cli/common.h"
@@ -29,7 +30,6 @@ CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
   c->add_option("--out", o.out, "folder (default results/study_accuracy_<name>)");
   c->add_option("--threads", o.threads, "threads (default: all cores)")->check(thread_count());
   c->add_flag("--plan", o.plan, "list the runs and stop");
-  c->add_flag("--quiet", o.quiet, "no progress on stderr");
   return c;
 }
 
@@ -39,18 +39,18 @@ int study_command(const StudyCommandOptions& o) {
   const Scenario base = load_scenario(o.file, o.sets);
   if (o.plan) {
     for (const auto& v : plan.variants) {
-      std::printf("%-12s %-28s %-12s", v.group.c_str(), v.label.c_str(), v.backend.c_str());
-      for (const auto& x : v.sets) std::printf(" --set %s", x.c_str());
-      std::printf("\n");
+      console::out("%-12s %-28s %-12s", v.group.c_str(), v.label.c_str(), v.backend.c_str());
+      for (const auto& x : v.sets) console::out(" --set %s", x.c_str());
+      console::out("\n");
     }
-    for (const auto& r : plan.refused) std::printf("refused: %s\n", r.c_str());
+    for (const auto& r : plan.refused) console::out("refused: %s\n", r.c_str());
     return 0;
   }
   const std::string out = o.out.empty() ? "results/study_accuracy_" + base.name : o.out;
   require_output_folder(out);
   StudyOptions so;
   so.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  so.verbose = !o.quiet;
+  so.verbose = true;
   const StudyResult r = run_accuracy_study(o.file, o.sets, plan, so);
   nlohmann::json points = nlohmann::json::array(), effort = nlohmann::json::array();
   for (const auto& p : r.points) points.push_back(p.to_json());
@@ -80,7 +80,7 @@ int study_command(const StudyCommandOptions& o) {
     draw_gnuplot(figure_base, accuracy_plot_script(r, figure_base + ".dat"), "1100,800");
     figure = ", accuracy_plot.{png,svg,gp}";
   }
-  std::printf("%s\nwritten: %s/accuracy.{json,csv,md}%s\n", md.c_str(), out.c_str(), figure.c_str());
+  console::out("%s\nwritten: %s/accuracy.{json,csv,md}%s\n", md.c_str(), out.c_str(), figure.c_str());
   return 0;
 }
 

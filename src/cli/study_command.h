@@ -13,7 +13,7 @@ struct StudyCommandOptions {
   std::string kind, file, out;
   std::vector<std::string> sets, only;
   int threads = 0;
-  bool plan = false, quiet = false;
+  bool plan = false;
 };
 
 CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o);

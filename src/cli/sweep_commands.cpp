@@ -7,6 +7,7 @@
 
 #include "src/cli/common.h"
 #include "src/cli/output_folder.h"
+#include "src/core/console.h"
 #include "src/sim/scenario.h"
 #include "src/cluster/sweep_tasks.h"
 
@@ -20,7 +21,7 @@ std::string out_dir(const Sweep& sw, const SweepCommandOptions& o) { return o.ou
 Calibration speed_of(const Sweep& sw, const SweepCommandOptions& o) {
   if (o.speed < 0) throw ScenarioError("--speed must be > 0 particle-steps per second per core");
   if (o.speed > 0) return {o.speed, "given with --speed"};
-  std::fprintf(stderr, "[silo] calibrating the speed on %s (a silo of at most 5000 grains settled and flowing, ~15 s; --speed S skips it)\n", sw.configs.at(0).folder.c_str());
+  console::progress("calibrating the speed on %s (a silo of at most 5000 grains settled and flowing, ~15 s; --speed S skips it)\n", sw.configs.at(0).folder.c_str());
   return calibrate_speed(sw, 2.0);
 }
 
@@ -28,22 +29,22 @@ Calibration speed_of(const Sweep& sw, const SweepCommandOptions& o) {
 int print_plan(const Sweep& sw, const std::string& out, const std::vector<SweepTask>& tasks, const Calibration& speed) {
   int settle = 0, finished = 0;
   double total = 0;
-  std::printf("sweep %s: %zu configurations of %s, backend %s\n", sw.name.c_str(), sw.configs.size(), sw.base_file.c_str(),
+  console::out("sweep %s: %zu configurations of %s, backend %s\n", sw.name.c_str(), sw.configs.size(), sw.base_file.c_str(),
               sw.backend.c_str());
-  std::printf("speed: %.3g particle-steps/s per core (%s)\n", speed.particle_steps_per_second, speed.how.c_str());
-  std::printf("%6s  %-22s %14s %12s  %s\n", "index", "task", "particle-steps", "core-hours", "status");
+  console::out("speed: %.3g particle-steps/s per core (%s)\n", speed.particle_steps_per_second, speed.how.c_str());
+  console::out("%6s  %-22s %14s %12s  %s\n", "index", "task", "particle-steps", "core-hours", "status");
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     const SweepTask& t = tasks[i];
     const bool done = fs::exists(out) && task_finished(sw, out, t);
     settle += t.kind == SweepTask::Kind::Settle;
     finished += done;
     total += t.particle_steps;
-    std::printf("%6zu  %-22s %14.3g %12.3g  %s\n", i, t.describe(sw).c_str(), t.particle_steps,
+    console::out("%6zu  %-22s %14.3g %12.3g  %s\n", i, t.describe(sw).c_str(), t.particle_steps,
                 t.particle_steps / speed.particle_steps_per_second / 3600, done ? "done" : "to do");
   }
-  std::printf("tasks: %zu (%d settle, %zu flow), %d done in %s\n", tasks.size(), settle, tasks.size() - settle, finished,
+  console::out("tasks: %zu (%d settle, %zu flow), %d done in %s\n", tasks.size(), settle, tasks.size() - settle, finished,
               out.c_str());
-  std::printf("cost: at most %.3g particle-steps = %.3g core-hours at %.3g particle-steps/s per core "
+  console::out("cost: at most %.3g particle-steps = %.3g core-hours at %.3g particle-steps/s per core "
               "(settling counted in full; it usually ends earlier)\n",
               total, total / speed.particle_steps_per_second / 3600, speed.particle_steps_per_second);
   return 0;
@@ -53,19 +54,19 @@ int print_reduction(const std::vector<ConfigReduction>& report, const std::strin
   int missing = 0;
   for (const auto& r : report) {
     missing += static_cast<int>(r.missing.size());
-    std::printf("%-12s %d/%d members%s", r.folder.c_str(), r.members - static_cast<int>(r.missing.size()), r.members,
+    console::out("%-12s %d/%d members%s", r.folder.c_str(), r.members - static_cast<int>(r.missing.size()), r.members,
                 r.written ? "" : " (nothing to reduce yet)");
     if (!r.missing.empty()) {
-      std::printf(", missing:");
-      for (int k : r.missing) std::printf(" %d", k);
+      console::out(", missing:");
+      for (int k : r.missing) console::out(" %d", k);
     }
-    std::printf("\n");
+    console::out("\n");
   }
   if (missing > 0) {
-    std::printf("reduce: %d member(s) missing; the folders above hold what has finished (summary.json: members_missing)\n", missing);
+    console::out("reduce: %d member(s) missing; the folders above hold what has finished (summary.json: members_missing)\n", missing);
     return 5;
   }
-  std::printf("reduce: complete\nnext: silo analyze %s\n", out.c_str());
+  console::out("reduce: complete\nnext: silo analyze %s\n", out.c_str());
   return 0;
 }
 
@@ -78,7 +79,6 @@ SweepCommands add_sweep_commands(CLI::App& app, SweepCommandOptions& o) {
   c.sweep->add_option("sweep", o.file, "sweep JSON file, e.g. scenarios/paper/quick.sweep.json")->required();
   c.sweep->add_option("--out", o.out, "folder (default results/<sweep name>)");
   c.sweep->add_option("--threads", o.threads, "tasks in parallel (default: all cores)")->check(thread_count());
-  c.sweep->add_flag("--quiet", o.quiet, "no progress on stderr");
   c.sweep->add_flag("--plan", o.plan, "list the tasks, their cost in core-hours and what is done; run nothing");
   c.sweep->add_option("--speed", o.speed, "particle-steps per second per core for the estimates (default: measured here)");
   c.sweep->add_flag("--slurm", o.slurm, "write Slurm job arrays over the unfinished tasks into OUT/slurm/");
@@ -120,20 +120,20 @@ int sweep_command(const SweepCommandOptions& o, const std::atomic<bool>& stop) {
     so.checkpoint_minutes = o.checkpoint_minutes;
     const Calibration speed = speed_of(sw, o);
     const SlurmPlan p = write_slurm_jobs(sw, out, tasks, speed, so);
-    std::printf("slurm: %d settle task(s) (time limit %s), %d flow task(s) (time limit %s), then reduce and analyze\n",
+    console::out("slurm: %d settle task(s) (time limit %s), %d flow task(s) (time limit %s), then reduce and analyze\n",
                 p.settle_tasks, p.settle_tasks ? slurm_time(p.settle_limit_s).c_str() : "-", p.flow_tasks,
                 p.flow_tasks ? slurm_time(p.flow_limit_s).c_str() : "-");
-    std::printf("speed: %.3g particle-steps/s per core (%s)\n", speed.particle_steps_per_second, speed.how.c_str());
+    console::out("speed: %.3g particle-steps/s per core (%s)\n", speed.particle_steps_per_second, speed.how.c_str());
     if (!o.submit) {
-      std::printf("submit with: %s\n", p.submit_script.c_str());
+      console::out("submit with: %s\n", p.submit_script.c_str());
       return 0;
     }
     const int rc = std::system(("bash " + p.submit_script).c_str());
     if (rc != 0) {
-      std::fprintf(stderr, "silo: error: %s failed (is sbatch on the PATH?)\n", p.submit_script.c_str());
+      console::error("%s failed (is sbatch on the PATH?)\n", p.submit_script.c_str());
       return 1;
     }
-    std::printf("submitted: job ids in %s/slurm/jobs.txt, logs in %s/slurm/logs/\n", out.c_str(), out.c_str());
+    console::out("submitted: job ids in %s/slurm/jobs.txt, logs in %s/slurm/logs/\n", out.c_str(), out.c_str());
     return 0;
   }
 
@@ -141,17 +141,16 @@ int sweep_command(const SweepCommandOptions& o, const std::atomic<bool>& stop) {
   TaskControl c;
   c.stop = &stop;
   c.checkpoint_minutes = o.checkpoint_minutes;
-  if (!o.quiet)
-    std::fprintf(stderr, "[silo] sweep %s: %zu tasks (%zu configurations) on %d thread(s) into %s\n", sw.name.c_str(),
+  console::progress("sweep %s: %zu tasks (%zu configurations) on %d thread(s) into %s\n", sw.name.c_str(),
                  tasks.size(), sw.configs.size(), threads, out.c_str());
-  const LocalSweep local = run_sweep_locally(sw, out, threads, c, !o.quiet);
-  std::printf("tasks: %d run, %d already done\n", local.ran, local.already_done);
+  const LocalSweep local = run_sweep_locally(sw, out, threads, c, true);
+  console::out("tasks: %d run, %d already done\n", local.ran, local.already_done);
   if (!local.complete) {
-    std::fprintf(stderr, "[silo] interrupted: running tasks are checkpointed; rerun the same command to continue\n");
+    console::progress("interrupted: running tasks are checkpointed; rerun the same command to continue\n");
     return 130;
   }
   const int rc = print_reduction(reduce_sweep(sw, out), out);
-  std::printf("sweep: %s/sweep.json (%zu configurations)\n", out.c_str(), sw.configs.size());
+  console::out("sweep: %s/sweep.json (%zu configurations)\n", out.c_str(), sw.configs.size());
   return rc;
 }
 
@@ -171,10 +170,10 @@ int task_command(const SweepCommandOptions& o, const std::atomic<bool>& stop) {
   c.checkpoint_minutes = o.checkpoint_minutes;
   const TaskOutcome r = run_sweep_task(sw, out, t, c);
   if (r == TaskOutcome::Stopped) {
-    std::printf("task %ld (%s): stopped, checkpointed; run it again to continue\n", o.index, t.describe(sw).c_str());
+    console::out("task %ld (%s): stopped, checkpointed; run it again to continue\n", o.index, t.describe(sw).c_str());
     return 130;
   }
-  std::printf("task %ld (%s): %s\n", o.index, t.describe(sw).c_str(),
+  console::out("task %ld (%s): %s\n", o.index, t.describe(sw).c_str(),
               r == TaskOutcome::Done        ? "done"
               : r == TaskOutcome::Continued ? "done, continued from its checkpoint"
                                             : "was already done");
@@ -187,6 +186,7 @@ int reduce_command(const SweepCommandOptions& o) {
   if (!fs::exists(fs::path(out) / "sweep.json"))
     throw ScenarioError("--out " + out + ": no sweep.json there; no task of this sweep has run into it");
   claim_sweep_folder(sw, out);  // refuses another sweep's folder
+  console::open_log(out + "/run.log");
   return print_reduction(reduce_sweep(sw, out), out);
 }
 

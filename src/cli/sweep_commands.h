@@ -18,7 +18,7 @@ namespace silo::cli {
 struct SweepCommandOptions {
   std::string file, out;
   int threads = 0;
-  bool quiet = false, plan = false, slurm = false, submit = false;
+  bool plan = false, slurm = false, submit = false;
   double speed = 0;  // particle-steps per second per core for --plan/--slurm; 0: calibrate here
   double checkpoint_minutes = 10;
   long index = -1;   // silo task

@@ -9,6 +9,7 @@
 #include "src/cli/common.h"
 #include "src/cli/output_folder.h"
 #include "src/core/atomic_file.h"
+#include "src/core/console.h"
 #include "src/sim/backends.h"
 #include "src/verify/verification.h"
 
@@ -68,13 +69,13 @@ int verify_command(const VerifyOptions& o) {
       "     '" + csv + "' skip 1 using 2:($3-$2) with points pt 7 ps 1.2 lc rgb '#1f77b4' title 'tangential velocity, DEM', \\\n"
       "     '" + theory + "' skip 1 using 1:3 with lines lw 2 lc rgb '#d62728' title 'spin R omega, theory', \\\n"
       "     '" + csv + "' skip 1 using 2:5 with points pt 5 ps 1.2 lc rgb '#d62728' title 'spin R omega, DEM'\n");
-  std::printf("oblique impact, %zu angles from 0 to 89 degrees: largest |DEM - theory| = %.3g v_n\n", points.size(), worst);
-  std::printf("table: %s\n", csv.c_str());
+  console::out("oblique impact, %zu angles from 0 to 89 degrees: largest |DEM - theory| = %.3g v_n\n", points.size(), worst);
+  console::out("table: %s\n", csv.c_str());
   if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
     if (std::system(("gnuplot '" + gp + "'").c_str()) != 0) throw std::runtime_error("gnuplot failed on " + gp);
-    std::printf("figure: %s/oblique_impact.png\n", dir.c_str());
+    console::out("figure: %s/oblique_impact.png\n", dir.c_str());
   } else {
-    std::printf("figure: install gnuplot (apt-get install gnuplot-nox), then run: gnuplot %s\n", gp.c_str());
+    console::out("figure: install gnuplot (apt-get install gnuplot-nox), then run: gnuplot %s\n", gp.c_str());
   }
   return 0;
 }

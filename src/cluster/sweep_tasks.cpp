@@ -1,4 +1,5 @@
 #include "src/cluster/sweep_tasks.h"
+#include "src/core/console.h"
 #include "src/sim/backends.h"
 
 #include <chrono>
@@ -149,7 +150,7 @@ LocalSweep run_sweep_locally(const Sweep& sw, const std::string& out, int thread
           ++finished;
           ++(o == TaskOutcome::AlreadyDone ? result.already_done : result.ran);
           if (verbose)
-            std::fprintf(stderr, "[silo] task %zu (%s) %s in %.1f s; %d of %zu tasks, %.0f s elapsed\n", todo[n],
+            console::progress("task %zu (%s) %s in %.1f s; %d of %zu tasks, %.0f s elapsed\n", todo[n],
                          t.describe(sw).c_str(), o == TaskOutcome::AlreadyDone ? "was done" : "done",
                          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), finished,
                          tasks.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

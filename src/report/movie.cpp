@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "src/sim/scenario.h"
 #include "src/sim/vtk_output.h"
 
 namespace silo {
@@ -76,7 +77,7 @@ MovieResult make_movie(const std::string& dir, const MovieOptions& o) {
   std::vector<std::string> files;
   for (const auto& [t, f] : read_dump_index(dump))
     if (t >= o.from && t <= o.to) files.push_back((std::filesystem::path(dump) / f).string());
-  if (files.empty()) throw std::runtime_error(dir + ": no snapshot in the time window");
+  if (files.empty()) throw ScenarioError(dir + ": no snapshot between --from " + std::to_string(o.from) + " and --to " + std::to_string(o.to));
   const std::vector<WallSegment> walls = read_dump_walls(dump);
 
   // Frame: the walls' x range, from below the outlet (-7) to above the first frame's top grain.

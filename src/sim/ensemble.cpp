@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "src/core/atomic_file.h"
+#include "src/core/console.h"
 #include "src/sim/stability_monitor.h"
 #include "src/core/startup_cpus.h"
 
@@ -140,8 +141,7 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
       const double elapsed = std::chrono::duration<double>(now - t0).count();
       const double steps = static_cast<double>(particle_steps.load());
       const double rate = steps / elapsed;
-      std::fprintf(stderr,
-                   "[silo] members %d/%d done, simulated %.1f of at most %.1f time units, %.3g particle-steps/s, "
+      console::progress("members %d/%d done, simulated %.1f of at most %.1f time units, %.3g particle-steps/s, "
                    "%.0f s elapsed, at most %.0f s left\n",
                    members_done.load(), m, steps / s.grains.count * dt, steps_per_member * dt * (m - out.reused), rate,
                    elapsed, rate > 0 ? std::max(0.0, (total - steps) / rate) : 0.0);

@@ -188,6 +188,22 @@ void VtkDump::adopt_existing(long up_to) {
   }
 }
 
+std::string image_data_vti(int nx, int ny, double x0, double y0, double spacing, const std::vector<CellArray>& arrays) {
+  Appended data;
+  std::ostringstream xml;
+  xml.precision(17);
+  xml << header("ImageData") << "  <ImageData WholeExtent=\"0 " << nx << " 0 " << ny << " 0 0\" Origin=\"" << x0 << " " << y0
+      << " 0\" Spacing=\"" << spacing << " " << spacing << " 1\">\n"
+      << "    <Piece Extent=\"0 " << nx << " 0 " << ny << " 0 0\">\n      <CellData>\n";
+  for (const auto& a : arrays) {
+    if (a.values.size() != static_cast<std::size_t>(a.components) * nx * ny)
+      throw std::logic_error("image_data_vti: array " + a.name + " does not fit the grid");
+    xml << array("Float64", a.name.c_str(), a.components, data.add(a.values));
+  }
+  xml << "      </CellData>\n    </Piece>\n  </ImageData>\n";
+  return finish(xml.str(), data);
+}
+
 std::vector<std::pair<double, std::string>> read_dump_index(const std::string& dir) {
   const std::string text = read_all((std::filesystem::path(dir) / "grains.pvd").string());
   std::vector<std::pair<double, std::string>> out;

@@ -49,6 +49,15 @@ struct DumpFrame {
   double time = 0;
   std::vector<double> x, y, radius, speed;
 };
+// A regular grid of nx x ny square cells (side `spacing`, lower-left corner at x0, y0) as VTK
+// ImageData (.vti): each array holds components x nx x ny values, x fastest, then y.
+struct CellArray {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;
+};
+std::string image_data_vti(int nx, int ny, double x0, double y0, double spacing, const std::vector<CellArray>& arrays);
+
 // The time series of DIR/dump/grains.pvd, in order.
 std::vector<std::pair<double, std::string>> read_dump_index(const std::string& dir);
 DumpFrame read_dump_frame(const std::string& vtp_path);

@@ -1,4 +1,5 @@
 #include "src/verify/accuracy_study.h"
+#include "src/core/console.h"
 #include "src/sim/backends.h"
 
 #include <array>
@@ -186,7 +187,7 @@ StudyResult run_accuracy_study(const std::string& file, const std::vector<std::s
     std::vector<std::string> all = sets;
     all.insert(all.end(), v.sets.begin(), v.sets.end());
     const Scenario s = load_scenario(file, all, solver_of(v.backend));
-    if (o.verbose) std::fprintf(stderr, "[silo] study: %s (%s, dt %g, k_n %g)\n", v.label.c_str(), v.backend.c_str(), s.time.dt, s.contact.stiffness);
+    if (o.verbose) console::progress("study: %s (%s, dt %g, k_n %g)\n", v.label.c_str(), v.backend.c_str(), s.time.dt, s.contact.stiffness);
     EnsembleOptions eo;
     eo.threads = o.threads;
     const double cpu0 = cpu_seconds_now();
