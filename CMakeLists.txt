@@ -109,3 +109,26 @@ set_target_properties(silo_bench_effects PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${C
 add_executable(silo_memory_streams bench/memory_streams.cpp)
 target_compile_options(silo_memory_streams PRIVATE ${SILO_WARNINGS})
 set_target_properties(silo_memory_streams PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+# Install: silo in bin/, the scenarios, docs and examples in share/silo-dem/, where an installed
+# silo looks for a scenario path it does not find (src/cli/common.h, installed_scenario).
+include(GNUInstallDirs)
+install(TARGETS silo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenarios examples DESTINATION ${CMAKE_INSTALL_DATADIR}/silo-dem)
+# The study's shipped data without what only a running sweep needs (as .gitignore).
+install(DIRECTORY docs DESTINATION ${CMAKE_INSTALL_DATADIR}/silo-dem PATTERN "*.sh" EXCLUDE
+        REGEX "/(settled|slurm|checkpoints|failed|dump)$" EXCLUDE PATTERN "snapshot.csv" EXCLUDE PATTERN "run.log" EXCLUDE)
+install(FILES README.md LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DATADIR}/silo-dem)
+
+# A Debian package (cpack -G DEB in the build folder; packaging/test_deb.sh installs and runs it).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME silo-dem)
+set(CPACK_PACKAGE_VENDOR "silo-dem")
+set(CPACK_PACKAGE_CONTACT "silo-dem maintainers <silo-dem@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "soft-sphere DEM of granular discharge from 2D silos (Bhateja & Jain 2021)")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # libbox2d2, libgomp1, libstdc++ from the binary's own links
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, ffmpeg, python3-numpy, python3-matplotlib")
+include(CPack)

@@ -53,7 +53,11 @@ int main(int argc, char** argv) {
   auto* analyze_cmd = add_analyze_command(app, analyze_dir);
   auto* plot_cmd = add_plot_command(app, plot_dir);
   auto* export_cmd = add_export_command(app, export_dir);
-  for (auto* command : app.get_subcommands({})) add_quiet_flag(command);
+  for (auto* command : app.get_subcommands({})) {
+    add_quiet_flag(command);
+    for (const char* name : {"scenario", "sweep"})
+      if (auto* file = command->get_option_no_throw(name)) file->transform(installed_scenario());
+  }
   silo::console::set_command_line(argc, argv);
 
   try {
@@ -62,6 +66,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);  // prints the message, or the help or version asked for
     return rc == 0 ? 0 : 2;      // every usage error is bad input
   }
+  say_which_installed_scenarios();
   try {
     if (run_cmd->parsed()) return run_command(run_opt);
     if (validate_cmd->parsed()) return validate_command(validate_opt);

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <thread>
+#include <vector>
 #include "src/core/console.h"
 
 namespace silo::cli {
@@ -74,6 +76,44 @@ std::string with_error(double value, double error) {
   const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(error))));
   std::snprintf(buf, sizeof buf, "%.*f +- %.*f", decimals, value, decimals, error);
   return buf;
+}
+
+std::string installed_data_folder() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  const std::filesystem::path share = exe.parent_path().parent_path() / "share" / "silo-dem";
+  return std::filesystem::is_directory(share / "scenarios", ec) ? share.string() : "";
+}
+
+namespace {
+std::vector<std::string>& found_installed() {
+  static std::vector<std::string> notes;
+  return notes;
+}
+}  // namespace
+
+void say_which_installed_scenarios() {
+  for (const auto& n : found_installed()) console::progress("%s\n", n.c_str());
+}
+
+CLI::Validator installed_scenario() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        if (path.empty() || fs::exists(path, ec) || fs::path(path).is_absolute()) return "";
+        const std::string share = installed_data_folder();
+        if (share.empty()) return "";
+        for (const fs::path& candidate : {fs::path(share) / path, fs::path(share) / "scenarios" / path})
+          if (fs::is_regular_file(candidate, ec)) {
+            found_installed().push_back(path + ": not here; using the installed " + candidate.string());
+            path = candidate.string();
+            return "";
+          }
+        return "";  // the command then names the missing file
+      },
+      "");
 }
 
 void add_quiet_flag(CLI::App* command) {

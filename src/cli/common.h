@@ -25,6 +25,14 @@ std::string count_of(long n, const std::string& one, const std::string& many);
 // A value rounded to its error: "29.12 +- 0.48" (the error to two significant digits).
 std::string with_error(double value, double error);
 
+// A scenario or sweep path that does not exist here, and is relative, is looked for where an
+// installed silo keeps them, <bin>/../share/silo-dem/ and its scenarios/: `silo run demo.json`
+// and `silo run scenarios/demo.json` work from any folder after `cmake --install` or the .deb.
+CLI::Validator installed_scenario();
+void say_which_installed_scenarios();  // after parsing, when --quiet is known
+// The folder of the installed scenarios, or "" for a silo run from its build folder.
+std::string installed_data_folder();
+
 // -q, --quiet on a subcommand: nothing but errors on the terminal (src/core/console.h).
 void add_quiet_flag(CLI::App* command);
 

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds the Debian package from a configured build folder, installs it with apt (as root) and
+# runs the installed silo: its version and a tiny scenario, from a folder outside the tree. The
+# package is removed again at the end. CI runs it after the tests.
+#   packaging/test_deb.sh [BUILD_DIR]   (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+[[ $(id -u) -eq 0 ]] || { echo "test_deb: run as root (apt-get install)" >&2; exit 1; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+(cd "$build" && cpack -G DEB -B "$work/pkg" > "$work/cpack.log") || { cat "$work/cpack.log"; exit 1; }
+deb=$(ls "$work"/pkg/silo-dem_*.deb)
+echo "[test_deb] $(basename "$deb"): $(dpkg-deb -f "$deb" Depends)"
+chmod 755 "$work" "$work/pkg" && chmod 644 "$deb"  # apt's sandbox user must read it
+DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$deb" > "$work/apt.log" 2>&1 || { cat "$work/apt.log"; exit 1; }
+trap 'DEBIAN_FRONTEND=noninteractive apt-get remove -y -qq silo-dem > /dev/null 2>&1; rm -rf "$work"' EXIT
+[[ $(command -v silo) == /usr/bin/silo ]] || { echo "test_deb: silo is not /usr/bin/silo" >&2; exit 1; }
+silo --version
+cd "$work"
+silo run demo.json --set grains.count=200 --set silo.width=12 --set silo.outlet.width=4 --set time.transient=0.5 \
+  --set time.duration=0.5 --set ensemble.members=1 --set filling.max_settle_time=1 --out tiny --quiet
+[[ -s tiny/profile.csv ]] || { echo "test_deb: the installed silo wrote no profile" >&2; exit 1; }
+echo "[test_deb] installed silo ran scenarios/demo.json from /usr/share/silo-dem: $(wc -l < tiny/profile.csv) profile rows"
