@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "src/analysis/collapse.h"
 #include "src/core/csv_numbers.h"
+#include "src/core/number_text.h"
 #include "src/sim/scenario.h"
 #include "version.h"
 
@@ -233,7 +235,7 @@ std::string analysis_report(const json& fits) {
   std::ostringstream r;
   r.precision(4);
   const int configurations = fits.at("configurations").get<int>();
-  r << "# silo-dem analysis\n\n" << configurations << (configurations == 1 ? " configuration" : " configurations") << "; silo-dem "
+  r << "# silo-dem analysis\n\n" << count_of(configurations, "configuration", "configurations") << "; silo-dem "
     << fits.at("git").get<std::string>() << ".\n\n";
   r << "## Parameters against the published values\n\n"
     << "Within error: |ours - published| <= 2 standard errors of ours (the published values carry no error).\n\n"
@@ -247,16 +249,18 @@ std::string analysis_report(const json& fits) {
     }
     const double v = p[pub.name]["value"].get<double>();
     const double e = p[pub.name]["error"].is_null() ? NAN : p[pub.name]["error"].get<double>();
-    r << v << " +- " << e << " | ";
+    r << with_error(v, e) << " | ";
     const double z = std::fabs(v - pub.value) / e;
-    if (std::isfinite(z)) r << (z <= 2 ? "yes" : "no") << " (" << z << " sigma)";
+    char sigmas[32];
+    std::snprintf(sigmas, sizeof sigmas, "%.1f", z);
+    if (std::isfinite(z)) r << (z <= 2 ? "yes" : "no") << " (" << sigmas << " sigma)";
     else r << "no error";
     r << " |\n";
   }
   if (p.contains("beverloo_C"))
-    r << "\nBeverloo (2D): Q = C sqrt(g) (D - k d)^(3/2) with C = " << number(p["beverloo_C"]["value"]) << " +- "
-      << number(p["beverloo_C"]["error"]) << " grains per unit time, k = " << number(p["beverloo_k"]["value"]) << " +- "
-      << number(p["beverloo_k"]["error"]) << ".\n";
+    r << "\nBeverloo (2D): Q = C sqrt(g) (D - k d)^(3/2) with C = "
+      << with_error(number(p["beverloo_C"]["value"]), number(p["beverloo_C"]["error"])) << " grains per unit time, k = "
+      << with_error(number(p["beverloo_k"]["value"]), number(p["beverloo_k"]["error"])) << ".\n";
 
   r << "\n## Collapse of the scaled profiles\n\n" << fits.at("collapse_criterion").get<std::string>() << ".\n\n"
     << "| family | outlet widths | v_y chi2/dof | collapses? | v_y rms spread | phi chi2/dof | collapses? | phi rms spread |\n"

@@ -62,22 +62,6 @@ CLI::Validator thread_count() {
       "THREADS");
 }
 
-std::string count_of(long n, const std::string& one, const std::string& many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
-std::string with_error(double value, double error) {
-  char buf[96];
-  if (!std::isfinite(value)) return "nan";
-  if (!(std::isfinite(error) && error > 0)) {
-    std::snprintf(buf, sizeof buf, "%.6g", value);
-    return buf;
-  }
-  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(error))));
-  std::snprintf(buf, sizeof buf, "%.*f +- %.*f", decimals, value, decimals, error);
-  return buf;
-}
-
 std::string installed_data_folder() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);

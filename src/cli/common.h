@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "src/core/number_text.h"  // with_error, count_of
 #include "src/sim/scenario.h"
 
 namespace silo::cli {
@@ -20,10 +21,6 @@ int stop_exit_code(int rc);
 CLI::Validator in_range(double lo, double hi);
 CLI::Validator thread_count();
 
-// "1 member", "2 members".
-std::string count_of(long n, const std::string& one, const std::string& many);
-// A value rounded to its error: "29.12 +- 0.48" (the error to two significant digits).
-std::string with_error(double value, double error);
 
 // A scenario or sweep path that does not exist here, and is relative, is looked for where an
 // installed silo keeps them, <bin>/../share/silo-dem/ and its scenarios/: `silo run demo.json`

@@ -1,0 +1,27 @@
+#pragma once
+// Numbers as a reader wants them: a value rounded to its error, "29.12 +- 0.48" (the error to
+// two significant digits), and counts in words, "1 member", "2 members".
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace silo {
+
+inline std::string with_error(double value, double error) {
+  char buf[96];
+  if (!std::isfinite(value)) return "nan";
+  if (!(std::isfinite(error) && error > 0)) {
+    std::snprintf(buf, sizeof buf, "%.6g", value);
+    return buf;
+  }
+  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(error))));
+  std::snprintf(buf, sizeof buf, "%.*f +- %.*f", decimals, value, decimals, error);
+  return buf;
+}
+
+inline std::string count_of(long n, const std::string& one, const std::string& many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+}  // namespace silo
