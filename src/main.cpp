@@ -49,8 +49,9 @@ int main(int argc, char** argv) {
   auto* bench_cmd = add_bench_command(app, bench_opt);
   StudyCommandOptions study_opt;
   auto* study_cmd = add_study_command(app, study_opt);
-  std::string analyze_dir, plot_dir, export_dir;
-  auto* analyze_cmd = add_analyze_command(app, analyze_dir);
+  std::string plot_dir, export_dir;
+  AnalyzeOptions analyze_opt;
+  auto* analyze_cmd = add_analyze_command(app, analyze_opt);
   auto* plot_cmd = add_plot_command(app, plot_dir);
   auto* export_cmd = add_export_command(app, export_dir);
   for (auto* command : app.get_subcommands({})) {
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
     if (sweep_cmds.reduce->parsed()) return reduce_command(sweep_opt);
     if (bench_cmd->parsed()) return bench_command(bench_opt);
     if (study_cmd->parsed()) return study_command(study_opt);
-    if (analyze_cmd->parsed()) return analyze_command(analyze_dir);
+    if (analyze_cmd->parsed()) return analyze_command(analyze_opt);
     if (plot_cmd->parsed()) return plot_command(plot_dir);
     if (export_cmd->parsed()) return export_command(export_dir);
     if (movie_cmd->parsed()) return movie_command(movie_opt);

@@ -24,7 +24,7 @@ awk '$0 == "```json" {f = 1; next} /^```/ {f = 0} f' "$readme" > my.json
 # results/paper_quick: the README analyses a finished sweep; the shipped study is one.
 mkdir -p results/paper_quick && cp "$src/docs/reproduction/study/sweep.json" results/paper_quick/
 for d in "$src"/docs/reproduction/study/D*_*/; do
-  [[ -s $d/profile.csv ]] && mkdir "results/paper_quick/$(basename "$d")" && cp "$d"/{profile.csv,summary.json,run.json} "results/paper_quick/$(basename "$d")/"
+  [[ -s $d/profile.csv ]] && mkdir "results/paper_quick/$(basename "$d")" && cp -r "$d"/{profile.csv,summary.json,run.json,members} "results/paper_quick/$(basename "$d")/"
 done
 
 covered=0

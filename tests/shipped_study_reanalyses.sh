@@ -13,7 +13,7 @@ for d in "$study"/D*_*/; do
   name=$(basename "$d")
   [[ -s $d/profile.csv ]] || continue
   mkdir "$copy/$name"
-  cp "$d"/{profile.csv,summary.json,run.json} "$copy/$name/"
+  cp -r "$d"/{profile.csv,summary.json,run.json,members} "$copy/$name/"
   [[ -s $d/field.csv ]] && cp "$d/field.csv" "$copy/$name/"
   configs=$((configs + 1))
 done

@@ -92,6 +92,63 @@ TEST_CASE("eq8_and_eq12_recover_the_eccentric_parameters_and_leave_out_the_wall_
   }
 }
 
+TEST_CASE("the_s0_wall_rule_leaves_out_the_bins_up_to_1d_or_only_those_nearer") {
+  Rng rng(21);
+  ConfigResult c = synthetic(10, 0, {0.3, 1.86, 0.98, 0.35}, {0.09, -0.04}, 0.8, 0.01, 0.005, rng);
+  auto largest_x = [](const ConfigResult& k) {
+    double m = -1e9;
+    for (double xb : scaled_velocity(k).x) m = std::max(m, xb * k.D / 2 + k.e);
+    return m;
+  };
+  CHECK(largest_x(c) == doctest::Approx(18));  // the paper's: the bins at 20 and 19 left out
+  c.conventions.wall_rule = Conventions::WallRule::nearer_than_1d;
+  CHECK(largest_x(c) == doctest::Approx(19));  // the bin centred 1 d from the wall kept
+  c.s = 3, c.e = (c.W - c.D) / 2 - 3;          // away from the wall nothing is left out
+  for (auto rule : {Conventions::WallRule::up_to_1d, Conventions::WallRule::nearer_than_1d}) {
+    c.conventions.wall_rule = rule;
+    CHECK(scaled_velocity(c).x.size() == 11);
+  }
+}
+
+TEST_CASE("the_covariance_is_not_shrunk_below_the_error_bars_and_an_unweighted_fit_scales_by_its_residuals") {
+  Rng rng(22);
+  std::vector<ConfigResult> centric;
+  // Error bars 10x the noise: chi2/dof ~ 0.01.
+  for (double D = 9; D <= 14; D += 1) {
+    centric.push_back(synthetic(D, (40 - D) / 2, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.001, 0.0005, rng));
+    for (auto& r : centric.back().profile) r.vy_stderr *= 10;
+  }
+  const FitResult kept = fit_eq7(pointers(centric));
+  for (auto& c : centric) c.conventions.shrink_covariance = true;
+  const FitResult shrunk = fit_eq7(pointers(centric));
+  INFO("chi2/dof " << kept.chi2_per_dof << ", nu error " << kept.error_of("nu") << " against " << shrunk.error_of("nu"));
+  CHECK(kept.chi2_per_dof < 0.05);
+  CHECK(kept.error_of("nu") == doctest::Approx(shrunk.error_of("nu") / std::sqrt(kept.chi2_per_dof)).epsilon(1e-6));
+  for (auto& c : centric) c.conventions.weights = Conventions::Weights::unweighted;
+  const FitResult unweighted = fit_eq7(pointers(centric));
+  // No error bars: the scatter sets the errors, near the shrunk weighted ones (noise 0.001).
+  check_recovered(unweighted, "nu", 0.49);
+  CHECK(unweighted.error_of("nu") < kept.error_of("nu"));
+}
+
+TEST_CASE("phi0s_error_widens_the_solid_fraction_parameters_and_is_reported") {
+  Rng rng(23);
+  std::vector<ConfigResult> centric;
+  for (double D = 9; D <= 14; D += 1) {
+    centric.push_back(synthetic(D, (40 - D) / 2, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.01, 0.005, rng));
+    centric.back().phi0_stderr = 0.004;  // phi0 0.8 +- 0.5%: every phibar of the configuration moves with it
+  }
+  for (auto& c : centric) c.conventions.phi0_error = false;
+  const FitResult exact = fit_eq11(pointers(centric));
+  for (auto& c : centric) c.conventions.phi0_error = true;
+  const FitResult carried = fit_eq11(pointers(centric));
+  INFO("eta " << exact.error_of("eta") << " -> " << carried.error_of("eta"));
+  CHECK(carried.at("eta") == exact.at("eta"));
+  REQUIRE(carried.error_from_phi0.size() == 1);
+  CHECK(carried.error_from_phi0[0] > 0);
+  CHECK(carried.error_of("eta") == doctest::Approx(std::hypot(exact.error_of("eta"), carried.error_from_phi0[0])));
+}
+
 TEST_CASE("the_fits_across_s_and_beverloo_recover_their_parameters") {
   Rng rng(13);
   std::vector<double> s, alpha, mu, C, xi, err_a, err_m, err_c, err_x;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "src/analysis/collapse.h"
+#include "src/analysis/member_profile.h"
 #include "src/core/csv_numbers.h"
 #include "src/core/number_text.h"
 #include "src/sim/scenario.h"
@@ -25,15 +26,16 @@ std::vector<ProfileRow> read_profile_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
-  std::getline(in, line);  // header: x,xhat,vy,vy_stderr,phi,phi_stderr,samples
+  std::getline(in, line);  // header: x,xhat,vy,vy_stderr,phi,phi_stderr,samples[,vy_pooled,vy_pooled_stderr]
   if (line.rfind("x,xhat,vy,vy_stderr,phi,phi_stderr,samples", 0) != 0)
     throw std::runtime_error(path + ": not a silo-dem profile (header '" + line + "')");
+  const int columns = line.find(",vy_pooled,vy_pooled_stderr") != std::string::npos ? 9 : 7;
   std::vector<ProfileRow> rows;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    double v[7];
-    if (!read_csv_numbers(line, v, 7)) throw std::runtime_error(path + ": unreadable row '" + line + "'");
-    rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6]});
+    double v[9] = {0, 0, 0, 0, 0, 0, 0, NAN, NAN};
+    if (!read_csv_numbers(line, v, columns)) throw std::runtime_error(path + ": unreadable row '" + line + "'");
+    rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]});
   }
   return rows;
 }
@@ -68,11 +70,15 @@ json parameter(double value, double error) {
 
 // A fit of y(s) on the per-s values of one parameter of the per-s fits.
 FitResult fit_of_s(const std::string& name, std::vector<std::string> params, std::vector<double> start, Model m,
-                   const std::vector<double>& s, const std::vector<double>& y, const std::vector<double>& err) {
-  return fit({name, std::move(params), std::move(start), std::move(m), s, y, floored_sigmas(err)});
+                   const std::vector<double>& s, const std::vector<double>& y, const std::vector<double>& err,
+                   const Conventions& conv) {
+  FitProblem f{name, std::move(params), std::move(start), std::move(m), s, y, floored_sigmas(err)};
+  f.covariance = conv.shrink_covariance ? CovarianceScaling::by_chi2 : CovarianceScaling::up_only;
+  return fit(f);
 }
 
 double number(const json& v) { return v.is_number() ? v.get<double>() : NAN; }
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 double threshold_of(int dof) { return dof > 0 ? 1 + 3 * std::sqrt(2.0 / dof) : NAN; }
 
@@ -88,7 +94,7 @@ json read_json_file(const std::string& path) {
   }
 }
 
-ConfigResult read_config_result(const std::string& folder, const std::string& label) {
+ConfigResult read_config_result(const std::string& folder, const std::string& label, const Conventions& conv) {
   const json summary = read_json_file(folder + "/summary.json");
   ConfigResult c;
   c.label = label;
@@ -98,20 +104,23 @@ ConfigResult read_config_result(const std::string& folder, const std::string& la
   c.e = sc.at("silo").at("outlet").at("center").get<double>();
   c.s = sc.at("silo").at("outlet").at("gap_to_right_wall").get<double>();
   c.gravity = sc.at("gravity").get<double>();
+  c.dt = sc.at("time").at("dt").get<double>();
   c.diameter = sc.at("grains").at("diameter").get<double>();
   c.rate.mean = summary.at("discharge_rate").at("value").get<double>();
   c.rate.stderr_ = summary.at("discharge_rate").at("stderr").get<double>();
   c.profile = read_profile_csv(folder + "/profile.csv");
+  c.conventions = conv;
+  read_member_profile(folder, c, conv);
   return c;
 }
 
-std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::string>* missing) {
+std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::string>* missing, const Conventions& conv) {
   std::vector<FamilyMember> out;
   const std::string record = dir + "/sweep.json";
   if (!fs::exists(record)) {
     if (!fs::exists(dir + "/summary.json"))
       throw std::runtime_error(dir + ": neither a sweep (sweep.json) nor a run's results (summary.json)");
-    FamilyMember m{read_config_result(dir, fs::path(dir).filename().string()), 'e', 0};
+    FamilyMember m{read_config_result(dir, fs::path(dir).filename().string(), conv), 'e', 0};
     m.value = m.result.e;
     out.push_back(m);
     return out;
@@ -123,7 +132,7 @@ std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::
       if (missing) missing->push_back(c.at("folder").get<std::string>());
       continue;
     }
-    FamilyMember m{read_config_result(folder, c.at("folder").get<std::string>()), c.at("by").get<std::string>().at(0),
+    FamilyMember m{read_config_result(folder, c.at("folder").get<std::string>(), conv), c.at("by").get<std::string>().at(0),
                    c.at("value").get<double>()};
     out.push_back(m);
   }
@@ -131,7 +140,28 @@ std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::
 }
 
 json analyze(const std::vector<FamilyMember>& members) {
-  json out = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"configurations", members.size()}};
+  const Conventions conv = members.empty() ? Conventions{} : members.front().result.conventions;
+  json out = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"configurations", members.size()},
+              {"conventions", conv.to_json()}, {"conventions_text", conv.describe()}};
+  json per_config = json::object();
+  for (const auto& m : members)
+    per_config[m.result.label] = {{"errors", m.result.errors},
+                                  {"phi0", {{"value", number_or_null(m.result.phi0)}, {"error", number_or_null(m.result.phi0_stderr)}}},
+                                  {"autocorrelation_time", number_or_null(m.result.tau)}};
+  json flagged = json::array();
+  int tested = 0;
+  for (const auto& m : members) {
+    json st = json::array();
+    for (const auto& q : m.result.stationarity) {
+      st.push_back(q.to_json()), ++tested;
+      if (!q.stationary) flagged.push_back(m.result.label + " member " + std::to_string(q.member));
+    }
+    per_config[m.result.label]["stationarity"] = st;
+  }
+  out["per_configuration"] = per_config;
+  out["stationarity"] = {{"members_tested", tested}, {"not_stationary", flagged},
+                         {"test", "MSER-5 steady-state start within the transient, and Geweke |z| <= 3 (first 10% of the "
+                                  "window against its last 50%), for the outlet velocity and the discharge"}};
   json params = json::object(), fits = json::object();
   const auto by_e = family(members, 'e'), by_s = family(members, 's');
 
@@ -193,18 +223,18 @@ json analyze(const std::vector<FamilyMember>& members) {
     params["beta"] = parameter(bm, be), params["gamma"] = parameter(gm, ge);
   }
   if (s_all.size() >= 4) {
-    const FitResult f9 = fit_of_s("Eq. (9)", {"a", "b", "c"}, {0.4, 1.0, 0.05}, eq9_alpha_of_s, s_all, alpha, alpha_err);
+    const FitResult f9 = fit_of_s("Eq. (9)", {"a", "b", "c"}, {0.4, 1.0, 0.05}, eq9_alpha_of_s, s_all, alpha, alpha_err, conv);
     fits["eq9"] = f9.to_json();
     for (const char* p : {"a", "b", "c"}) params[p] = parameter(f9.at(p), f9.error_of(p));
   }
   if (s_all.size() >= 3 && std::isfinite(nu)) {
-    const FitResult f10 = fit_eq10(s_all, mu, mu_err, nu);
+    const FitResult f10 = fit_eq10(s_all, mu, mu_err, nu, conv);
     fits["eq10"] = f10.to_json();
     for (const char* p : {"A", "B"}) params[p] = parameter(f10.at(p), f10.error_of(p));
   }
   if (s_pos.size() >= 4) {
-    const FitResult f13 = fit_of_s("Eq. (13)", {"c1", "d1", "lambda1"}, {0.025, 0.0005, 1.5}, power_law_decrease, s_pos, C, C_err);
-    const FitResult f14 = fit_of_s("Eq. (14)", {"c2", "d2", "lambda2"}, {0.17, 0.05, 0.2}, power_law_decrease, s_pos, xi, xi_err);
+    const FitResult f13 = fit_of_s("Eq. (13)", {"c1", "d1", "lambda1"}, {0.025, 0.0005, 1.5}, power_law_decrease, s_pos, C, C_err, conv);
+    const FitResult f14 = fit_of_s("Eq. (14)", {"c2", "d2", "lambda2"}, {0.17, 0.05, 0.2}, power_law_decrease, s_pos, xi, xi_err, conv);
     fits["eq13"] = f13.to_json(), fits["eq14"] = f14.to_json();
     for (const char* p : {"c1", "d1", "lambda1"}) params[p] = parameter(f13.at(p), f13.error_of(p));
     for (const char* p : {"c2", "d2", "lambda2"}) params[p] = parameter(f14.at(p), f14.error_of(p));
@@ -237,6 +267,8 @@ std::string analysis_report(const json& fits) {
   const int configurations = fits.at("configurations").get<int>();
   r << "# silo-dem analysis\n\n" << count_of(configurations, "configuration", "configurations") << "; silo-dem "
     << fits.at("git").get<std::string>() << ".\n\n";
+  if (fits.contains("conventions_text"))
+    r << "Conventions: " << fits["conventions_text"].get<std::string>() << " (`silo analyze --help`; `--compare` for the others).\n\n";
   r << "## Parameters against the published values\n\n"
     << "Within error: |ours - published| <= 2 standard errors of ours (the published values carry no error).\n\n"
     << "| parameter | equation | published | ours +- error | within error? |\n|---|---|---|---|---|\n";
@@ -300,6 +332,54 @@ std::string analysis_report(const json& fits) {
     r << "By e, the velocity profiles fail to collapse at:";
     for (const auto& k : e_fail) r << " " << k;
     r << ".\n";
+  }
+  if (fits.contains("stationarity") && fits["stationarity"]["members_tested"].get<int>() > 0) {
+    const json& st = fits["stationarity"];
+    double latest = 0, shortest_transient = INFINITY;
+    for (const auto& [k, c] : fits.at("per_configuration").items())
+      for (const auto& q : c["stationarity"]) {
+        for (const char* s : {"outlet_vy", "discharge"})
+          if (q["mser5_steady_from"][s].is_number()) latest = std::max(latest, q["mser5_steady_from"][s].get<double>());
+        shortest_transient = std::min(shortest_transient, q["transient"].get<double>());
+      }
+    r << "\n## Steady state\n\n" << st["test"].get<std::string>() << ".\n\n"
+      << count_of(st["members_tested"].get<int>(), "member", "members") << " tested; the latest steady-state start MSER-5 finds is "
+      << latest << " time units after the opening (the shortest transient: " << shortest_transient << "). ";
+    if (st["not_stationary"].empty()) {
+      r << "Every member's sampling window is stationary.\n";
+    } else {
+      r << "Flagged:";
+      for (const auto& m : st["not_stationary"]) r << " " << m.get<std::string>() << ";";
+      char expected[32];
+      std::snprintf(expected, sizeof expected, "%.1f", 0.0054 * st["members_tested"].get<int>());
+      r << " by chance alone, " << expected << " would be expected (|z| > 3 in one of the two series).\n";
+    }
+  }
+  return r.str();
+}
+
+std::string conventions_report(const std::vector<std::pair<std::string, json>>& variants) {
+  std::ostringstream r;
+  r << "# The fits under each convention\n\n"
+    << "Each column changes one convention from the default (the paper's reading); `silo analyze DIR --compare`.\n\n";
+  for (std::size_t k = 0; k < variants.size(); ++k)
+    r << "- (" << k << ") " << variants[k].first << ": " << variants[k].second.at("conventions_text").get<std::string>() << "\n";
+  r << "\n| parameter | published |";
+  for (std::size_t k = 0; k < variants.size(); ++k) r << " (" << k << ") |";
+  r << "\n|---|---|";
+  for (std::size_t k = 0; k < variants.size(); ++k) r << "---|";
+  r << "\n";
+  for (const auto& pub : published_values()) {
+    r << "| " << pub.name << " | " << pub.value << " |";
+    for (const auto& [label, f] : variants) {
+      const json& p = f.at("parameters");
+      if (!p.contains(pub.name) || p[pub.name]["value"].is_null()) {
+        r << " - |";
+        continue;
+      }
+      r << " " << with_error(number(p[pub.name]["value"]), number(p[pub.name]["error"])) << " |";
+    }
+    r << "\n";
   }
   return r.str();
 }

@@ -22,15 +22,19 @@ struct FamilyMember {
 
 // Reads DIR/sweep.json and every configuration it lists, or DIR as one run. Configurations
 // without results yet are skipped and named in `missing`.
-std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::string>* missing = nullptr);
+// Each profile is read as `conv` says (from the members' sums where DIR/<config>/members/ holds them).
+std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::string>* missing = nullptr,
+                                       const Conventions& conv = {});
 
 // A JSON file; std::runtime_error naming the file when it is missing or malformed.
 nlohmann::json read_json_file(const std::string& path);
 
 // A results folder's profile.csv and summary.json.
-ConfigResult read_config_result(const std::string& folder, const std::string& label);
+ConfigResult read_config_result(const std::string& folder, const std::string& label, const Conventions& conv = {});
 
 nlohmann::json analyze(const std::vector<FamilyMember>& members);
 std::string analysis_report(const nlohmann::json& fits);
+// The published parameters under each variant of the conventions (label, its fits.json), side by side.
+std::string conventions_report(const std::vector<std::pair<std::string, nlohmann::json>>& variants);
 
 }  // namespace silo

@@ -50,9 +50,13 @@ double FitResult::error_of(const std::string& param) const {
 
 nlohmann::json FitResult::to_json() const {
   nlohmann::json p = nlohmann::json::object();
-  for (std::size_t k = 0; k < params.size(); ++k) p[params[k]] = {{"value", value[k]}, {"error", error[k]}};
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    p[params[k]] = {{"value", value[k]}, {"error", error[k]}};
+    if (k < error_from_phi0.size()) p[params[k]]["error_from_phi0"] = error_from_phi0[k];
+  }
   return {{"fit", name},        {"parameters", p},      {"points", points},  {"dof", dof}, {"chi2", chi2},
-          {"chi2_per_dof", chi2_per_dof}, {"r2", r2}, {"converged", converged}, {"status", status}};
+          {"chi2_per_dof", chi2_per_dof}, {"r2", r2}, {"converged", converged}, {"status", status},
+          {"covariance", covariance}};
 }
 
 std::vector<double> floored_sigmas(std::vector<double> sigma, double floor_fraction) {
@@ -73,6 +77,7 @@ FitResult fit(const FitProblem& problem) {
   FitResult out;
   out.name = problem.name;
   out.params = problem.params;
+  out.covariance = problem.covariance == CovarianceScaling::by_chi2 ? "by_chi2" : "up_only";
   out.value = problem.start;
   out.error.assign(problem.start.size(), NAN);
   out.points = static_cast<int>(problem.x.size());
@@ -112,7 +117,8 @@ FitResult fit(const FitProblem& problem) {
   Eigen::FullPivLU<Eigen::MatrixXd> lu(JtJ);
   for (int k = 0; k < m; ++k) out.value[static_cast<std::size_t>(k)] = q[k];
   if (lu.isInvertible()) {
-    const Eigen::MatrixXd cov = lu.inverse() * out.chi2_per_dof;
+    const double scale = problem.covariance == CovarianceScaling::by_chi2 ? out.chi2_per_dof : std::max(1.0, out.chi2_per_dof);
+    const Eigen::MatrixXd cov = lu.inverse() * scale;
     for (int k = 0; k < m; ++k) out.error[static_cast<std::size_t>(k)] = std::sqrt(std::max(0.0, cov(k, k)));
   } else {
     out.converged = false;

@@ -3,10 +3,11 @@
 // numerical Jacobian. Minimises sum ((y_i - f(x_i; p)) / sigma_i)^2.
 //
 // Parameter errors are from the covariance (J^T J)^-1 of the weighted residuals at the
-// minimum, scaled by the reduced chi^2 (gnuplot's and most fitting tools' convention): when the
-// sigma are right and the model fits, chi^2/dof ~ 1 and the scaling changes nothing; when the
-// model misses the data by more than the error bars, the errors grow to say so. R^2 is the
-// weighted coefficient of determination 1 - SS_res / SS_tot.
+// minimum, scaled by the reduced chi^2 (by_chi2: gnuplot's and most fitting tools' convention,
+// and the only one for an unweighted fit), or only when chi^2/dof > 1 (up_only): the errors grow
+// when the model misses the data by more than the error bars, and are not shrunk below what
+// the error bars give when it fits better than they say. R^2 is the weighted coefficient of
+// determination 1 - SS_res / SS_tot.
 #include <functional>
 #include <string>
 #include <vector>
@@ -17,18 +18,23 @@ namespace silo {
 
 using Model = std::function<double(const std::vector<double>& p, double x)>;
 
+enum class CovarianceScaling { by_chi2, up_only };
+
 struct FitProblem {
   std::string name;                 // e.g. "Eq. (7)"
   std::vector<std::string> params;  // names, e.g. {"alpha1", "alpha2", "nu"}
   std::vector<double> start;        // initial guess, one per parameter
   Model model;
   std::vector<double> x, y, sigma;  // data; sigma > 0
+  CovarianceScaling covariance = CovarianceScaling::by_chi2;
 };
 
 struct FitResult {
   std::string name;
   std::vector<std::string> params;
   std::vector<double> value, error;
+  std::vector<double> error_from_phi0;  // the part of `error` from phi0's error (Eqs. 11, 12), when carried
+  std::string covariance = "by_chi2";
   int points = 0, dof = 0;
   double chi2 = 0, chi2_per_dof = 0, r2 = 0;
   bool converged = false;

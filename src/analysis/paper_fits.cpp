@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace silo {
 namespace {
@@ -9,9 +10,11 @@ namespace {
 double xbar_of(const ConfigResult& c, const ProfileRow& r) { return 2 * (r.x - c.e) / c.D; }
 
 // s = 0: the outlet touches the right wall; the paper leaves out the bins "up to the distance of
-// one mean particle diameter from the side wall", that one included.
+// one mean particle diameter from the side wall", that one included (Conventions::WallRule).
 bool near_wall_excluded(const ConfigResult& c, const ProfileRow& r) {
-  return c.s < 0.5 * c.diameter && r.x >= c.W / 2 - c.diameter - 1e-9;
+  if (c.s >= 0.5 * c.diameter) return false;
+  const double gap = c.W / 2 - r.x;
+  return c.conventions.wall_rule == Conventions::WallRule::up_to_1d ? gap <= c.diameter + 1e-9 : gap < c.diameter - 1e-9;
 }
 
 double positive_power(double base, double exponent) { return base > 0 ? std::pow(base, exponent) : 0.0; }
@@ -23,8 +26,43 @@ void append(ScaledPoints& all, const ScaledPoints& p) {
 }
 
 FitProblem problem_of(const std::string& name, std::vector<std::string> params, std::vector<double> start, Model model,
-                      const ScaledPoints& p) {
-  return {name, std::move(params), std::move(start), std::move(model), p.x, p.y, floored_sigmas(p.sigma)};
+                      const ScaledPoints& p, const Conventions& conv) {
+  FitProblem f{name, std::move(params), std::move(start), std::move(model), p.x, p.y, floored_sigmas(p.sigma)};
+  if (conv.weights == Conventions::Weights::unweighted) {
+    std::fill(f.sigma.begin(), f.sigma.end(), 1.0);
+    f.covariance = CovarianceScaling::by_chi2;  // no error bars: the residuals give the scale
+  } else {
+    f.covariance = conv.shrink_covariance ? CovarianceScaling::by_chi2 : CovarianceScaling::up_only;
+  }
+  return f;
+}
+
+Conventions conventions_of(const std::vector<const ConfigResult*>& cs) { return cs.empty() ? Conventions{} : cs.front()->conventions; }
+
+// phi0's error in the solid-fraction fits: each configuration's phi0 moved by its error, the fit
+// repeated, and the parameters' shifts added in quadrature (the configurations' phi0 are
+// independent; within one, every point shares it, which a per-point error would not say).
+FitResult with_phi0_error(const std::vector<const ConfigResult*>& cs,
+                          const std::function<FitResult(const std::vector<const ConfigResult*>&)>& fit_of) {
+  FitResult f = fit_of(cs);
+  if (!f.converged || !conventions_of(cs).phi0_error) return f;
+  std::vector<double> extra(f.value.size(), 0.0);
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    if (!(std::isfinite(cs[k]->phi0_stderr) && cs[k]->phi0_stderr > 0)) continue;
+    ConfigResult moved = *cs[k];
+    moved.phi0 = (std::isfinite(moved.phi0) ? moved.phi0 : centre_solid_fraction(moved)) + moved.phi0_stderr;
+    std::vector<const ConfigResult*> shifted = cs;
+    shifted[k] = &moved;
+    const FitResult g = fit_of(shifted);
+    if (!g.converged) continue;
+    for (std::size_t p = 0; p < extra.size(); ++p) extra[p] += (g.value[p] - f.value[p]) * (g.value[p] - f.value[p]);
+  }
+  f.error_from_phi0.resize(extra.size());
+  for (std::size_t p = 0; p < extra.size(); ++p) {
+    f.error_from_phi0[p] = std::sqrt(extra[p]);
+    f.error[p] = std::sqrt(f.error[p] * f.error[p] + extra[p]);
+  }
+  return f;
 }
 
 }  // namespace
@@ -47,24 +85,32 @@ ScaledPoints scaled_velocity(const ConfigResult& c) {
   return p;
 }
 
-double centre_solid_fraction(const ConfigResult& c) {
+std::vector<std::pair<std::size_t, double>> centre_weights(const ConfigResult& c) {
   // The bins nearest the centre on each side; their linear interpolation at xbar = 0.
-  const ProfileRow* left = nullptr;
-  const ProfileRow* right = nullptr;
-  for (const auto& r : c.profile) {
-    const double xb = xbar_of(c, r);
-    if (xb <= 1e-12 && (!left || xb > xbar_of(c, *left))) left = &r;
-    if (xb >= -1e-12 && (!right || xb < xbar_of(c, *right))) right = &r;
+  std::size_t left = c.profile.size(), right = c.profile.size();
+  for (std::size_t k = 0; k < c.profile.size(); ++k) {
+    const double xb = xbar_of(c, c.profile[k]);
+    if (xb <= 1e-12 && (left == c.profile.size() || xb > xbar_of(c, c.profile[left]))) left = k;
+    if (xb >= -1e-12 && (right == c.profile.size() || xb < xbar_of(c, c.profile[right]))) right = k;
   }
-  if (!left || !right) return NAN;
-  const double xl = xbar_of(c, *left), xr = xbar_of(c, *right);
-  if (xr - xl < 1e-12) return left->phi;
-  return left->phi + (right->phi - left->phi) * (0 - xl) / (xr - xl);
+  if (left == c.profile.size() || right == c.profile.size()) return {};
+  const double xl = xbar_of(c, c.profile[left]), xr = xbar_of(c, c.profile[right]);
+  if (xr - xl < 1e-12) return {{left, 1.0}};
+  const double wr = (0 - xl) / (xr - xl);
+  return {{left, 1 - wr}, {right, wr}};
+}
+
+double centre_solid_fraction(const ConfigResult& c) {
+  const auto w = centre_weights(c);
+  if (w.empty()) return NAN;
+  double phi0 = 0;
+  for (const auto& [k, wk] : w) phi0 += wk * c.profile[k].phi;
+  return phi0;
 }
 
 ScaledPoints scaled_solid_fraction(const ConfigResult& c) {
   ScaledPoints p;
-  const double phi0 = centre_solid_fraction(c);
+  const double phi0 = std::isfinite(c.phi0) ? c.phi0 : centre_solid_fraction(c);
   if (!(phi0 > 0)) return p;
   for (const auto& r : c.profile) {
     if (!in_solid_fraction_fit(c, r)) continue;
@@ -94,25 +140,29 @@ double beverloo_2d(const std::vector<double>& p, double D) { return p[0] * posit
 FitResult fit_eq7(const std::vector<const ConfigResult*>& centric) {
   ScaledPoints all;
   for (const auto* c : centric) append(all, scaled_velocity(*c));
-  return fit(problem_of("Eq. (7)", {"alpha1", "alpha2", "nu"}, {1.9, 0.95, 0.5}, eq7_centric_velocity, all));
+  return fit(problem_of("Eq. (7)", {"alpha1", "alpha2", "nu"}, {1.9, 0.95, 0.5}, eq7_centric_velocity, all, conventions_of(centric)));
 }
 
 FitResult fit_eq11(const std::vector<const ConfigResult*>& centric) {
-  ScaledPoints all;
-  for (const auto* c : centric) append(all, scaled_solid_fraction(*c));
-  return fit(problem_of("Eq. (11)", {"eta"}, {0.1}, eq11_centric_solid_fraction, all));
+  return with_phi0_error(centric, [](const std::vector<const ConfigResult*>& cs) {
+    ScaledPoints all;
+    for (const auto* c : cs) append(all, scaled_solid_fraction(*c));
+    return fit(problem_of("Eq. (11)", {"eta"}, {0.1}, eq11_centric_solid_fraction, all, conventions_of(cs)));
+  });
 }
 
 FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::string& name) {
   ScaledPoints all;
   for (const auto* c : same_s) append(all, scaled_velocity(*c));
-  return fit(problem_of(name, {"alpha", "beta", "gamma", "mu"}, {0.1, 1.9, 0.95, 0.45}, eq8_eccentric_velocity, all));
+  return fit(problem_of(name, {"alpha", "beta", "gamma", "mu"}, {0.1, 1.9, 0.95, 0.45}, eq8_eccentric_velocity, all, conventions_of(same_s)));
 }
 
 FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name) {
-  ScaledPoints all;
-  for (const auto* c : same_s) append(all, scaled_solid_fraction(*c));
-  return fit(problem_of(name, {"xi", "C"}, {0.1, 0.0}, eq12_eccentric_solid_fraction, all));
+  return with_phi0_error(same_s, [&name](const std::vector<const ConfigResult*>& cs) {
+    ScaledPoints all;
+    for (const auto* c : cs) append(all, scaled_solid_fraction(*c));
+    return fit(problem_of(name, {"xi", "C"}, {0.1, 0.0}, eq12_eccentric_solid_fraction, all, conventions_of(cs)));
+  });
 }
 
 FitResult fit_beverloo(const std::vector<const ConfigResult*>& centric) {
@@ -122,12 +172,15 @@ FitResult fit_beverloo(const std::vector<const ConfigResult*>& centric) {
     p.y.push_back(c->rate.mean / std::sqrt(c->gravity));
     p.sigma.push_back(c->rate.stderr_ / std::sqrt(c->gravity));
   }
-  return fit(problem_of("Beverloo 2D", {"C", "k"}, {1.0, 1.0}, beverloo_2d, p));
+  return fit(problem_of("Beverloo 2D", {"C", "k"}, {1.0, 1.0}, beverloo_2d, p, conventions_of(centric)));
 }
 
-FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu) {
+FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu,
+                   const Conventions& conv) {
   Model m = [nu](const std::vector<double>& p, double x) { return nu - p[0] * std::exp(-p[1] * x); };
-  return fit({"Eq. (10)", {"A", "B"}, {0.2, 0.5}, m, s, mu, floored_sigmas(mu_err)});
+  FitProblem f{"Eq. (10)", {"A", "B"}, {0.2, 0.5}, m, s, mu, floored_sigmas(mu_err)};
+  f.covariance = conv.shrink_covariance ? CovarianceScaling::by_chi2 : CovarianceScaling::up_only;
+  return fit(f);
 }
 
 const std::vector<Published>& published_values() {

@@ -5,14 +5,16 @@
 // phibar = phi / phi0 with phi0 the solid fraction at the outlet centre (linearly interpolated
 // between the two central bins when no bin sits on it, odd D / w). Points used: the bins within
 // the outlet, |xbar| <= 1 for the velocity and |xbar| < 1 for the solid fraction (Eqs. 11 and 12
-// vanish at the corners, where the measured phi does not); for s = 0 the bins within one mean
-// diameter of the wall are left out, as in the paper.
+// vanish at the corners, where the measured phi does not); for s = 0 the bins next to the wall
+// are left out as the conventions' wall rule says (the paper's: up to one mean diameter).
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "src/analysis/conventions.h"
 #include "src/analysis/fit.h"
+#include "src/analysis/stationarity.h"
 #include "src/sim/results.h"
 
 namespace silo {
@@ -23,6 +25,12 @@ struct ConfigResult {
   double D = 10, e = 0, s = 15, W = 40, gravity = 1, diameter = 1;
   std::vector<ProfileRow> profile;
   MeanAndError rate;  // discharge rate, grains per unit time
+  Conventions conventions;               // how the profile was read and is fitted
+  double phi0 = NAN, phi0_stderr = NAN;  // the solid fraction at the outlet centre (NAN: from the profile)
+  double tau = NAN;                      // the outlet velocity's autocorrelation time, when known
+  std::string errors;                    // what the error bars are taken over
+  double dt = 1e-4;
+  std::vector<MemberStationarity> stationarity;  // per member, when its series are known
 };
 
 // Points of one configuration, scaled as above.
@@ -35,7 +43,9 @@ bool in_velocity_fit(const ConfigResult& c, const ProfileRow& r);
 bool in_solid_fraction_fit(const ConfigResult& c, const ProfileRow& r);
 ScaledPoints scaled_velocity(const ConfigResult& c);
 ScaledPoints scaled_solid_fraction(const ConfigResult& c);
-double centre_solid_fraction(const ConfigResult& c);  // phi0
+double centre_solid_fraction(const ConfigResult& c);  // phi0, from the profile
+// phi0 as a weighted sum of bins: (bin index, weight), one or two of them.
+std::vector<std::pair<std::size_t, double>> centre_weights(const ConfigResult& c);
 
 // The models, p in the order of the names.
 double eq7_centric_velocity(const std::vector<double>& p, double xhat);     // alpha1, alpha2, nu
@@ -52,7 +62,8 @@ FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::str
 FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name);
 FitResult fit_beverloo(const std::vector<const ConfigResult*>& centric);
 // Eq. (10): mu(s) = nu - A exp(-B s), with nu from Eq. (7) held fixed.
-FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu);
+FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu,
+                   const Conventions& conv = {});
 
 // The published values (Bhateja & Jain 2021, Eqs. 7-14), by the paper's names.
 struct Published {

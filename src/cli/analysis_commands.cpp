@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <vector>
 
 #include "src/analysis/analysis.h"
@@ -15,22 +16,55 @@
 
 namespace silo::cli {
 
-CLI::App* add_analyze_command(CLI::App& app, std::string& dir) {
+CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o) {
   auto* c = app.add_subcommand("analyze", "fit the paper's equations (7)-(14) and the Beverloo law, measure the "
                                           "collapse; writes DIR/fits.json and DIR/report.md");
-  c->add_option("results", dir, "a sweep's folder (or one run's)")->required();
+  c->add_option("results", o.dir, "a sweep's folder (or one run's)")->required();
+  const std::map<std::string, Conventions::WallRule> walls{{"up_to_1d", Conventions::WallRule::up_to_1d},
+                                                           {"nearer_than_1d", Conventions::WallRule::nearer_than_1d}};
+  c->add_option("--wall-rule", o.conventions.wall_rule,
+                "s = 0: leave out the bins up to 1 d from the wall (up_to_1d, the paper's), or nearer than 1 d")
+      ->transform(CLI::CheckedTransformer(walls));
+  const std::map<std::string, Conventions::BinVelocity> readings{{"snapshot_mean", Conventions::BinVelocity::snapshot_mean},
+                                                                  {"pooled", Conventions::BinVelocity::pooled}};
+  c->add_option("--bin-velocity", o.conventions.bin_velocity,
+                "Eq. (5): each snapshot's bin mean, then over snapshots (snapshot_mean, the paper's), or all grain-samples pooled")
+      ->transform(CLI::CheckedTransformer(readings));
+  const std::map<std::string, Conventions::Weights> weights{{"blocks", Conventions::Weights::blocks},
+                                                            {"members", Conventions::Weights::members},
+                                                            {"unweighted", Conventions::Weights::unweighted}};
+  c->add_option("--weights", o.conventions.weights,
+                "fit weights: errors over members x time blocks with the autocorrelation time (blocks, default), over "
+                "members (members), or none (unweighted)")
+      ->transform(CLI::CheckedTransformer(weights));
+  c->add_flag("--shrink-covariance", o.conventions.shrink_covariance,
+              "scale the parameter errors by chi2/dof also when it is below 1");
+  c->add_flag("!--no-phi0-error", o.conventions.phi0_error, "take phi0 as exact in Eqs. (11), (12)");
+  c->add_flag("--compare", o.compare,
+              "also fit with each alternative convention: DIR/conventions.md and conventions.json, side by side");
   return c;
 }
 
-// silo analyze: the paper's fits and the collapse metric over a sweep (or one run).
-int analyze_command(const std::string& dir) {
-  require_results_folder(dir, {"sweep.json", "summary.json"}, "a sweep's or a run's results");
-  std::vector<std::string> missing;
-  const auto members = read_results(dir, &missing);
+namespace {
+
+nlohmann::json analyze_folder(const std::string& dir, const Conventions& conv, std::vector<std::string>& missing) {
+  missing.clear();
+  const auto members = read_results(dir, &missing, conv);
   if (members.empty()) throw ScenarioError(dir + ": no finished configuration to analyze");
   nlohmann::json fits = analyze(members);
   fits["source"] = dir;
   fits["missing"] = missing;
+  return fits;
+}
+
+}  // namespace
+
+// silo analyze: the paper's fits and the collapse metric over a sweep (or one run).
+int analyze_command(const AnalyzeOptions& o) {
+  const std::string& dir = o.dir;
+  require_results_folder(dir, {"sweep.json", "summary.json"}, "a sweep's or a run's results");
+  std::vector<std::string> missing;
+  const nlohmann::json fits = analyze_folder(dir, o.conventions, missing);
   write_file_atomically(dir + "/fits.json", fits.dump(2) + "\n");
   std::string report = analysis_report(fits);
   if (!missing.empty()) {
@@ -41,6 +75,15 @@ int analyze_command(const std::string& dir) {
   write_file_atomically(dir + "/report.md", report);
   console::out("%s", report.c_str());
   console::out("\nfits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
+  if (o.compare) {
+    std::vector<std::pair<std::string, nlohmann::json>> variants;
+    for (const auto& [label, conv] : convention_variants()) variants.emplace_back(label, analyze_folder(dir, conv, missing));
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& [label, f] : variants) all.push_back({{"label", label}, {"conventions", f["conventions"]}, {"parameters", f["parameters"]}});
+    write_file_atomically(dir + "/conventions.json", all.dump(2) + "\n");
+    write_file_atomically(dir + "/conventions.md", conventions_report(variants));
+    console::out("conventions compared: %s/conventions.md\n", dir.c_str());
+  }
   return 0;
 }
 
@@ -53,7 +96,11 @@ CLI::App* add_plot_command(CLI::App& app, std::string& dir) {
 
 int plot_command(const std::string& dir) {
   require_results_folder(dir, {"sweep.json", "summary.json"}, "a sweep's or a run's results");
-  if (!std::filesystem::exists(dir + "/fits.json")) analyze_command(dir);
+  if (!std::filesystem::exists(dir + "/fits.json")) {
+    AnalyzeOptions defaults;
+    defaults.dir = dir;
+    analyze_command(defaults);
+  }
   const PlotResult r = plot_results(dir);
   for (const auto& f : r.drawn) console::out("figure: %s.png (.svg, .gp)\n", f.c_str());
   for (const auto& f : r.skipped) console::out("skipped %s\n", f.c_str());

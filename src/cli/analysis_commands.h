@@ -7,12 +7,18 @@
 
 #include <CLI/CLI.hpp>
 
+#include "src/analysis/conventions.h"
 #include "src/report/movie.h"
 
 namespace silo::cli {
 
-CLI::App* add_analyze_command(CLI::App& app, std::string& dir);
-int analyze_command(const std::string& dir);
+struct AnalyzeOptions {
+  std::string dir;
+  Conventions conventions;  // the paper's reading unless an option says otherwise
+  bool compare = false;
+};
+CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o);
+int analyze_command(const AnalyzeOptions& o);
 CLI::App* add_plot_command(CLI::App& app, std::string& dir);
 int plot_command(const std::string& dir);
 CLI::App* add_export_command(CLI::App& app, std::string& dir);

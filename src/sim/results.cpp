@@ -65,15 +65,17 @@ std::vector<ProfileRow> ensemble_profile(const Scenario& s, const EnsembleResult
     ProfileRow row;
     row.x = profile.bins()[b].x;
     row.xhat = 2 * (row.x - s.silo.outlet.center) / s.silo.outlet.width;
-    std::vector<double> vy, phi;
+    std::vector<double> vy, pooled, phi;
     for (const auto& grp : groups) {
-      vy.push_back(grp.count[b] > 0 ? grp.sum_vy[b] / grp.count[b] : std::numeric_limits<double>::quiet_NaN());
+      vy.push_back(grp.occupied[b] > 0 ? grp.sum_mean_vy[b] / grp.occupied[b] : std::numeric_limits<double>::quiet_NaN());
+      pooled.push_back(grp.count[b] > 0 ? grp.sum_vy[b] / grp.count[b] : std::numeric_limits<double>::quiet_NaN());
       phi.push_back(grp.snapshots > 0 ? grp.sum_phi[b] / static_cast<double>(grp.snapshots)
                                       : std::numeric_limits<double>::quiet_NaN());
       row.samples += grp.count[b];
     }
-    const auto v = mean_and_error(vy), p = mean_and_error(phi);
+    const auto v = mean_and_error(vy), q = mean_and_error(pooled), p = mean_and_error(phi);
     row.vy = v.mean, row.vy_stderr = v.stderr_, row.phi = p.mean, row.phi_stderr = p.stderr_;
+    row.vy_pooled = q.mean, row.vy_pooled_stderr = q.stderr_;
     rows.push_back(row);
   }
   return rows;
@@ -215,11 +217,12 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
 std::string profile_csv(const std::vector<ProfileRow>& rows) {
   std::ostringstream out;
   out.precision(10);
-  out << "x,xhat,vy,vy_stderr,phi,phi_stderr,samples\n";
+  out << "x,xhat,vy,vy_stderr,phi,phi_stderr,samples,vy_pooled,vy_pooled_stderr\n";
   auto v = [](double d) { return std::isfinite(d) ? (std::ostringstream() << std::setprecision(10) << d).str() : std::string("nan"); };
   for (const auto& r : rows)
     out << v(r.x) << ',' << v(r.xhat) << ',' << v(r.vy) << ',' << v(r.vy_stderr) << ',' << v(r.phi) << ','
-        << v(r.phi_stderr) << ',' << static_cast<long long>(r.samples) << '\n';
+        << v(r.phi_stderr) << ',' << static_cast<long long>(r.samples) << ',' << v(r.vy_pooled) << ','
+        << v(r.vy_pooled_stderr) << '\n';
   return out.str();
 }
 

@@ -2,6 +2,7 @@
 // Turning an ensemble into results: the averaged outlet profile with error bars, the discharge
 // rate, and the provenance. Files are written atomically (temporary file, then rename), so an
 // interrupted run never leaves a half-written result behind.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -15,9 +16,10 @@ namespace silo {
 
 struct ProfileRow {
   double x = 0, xhat = 0;
-  double vy = 0, vy_stderr = 0;  // vy < 0: downwards (y points up)
+  double vy = 0, vy_stderr = 0;  // Eq. (5): each snapshot's mean over the bin's grains, then over snapshots; < 0 downwards
   double phi = 0, phi_stderr = 0;
   double samples = 0;  // grain-samples counted in the bin, all members
+  double vy_pooled = NAN, vy_pooled_stderr = NAN;  // every grain-sample pooled (weights crowded snapshots more)
 };
 
 struct MeanAndError {

@@ -1,0 +1,134 @@
+#include "src/analysis/member_profile.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "src/sim/member_run.h"
+#include "src/sim/time_series.h"
+
+namespace silo {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Group {
+  std::vector<double> vy, phi;
+};
+
+Group group_of(const ProfileSums& s, Conventions::BinVelocity reading, std::size_t bins) {
+  Group g;
+  for (std::size_t b = 0; b < bins && b < s.sum_vy.size(); ++b) {
+    if (reading == Conventions::BinVelocity::snapshot_mean)
+      g.vy.push_back(s.occupied[b] > 0 ? s.sum_mean_vy[b] / s.occupied[b] : NAN);
+    else
+      g.vy.push_back(s.count[b] > 0 ? s.sum_vy[b] / s.count[b] : NAN);
+    g.phi.push_back(s.snapshots > 0 ? s.sum_phi[b] / static_cast<double>(s.snapshots) : NAN);
+  }
+  return g;
+}
+
+// Mean and standard error over the finite values.
+std::pair<double, double> mean_error(const std::vector<double>& v) {
+  double sum = 0;
+  int n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) sum += x, ++n;
+  if (n == 0) return {NAN, NAN};
+  const double mean = sum / n;
+  if (n == 1) return {mean, NAN};
+  double ss = 0;
+  for (double x : v)
+    if (std::isfinite(x)) ss += (x - mean) * (x - mean);
+  return {mean, std::sqrt(ss / (n - 1) / n)};
+}
+
+}  // namespace
+
+void read_member_profile(const std::string& folder, ConfigResult& c, const Conventions& conv) {
+  c.phi0 = centre_solid_fraction(c);
+  c.errors = "profile.csv's standard errors";
+  // Exactly the members profile.csv was made from (summary.json's per_member), whatever else
+  // has finished since.
+  std::vector<MemberResult> members;
+  std::ifstream summary_file(fs::path(folder) / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_file);
+  for (const auto& pm : summary.value("per_member", nlohmann::json::array())) {
+    char name[32];
+    std::snprintf(name, sizeof name, "member_%04d.json", pm.at("member").get<int>());
+    std::ifstream in(fs::path(folder) / "members" / name);
+    if (!in) {
+      members.clear();  // a member file missing: the profile.csv values and errors stand
+      break;
+    }
+    const nlohmann::json j = nlohmann::json::parse(in);  // {fingerprint, result}
+    members.push_back(member_result_from_json(j.contains("result") ? j.at("result") : j));
+  }
+  if (members.empty()) {
+    if (conv.bin_velocity == Conventions::BinVelocity::pooled)
+      for (auto& r : c.profile) r.vy = r.vy_pooled, r.vy_stderr = r.vy_pooled_stderr;
+    return;
+  }
+  const std::size_t bins = c.profile.size();
+  // The groups the error is taken over.
+  const bool by_blocks = conv.weights != Conventions::Weights::members || members.size() == 1;
+  std::vector<Group> groups;
+  double tau = 0, block_time = 0;
+  int with_series = 0;
+  for (const auto& m : members) {
+    if (by_blocks)
+      for (const auto& b : m.blocks) {
+        if (b.duration > 0) groups.push_back(group_of(b, conv.bin_velocity, bins)), block_time += b.duration;
+      }
+    else
+      groups.push_back(group_of(m.total(), conv.bin_velocity, bins));
+    if (m.series_centre_vy.size() > 8) {
+      // The series' points are series_every snapshots apart; in time units through the blocks.
+      const double point_time = m.total().duration / static_cast<double>(m.series_centre_vy.size());
+      tau += series_statistics(m.series_centre_vy).tau * point_time, ++with_series;
+      c.stationarity.push_back(member_stationarity(m.member, m.transient_centre_vy, m.transient_discharged,
+                                                   static_cast<double>(m.transient_series_every) * c.dt, m.series_centre_vy,
+                                                   m.series_discharged, point_time));
+    }
+  }
+  if (groups.size() < 2) return;
+  // Adjacent blocks of one member are correlated over about tau: var of the mean x (1 + 2 tau / T).
+  double inflation = 1;
+  if (by_blocks) {
+    block_time /= static_cast<double>(groups.size());
+    if (with_series > 0) tau /= with_series;
+    inflation = with_series > 0 && block_time > 0 ? std::sqrt(1 + 2 * tau / block_time) : 1;
+    c.errors = std::to_string(members.size()) + " members x " + std::to_string(groups.size() / members.size()) +
+               " time blocks of " + std::to_string(block_time).substr(0, 5) + " time units" +
+               (with_series > 0 ? ", autocorrelation time " + std::to_string(tau).substr(0, 6) + " (errors x " +
+                                      std::to_string(inflation).substr(0, 6) + ")"
+                                : ", no series: blocks taken as independent");
+  } else {
+    c.errors = std::to_string(members.size()) + " members";
+  }
+  c.tau = with_series > 0 ? tau : NAN;
+  // The values are the members' mean, as in profile.csv; only the errors depend on the groups.
+  std::vector<Group> totals;
+  for (const auto& m : members) totals.push_back(group_of(m.total(), conv.bin_velocity, bins));
+  for (std::size_t b = 0; b < bins; ++b) {
+    std::vector<double> vy, phi, vy_mean, phi_mean;
+    for (const auto& g : groups) vy.push_back(g.vy[b]), phi.push_back(g.phi[b]);
+    for (const auto& g : totals) vy_mean.push_back(g.vy[b]), phi_mean.push_back(g.phi[b]);
+    c.profile[b].vy = mean_error(vy_mean).first, c.profile[b].vy_stderr = mean_error(vy).second * inflation;
+    c.profile[b].phi = mean_error(phi_mean).first, c.profile[b].phi_stderr = mean_error(phi).second * inflation;
+  }
+  // phi0 and its error from the same groups.
+  const auto w = centre_weights(c);
+  std::vector<double> phi0;
+  for (const auto& g : groups) {
+    double x = 0;
+    for (const auto& [b, wb] : w) x += wb * g.phi[b];
+    phi0.push_back(w.empty() ? NAN : x);
+  }
+  c.phi0 = centre_solid_fraction(c);
+  c.phi0_stderr = mean_error(phi0).second * inflation;
+}
+
+}  // namespace silo
