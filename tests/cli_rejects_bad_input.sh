@@ -34,6 +34,13 @@ grep -qF -- "--out: output folder" <<<"$out" || fail "unwritable --out said: $ou
 expect_error "no run.json there" run --resume "$tmp"
 "$silo" validate "$tmp/ok.json" > /dev/null || fail "a valid scenario was refused"
 
+# crosscheck refuses a backend compared with itself, and a folder holding another comparison.
+expect_exit2 "compares native with itself" crosscheck "$tmp/ok.json" --backends native,native --out "$tmp/cc"
+expect_exit2 "compares box2d with itself" crosscheck "$tmp/ok.json" --backends box2d --out "$tmp/cc"
+mkdir -p "$tmp/cc_other" && echo '{"inputs": {"backends": ["native", "box2d"], "set": ["grains.count=300"]}}' > "$tmp/cc_other/crosscheck.json"
+cp "$tmp/cc_other/crosscheck.json" "$tmp/cc_before.json"
+expect_exit2 "holds another cross-check" crosscheck "$tmp/ok.json" --out "$tmp/cc_other"
+cmp -s "$tmp/cc_other/crosscheck.json" "$tmp/cc_before.json" || fail "the refused crosscheck touched the earlier report"
 # The same key twice in --set is refused, as a duplicate key in a file is.
 expect_error "key 'grains.count' is set twice" validate "$tmp/ok.json" --set grains.count=10 --set grains.count=20
 # --set of s replaces a file's e (and e a file's s, H a file's N): e = (W - D)/2 - s.

@@ -86,4 +86,23 @@ TEST_CASE("the_crosscheck_criterion_accepts_noise_and_rejects_a_shift") {
   CHECK_FALSE(compare_profiles(a, rate, a, MeanAndError{15, 0.5}).agree);  // the discharge rates differ by 7 sigma
 }
 
+TEST_CASE("crosscheck_without_error_bars_agrees_only_on_equal_values") {
+  std::vector<ProfileRow> a(10), b(10);
+  for (std::size_t k = 0; k < 10; ++k) {
+    a[k].vy = b[k].vy = -1, a[k].phi = b[k].phi = 0.8, a[k].xhat = b[k].xhat = 0.1 * static_cast<double>(k);
+    a[k].vy_stderr = b[k].vy_stderr = a[k].phi_stderr = b[k].phi_stderr = 0.1;
+  }
+  const MeanAndError exact{10, 0};
+  CHECK(compare_profiles(a, exact, b, exact).rate_z == 0);
+  const Comparison rates = compare_profiles(a, exact, b, MeanAndError{10.001, 0});
+  CHECK(std::isinf(rates.rate_z));  // not 0: nothing but a real difference can make two exact rates differ
+  CHECK_FALSE(rates.agree);
+  a[3].vy_stderr = b[3].vy_stderr = 0, b[3].vy = -1.01;
+  const Comparison bins = compare_profiles(a, exact, b, exact);
+  CHECK(bins.exact_differences == 1);
+  CHECK_FALSE(bins.agree);
+  b[3].vy = -1;  // equal values without errors are no evidence either way
+  CHECK(compare_profiles(a, exact, b, exact).agree);
+}
+
 TEST_SUITE_END();

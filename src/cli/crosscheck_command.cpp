@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -40,6 +42,9 @@ int crosscheck_command(const CrosscheckOptions& o) {
   }
   if (names.size() == 1) names.push_back(names.front());
   if (names.size() != 2) throw ScenarioError("--backends: give two, e.g. native,box2d (or one, with --second-set)");
+  if (names[0] == names[1] && o.second_sets.empty())
+    throw ScenarioError("--backends " + o.backends + " compares " + names[0] + " with itself; give two backends, or one "
+                        "with --second-set KEY=VALUE for a variant");
   refuse_repeated_keys(o.sets);
   refuse_repeated_keys(o.second_sets, "--second-set");
   const std::string text = read_text(o.file);
@@ -51,7 +56,17 @@ int crosscheck_command(const CrosscheckOptions& o) {
   if (a.scene.given) throw ScenarioError(o.file + ": crosscheck compares silo runs, not explicit scenes");
   const std::string dir = o.out.empty() ? "results/crosscheck_" + a.name : o.out;
   require_output_folder(dir);
-  nlohmann::json report = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"scenario_file", o.file}};
+  // One folder, one comparison: a rerun with the same inputs continues it, other inputs are refused.
+  const nlohmann::json inputs = {{"scenario_text", text}, {"backends", names}, {"set", o.sets}, {"second_set", o.second_sets}};
+  const std::string report_path = dir + "/crosscheck.json";
+  if (std::filesystem::exists(report_path)) {
+    std::ifstream in(report_path);
+    const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+    if (old.is_discarded() || !old.contains("inputs") || old["inputs"] != inputs)
+      throw ScenarioError("--out " + dir + " holds another cross-check (" + report_path +
+                          "); choose another folder or remove that one");
+  }
+  nlohmann::json report = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"scenario_file", o.file}, {"inputs", inputs}};
   std::vector<std::vector<ProfileRow>> profiles;
   std::vector<MeanAndError> rates;
   for (int k = 0; k < 2; ++k) {
@@ -98,6 +113,8 @@ int crosscheck_command(const CrosscheckOptions& o) {
   console::out("crosscheck: chi2/dof = %.3g over %d bins (threshold %.3g), worst %s (z = %.2f), discharge rate z = %.2f: %s\n",
               c.chi2_per_dof, c.dof, c.threshold, c.worst_bin.c_str(), c.worst_z, c.rate_z,
               rigid ? "DISTANCE (rigid solver: no verdict)" : c.agree ? "AGREE" : "DISAGREE");
+  if (c.exact_differences > 0)
+    console::out("%s without error bars differ: no noise explains them\n", count_of(c.exact_differences, "bin", "bins").c_str());
   console::out("distance: discharge rate %+.1f%%, outlet v_y rms %.3g (%.1f%%), outlet phi rms %.3g (%.1f%%)\n",
               100 * c.rate_relative_difference, c.vy_rms_difference, 100 * c.vy_rms_relative, c.phi_rms_difference,
               100 * c.phi_rms_relative);

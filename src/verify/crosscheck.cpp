@@ -11,7 +11,12 @@ Comparison compare_profiles(const std::vector<ProfileRow>& a, const MeanAndError
   double chi2 = 0;
   auto add = [&](double va, double sa, double vb, double sb, const char* what, double xhat) {
     const double se = std::sqrt(sa * sa + sb * sb);
-    if (!std::isfinite(va) || !std::isfinite(vb) || !std::isfinite(se) || se <= 0) return;
+    if (!std::isfinite(va) || !std::isfinite(vb)) return;
+    if (se == 0) {  // no error bars (a bin sampled once, or a deterministic scene): equal, or a real difference
+      if (va != vb) ++c.exact_differences;
+      return;
+    }
+    if (!std::isfinite(se)) return;
     const double z = (va - vb) / se;
     chi2 += z * z;
     ++c.dof;
@@ -42,10 +47,13 @@ Comparison compare_profiles(const std::vector<ProfileRow>& a, const MeanAndError
   }
   c.rate_relative_difference = rate_a.mean != 0 ? (rate_b.mean - rate_a.mean) / rate_a.mean : 0;
   const double se_rate = std::hypot(rate_a.stderr_, rate_b.stderr_);
-  c.rate_z = se_rate > 0 ? (rate_a.mean - rate_b.mean) / se_rate : 0;
+  const double rate_difference = rate_a.mean - rate_b.mean;
+  c.rate_z = se_rate > 0 ? rate_difference / se_rate
+             : rate_difference == 0 ? 0.0
+                                    : std::copysign(INFINITY, rate_difference);
   c.chi2_per_dof = c.dof > 0 ? chi2 / c.dof : 0;
   c.threshold = c.dof > 0 ? 1 + 3 * std::sqrt(2.0 / c.dof) : 0;
-  c.agree = c.dof > 0 && c.chi2_per_dof < c.threshold && std::fabs(c.rate_z) < 3;
+  c.agree = c.dof > 0 && c.chi2_per_dof < c.threshold && std::fabs(c.rate_z) < 3 && c.exact_differences == 0;
   return c;
 }
 
@@ -54,10 +62,11 @@ nlohmann::json Comparison::to_json() const {
           {"chi2_per_dof", chi2_per_dof},
           {"worst_bin", worst_bin},
           {"worst_z", worst_z},
-          {"discharge_rate_z", rate_z},
+          {"discharge_rate_z", std::isfinite(rate_z) ? nlohmann::json(rate_z) : nlohmann::json(rate_z > 0 ? "+inf" : "-inf")},
+          {"bins_differing_without_error", exact_differences},
           {"criterion", "agree when chi2/dof < 1 + 3 sqrt(2/dof) (here " + std::to_string(threshold) +
                             ") and |z| of the discharge rate < 3; z = difference / combined standard error, "
-                            "per outlet bin for vy and phi"},
+                            "per outlet bin for vy and phi; a difference where both errors are 0 disagrees"},
           {"agree", agree},
           {"discharge_rate_relative_difference", rate_relative_difference},
           {"outlet_vy_rms_difference", vy_rms_difference},

@@ -24,7 +24,8 @@ struct Comparison {
   double chi2_per_dof = 0;
   double worst_z = 0;
   std::string worst_bin;  // "vy at xhat = ..." or "phi at xhat = ..."
-  double rate_z = 0;
+  double rate_z = 0;                    // +-inf: the rates differ and neither has an error bar
+  int exact_differences = 0;            // bins that differ where both errors are 0: no noise explains them
   double threshold = 0;
   bool agree = false;
   double rate_relative_difference = 0;  // (b - a) / a
