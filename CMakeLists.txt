@@ -25,6 +25,7 @@ find_package(CLI11 REQUIRED)
 find_package(doctest REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Student's t quantiles (src/verify/member_test.cpp)
 find_package(OpenMP REQUIRED)   # threads inside one member (src/core/parallel_for.h); libgomp comes with g++
 
 # Program version: project version plus the git commit, so results name what produced them.
@@ -83,9 +84,9 @@ target_link_libraries(silo_analysis PUBLIC silo_sim Eigen3::Eigen)
 # sweeps and Slurm.
 silo_layer(silo_report src/report/figures.cpp src/report/movie.cpp src/report/export.cpp)
 target_link_libraries(silo_report PUBLIC silo_analysis)
-silo_layer(silo_verify src/verify/impact_theory.cpp src/verify/verification.cpp src/verify/crosscheck.cpp
+silo_layer(silo_verify src/verify/impact_theory.cpp src/verify/verification.cpp src/verify/crosscheck.cpp src/verify/member_test.cpp
            src/verify/accuracy_study.cpp)
-target_link_libraries(silo_verify PUBLIC silo_analysis)
+target_link_libraries(silo_verify PUBLIC silo_analysis Boost::headers)
 silo_layer(silo_cluster src/cluster/sweep.cpp src/cluster/sweep_tasks.cpp src/cluster/slurm.cpp)
 target_link_libraries(silo_cluster PUBLIC silo_analysis)
 add_dependencies(silo_verify silo_version)

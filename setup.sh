@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-packages=(build-essential cmake git libbox2d-dev libeigen3-dev libcli11-dev doctest-dev nlohmann-json3-dev
+packages=(build-essential cmake git libbox2d-dev libeigen3-dev libcli11-dev doctest-dev nlohmann-json3-dev libboost-dev
           clang libclang-rt-14-dev  # clang: the fuzz smoke test (libFuzzer)
           gnuplot-nox               # figures (silo verify)
           python3-vtk9 ffmpeg       # the VTK read-back test and silo movie

@@ -21,6 +21,7 @@ Every option is also shown by `silo SUBCOMMAND --help`.
 | 3 | numerically unstable: the message names the step, the grain and the cause; the last good state is kept |
 | 4 | `silo crosscheck`: the two runs disagree |
 | 5 | `silo reduce`: tasks are missing (it lists them) |
+| 6 | `silo crosscheck`: too weak to tell: too few members for any p-value below 0.05, or a `--detect` effect smaller than the comparison can detect |
 | 130, 143 | interrupted by SIGINT or SIGTERM, after checkpointing: rerun (`silo run --resume DIR`, or the same `silo sweep`) to continue |
 
 ## silo

@@ -2,7 +2,7 @@
 // dispatches, and turns errors into exit codes:
 //   0 done; 1 failed (I/O, internal); 2 bad input (scenario, options, output folder);
 //   3 numerically unstable (the diagnostic names the step, the grain and the cause);
-//   4 crosscheck: the backends disagree; 5 reduce: tasks missing;
+//   4 crosscheck: the backends disagree; 5 reduce: tasks missing; 6 crosscheck: too weak to tell;
 //   130 / 143 interrupted by SIGINT / SIGTERM after checkpointing (continue with --resume DIR).
 #include <cstdio>
 #include <string>

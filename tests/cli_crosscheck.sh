@@ -10,6 +10,26 @@ out=$("$silo" crosscheck "$tmp/small.json" --out "$tmp/same" --threads 2 2>/dev/
 grep -q '"agree": true' "$tmp/same/crosscheck.json" || fail "report does not say agree"
 [[ -s "$tmp/same/native/profile.csv" && -s "$tmp/same/box2d/profile.csv" ]] || fail "per-backend results missing"
 grep -q '"particle_steps_per_second"' "$tmp/same/crosscheck.json" || fail "no speeds in the report"
+# Independent seeds by default, a member-level test and the detectable differences in the report.
+/usr/bin/python3 - "$tmp/same" << 'PY' || fail "the report lacks the member-level statistics"
+import json, sys
+d = sys.argv[1]
+r = json.load(open(d + "/crosscheck.json"))
+seeds = [json.load(open(f"{d}/{b}/summary.json"))["seeds"]["ensemble_seed"] for b in ("native", "box2d")]
+assert seeds[0] != seeds[1], seeds
+t = r["member_test"]
+assert t["relabellings"] == 70 and t["exhaustive"] and 0 < t["p_value"] <= 1, t
+mdd = r["minimum_detectable_difference"]
+assert all(mdd[k] > 0 for k in ("Q", "vy", "phi")), mdd
+assert r["verdict"] == "agree", r["verdict"]
+PY
+# Paired: the same seeds; 4 pairs can never reject at 5%, and the harness says so (exit 6).
+out=$("$silo" crosscheck "$tmp/small.json" --paired --out "$tmp/paired" --threads 2 2>/dev/null); rc=$?
+[[ $rc -eq 6 ]] && grep -q "TOO WEAK TO TELL" <<<"$out" && grep -q "smallest p-value 0.125" <<<"$out" || fail "paired, 4 members: exit $rc: $out"
+# An effect below what the comparison can detect: too weak, not "agree".
+# (--detect asks another question of the same runs: into the same folder, they are reused.)
+out=$("$silo" crosscheck "$tmp/small.json" --detect Q=2% --out "$tmp/same" --threads 2 2>/dev/null); rc=$?
+[[ $rc -eq 6 ]] && grep -q "cannot detect Q 2.00%" <<<"$out" || fail "--detect Q=2%: exit $rc: $out"
 # More small scenes through the harness: an outlet against the right wall (s = 0), and
 # monodisperse frictionless grains with elastic walls.
 for variant in "silo.outlet.gap_to_right_wall=0" "grains.polydispersity=0 contact.friction=0 walls.restitution=1"; do

@@ -22,7 +22,7 @@ quiet reduce tiny.json --out sweep
 quiet analyze sweep
 quiet plot run
 quiet verify "$src/scenarios/verification/oblique_impact_wall.json" --step 30 --out verify
-quiet crosscheck small.json --out cc --threads 2
+quiet crosscheck small.json --set ensemble.members=4 --out cc --threads 2
 quiet bench small.json --steps 100 --repeats 1 --cache cache
 quiet study accuracy small.json --plan
 if command -v ffmpeg > /dev/null; then quiet movie run --height 64; fi

@@ -54,7 +54,7 @@ while IFS= read -r cmd; do
     "./build/silo run "*) run_ok "${a[@]}" "${small[@]}" ;;
     "./build/silo crosscheck "*)
       "${a[@]}" "${small[@]}" --out results/crosscheck > cc.log 2>&1; rc=$?
-      [[ $rc -eq 0 || $rc -eq 4 ]] || fail "$cmd: exit $rc: $(tail -3 cc.log)" ;;
+      [[ $rc -eq 0 || $rc -eq 4 || $rc -eq 6 ]] && grep -q "detectable" cc.log || fail "$cmd: exit $rc: $(tail -3 cc.log)" ;;
     "./build/silo "*) run_ok "${a[@]}" ;;
     "python3 examples/"*) run_ok /usr/bin/python3 "${a[@]:1}" ;;
     *) fail "README command covered by no rule in $(basename "$0"): $cmd" ;;

@@ -1,13 +1,12 @@
 #pragma once
-// The cross-check harness: the same scenario on two backends (or two variants), compared
-// statistically. For each outlet bin, z = (a - b) / sqrt(se_a^2 + se_b^2) for v_y and phi; the
-// discharge rate likewise. Criterion (stated in the report): the backends agree when chi^2 per
-// degree of freedom over all bins is below 1 + 3 sqrt(2 / dof) (3 sigma of the chi^2
-// distribution) and |z| of the discharge rate is below 3.
-// Error bars are the ensemble's (standard error over members); with one member they come from
-// time blocks and are too small, so the harness wants at least 2 members.
-// Beside the verdict, the size of the difference in physical units: the discharge rate's
-// relative difference and the root-mean-square difference of v_y and phi over the outlet bins
+// The cross-check harness's bin-by-bin comparison: the same scenario on two backends (or two
+// variants). For each outlet bin, z = (a - b) / sqrt(se_a^2 + se_b^2) for v_y and phi; the
+// discharge rate likewise; chi^2 per degree of freedom against 1 + 3 sqrt(2 / dof). It treats
+// the bins as independent, which they are not, so the verdict is the member-level test
+// (member_test.h); this stays as a description, with the worst bin. A difference where both
+// errors are 0 disagrees.
+// Beside it, the size of the difference in physical units: the discharge rate's relative
+// difference and the root-mean-square difference of v_y and phi over the outlet bins
 // (|xhat| <= 1). For a rigid solver against the soft-sphere reference that distance is the
 // result (they are different models; no verdict is given).
 #include <string>
