@@ -388,4 +388,120 @@ TEST_CASE("grains_at_the_foot_of_a_side_wall_stay_in_the_corner") {
   }
 }
 
+TEST_CASE("a_size_ratio_of_4_runs_stable_and_the_smallest_grains_stay_inside") {
+  const Scenario s = hard("size_ratio_4");
+  GrainState st;
+  const MemberResult m = run(s, &st);
+  double smallest = 1e9, largest = 0;
+  for (double r : st.radius) smallest = std::min(smallest, r), largest = std::max(largest, r);
+  MESSAGE("radii " << smallest << " to " << largest << ", discharge rate " << rate(m));
+  CHECK(largest / smallest > 3);
+  CHECK(m.lost == 0);  // the lightest grains neither tunnel through a wall nor leave the silo
+  CHECK(rate(m) > 0);
+  const double half = s.silo.width / 2;
+  int outside = 0;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    outside += std::fabs(st.x[i]) > half - 0.9 * st.radius[i] || st.y[i] < -s.reinsertion.below;
+  CHECK(outside == 0);
+}
+
+TEST_CASE("restitution_0_01_runs_stable_and_its_restitution_converges_with_dt") {
+  const Scenario s = hard("restitution_001");
+  CHECK(rate(run(s)) > 0);
+  // A head-on pair: the restitution that comes out tends to 0.01 as the contact is resolved
+  // better (first order in dt), and is within 0.01 of it at a quarter of the scenario's dt.
+  auto restitution_at = [&](double dt) {
+    const double v = 0.5;
+    auto b = native({{-0.51, 0, v, 0, 0, 0.5}, {0.51, 0, -v, 0, 0, 0.5}}, s.contact, 0, dt);
+    b->advance(std::lround(0.2 / dt));
+    const GrainState& g = b->state();
+    return (g.vx[index_of(g, 1)] - g.vx[index_of(g, 0)]) / (2 * v);
+  };
+  const double e1 = restitution_at(s.time.dt), e4 = restitution_at(s.time.dt / 4), e16 = restitution_at(s.time.dt / 16);
+  MESSAGE("restitution out at dt, dt/4, dt/16: " << e1 << ", " << e4 << ", " << e16);
+  CHECK(std::fabs(e16 - 0.01) < std::fabs(e4 - 0.01));
+  CHECK(std::fabs(e4 - 0.01) < std::fabs(e1 - 0.01));
+  CHECK(std::fabs(e4 - 0.01) < 0.01);
+  CHECK(e1 >= 0);  // never a pair that sticks or passes through
+}
+
+TEST_CASE("at_0_9_of_the_stability_bound_a_packing_stays_at_rest_and_a_long_discharge_stays_bounded") {
+  const Scenario s = hard("near_stability_bound");
+  const double bound = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, s.smallest_radius)).stability;
+  CAPTURE(bound);
+  CHECK(s.time.dt == doctest::Approx(0.9 * bound).epsilon(0.02));
+  // The packing, outlet closed, for 20 time units after it settled: damped, so its mechanical
+  // energy must only fall; an integrator past its bound would feed it.
+  SiloSetup silo = make_silo(s, "native", member_seed(s.ensemble.seed, 0));
+  Backend& b = *silo.backend;
+  b.advance(std::lround(s.filling.max_settle_time / s.time.dt));
+  const double tolerance = 1e-6 * total_mass(b.state()) * s.gravity * s.grains.diameter;
+  double energy = mechanical_energy(b, s.gravity), rise = 0;
+  const double e0 = energy;
+  for (int k = 0; k < 40; ++k) {
+    b.advance(std::lround(0.5 / s.time.dt));
+    const double e = mechanical_energy(b, s.gravity);
+    rise = std::max(rise, e - energy);
+    energy = e;
+  }
+  MESSAGE("mechanical energy over 20 time units: " << e0 << " -> " << energy << ", largest rise " << rise
+                                                   << " (tolerance " << tolerance << ")");
+  CHECK(rise <= tolerance);
+  CHECK(energy <= e0);
+  // The discharge: 25 time units at that dt, the monitor on, nothing lost, a steady flow.
+  const MemberResult m = run(s);
+  CHECK(m.lost == 0);
+  CHECK(rate(m) > 0);
+}
+
+TEST_CASE("an_outlet_0_9_of_the_silo_wide_recycles_every_grain_and_loses_none") {
+  const Scenario s = hard("outlet_nearly_as_wide");
+  GrainState st;
+  const MemberResult m = run(s, &st);
+  MESSAGE("reinserted " << m.reinserted << " of " << s.grains.count << " grains, discharge rate " << rate(m));
+  CHECK(m.reinserted > 2 * s.grains.count);  // each grain goes round more than twice
+  CHECK(m.lost == 0);
+  CHECK(st.size() == static_cast<std::size_t>(s.grains.count));
+  // Reinserted with its velocity (the paper's rule), a grain that falls through without meeting
+  // the pile gains a free fall each round: speeds beyond the filled silo's largest. What must
+  // hold is that no step moves a grain far enough to pass through another.
+  double vmax = 0, rmin = 1e9;
+  for (std::size_t i = 0; i < st.size(); ++i) vmax = std::max(vmax, std::hypot(st.vx[i], st.vy[i])), rmin = std::min(rmin, st.radius[i]);
+  MESSAGE("fastest grain " << vmax << " (the filled silo's largest " << s.largest_speed << "): " << vmax * s.time.dt / rmin
+                           << " smallest radii per step");
+  CHECK(vmax * s.time.dt < 0.1 * rmin);
+}
+
+TEST_CASE("a_fast_grain_into_a_packed_bed_stops_in_it_without_tunnelling") {
+  const Scenario s = hard("fast_grain_into_bed");
+  SiloSetup silo = make_silo(s, "native", member_seed(s.ensemble.seed, 0));
+  Backend& b = *silo.backend;
+  b.advance(std::lround(s.filling.max_settle_time / s.time.dt));
+  GrainState& st = b.state();
+  // The top grain, lifted one diameter above the bed and thrown down at the paper silo's largest speed.
+  std::size_t top = 0;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    if (st.y[i] > st.y[top]) top = i;
+  const double v = hard("fast_drop").largest_speed, r = st.radius[top];
+  st.y[top] += 2 * r, st.vx[top] = 0, st.vy[top] = -v, st.omega[top] = 0;
+  b.state_changed();
+  (void)b.take_largest_overlap();
+  double deepest = 0, lowest = 1e9;
+  for (int k = 0; k < 400; ++k) {
+    b.advance(10);
+    deepest = std::max(deepest, b.take_largest_overlap().overlap);
+    for (std::size_t i = 0; i < st.size(); ++i) lowest = std::min(lowest, st.y[i] - st.radius[i]);
+  }
+  // Against a bed the impact spreads over several contacts: the overlap stays below that of a
+  // head-on hit on the base at that speed (the undamped bound v sqrt(m / k)).
+  const double head_on = v * std::sqrt(disc_mass(1, r) / s.walls.stiffness);
+  MESSAGE("speed " << v << " into the bed: deepest overlap " << deepest << " (head-on bound " << head_on << ")");
+  CHECK(deepest < head_on);
+  CHECK(lowest > -0.05);  // no grain pushed through the base
+  int outside = 0;
+  for (std::size_t i = 0; i < st.size(); ++i) outside += std::fabs(st.x[i]) >= s.silo.width / 2;
+  CHECK(outside == 0);
+  CHECK(std::fabs(st.vy[top]) < 0.1 * v);  // it has stopped in the bed, not passed through it
+}
+
 TEST_SUITE_END();
