@@ -34,6 +34,7 @@ grep -qF -- "--out: output folder" <<<"$out" || fail "unwritable --out said: $ou
 expect_error "no run.json there" run --resume "$tmp"
 "$silo" validate "$tmp/ok.json" > /dev/null || fail "a valid scenario was refused"
 
+"$silo" validate "$tmp/ok.json" --set ensemble.members=1 | grep -q "; 1 member: up to" || fail "validate: not '1 member'"
 # crosscheck refuses a backend compared with itself, and a folder holding another comparison.
 expect_exit2 "compares native with itself" crosscheck "$tmp/ok.json" --backends native,native --out "$tmp/cc"
 expect_exit2 "compares box2d with itself" crosscheck "$tmp/ok.json" --backends box2d --out "$tmp/cc"
