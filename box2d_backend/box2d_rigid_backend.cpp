@@ -73,8 +73,8 @@ void Box2DRigidBackend::set_walls(const std::vector<WallSegment>& walls) {
   if (cfg_.effects.walls)
     for (std::size_t k = 0; k < walls_.size(); ++k) {
       b2EdgeShape edge;
-      edge.SetTwoSided(b2Vec2(static_cast<float>(walls_[k].a.x), static_cast<float>(walls_[k].a.y)),
-                       b2Vec2(static_cast<float>(walls_[k].b.x), static_cast<float>(walls_[k].b.y)));
+      edge.SetTwoSided(b2Vec2(static_cast<float>(walls_[k].a.x), to_box2d_y(walls_[k].a.y)),
+                       b2Vec2(static_cast<float>(walls_[k].b.x), to_box2d_y(walls_[k].b.y)));
       b2FixtureDef def;
       def.shape = &edge;
       def.userData.pointer = k;  // the wall's index, for the contact records
@@ -91,7 +91,7 @@ void Box2DRigidBackend::rebuild_bodies() {
   for (std::size_t i = 0; i < s_.size(); ++i) {
     b2BodyDef def;
     def.type = b2_dynamicBody;
-    def.position.Set(static_cast<float>(s_.x[i]), static_cast<float>(s_.y[i]));
+    def.position.Set(static_cast<float>(s_.x[i]), to_box2d_y(s_.y[i]));
     def.linearVelocity.Set(static_cast<float>(s_.vx[i]), static_cast<float>(s_.vy[i]));
     def.angularVelocity = cfg_.effects.rotation ? static_cast<float>(s_.omega[i]) : 0.0f;
     def.allowSleep = false;
@@ -117,7 +117,7 @@ void Box2DRigidBackend::state_changed() {
 void Box2DRigidBackend::read_state() {
   for (std::size_t i = 0; i < s_.size(); ++i) {
     const b2Body* b = bodies_[i];
-    s_.x[i] = b->GetPosition().x, s_.y[i] = b->GetPosition().y;
+    s_.x[i] = b->GetPosition().x, s_.y[i] = from_box2d_y(b->GetPosition().y);
     s_.vx[i] = b->GetLinearVelocity().x, s_.vy[i] = b->GetLinearVelocity().y;
     s_.omega[i] = b->GetAngularVelocity();
   }
@@ -143,8 +143,8 @@ void Box2DRigidBackend::write_back() {
   // Reinserted grains moved; speed-capped grains slowed down. Everything else reads back equal.
   for (std::size_t i = 0; i < s_.size(); ++i) {
     b2Body* b = bodies_[i];
-    if (static_cast<double>(b->GetPosition().x) != s_.x[i] || static_cast<double>(b->GetPosition().y) != s_.y[i])
-      b->SetTransform(b2Vec2(static_cast<float>(s_.x[i]), static_cast<float>(s_.y[i])), b->GetAngle());
+    if (static_cast<double>(b->GetPosition().x) != s_.x[i] || from_box2d_y(b->GetPosition().y) != s_.y[i])
+      b->SetTransform(b2Vec2(static_cast<float>(s_.x[i]), to_box2d_y(s_.y[i])), b->GetAngle());
     if (static_cast<double>(b->GetLinearVelocity().x) != s_.vx[i] || static_cast<double>(b->GetLinearVelocity().y) != s_.vy[i])
       b->SetLinearVelocity(b2Vec2(static_cast<float>(s_.vx[i]), static_cast<float>(s_.vy[i])));
   }

@@ -57,6 +57,9 @@ class Box2DRigidBackend final : public Backend {
  private:
   class ContactSetup;  // the b2ContactListener that sets each contact's restitution and friction
 
+  // Box2D's coordinates: y shifted by rigid.origin_y, in float32.
+  float to_box2d_y(double y) const { return static_cast<float>(y - cfg_.rigid.origin_y); }
+  double from_box2d_y(float y) const { return static_cast<double>(y) + cfg_.rigid.origin_y; }
   void rebuild_bodies();    // one body per grain, in the order of s_
   void write_back();        // grains the scene events changed -> their bodies
   void read_state();        // bodies -> s_

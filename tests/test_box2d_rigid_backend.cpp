@@ -100,6 +100,44 @@ TEST_CASE("rigid_recorded_contact_force_of_a_resting_disc_is_its_weight") {
   CHECK(c.overlap <= 2 * b.resting_overlap());
 }
 
+TEST_CASE("float32_positions_freeze_slow_grains_far_from_box2ds_origin_and_a_shifted_origin_frees_them") {
+  // Box2D's positions are float32: at 300 d above its origin a position moves in steps of
+  // 2^-23 x 256 = 3.05e-5 d, so a grain slower than half a step per dt does not move at all.
+  // At the top of the paper's fill (y ~ 305), with dt = 1/600, that is 0.0092 d per time unit.
+  const double dt = 1.0 / 600, y = 300.25, ulp = std::ldexp(1.0, -23 + 8);
+  CHECK(static_cast<double>(std::nextafter(static_cast<float>(y), 1e9f)) - static_cast<float>(y) == doctest::Approx(ulp));
+  const double slow = 0.25 * ulp / dt;  // a quarter of a step per dt: 0.0046 d per time unit
+  auto travelled = [&](double origin_y) {
+    BackendConfig c = rigid_config(0.5, 0.4, 0, dt);
+    c.rigid.origin_y = origin_y;
+    Box2DRigidBackend b(test::grains({{0, y, 0, -slow, 0, 0.5}}), c, {}, nullptr);
+    const double y0 = b.state().y[0];
+    b.advance(600);
+    return y0 - b.state().y[0];
+  };
+  const double at_base = travelled(0), at_grain = travelled(300);
+  MESSAGE("a grain at y = " << y << " moving down at " << slow << " for 1 time unit: origin at the base " << at_base
+                            << " d, origin at 300: " << at_grain << " d (exact " << slow << ")");
+  CHECK(at_base == 0);                                     // frozen: every step rounds back
+  CHECK(at_grain == doctest::Approx(slow).epsilon(1e-3));  // near its origin it moves as it should
+  // Otherwise the shift is a translation: a grain dropped on the floor bounces the same way,
+  // within the float32 step at its distance from each origin.
+  auto bounce = [&](double origin_y) {
+    BackendConfig c = rigid_config(0.5, 0.4, 1, dt);
+    c.rigid.origin_y = origin_y;
+    Box2DRigidBackend b(test::grains({{0, 0.6, 0, 0, 0, 0.5}}), c, kFloor, nullptr);
+    std::vector<double> ys;
+    for (int k = 0; k < 60; ++k) b.advance(10), ys.push_back(b.state().y[0]);
+    return ys;
+  };
+  const auto near = bounce(0), far = bounce(300);
+  double worst = 0;
+  for (std::size_t k = 0; k < near.size(); ++k) worst = std::max(worst, std::fabs(near[k] - far[k]));
+  MESSAGE("the bounce with the origin at the floor and 300 d away differs by at most " << worst << " d");
+  CHECK(worst > 0);             // the far origin rounds to its coarser step
+  CHECK(worst < 100 * ulp);     // and nothing else changes
+}
+
 TEST_CASE("a_small_silo_drains_on_box2d_rigid_with_reinsertion_and_without") {
   const std::vector<std::string> small = {"silo.width=12", "silo.outlet.width=5", "grains.count=200", "ensemble.members=1",
                                           "filling.max_settle_time=5", "time.transient=2", "time.duration=5", "time.dt=0.005",

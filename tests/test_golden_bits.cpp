@@ -6,9 +6,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
 
 #include "src/core/checkpoint.h"
 #include "src/sim/member_run.h"
@@ -71,6 +74,27 @@ TEST_CASE("a_short_native_run_has_the_golden_bits_of_its_physics_version_on_one_
        "hash here; otherwise it broke bit-identity.");
   CHECK(one == two);
   CHECK(one == kGoldenHash);
+}
+
+// The eccentric study's shipped members (docs/reproduction/study) are reused only while their
+// fingerprints are this build's: a new scenario key or a renamed one that enters the hash at its
+// default would silently recompute 13 core-hours. Every shipped configuration is checked.
+TEST_CASE("the_shipped_study_members_carry_this_builds_fingerprints") {
+  namespace fs = std::filesystem;
+  const fs::path study = fs::path(SILO_SOURCE_DIR) / "docs/reproduction/study";
+  int checked = 0;
+  for (const auto& dir : fs::directory_iterator(study)) {
+    const fs::path run = dir.path() / "run.json", member = dir.path() / "members/member_0000.json";
+    if (!fs::exists(run) || !fs::exists(member)) continue;
+    std::ifstream r(run), m(member);
+    const nlohmann::json rj = nlohmann::json::parse(r), mj = nlohmann::json::parse(m);
+    const Scenario s = parse_scenario(rj.at("scenario_text").get<std::string>(), rj.at("scenario_file").get<std::string>(),
+                                      rj.at("overrides").get<std::vector<std::string>>());
+    CAPTURE(dir.path().filename().string());
+    CHECK(member_fingerprint(s, rj.at("backend").get<std::string>(), 0) == mj.at("fingerprint").get<std::string>());
+    ++checked;
+  }
+  CHECK(checked >= 10);
 }
 
 TEST_SUITE_END();

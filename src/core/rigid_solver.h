@@ -8,6 +8,9 @@ struct RigidSolverParams {
   int velocity_iterations = 8;         // Box2D's recommended values
   int position_iterations = 3;
   double restitution_threshold = 1.0;  // impacts slower than this are perfectly inelastic (Box2D: 1 m/s)
+  // The height of Box2D's origin in the silo. Box2D holds positions in float32, whose step is
+  // finest near the origin: 2^-23 |y - origin_y| (3e-5 d at 300 d from it).
+  double origin_y = 0;
 };
 
 inline constexpr double kRigidMaxTranslation = 2.0;  // Box2D's b2_maxTranslation, in d
