@@ -34,6 +34,7 @@ add_executable(silo_tests
   test_golden_bits.cpp
   test_stationarity.cpp
   test_member_test.cpp
+  test_convergence.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_report silo_verify silo_cluster doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})

@@ -7,13 +7,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "src/core/console.h"
-#include "src/verify/accuracy_study.h"
-#include "src/core/atomic_file.h"
 #include "src/cli/common.h"
 #include "src/cli/output_folder.h"
+#include "src/core/atomic_file.h"
+#include "src/core/console.h"
 #include "src/report/figures.h"
 #include "src/sim/scenario.h"
+#include "src/verify/accuracy_study.h"
+#include "src/verify/convergence.h"
 #include "version.h"
 
 namespace silo::cli {
@@ -21,8 +22,10 @@ namespace silo::cli {
 CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
   auto* c = app.add_subcommand("study", "studies; 'study accuracy SCENARIO': how the outlet profile, the fitted alpha1 and nu and the "
                                         "discharge rate change with the time step, the stiffness, the backend and the averaging, "
-                                        "against a fine reference, and what each costs");
-  c->add_option("kind", o.kind, "accuracy")->required()->check(CLI::IsMember({"accuracy"}));
+                                        "against a fine reference, and what each costs; 'study convergence SCENARIO': the "
+                                        "step's deterministic errors (restitution, energy drift, trajectory, divergence) "
+                                        "against steps per contact, for the scenario's contact law");
+  c->add_option("kind", o.kind, "accuracy or convergence")->required()->check(CLI::IsMember({"accuracy", "convergence"}));
   c->add_option("scenario", o.file, "scenario JSON file (a silo), e.g. scenarios/demo.json")->required();
   c->add_option("--set", o.sets, "override a scenario key for every run (repeatable), e.g. --set ensemble.members=4");
   c->add_option("--only", o.only, "only these groups: time, stiffness, backend (repeatable; default all)")
@@ -33,8 +36,36 @@ CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
   return c;
 }
 
+namespace {
+
+int convergence_command(const StudyCommandOptions& o) {
+  const Scenario base = load_scenario(o.file, o.sets);
+  ConvergenceOptions co;
+  co.law = base.contact;
+  if (o.plan) {
+    for (double n : co.steps_per_contact) console::out("steps per contact %g: restitution, energy drift, trajectory error\n", n);
+    console::out("steps per contact 15: divergence time\n");
+    return 0;
+  }
+  const std::string out = o.out.empty() ? "results/study_convergence_" + base.name : o.out;
+  require_output_folder(out);
+  const auto points = convergence_study(co);
+  nlohmann::json j = {{"program", "silo-dem"}, {"version", kVersion}, {"git", kGitDescribe}, {"study", "convergence"},
+                      {"scenario_file", o.file}, {"overrides", o.sets}, {"contact", base.resolved.at("contact")},
+                      {"points", nlohmann::json::array()}};
+  for (const auto& p : points) j["points"].push_back(p.to_json());
+  const std::string md = convergence_markdown(points);
+  write_file_atomically(out + "/convergence.json", j.dump(2) + "\n");
+  write_file_atomically(out + "/convergence.md", md);
+  console::out("%s\nwritten: %s/convergence.{json,md}\n", md.c_str(), out.c_str());
+  return 0;
+}
+
+}  // namespace
+
 int study_command(const StudyCommandOptions& o) {
   refuse_repeated_keys(o.sets);
+  if (o.kind == "convergence") return convergence_command(o);
   const StudyPlan plan = accuracy_plan(o.file, o.sets, o.only);
   const Scenario base = load_scenario(o.file, o.sets);
   if (o.plan) {
