@@ -19,14 +19,14 @@ import json, math, sys
 j = json.load(open(sys.argv[1]))
 assert j["program"] == "silo-dem" and j["git"] and j["scenario"]["grains"]["count"] == 200
 p = j["points"]
-assert [x["label"] for x in p] == ["reference: dt / 4", "dt x 0.5", "dt x 1", "dt x 2", "dt x 4"], [x["label"] for x in p]
-assert p[0]["dt"] == 2.5e-05 and p[2]["dt"] == 1e-4
+assert [x["label"] for x in p] == ["reference: dt / 4", "reference check: dt / 8", "dt x 0.5", "dt x 1", "dt x 2", "dt x 4"], [x["label"] for x in p]
+assert p[0]["dt"] == 2.5e-05 and p[1]["dt"] == 1.25e-05 and p[3]["dt"] == 1e-4
 assert p[0]["profile_vy_rms_difference"] == 0, "the reference differs from itself"
 for x in p:
     assert x["cpu_seconds"] > 0 and x["particle_steps"] > 0 and x["members"] == 2, x
     assert x["discharge_rate"] > 0, x
 # cost falls with the step: 16x the steps of dt x 4 in the reference
-assert p[0]["particle_steps"] > 10 * p[4]["particle_steps"], (p[0]["particle_steps"], p[4]["particle_steps"])
+assert p[0]["particle_steps"] > 10 * p[5]["particle_steps"], (p[0]["particle_steps"], p[5]["particle_steps"])
 for x in p[1:]:
     assert x["profile_vy_rms_difference_in_stderr"] is not None and x["profile_vy_rms_difference"] > 0, x
 e = j["averaging_effort"]
@@ -35,8 +35,10 @@ one = [x for x in e if x["members"] == 1 and x["sampled_fraction"] == 1][0]
 both = [x for x in e if x["members"] == 2 and x["sampled_fraction"] == 1][0]
 assert both["particle_steps"] == 2 * one["particle_steps"], (one, both)
 PY
-[[ $(wc -l < out/accuracy.csv) -eq $((1 + 5 + $(/usr/bin/python3 -c "import json; print(len(json.load(open('out/accuracy.json'))['averaging_effort']))"))) ]] || fail "accuracy.csv: one row per point"
+[[ $(wc -l < out/accuracy.csv) -eq $((1 + 6 + $(/usr/bin/python3 -c "import json; print(len(json.load(open('out/accuracy.json'))['averaging_effort']))"))) ]] || fail "accuracy.csv: one row per point"
 grep -q "^| variant | CPU s" table.md && grep -q "^| dt x 4 |" out/accuracy.md || fail "markdown table"
+grep -q "^Resolved (|difference| >= 3 combined standard errors):" out/accuracy.md || fail "no list of what is resolved"
+grep -q "^The reference at half its step (dt / 8) differs by at most" out/accuracy.md || fail "no convergence check of the reference"
 
 echo '{"scene": {"grains": [{"x": 0, "y": 1}]}, "time": {"duration": 0.01}}' > scene.json
 out=$("$silo" study accuracy scene.json 2>&1); rc=$?

@@ -2,7 +2,9 @@
 #include "src/core/console.h"
 #include "src/sim/backends.h"
 
+#include <algorithm>
 #include <array>
+#include <tuple>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -154,6 +156,8 @@ StudyPlan accuracy_plan(const std::string& file, const std::vector<std::string>&
   auto with_dt = [&](double dt) { return std::vector<std::string>{"time.dt=" + num(dt), sample_every_for(base, dt)}; };
   if (!add("reference", "reference: dt / 4", "native", with_dt(dt0 / 4)))
     throw ScenarioError(file + ": the reference (dt / 4) is refused: " + plan.refused.back());
+  // Whether the reference is converged: half its step must agree with it within the errors.
+  add("reference", "reference check: dt / 8", "native", with_dt(dt0 / 8));
   if (wanted(groups, "time"))
     for (double f : {0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0})
       if (!add("time step", "dt x " + short_num(f), "native", with_dt(dt0 * f))) break;  // the stability bound
@@ -269,6 +273,33 @@ std::string accuracy_markdown(const StudyResult& r) {
                   p.profile_stderr, p.rate, p.rate_stderr, p.p1, p.p1_err, p.p2, p.p2_err);
     o << b;
   }
+  // What the data resolve: differences from the reference of at least 3 combined standard
+  // errors; everything else is within the noise of this many members.
+  o << "\nResolved (|difference| >= 3 combined standard errors):\n";
+  int resolved = 0;
+  for (std::size_t k = 1; k < r.points.size(); ++k) {
+    const AccuracyPoint& p = r.points[k];
+    const std::array<std::tuple<const char*, double, double, double, double>, 3> q = {
+        std::tuple{"Q", p.rate, ref.rate, p.rate_stderr, ref.rate_stderr},
+        std::tuple{r.p1_name.c_str(), p.p1, ref.p1, p.p1_err, ref.p1_err},
+        std::tuple{r.p2_name.c_str(), p.p2, ref.p2, p.p2_err, ref.p2_err}};
+    for (const auto& [name, v, vr, e, er] : q) {
+      const double z = std::fabs(v - vr) / std::hypot(e, er);
+      if (!(z >= 3)) continue;
+      std::snprintf(b, sizeof b, "- %s: %s %+.3g (%.1f se)\n", p.label.c_str(), name, v - vr, z);
+      o << b, ++resolved;
+    }
+  }
+  if (resolved == 0) o << "- nothing: every variant agrees with the reference within 3 standard errors\n";
+  if (r.points.size() > 1 && r.points[1].label.rfind("reference check", 0) == 0) {
+    const AccuracyPoint& c = r.points[1];
+    const double z = std::max({std::fabs(c.rate - ref.rate) / std::hypot(c.rate_stderr, ref.rate_stderr),
+                               std::fabs(c.p1 - ref.p1) / std::hypot(c.p1_err, ref.p1_err),
+                               std::fabs(c.p2 - ref.p2) / std::hypot(c.p2_err, ref.p2_err)});
+    std::snprintf(b, sizeof b, "\nThe reference at half its step (dt / 8) differs by at most %.1f standard errors: %s.\n", z,
+                  z < 2 ? "converged within the errors" : z < 3 ? "converged at 3 standard errors, not at 2" : "NOT converged");
+    o << b;
+  }
   if (!r.refused.empty()) {
     o << "\nRefused by the stability rule or the loader:\n";
     for (const auto& x : r.refused) o << "- " << x << "\n";
@@ -282,10 +313,14 @@ std::string accuracy_plot_data(const StudyResult& r) {
   // Blocks 0-2: |difference| and combined standard error per variant, for Q, p1, p2.
   const std::array<double AccuracyPoint::*, 3> value = {&AccuracyPoint::rate, &AccuracyPoint::p1, &AccuracyPoint::p2};
   const std::array<double AccuracyPoint::*, 3> error = {&AccuracyPoint::rate_stderr, &AccuracyPoint::p1_err, &AccuracyPoint::p2_err};
+  // Within a block, one line per knob: the points of a group in order, a blank line between groups.
   for (std::size_t q = 0; q < 3; ++q) {
     o << "# cpu_seconds |difference| combined_stderr \"label\"\n";
+    std::string group;
     for (std::size_t k = 1; k < r.points.size(); ++k) {
       const AccuracyPoint& p = r.points[k];
+      if (k > 1 && p.group != group) o << "\n";
+      group = p.group;
       o << p.cpu_seconds << " " << std::fabs(p.*value[q] - ref.*value[q]) << " " << std::hypot(p.*error[q], ref.*error[q]) << " \""
         << p.label << "\"\n";
     }
@@ -293,22 +328,26 @@ std::string accuracy_plot_data(const StudyResult& r) {
   }
   // Block 3: the averaging effort, standard error of Q against CPU seconds.
   o << "# cpu_seconds stderr_Q \"label\"\n";
-  for (const auto& p : r.effort) o << p.cpu_seconds << " " << p.rate_stderr << " \"" << p.label << "\"\n";
+  for (std::size_t k = 0; k < r.effort.size(); ++k) {
+    const AccuracyPoint& p = r.effort[k];
+    if (k > 0 && p.members != r.effort[k - 1].members) o << "\n";  // a line per member count
+    o << p.cpu_seconds << " " << p.rate_stderr << " \"" << p.label << "\"\n";
+  }
   return o.str();
 }
 
 std::string accuracy_plot_script(const StudyResult& r, const std::string& data_file) {
   std::ostringstream o;
-  o << "# silo study accuracy: differences from the reference (dt / 4) against cost\n"
+  o << "# silo study accuracy: differences from the reference (dt / 4) against cost, a line per knob\n"
     << "set termoption noenhanced\n"  // labels such as box2d_rigid stay as written
     << "set multiplot layout 2,2\nset logscale x\nset xlabel 'CPU seconds'\nset key off\nset grid\n";
   const std::string names[3] = {"|Q - Q_ref| (grains per unit time)", "|" + r.p1_name + " - ref|", "|" + r.p2_name + " - ref|"};
   for (int q = 0; q < 3; ++q)
     o << "set title '" << names[q] << ", bars: combined standard error'\n"
-      << "plot '" << data_file << "' index " << q << " using 1:2:3 with yerrorbars pt 7, '' index " << q
+      << "plot '" << data_file << "' index " << q << " using 1:2:3 with yerrorlines pt 7, '' index " << q
       << " using 1:2:4 with labels offset 0,1 font ',7'\n";
   o << "set title 'averaging effort: standard error of Q'\nset logscale y\n"
-    << "plot '" << data_file << "' index 3 using 1:2 with points pt 7, '' index 3 using 1:2:3 with labels offset 0,1 font ',7'\n"
+    << "plot '" << data_file << "' index 3 using 1:2 with linespoints pt 7, '' index 3 using 1:2:3 with labels offset 0,1 font ',7'\n"
     << "unset multiplot\n";
   return o.str();
 }
