@@ -315,14 +315,17 @@ std::string accuracy_plot_data(const StudyResult& r) {
   const std::array<double AccuracyPoint::*, 3> error = {&AccuracyPoint::rate_stderr, &AccuracyPoint::p1_err, &AccuracyPoint::p2_err};
   // Within a block, one line per knob: the points of a group in order, a blank line between groups.
   for (std::size_t q = 0; q < 3; ++q) {
-    o << "# cpu_seconds |difference| combined_stderr \"label\"\n";
+    o << "# cpu_seconds |difference| combined_stderr \"label\" knob (1 reference check, 2 time step, 3 stiffness, 4 backend)\n";
     std::string group;
+    int knob = 0;
     for (std::size_t k = 1; k < r.points.size(); ++k) {
       const AccuracyPoint& p = r.points[k];
-      if (k > 1 && p.group != group) o << "\n";
-      group = p.group;
+      if (p.group != group) {
+        if (k > 1) o << "\n";
+        group = p.group, ++knob;
+      }
       o << p.cpu_seconds << " " << std::fabs(p.*value[q] - ref.*value[q]) << " " << std::hypot(p.*error[q], ref.*error[q]) << " \""
-        << p.label << "\"\n";
+        << p.label << "\" " << knob << "\n";
     }
     o << "\n\n";
   }
@@ -331,7 +334,7 @@ std::string accuracy_plot_data(const StudyResult& r) {
   for (std::size_t k = 0; k < r.effort.size(); ++k) {
     const AccuracyPoint& p = r.effort[k];
     if (k > 0 && p.members != r.effort[k - 1].members) o << "\n";  // a line per member count
-    o << p.cpu_seconds << " " << p.rate_stderr << " \"" << p.label << "\"\n";
+    o << p.cpu_seconds << " " << p.rate_stderr << " \"" << p.label << "\" " << p.members << "\n";
   }
   return o.str();
 }
@@ -344,10 +347,10 @@ std::string accuracy_plot_script(const StudyResult& r, const std::string& data_f
   const std::string names[3] = {"|Q - Q_ref| (grains per unit time)", "|" + r.p1_name + " - ref|", "|" + r.p2_name + " - ref|"};
   for (int q = 0; q < 3; ++q)
     o << "set title '" << names[q] << ", bars: combined standard error'\n"
-      << "plot '" << data_file << "' index " << q << " using 1:2:3 with yerrorlines pt 7, '' index " << q
+      << "plot '" << data_file << "' index " << q << " using 1:2:3:5 with yerrorlines pt 7 lc variable, '' index " << q
       << " using 1:2:4 with labels offset 0,1 font ',7'\n";
   o << "set title 'averaging effort: standard error of Q'\nset logscale y\n"
-    << "plot '" << data_file << "' index 3 using 1:2 with linespoints pt 7, '' index 3 using 1:2:3 with labels offset 0,1 font ',7'\n"
+    << "plot '" << data_file << "' index 3 using 1:2:4 with linespoints pt 7 lc variable, '' index 3 using 1:2:3 with labels offset 0,1 font ',7'\n"
     << "unset multiplot\n";
   return o.str();
 }
