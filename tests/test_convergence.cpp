@@ -1,6 +1,6 @@
-// The soft-sphere step's deterministic errors converge as the contact is resolved: the
-// trajectory error against dt / 16 falls at least as dt (a contact that begins inside a step
-// costs O(dt)), the elastic packing's energy drift falls, the restitution error's envelope
+// The soft-sphere step's deterministic errors converge as the contact is resolved: one step's
+// error falls as dt^3 where contacts persist, the trajectory error against dt / 16 at least as dt
+// (a contact that begins inside a step costs O(dt)), the elastic packing's energy drift falls, the restitution error's envelope
 // falls; and two copies one grain apart by 1e-12 d part within a few time units, which is
 // why members agree only statistically.
 #include <algorithm>
@@ -29,6 +29,12 @@ TEST_CASE("the_steps_deterministic_errors_converge_with_steps_per_contact_and_co
   for (auto [a, b] : {std::pair{5.0, 10.0}, {10.0, 20.0}, {20.0, 40.0}, {40.0, 80.0}}) {
     CAPTURE(a);
     CHECK(traj.at(b) < traj.at(a) / 1.6);  // at least first order: halving dt at least 1.6x smaller
+  }
+  // One step in a packing whose contacts persist: velocity-Verlet's local error, third order.
+  const auto& step = e["step error"];
+  for (auto [a, b] : {std::pair{5.0, 10.0}, {10.0, 20.0}, {20.0, 40.0}, {40.0, 80.0}}) {
+    CAPTURE(a);
+    CHECK(step.at(b) < step.at(a) / 6);  // 8 for dt^3
   }
   const auto& drift = e["energy drift"];
   CHECK(drift.at(80) < drift.at(10) / 20);

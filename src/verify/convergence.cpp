@@ -1,5 +1,6 @@
 #include "src/verify/convergence.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <ctime>
@@ -70,6 +71,13 @@ double rms_difference(const GrainState& a, const GrainState& b) {
   return std::sqrt(ss / static_cast<double>(pa.size()));
 }
 
+double largest_difference(const GrainState& a, const GrainState& b) {
+  const auto pa = by_id(a), pb = by_id(b);
+  double worst = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, std::hypot(pa[i][0] - pb[i][0], pa[i][1] - pb[i][1]));
+  return worst;
+}
+
 }  // namespace
 
 nlohmann::json ConvergencePoint::to_json() const {
@@ -116,6 +124,20 @@ std::vector<ConvergencePoint> convergence_study(const ConvergenceOptions& o) {
       auto fine = backend(packing(o.grains, 7), o.law, dt / 16, 1, kBox);
       fine->advance(16 * steps);
       out.push_back({"trajectory error", n, dt, rms_difference(b->state(), fine->state()), cpu, steps});
+    }
+  }
+  {  // the error of one step, from a packing mid-flow, against 16 steps of dt / 16
+    auto settling = backend(packing(o.grains, 7), o.law, tc / 80, 1, kBox);
+    settling->advance(std::lround(1.5 / (tc / 80)));  // packed, still moving: contacts everywhere
+    const GrainState mid = settling->state();
+    for (double n : o.steps_per_contact) {
+      const double dt = tc / n, t0 = cpu_now();
+      auto coarse = backend(mid, o.law, dt, 1, kBox);
+      coarse->advance(1);
+      const double cpu = cpu_now() - t0;
+      auto fine = backend(mid, o.law, dt / 16, 1, kBox);
+      fine->advance(16);
+      out.push_back({"step error", n, dt, largest_difference(coarse->state(), fine->state()), cpu, 1});
     }
   }
   {  // divergence of two copies at the scenario's steps per contact (15)

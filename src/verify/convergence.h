@@ -5,6 +5,8 @@
 //  - energy drift: an elastic, frictionless packing in a closed box under gravity, largest
 //    |E(t) - E(0)| over `time` per grain, in m g d;
 //  - trajectory error: the same packing after `time`, rms position difference from dt / 16;
+//  - step error: one step from the packing, packed and still moving, against 16 steps of dt / 16:
+//    the largest position difference of any grain (the local error of the step);
 //  - divergence: two copies, one grain moved by 1e-12 d, the time until their rms positions
 //    differ by 0.01 d (the horizon beyond which trajectories are statistics only).
 // Each point carries its cost in steps (and CPU seconds).
