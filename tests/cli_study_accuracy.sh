@@ -47,4 +47,19 @@ out=$("$silo" study accuracy tiny.json --only nonsense 2>&1); rc=$?
 [[ $rc -ne 0 && $out == *"nonsense"* ]] || fail "--only nonsense: rc $rc: $out"
 out=$("$silo" study accuracy tiny.json --set time.dt=0.01 2>&1); rc=$?
 [[ $rc -eq 2 && $out == *"time.dt"* ]] || fail "unstable dt: rc $rc: $out"
+
+# study convergence: the deterministic metrics for the scenario's law, each at every resolution.
+"$silo" study convergence tiny.json --out conv --quiet || fail "study convergence"
+/usr/bin/python3 - conv/convergence.json << 'PY' || fail "convergence.json"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["study"] == "convergence" and j["contact"]["stiffness"] > 0
+metrics = {}
+for p in j["points"]:
+    metrics.setdefault(p["metric"], []).append(p)
+assert set(metrics) == {"restitution", "energy drift", "trajectory error", "step error", "divergence time"}, set(metrics)
+assert all(len(metrics[m]) == 6 for m in ("restitution", "energy drift", "trajectory error", "step error"))
+assert all(p["steps"] > 0 and p["error"] >= 0 for p in j["points"])
+PY
+grep -q "^| metric | steps per contact" conv/convergence.md || fail "convergence.md"
 echo ok
