@@ -59,9 +59,9 @@ add_test(NAME shipped_study_reanalyses_to_the_committed_fits_and_plots
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shipped_study_reanalyses.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME readme_commands_all_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
-add_test(NAME lammps_reproduces_the_native_pair_impact
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_reproduces_the_native_pair_impact.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
-set_tests_properties(lammps_reproduces_the_native_pair_impact PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME lammps_reproduces_native_pair_impact_and_sliding_to_rolling
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_reproduces_native_contacts.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
+set_tests_properties(lammps_reproduces_native_pair_impact_and_sliding_to_rolling PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli_interrupt_checkpoints_and_resume_gives_the_same_profile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt_and_resume.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_explicit_scenes_trajectories_and_verify
@@ -113,7 +113,7 @@ set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_
                      cli_export_writes_the_scaled_profiles_and_the_field_and_the_example_plots_them
                      cli_install_puts_silo_and_its_scenarios_where_the_installed_silo_finds_them
                      shipped_study_reanalyses_to_the_committed_fits_and_plots readme_commands_all_run
-                     lammps_reproduces_the_native_pair_impact
+                     lammps_reproduces_native_pair_impact_and_sliding_to_rolling
                      PROPERTIES LABELS fast)
 
 # docs/SCENARIO_KEYS.md is what `silo keys --markdown` prints, and docs/CLI.md holds every

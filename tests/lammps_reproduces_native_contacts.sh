@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# LAMMPS (Debian's lmp, pair_style granular and fix wall/gran) with the same law reproduces two
+# native verification scenes, one `run` each: the head-on impact of unequal discs
+# (scenarios/verification/normal_impact_pair.json: Hooke spring, Eq. (4)'s damping for the
+# pair's effective mass) to 1e-9 in the rebound velocities, and a disc sliding into rolling on
+# a floor (sliding_to_rolling.json: the Coulomb-capped tangential dashpot) to 1e-9 in v_x and
+# the spin every 0.2 time units. Without lmp it skips (exit 77), saying so; CI sets
+# SILO_REQUIRE_LAMMPS=1, and there it fails instead.
+source "$(dirname "$0")/cli_preamble.sh" "$@" || exit 1
+if ! command -v lmp > /dev/null; then
+  [[ ${SILO_REQUIRE_LAMMPS:-0} == 1 ]] && fail "no lmp, and SILO_REQUIRE_LAMMPS=1 (CI) requires it"
+  echo "SKIP: no lmp (apt-get install lammps)"
+  exit 77
+fi
+cd "$tmp" || exit 1
+scene=$src/scenarios/verification/normal_impact_pair.json
+"$silo" run "$scene" --out native --quiet || fail "the native run"
+"$silo" validate "$scene" > resolved.txt || fail "validate"
+/usr/bin/python3 - "$scene" resolved.txt > in.pair << 'PY' || fail "writing the deck"
+import json, math, sys
+scene = json.load(open(sys.argv[1]))
+text = open(sys.argv[2]).read()
+r = json.loads(text[text.index("{"):])
+k, e = r["contact"]["stiffness"], r["contact"]["restitution"]
+rho, dt, T = r["grains"]["density"], r["time"]["dt"], r["time"]["duration"]
+g = scene["scene"]["grains"]
+m = [rho * math.pi * (x["diameter"] / 2) ** 2 for x in g]
+meff = m[0] * m[1] / (m[0] + m[1])
+l = math.log(e)
+eta = 2 * math.sqrt(k * meff * l * l / (math.pi ** 2 + l * l))  # Eq. (4)
+print(f"""units lj
+dimension 2
+boundary f f p
+atom_style sphere
+atom_modify map array
+region box block -5 5 -5 5 -0.5 0.5
+create_box 2 box
+create_atoms 1 single {g[0]['x']:.17g} {g[0]['y']:.17g} 0
+create_atoms 2 single {g[1]['x']:.17g} {g[1]['y']:.17g} 0
+set atom 1 diameter {g[0]['diameter']} density/disc {rho} vx {g[0]['vx']}
+set atom 2 diameter {g[1]['diameter']} density/disc {rho} vx {g[1]['vx']}
+comm_modify vel yes
+pair_style granular
+pair_coeff * * hooke {k} {eta:.17g} tangential linear_nohistory {r['contact']['tangential_damping_ratio']} {r['contact']['friction']} damping velocity
+fix move all nve/sphere disc
+fix flat all enforce2d
+timestep {dt}
+variable v1 equal vx[1]
+variable v2 equal vx[2]
+thermo_style custom step v_v1 v_v2
+thermo_modify format float %.15g
+thermo {round(T / dt)}
+run {round(T / dt)}
+""")
+PY
+lmp -in in.pair -log lammps.log -screen none || fail "lmp: $(tail -3 lammps.log)"
+/usr/bin/python3 - native/final_state.csv lammps.log << 'PY' || fail "LAMMPS and native differ"
+import csv, sys
+native = {int(r["id"]): float(r["vx"]) for r in csv.DictReader(open(sys.argv[1]))}
+lines = open(sys.argv[2]).read().splitlines()
+row = [l.split() for l in lines[lines.index(next(l for l in lines if l.split()[:1] == ["Step"])) + 1:] if l.split()[:1] != ["Loop"]]
+last = [l for l in row if len(l) == 3][-1]
+lmp = {1: float(last[1]), 2: float(last[2])}
+print(f"rebound velocities: native {native[1]:.12g} {native[2]:.12g}, LAMMPS {lmp[1]:.12g} {lmp[2]:.12g}")
+assert native[1] != 0.5 and native[2] != -0.5, "no collision"
+for i in (1, 2):
+    assert abs(native[i] - lmp[i]) < 1e-9, (i, native[i], lmp[i])
+PY
+
+# Sliding into rolling on a floor: fix wall/gran with the wall's law, gravity, the spin.
+scene=$src/scenarios/verification/sliding_to_rolling.json
+"$silo" run "$scene" --out sliding --trajectory "$tmp/sliding.csv" --every 2000 --quiet || fail "the native sliding run"
+"$silo" validate "$scene" > resolved_sliding.txt || fail "validate"
+/usr/bin/python3 - "$scene" resolved_sliding.txt > in.sliding << 'PY' || fail "writing the sliding deck"
+import json, math, sys
+g = json.load(open(sys.argv[1]))["scene"]["grains"][0]
+text = open(sys.argv[2]).read()
+r = json.loads(text[text.index("{"):])
+w, rho, dt, T = r["walls"], r["grains"]["density"], r["time"]["dt"], r["time"]["duration"]
+d = g.get("diameter", r["grains"]["diameter"])
+m = rho * math.pi * (d / 2) ** 2
+l = math.log(w["restitution"])
+eta = 2 * math.sqrt(w["stiffness"] * m * l * l / (math.pi ** 2 + l * l))  # Eq. (4), a wall: m_eff = m
+print(f"""units lj
+dimension 2
+boundary f f p
+atom_style sphere
+atom_modify map array
+region box block -10 60 -5 5 -0.5 0.5
+create_box 1 box
+create_atoms 1 single {g['x']:.17g} {g['y']:.17g} 0
+set atom 1 diameter {d} density/disc {rho} vx {g['vx']}
+comm_modify vel yes
+pair_style granular
+pair_coeff * * hooke {r['contact']['stiffness']} 1 tangential linear_nohistory 1 0.4 damping velocity
+fix floor all wall/gran granular hooke {w['stiffness']} {eta:.17g} tangential linear_nohistory {w['tangential_damping_ratio']} {w['friction']} damping velocity yplane 0 NULL
+fix grav all gravity {r['gravity']} vector 0 -1 0
+fix move all nve/sphere disc
+fix flat all enforce2d
+timestep {dt}
+compute spin all property/atom omegaz
+variable vx equal vx[1]
+variable om equal c_spin[1]
+thermo_style custom step v_vx v_om
+thermo_modify format float %.15g
+thermo 2000
+run {round(T / dt)}
+""")
+PY
+lmp -in in.sliding -log sliding.log -screen none || fail "lmp: $(tail -3 sliding.log)"
+/usr/bin/python3 - sliding.csv sliding.log << 'PY' || fail "LAMMPS and native differ sliding into rolling"
+import csv, sys
+native = [(float(r["vx"]), float(r["omega"])) for r in csv.DictReader(open(sys.argv[1]))]
+lines = open(sys.argv[2]).read().splitlines()
+start = next(k for k, l in enumerate(lines) if l.split()[:1] == ["Step"]) + 1
+lmp = []
+for l in lines[start:]:
+    f = l.split()
+    if len(f) != 3 or not f[0].isdigit():
+        break
+    lmp.append((float(f[1]), float(f[2])))
+assert len(lmp) == len(native) >= 10, (len(lmp), len(native))
+worst = max(max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in zip(native, lmp))
+print(f"sliding into rolling: largest |native - LAMMPS| in v_x and spin over {len(lmp)} records: {worst:.2g}")
+assert abs(native[-1][0] - 2 / 3) < 1e-9, native[-1]  # it rolls at 2/3 v_0
+assert worst < 1e-9, worst
+PY
+exit 0
