@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "src/sim/member_run.h"
+#include "src/sim/results.h"
 #include "src/sim/time_series.h"
 
 namespace silo {
@@ -30,20 +31,6 @@ Group group_of(const ProfileSums& s, Conventions::BinVelocity reading, std::size
   return g;
 }
 
-// Mean and standard error over the finite values.
-std::pair<double, double> mean_error(const std::vector<double>& v) {
-  double sum = 0;
-  int n = 0;
-  for (double x : v)
-    if (std::isfinite(x)) sum += x, ++n;
-  if (n == 0) return {NAN, NAN};
-  const double mean = sum / n;
-  if (n == 1) return {mean, NAN};
-  double ss = 0;
-  for (double x : v)
-    if (std::isfinite(x)) ss += (x - mean) * (x - mean);
-  return {mean, std::sqrt(ss / (n - 1) / n)};
-}
 
 }  // namespace
 
@@ -116,8 +103,8 @@ void read_member_profile(const std::string& folder, ConfigResult& c, const Conve
     std::vector<double> vy, phi, vy_mean, phi_mean;
     for (const auto& g : groups) vy.push_back(g.vy[b]), phi.push_back(g.phi[b]);
     for (const auto& g : totals) vy_mean.push_back(g.vy[b]), phi_mean.push_back(g.phi[b]);
-    c.profile[b].vy = mean_error(vy_mean).first, c.profile[b].vy_stderr = mean_error(vy).second * inflation;
-    c.profile[b].phi = mean_error(phi_mean).first, c.profile[b].phi_stderr = mean_error(phi).second * inflation;
+    c.profile[b].vy = mean_and_error(vy_mean).mean, c.profile[b].vy_stderr = mean_and_error(vy).stderr_ * inflation;
+    c.profile[b].phi = mean_and_error(phi_mean).mean, c.profile[b].phi_stderr = mean_and_error(phi).stderr_ * inflation;
   }
   // phi0 and its error from the same groups.
   const auto w = centre_weights(c);
@@ -128,7 +115,7 @@ void read_member_profile(const std::string& folder, ConfigResult& c, const Conve
     phi0.push_back(w.empty() ? NAN : x);
   }
   c.phi0 = centre_solid_fraction(c);
-  c.phi0_stderr = mean_error(phi0).second * inflation;
+  c.phi0_stderr = mean_and_error(phi0).stderr_ * inflation;
 }
 
 }  // namespace silo

@@ -16,20 +16,6 @@
 namespace silo {
 namespace {
 
-// Mean and standard error of the mean of a set of estimates (NaNs, i.e. empty bins, skipped).
-MeanAndError mean_and_error(const std::vector<double>& v) {
-  double sum = 0;
-  int k = 0;
-  for (double x : v)
-    if (std::isfinite(x)) sum += x, ++k;
-  if (k == 0) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-  const double mean = sum / k;
-  if (k == 1) return {mean, std::numeric_limits<double>::quiet_NaN()};
-  double ss = 0;
-  for (double x : v)
-    if (std::isfinite(x)) ss += (x - mean) * (x - mean);
-  return {mean, std::sqrt(ss / (k - 1) / k)};
-}
 
 // The groups the error is taken over: members, or the time blocks of a single member.
 std::vector<ProfileSums> error_groups(const EnsembleResult& e) {
@@ -44,6 +30,20 @@ std::vector<ProfileSums> error_groups(const EnsembleResult& e) {
 }
 
 }  // namespace
+
+MeanAndError mean_and_error(const std::vector<double>& v) {
+  double sum = 0;
+  int k = 0;
+  for (double x : v)
+    if (std::isfinite(x)) sum += x, ++k;
+  if (k == 0) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  const double mean = sum / k;
+  if (k == 1) return {mean, std::numeric_limits<double>::quiet_NaN()};
+  double ss = 0;
+  for (double x : v)
+    if (std::isfinite(x)) ss += (x - mean) * (x - mean);
+  return {mean, std::sqrt(ss / (k - 1) / k)};
+}
 
 std::string ErrorMethod::describe() const {
   if (over_members) return "standard error over " + std::to_string(groups) + " independent members (data sets)";

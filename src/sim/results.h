@@ -28,6 +28,9 @@ struct MeanAndError {
 
 // Standard error over members when there are several; over the time blocks of the single
 // member otherwise. `method` says which.
+// Mean and standard error of the mean of a set of estimates (NaNs, i.e. empty bins, skipped).
+MeanAndError mean_and_error(const std::vector<double>& v);
+
 struct ErrorMethod {
   bool over_members = true;
   int groups = 0;
