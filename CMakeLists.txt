@@ -85,8 +85,7 @@ target_link_libraries(silo_analysis PUBLIC silo_sim Eigen3::Eigen)
 silo_layer(silo_report src/report/figures.cpp src/report/movie.cpp src/report/export.cpp)
 target_link_libraries(silo_report PUBLIC silo_analysis)
 silo_layer(silo_verify src/verify/impact_theory.cpp src/verify/verification.cpp src/verify/crosscheck.cpp src/verify/member_test.cpp
-  src/verify/convergence.cpp
-           src/verify/accuracy_study.cpp)
+  src/verify/convergence.cpp src/verify/accuracy_study.cpp src/verify/lammps_deck.cpp src/verify/lammps_reference.cpp)
 target_link_libraries(silo_verify PUBLIC silo_analysis Boost::headers)
 silo_layer(silo_cluster src/cluster/sweep.cpp src/cluster/sweep_tasks.cpp src/cluster/slurm.cpp)
 target_link_libraries(silo_cluster PUBLIC silo_analysis)

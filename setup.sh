@@ -11,7 +11,7 @@ packages=(build-essential cmake git libbox2d-dev libeigen3-dev libcli11-dev doct
           gnuplot-nox               # figures (silo verify)
           python3-vtk9 ffmpeg       # the VTK read-back test and silo movie
           python3-numpy python3-matplotlib  # examples/
-          lammps                    # the external reference (tests/lammps_*.sh, bench/lammps_compare.sh)
+          lammps python3-lammps     # the external reference (silo crosscheck --backends native,lammps; tests/lammps_*.sh)
           slurm-wlm munge)          # the cluster test: a single-node Slurm (tests/slurm/)
 missing=()
 for p in "${packages[@]}"; do

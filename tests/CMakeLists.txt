@@ -35,6 +35,7 @@ add_executable(silo_tests
   test_stationarity.cpp
   test_member_test.cpp
   test_convergence.cpp
+  test_lammps_deck.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_report silo_verify silo_cluster doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})
@@ -62,6 +63,9 @@ add_test(NAME readme_commands_all_run
 add_test(NAME lammps_reproduces_native_pair_impact_and_sliding_to_rolling
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_reproduces_native_contacts.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 set_tests_properties(lammps_reproduces_native_pair_impact_and_sliding_to_rolling PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME crosscheck_native_agrees_with_lammps_and_sees_friction_removed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_native_agrees_with_lammps.sh $<TARGET_FILE:silo>)
+set_tests_properties(crosscheck_native_agrees_with_lammps_and_sees_friction_removed PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 add_test(NAME cli_interrupt_checkpoints_and_resume_gives_the_same_profile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt_and_resume.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_explicit_scenes_trajectories_and_verify
@@ -104,6 +108,7 @@ set_tests_properties(fuzz_smoke_scenario_loader_never_crashes
                      cli_slurm_sweep_cancelled_and_requeued_task_gives_the_local_results
                      cli_sweep_analyze_and_plot_a_tiny_sweep
                      cli_crosscheck_agrees_across_backends_and_catches_a_physics_change
+                     crosscheck_native_agrees_with_lammps_and_sees_friction_removed
                      PROPERTIES LABELS slow)
 set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_gives_the_same_profile
                      cli_explicit_scenes_trajectories_and_verify cli_dump_is_read_back_by_vtk_and_the_movie_plays

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# LAMMPS (Debian's lmp, pair_style granular and fix wall/gran) with the same law reproduces two
-# native verification scenes, one `run` each: the head-on impact of unequal discs
-# (scenarios/verification/normal_impact_pair.json: Hooke spring, Eq. (4)'s damping for the
-# pair's effective mass) to 1e-9 in the rebound velocities, and a disc sliding into rolling on
-# a floor (sliding_to_rolling.json: the Coulomb-capped tangential dashpot) to 1e-9 in v_x and
-# the spin every 0.2 time units. Without lmp it skips (exit 77), saying so; CI sets
+# LAMMPS (Debian's lmp, pair_style granular and fix wall/gran/region) with the law as the
+# crosscheck's decks write it (src/verify/lammps_deck.h) reproduces two native verification
+# scenes, one `run` each: the head-on impact of unequal discs
+# (scenarios/verification/normal_impact_pair.json: Hooke spring, Tsuji's damping form with the
+# input that makes it Eq. (4) for the pair's effective mass) to 1e-9 in the rebound velocities,
+# and a disc sliding into rolling on a floor block (sliding_to_rolling.json: the Coulomb-capped
+# tangential dashpot) to 1e-9 in v_x and the spin every 0.2 time units. Without lmp it skips (exit 77), saying so; CI sets
 # SILO_REQUIRE_LAMMPS=1, and there it fails instead.
 source "$(dirname "$0")/cli_preamble.sh" "$@" || exit 1
 if ! command -v lmp > /dev/null; then
@@ -27,7 +28,13 @@ g = scene["scene"]["grains"]
 m = [rho * math.pi * (x["diameter"] / 2) ** 2 for x in g]
 meff = m[0] * m[1] / (m[0] + m[1])
 l = math.log(e)
-eta = 2 * math.sqrt(k * meff * l * l / (math.pi ** 2 + l * l))  # Eq. (4)
+target = 2 * abs(l) / math.sqrt(math.pi ** 2 + l * l)  # Eq. (4) = target sqrt(k m_eff)
+P = lambda c: 1.2728 - 4.2783 * c + 11.087 * c**2 - 22.348 * c**3 + 27.467 * c**4 - 18.022 * c**5 + 4.8218 * c**6
+lo, hi = 0.0, 1.0  # LAMMPS' Tsuji damping is P(e') sqrt(k m_eff): invert P
+for _ in range(100):
+    mid = (lo + hi) / 2
+    lo, hi = (mid, hi) if P(mid) > target else (lo, mid)
+assert abs(P(lo) / target - 1) < 1e-12 and meff != m[0] / 2, "unequal discs, Eq. (4) reached"
 print(f"""units lj
 dimension 2
 boundary f f p
@@ -41,7 +48,7 @@ set atom 1 diameter {g[0]['diameter']} density/disc {rho} vx {g[0]['vx']}
 set atom 2 diameter {g[1]['diameter']} density/disc {rho} vx {g[1]['vx']}
 comm_modify vel yes
 pair_style granular
-pair_coeff * * hooke {k} {eta:.17g} tangential linear_nohistory {r['contact']['tangential_damping_ratio']} {r['contact']['friction']} damping velocity
+pair_coeff * * hooke {k} {lo:.17g} tangential linear_nohistory {r['contact']['tangential_damping_ratio']} {r['contact']['friction']} damping tsuji
 fix move all nve/sphere disc
 fix flat all enforce2d
 timestep {dt}
@@ -93,7 +100,8 @@ set atom 1 diameter {d} density/disc {rho} vx {g['vx']}
 comm_modify vel yes
 pair_style granular
 pair_coeff * * hooke {r['contact']['stiffness']} 1 tangential linear_nohistory 1 0.4 damping velocity
-fix floor all wall/gran granular hooke {w['stiffness']} {eta:.17g} tangential linear_nohistory {w['tangential_damping_ratio']} {w['friction']} damping velocity yplane 0 NULL
+region floor block -10 60 -0.05 0 INF INF side out units box
+fix floor all wall/gran/region granular hooke {w['stiffness']} {eta:.17g} tangential linear_nohistory {w['tangential_damping_ratio']} {w['friction']} damping velocity region floor
 fix grav all gravity {r['gravity']} vector 0 -1 0
 fix move all nve/sphere disc
 fix flat all enforce2d

@@ -19,6 +19,8 @@
 #include "src/sim/results.h"
 #include "src/sim/outlet_profile.h"
 #include "src/verify/crosscheck.h"
+#include "src/verify/lammps_deck.h"
+#include "src/verify/lammps_reference.h"
 #include "src/verify/member_test.h"
 #include "version.h"
 
@@ -84,7 +86,8 @@ CLI::App* add_crosscheck_command(CLI::App& app, CrosscheckOptions& o) {
   auto* c = app.add_subcommand("crosscheck", "run a scenario on two backends and compare the outlet profiles and "
                                              "discharge rates statistically (exit 4 when they disagree)");
   c->add_option("scenario", o.file, "scenario JSON file")->required();
-  c->add_option("--backends", o.backends, "two backends, e.g. native,box2d (default)");
+  c->add_option("--backends", o.backends, "two backends, e.g. native,box2d (default); native,lammps runs the second side "
+                                          "in LAMMPS (Debian's lmp) with the same law, filling and reinsertion");
   c->add_option("--set", o.sets, "override a scenario key for both runs (repeatable)");
   c->add_option("--second-set", o.second_sets, "override a key for the second run only (a variant)");
   c->add_option("--out", o.out, "folder (default results/crosscheck_<name>)");
@@ -115,7 +118,10 @@ int crosscheck_command(const CrosscheckOptions& o) {
   std::vector<std::string> second = o.sets;
   second.insert(second.end(), o.second_sets.begin(), o.second_sets.end());
   const auto effects = parse_effects(o.detect);
-  for (const auto& n : names) make_backend(n, GrainState{}, BackendConfig{}, {}, nullptr);
+  for (const auto& n : names)
+    if (n != kLammpsBackend) make_backend(n, GrainState{}, BackendConfig{}, {}, nullptr);
+  if (names[0] == kLammpsBackend)
+    throw ScenarioError("--backends " + o.backends + ": lammps is the reference's partner, second: e.g. native,lammps");
   const Scenario a = parse_scenario(text, o.file, o.sets, solver_of(names[0]));
   // Independent sides: the second from the next master seed, unless a --second-set names one.
   const bool seed_given = std::any_of(second.begin(), second.end(), [](const std::string& kv) { return kv.rfind("ensemble.seed=", 0) == 0; });
@@ -123,6 +129,10 @@ int crosscheck_command(const CrosscheckOptions& o) {
   const Scenario b = parse_scenario(text, o.file, second, solver_of(names[1]));
   if (o.paired && a.ensemble.seed != b.ensemble.seed) throw ScenarioError("--paired: the two sides' ensemble.seed differ");
   if (a.scene.given) throw ScenarioError(o.file + ": crosscheck compares silo runs, not explicit scenes");
+  if (names[1] == kLammpsBackend) {  // before the first side runs for minutes
+    check_lammps_scenario(b);
+    if (const std::string why = lammps_missing(); !why.empty()) throw std::runtime_error("lammps: " + why);
+  }
   const std::string dir = o.out.empty() ? "results/crosscheck_" + a.name : o.out;
   require_output_folder(dir);
   // One folder, one comparison: a rerun with the same inputs continues it, other inputs are refused.
@@ -149,7 +159,8 @@ int crosscheck_command(const CrosscheckOptions& o) {
     opt.dir = sub;
     console::progress("crosscheck: %s on %s (%d members) ...\n", s.name.c_str(), names[static_cast<std::size_t>(k)].c_str(),
                  s.ensemble.members);
-    const EnsembleResult e = run_ensemble(s, names[static_cast<std::size_t>(k)], opt);
+    const bool lammps = names[static_cast<std::size_t>(k)] == kLammpsBackend;
+    const EnsembleResult e = lammps ? run_lammps_ensemble(s, opt) : run_ensemble(s, names[static_cast<std::size_t>(k)], opt);
     const auto summary = make_summary(s, names[static_cast<std::size_t>(k)], e, opt.threads);
     write_file_atomically(sub + "/summary.json", summary.dump(2) + "\n");
     profiles.push_back(ensemble_profile(s, e));

@@ -228,11 +228,11 @@ void MemberRun::load_checkpoint(const std::string& path) {
   monitor_.set_relaxing(phase_ == Phase::Relaxing);
 }
 
-double MemberRun::outlet_centre_vy(const GrainState& st) const {
-  const double e = s_.silo.outlet.center, q = s_.silo.outlet.width / 4, h = s_.sampling.profile_height;
+double outlet_centre_vy(const Scenario& s, const GrainState& st) {
+  const double e = s.silo.outlet.center, q = s.silo.outlet.width / 4, h = s.sampling.profile_height;
   double sum = 0, k = 0;
   for (std::size_t i = 0; i < st.size(); ++i)
-    if (std::fabs(st.x[i] - e) <= q && std::fabs(st.y[i] - h) <= s_.sampling.bin_width / 2) sum += st.vy[i], ++k;
+    if (std::fabs(st.x[i] - e) <= q && std::fabs(st.y[i] - h) <= s.sampling.bin_width / 2) sum += st.vy[i], ++k;
   return k > 0 ? sum / k : 0.0;
 }
 
@@ -353,7 +353,7 @@ long MemberRun::advance_chunk() {
       res_.transient_steps += k;
       if (s_.effects.sampling && k == kChunk) {  // the transient's series, for a stationarity test
         res_.transient_series_every = kChunk;
-        res_.transient_centre_vy.push_back(outlet_centre_vy(b.state()));
+        res_.transient_centre_vy.push_back(outlet_centre_vy(s_, b.state()));
         res_.transient_discharged.push_back(static_cast<double>(silo_.events->discharged - discharged_before));
       }
       if (res_.transient_steps >= total) phase_ = Phase::Sampling;
@@ -370,7 +370,7 @@ long MemberRun::advance_chunk() {
       if (s_.effects.sampling) profile_.sample(b.state(), block);
       if (!res_.field.sum_w.empty()) field_.sample(b.state(), res_.field);
       if (s_.effects.sampling) {
-        res_.series_centre_vy.push_back(outlet_centre_vy(b.state()));
+        res_.series_centre_vy.push_back(outlet_centre_vy(s_, b.state()));
         res_.series_discharged.push_back(static_cast<double>(silo_.events->discharged - discharged_before));
       }
       block.discharged += static_cast<double>(silo_.events->discharged - discharged_before);

@@ -87,6 +87,10 @@ SiloSetup silo_around(const Scenario& s, const std::string& backend, std::uint64
 // sampling.field_top (no bins when that is 0).
 FieldGrid field_grid(const Scenario& s);
 
+// The mean v_y of the grains over the outlet's centre half (|xhat| <= 1/2), one bin high: a
+// member's series, for autocorrelation times and stationarity.
+double outlet_centre_vy(const Scenario& s, const GrainState& st);
+
 // What a checkpoint or a finished member's file must match: scenario, backend, member, and the
 // physics and sampling versions (src/core/physics_version.h), not the program's commit.
 std::string member_fingerprint(const Scenario& s, const std::string& backend, int member);
@@ -140,7 +144,6 @@ class MemberRun {
   long advance_chunk();
   void advance_steps(long k);  // the backend's advance, with the snapshots that fall inside
   void dump_snapshot();
-  double outlet_centre_vy(const GrainState& st) const;  // mean v_y over |xhat| <= 1/2, one bin high
   void dump_walls();
   void open_outlet();
   bool load_settled(const std::string& path);  // false: no usable file (it is then computed)
