@@ -21,6 +21,7 @@ import json, sys
 d = sys.argv[1]
 r = json.load(open(d + "/crosscheck.json"))
 assert r["verdict"] == "agree", r["verdict"]
+assert r["runs"][1]["lammps"]["version"].startswith("LAMMPS ("), r["runs"][1]
 assert r["member_test"]["relabellings"] == 12870, r["member_test"]
 mdd = r["minimum_detectable_difference"]
 assert 0 < mdd["Q"] < 0.3 and 0 < mdd["vy"] < 0.3, mdd

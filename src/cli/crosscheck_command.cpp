@@ -175,6 +175,7 @@ int crosscheck_command(const CrosscheckOptions& o) {
                               {"discharge_rate", rates.back().mean},
                               {"discharge_rate_stderr", rates.back().stderr_},
                               {"particle_steps_per_second", summary["particle_steps_per_second"]}});
+    if (lammps) report["runs"].back()["lammps"] = {{"version", lammps_version(sub)}, {"decks", sub + "/lammps_runs"}};
   }
   const Comparison c = compare_profiles(profiles[0], rates[0], profiles[1], rates[1]);
   report["comparison"] = c.to_json();

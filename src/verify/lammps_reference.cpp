@@ -101,6 +101,13 @@ std::string lammps_missing() {
   return "";
 }
 
+std::string lammps_version(const std::string& dir) {
+  std::ifstream in(std::filesystem::path(dir) / "lammps_runs" / "member_0000" / "flow.log");
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
 MemberResult run_lammps_member(const Scenario& s, int member, const std::string& folder_name) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();

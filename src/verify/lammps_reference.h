@@ -19,6 +19,9 @@ inline constexpr const char* kLammpsBackend = "lammps";
 // package, or no Python lammps module (Debian: apt-get install lammps python3-lammps).
 std::string lammps_missing();
 
+// The first line of a LAMMPS log of the ensemble in `dir` ("LAMMPS (29 Sep 2021 - Update 2)").
+std::string lammps_version(const std::string& dir);
+
 // One member, run in `folder` (created). Throws std::runtime_error with the tail of LAMMPS'
 // log when lmp fails.
 MemberResult run_lammps_member(const Scenario& s, int member, const std::string& folder);
