@@ -39,6 +39,11 @@ PY
 grep -q "^| variant | CPU s" table.md && grep -q "^| dt x 4 |" out/accuracy.md || fail "markdown table"
 grep -q "^Resolved (|difference| >= 3 combined standard errors):" out/accuracy.md || fail "no list of what is resolved"
 grep -q "^The reference at half its step (dt / 8) differs by at most" out/accuracy.md || fail "no convergence check of the reference"
+# The figure's data: three difference blocks, the averaging effort, and members x window on each
+# error panel (blocks 4-6), which the script plots.
+[[ $(/usr/bin/python3 -c "import sys; print(len(open(sys.argv[1]).read().strip().split(chr(10) * 3)))" out/accuracy_plot.dat) -eq 7 ]] ||
+  fail "accuracy_plot.dat: not 7 blocks"
+grep -q "index 6 using 1:2 with linespoints" out/accuracy_plot.gp || fail "members x window not on the error panels"
 
 echo '{"scene": {"grains": [{"x": 0, "y": 1}]}, "time": {"duration": 0.01}}' > scene.json
 out=$("$silo" study accuracy scene.json 2>&1); rc=$?

@@ -300,6 +300,29 @@ std::string accuracy_markdown(const StudyResult& r) {
                   z < 2 ? "converged within the errors" : z < 3 ? "converged at 3 standard errors, not at 2" : "NOT converged");
     o << b;
   }
+  // The practical answer the data support: the longest step none of whose differences is
+  // resolved, its cost against the scenario's own step, and the bias it leaves unresolved.
+  const AccuracyPoint* nominal = nullptr;
+  const AccuracyPoint* longest = nullptr;
+  double bound = 0;
+  for (const auto& p : r.points) {
+    if (p.group != "time step") continue;
+    if (p.label == "dt x 1") nominal = &p;
+    const double zq = std::fabs(p.rate - ref.rate) / std::hypot(p.rate_stderr, ref.rate_stderr);
+    const double z1 = std::fabs(p.p1 - ref.p1) / std::hypot(p.p1_err, ref.p1_err);
+    const double z2 = std::fabs(p.p2 - ref.p2) / std::hypot(p.p2_err, ref.p2_err);
+    if (zq < 3 && z1 < 3 && z2 < 3 && (!longest || p.dt > longest->dt))
+      longest = &p, bound = std::fabs(p.rate - ref.rate) + 3 * std::hypot(p.rate_stderr, ref.rate_stderr);
+  }
+  if (longest && nominal) {
+    std::snprintf(b, sizeof b,
+                  "\nThe longest step none of whose differences is resolved: %s (dt = %.3g), %.0f CPU s against %.0f at dt x 1 "
+                  "(%.1fx less). At this noise that bounds its bias in Q by %.2f grains per unit time (%.1f%%, 3 standard "
+                  "errors); more members would bound it tighter.\n",
+                  longest->label.c_str(), longest->dt, longest->cpu_seconds, nominal->cpu_seconds,
+                  nominal->cpu_seconds / std::max(longest->cpu_seconds, 1e-9), bound, 100 * bound / ref.rate);
+    o << b;
+  }
   if (!r.refused.empty()) {
     o << "\nRefused by the stability rule or the loader:\n";
     for (const auto& x : r.refused) o << "- " << x << "\n";
@@ -336,19 +359,30 @@ std::string accuracy_plot_data(const StudyResult& r) {
     if (k > 0 && p.members != r.effort[k - 1].members) o << "\n";  // a line per member count
     o << p.cpu_seconds << " " << p.rate_stderr << " \"" << p.label << "\" " << p.members << "\n";
   }
+  // Blocks 4-6: the averaging knob on the error panels, for Q, p1, p2: what members x window buys,
+  // its standard error against its cost, in order of cost.
+  std::vector<const AccuracyPoint*> by_cost;
+  for (const auto& p : r.effort) by_cost.push_back(&p);
+  std::sort(by_cost.begin(), by_cost.end(), [](const AccuracyPoint* a, const AccuracyPoint* b) { return a->cpu_seconds < b->cpu_seconds; });
+  for (std::size_t q = 0; q < 3; ++q) {
+    o << "\n\n# cpu_seconds stderr \"label\" (members x window)\n";
+    for (const AccuracyPoint* p : by_cost) o << p->cpu_seconds << " " << p->*error[q] << " \"" << p->label << "\"\n";
+  }
   return o.str();
 }
 
 std::string accuracy_plot_script(const StudyResult& r, const std::string& data_file) {
   std::ostringstream o;
-  o << "# silo study accuracy: differences from the reference (dt / 4) against cost, a line per knob\n"
+  o << "# silo study accuracy: differences from the reference (dt / 4) against cost, a line per knob;\n"
+    << "# dashed grey: members x window, the standard error that averaging effort leaves\n"
     << "set termoption noenhanced\n"  // labels such as box2d_rigid stay as written
     << "set multiplot layout 2,2\nset logscale x\nset xlabel 'CPU seconds'\nset key off\nset grid\n";
   const std::string names[3] = {"|Q - Q_ref| (grains per unit time)", "|" + r.p1_name + " - ref|", "|" + r.p2_name + " - ref|"};
   for (int q = 0; q < 3; ++q)
-    o << "set title '" << names[q] << ", bars: combined standard error'\n"
+    o << "set title '" << names[q] << "; bars: combined standard error; dashed: members x window, its standard error'\n"
       << "plot '" << data_file << "' index " << q << " using 1:2:3:5 with yerrorlines pt 7 lc variable, '' index " << q
-      << " using 1:2:4 with labels offset 0,1 font ',7'\n";
+      << " using 1:2:4 with labels offset 0,1 font ',7', '' index " << 4 + q
+      << " using 1:2 with linespoints dt 2 pt 6 lc rgb 'gray40'\n";
   o << "set title 'averaging effort: standard error of Q'\nset logscale y\n"
     << "plot '" << data_file << "' index 3 using 1:2:4 with linespoints pt 7 lc variable, '' index 3 using 1:2:3 with labels offset 0,1 font ',7'\n"
     << "unset multiplot\n";
