@@ -95,8 +95,8 @@ compares settings with each other, not with the paper.)
 ![differences from the reference against CPU seconds, a line per knob](accuracy_small.png)
 
 Each panel: one line per knob (reference check, time step, stiffness, backend), the bars the
-combined standard error of the difference; dashed grey, members x window, the standard error
-that much averaging leaves. The fourth panel is the averaging effort's standard error of Q, a
+combined standard error of the difference; dashed grey, members x window: the standard error
+that much averaging leaves, along its Pareto front (each point below every cheaper one). The fourth panel is the averaging effort's standard error of Q, a
 line per member count.
 
 ${variants}

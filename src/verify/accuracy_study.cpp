@@ -360,13 +360,19 @@ std::string accuracy_plot_data(const StudyResult& r) {
     o << p.cpu_seconds << " " << p.rate_stderr << " \"" << p.label << "\" " << p.members << "\n";
   }
   // Blocks 4-6: the averaging knob on the error panels, for Q, p1, p2: what members x window buys,
-  // its standard error against its cost, in order of cost.
+  // its standard error against its cost; the Pareto front only (each point smaller than every
+  // cheaper one), since a single subset's error estimate is itself noisy.
   std::vector<const AccuracyPoint*> by_cost;
   for (const auto& p : r.effort) by_cost.push_back(&p);
   std::sort(by_cost.begin(), by_cost.end(), [](const AccuracyPoint* a, const AccuracyPoint* b) { return a->cpu_seconds < b->cpu_seconds; });
   for (std::size_t q = 0; q < 3; ++q) {
     o << "\n\n# cpu_seconds stderr \"label\" (members x window)\n";
-    for (const AccuracyPoint* p : by_cost) o << p->cpu_seconds << " " << p->*error[q] << " \"" << p->label << "\"\n";
+    double best = INFINITY;
+    for (const AccuracyPoint* p : by_cost)
+      if (p->*error[q] < best) {
+        best = p->*error[q];
+        o << p->cpu_seconds << " " << best << " \"" << p->label << "\"\n";
+      }
   }
   return o.str();
 }
@@ -374,12 +380,13 @@ std::string accuracy_plot_data(const StudyResult& r) {
 std::string accuracy_plot_script(const StudyResult& r, const std::string& data_file) {
   std::ostringstream o;
   o << "# silo study accuracy: differences from the reference (dt / 4) against cost, a line per knob;\n"
-    << "# dashed grey: members x window, the standard error that averaging effort leaves\n"
+    << "# bars: the combined standard error; dashed grey: members x window, the standard error that\n"
+    << "# averaging effort leaves (its Pareto front)\n"
     << "set termoption noenhanced\n"  // labels such as box2d_rigid stay as written
     << "set multiplot layout 2,2\nset logscale x\nset xlabel 'CPU seconds'\nset key off\nset grid\n";
   const std::string names[3] = {"|Q - Q_ref| (grains per unit time)", "|" + r.p1_name + " - ref|", "|" + r.p2_name + " - ref|"};
   for (int q = 0; q < 3; ++q)
-    o << "set title '" << names[q] << "; bars: combined standard error; dashed: members x window, its standard error'\n"
+    o << "set title '" << names[q] << "'\n"
       << "plot '" << data_file << "' index " << q << " using 1:2:3:5 with yerrorlines pt 7 lc variable, '' index " << q
       << " using 1:2:4 with labels offset 0,1 font ',7', '' index " << 4 + q
       << " using 1:2 with linespoints dt 2 pt 6 lc rgb 'gray40'\n";
