@@ -27,6 +27,9 @@ namespace {
 
 bool shell_ok(const std::string& command) { return std::system(command.c_str()) == 0; }
 
+// Open MPI starts a daemon for a single process unless told not to: 2.8 s against 0.65 s a start.
+const char* kLmp = "OMPI_MCA_ess_singleton_isolated=1 lmp";
+
 std::string quoted(const std::string& s) {
   std::string q = "'";
   for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -45,7 +48,7 @@ std::string log_tail(const std::filesystem::path& log, int lines) {
 
 // Runs one deck in `folder`; lmp's own output goes to its log.
 void run_deck(const std::filesystem::path& folder, const std::string& deck, const std::string& log) {
-  const std::string cmd = "cd " + quoted(folder.string()) + " && lmp -in " + deck + " -log " + log + " -screen none" +
+  const std::string cmd = "cd " + quoted(folder.string()) + " && " + kLmp + " -in " + deck + " -log " + log + " -screen none" +
                           " > lmp_" + deck + ".out 2>&1";
   if (!shell_ok(cmd))
     throw std::runtime_error("lammps: " + (folder / deck).string() + " failed; the end of " + (folder / log).string() + ":" +
@@ -95,8 +98,8 @@ std::string lammps_missing() {
   if (!shell_ok("command -v lmp > /dev/null 2>&1")) return "no lmp on PATH (Debian: apt-get install lammps)";
   if (!shell_ok("lmp -h 2>/dev/null | grep -q python/invoke")) return "this lmp lacks the PYTHON package (fix python/invoke)";
   // lmp's embedded Python, which need not be the python3 on PATH.
-  if (!shell_ok("printf 'python check here \"\"\"\\ndef check():\\n    import lammps, numpy\\n\"\"\"\\npython check invoke\\n' | "
-                "lmp -log none -screen none > /dev/null 2>&1"))
+  if (!shell_ok(std::string("printf 'python check here \"\"\"\\ndef check():\\n    import lammps, numpy\\n\"\"\"\\npython check invoke\\n' | ") +
+                kLmp + " -log none -screen none > /dev/null 2>&1"))
     return "lmp's Python cannot import lammps and numpy (Debian: apt-get install python3-lammps python3-numpy)";
   return "";
 }
