@@ -80,6 +80,8 @@ TEST_CASE("the_decks_hold_the_native_filling_the_outlet_corners_and_the_lid") {
   CHECK(contains(d.flow, "damping tsuji"));
   CHECK(contains(d.settle, "fix settled all halt 1000 v_kinetic_per_grain < 0.001 error continue"));
   CHECK(contains(d.flow, "run 25000"));  // transient 5000 + 20000 sampled steps, one run
+  CHECK(contains(d.flow, "fix events all python/invoke 10 end_of_step step"));
+  CHECK(events_every(parse_scenario(kSmall, "small", {"time.sample_every=25", "time.transient=0.5"})) == 5);
   // An outlet flush with the right wall (s = 0) has no base to its right.
   const Scenario flush = parse_scenario(kSmall, "small", {"silo.outlet.gap_to_right_wall=0"});
   CHECK(!contains(lammps_decks(flush, 0, filled, 7).flow, "base_right"));

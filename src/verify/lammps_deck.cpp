@@ -67,6 +67,16 @@ long steps_of(double time, double dt) { return std::llround(time / dt); }
 
 }  // namespace
 
+int events_every(const Scenario& s) {
+  for (const int k : {10, 5, 2})
+    if (s.time.sample_every % k == 0) return k;
+  return 1;
+}
+
+namespace {
+
+}  // namespace
+
 double tsuji_polynomial(double c) {
   return 1.2728 - 4.2783 * c + 11.087 * c * c - 22.348 * c * c * c + 27.467 * std::pow(c, 4) - 18.022 * std::pow(c, 5) +
          4.8218 * std::pow(c, 6);
@@ -155,7 +165,7 @@ LammpsDecks lammps_decks(const Scenario& s, int member, const GrainState& filled
   out.flow = header(s, member, "outlet open: transient, then sampling") + "read_data settled.data\nreset_timestep 0\n" +
              model(s, false) +
              "python step file reinsert.py\n"
-             "fix events all python/invoke 1 end_of_step step\n"
+             "fix events all python/invoke " + std::to_string(events_every(s)) + " end_of_step step\n"
              // The grains the outlet profile can count, every sampling interval.
              "dump band all custom " + std::to_string(s.time.sample_every) + " flow.dump id x y vx vy radius\n"
              "dump_modify band thresh y >= " + g17(band.y_lo) + " thresh y <= " + g17(band.y_hi) +
@@ -165,7 +175,7 @@ LammpsDecks lammps_decks(const Scenario& s, int member, const GrainState& filled
              "print \"silo-flowed $(step)\"\n";
 
   char py[4096];
-  std::snprintf(py, sizeof py, R"(# silo-dem's scene events for LAMMPS (fix python/invoke, every step), as src/core/scene_events.h:
+  std::snprintf(py, sizeof py, R"(# silo-dem's scene events for LAMMPS (fix python/invoke, every few steps), as src/core/scene_events.h:
 # a grain below y = -h_e re-enters at a random x just above the highest grain of its column, with
 # its velocity; the net count of grains through y = 0 is written every sampling interval of
 # the sampling window to counts.txt (step, discharged, reinserted).

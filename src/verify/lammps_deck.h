@@ -12,8 +12,11 @@
 //    base (0.05 d thick, corners at the outlet's corners), the base closed by a lid for settling;
 //  - filling: the native member's grains (the same lattice, radii and velocities);
 //  - settling: fix halt on the mean kinetic energy per grain every 1000 steps, as MemberRun;
-//  - reinsertion below -h_e and the count of grains through y = 0: reinsert.py every step
-//    (fix python/invoke), the rule of src/core/scene_events.h from its own random stream.
+//  - reinsertion below -h_e and the count of grains through y = 0: reinsert.py every
+//    events_every() steps (fix python/invoke; a call costs several steps of this silo's force
+//    loop), the rule of src/core/scene_events.h from its own random stream. A grain below -h_e
+//    falls on for at most 9 more steps (~0.01 d) before it re-enters; the count is net, so
+//    it misses nothing.
 // Two decks, one `run` each: Debian's 2021 LAMMPS carries a wrong tangential state for
 // fix wall/gran/region across a second run command.
 #include <cstdint>
@@ -42,6 +45,10 @@ struct LammpsDecks {
 
 // The decks of one member, from its filled grains (fill_silo with the member's seed).
 LammpsDecks lammps_decks(const Scenario& s, int member, const GrainState& filled, std::uint64_t seed);
+
+// Steps between reinsert.py's calls: 10, or the largest of 5, 2, 1 that divides
+// time.sample_every, so that a call falls on every sampling step.
+int events_every(const Scenario& s);
 
 // The outlet band that flow.in dumps: the union of the profile bins' windows in y.
 struct DumpBand {
