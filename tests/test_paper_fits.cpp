@@ -208,6 +208,31 @@ TEST_CASE("phi0_is_interpolated_at_the_centre_when_no_bin_sits_on_it") {
   CHECK(centre_solid_fraction(c) == doctest::Approx(0.7).epsilon(1e-12));
 }
 
+TEST_CASE("eq7_per_width_shows_a_drift_of_nu_with_D_that_the_joint_fit_averages_away") {
+  Rng rng(17);
+  std::vector<FamilyMember> members;
+  for (double D = 9; D <= 14; D += 1) {
+    const double nu = 0.40 + 0.03 * (D - 9);  // the profile's shape changes with D
+    ConfigResult c = synthetic(D, (40 - D) / 2, {0, 1.88, 0.98, nu}, {0.083, 0}, 0.8, 0.005, 0.005, rng);
+    c.label = "D" + std::to_string(static_cast<int>(D)) + "_e0";
+    c.rate = {10 * D, 0.1};
+    members.push_back({c, 'e', 0.0});
+  }
+  const nlohmann::json fits = analyze(members);
+  const nlohmann::json& per = fits["fits"]["eq7_per_width"];
+  REQUIRE(per.size() == 6);
+  for (double D = 9; D <= 14; D += 1) {
+    char key[16];
+    std::snprintf(key, sizeof key, "D=%g", D);
+    const nlohmann::json& nu = per[key]["parameters"]["nu"];
+    INFO(key << ": nu " << nu["value"] << " +- " << nu["error"]);
+    CHECK(std::fabs(nu["value"].get<double>() - (0.40 + 0.03 * (D - 9))) < 3 * nu["error"].get<double>());
+  }
+  // The joint fit gives one nu between the widths' and a chi^2 that says it fits none of them.
+  CHECK(fits["fits"]["eq7"]["chi2_per_dof"].get<double>() > 3);
+  CHECK(analysis_report(fits).find("Eq. (7) for each outlet width alone") != std::string::npos);
+}
+
 TEST_CASE("the_collapse_metric_ranks_a_collapsing_family_above_a_non_collapsing_one") {
   Rng rng(16);
   auto family = [&](bool collapsing) {

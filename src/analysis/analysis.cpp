@@ -173,6 +173,16 @@ json analyze(const std::vector<FamilyMember>& members) {
     fits["eq7"] = f7.to_json();
     for (const char* p : {"alpha1", "alpha2", "nu"}) params[p] = parameter(f7.at(p), f7.error_of(p));
     nu = f7.at("nu");
+    // Eq. (7) for each width alone: one curve for all D assumes the scaled profiles collapse;
+    // a drift of the parameters with D shows where they do not.
+    json per_width = json::object();
+    for (const ConfigResult* c : centric) {
+      const FitResult f = fit_eq7({c});
+      char key[32];
+      std::snprintf(key, sizeof key, "D=%g", c->D);
+      per_width[key] = f.to_json();
+    }
+    fits["eq7_per_width"] = per_width;
     const FitResult f11 = fit_eq11(centric);
     fits["eq11"] = f11.to_json();
     params["eta"] = parameter(f11.at("eta"), f11.error_of("eta"));
@@ -293,6 +303,22 @@ std::string analysis_report(const json& fits) {
     r << "\nBeverloo (2D): Q = C sqrt(g) (D - k d)^(3/2) with C = "
       << with_error(number(p["beverloo_C"]["value"]), number(p["beverloo_C"]["error"])) << " grains per unit time, k = "
       << with_error(number(p["beverloo_k"]["value"]), number(p["beverloo_k"]["error"])) << ".\n";
+
+  const json* per_width = fits.contains("fits") && fits["fits"].contains("eq7_per_width") ? &fits["fits"]["eq7_per_width"] : nullptr;
+  if (per_width && per_width->size() > 1) {
+    r << "\nEq. (7) for each outlet width alone (one curve for every D assumes the centric profiles collapse):\n\n"
+      << "| D | alpha1 | alpha2 | nu | chi2/dof |\n|---|---|---|---|---|\n";
+    std::vector<std::pair<double, const json*>> rows;
+    for (const auto& [key, f] : per_width->items()) rows.emplace_back(std::stod(key.substr(2)), &f);
+    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [D, f] : rows) {
+      const json& q = (*f)["parameters"];
+      auto cell = [&](const char* n) { return q.contains(n) ? with_error(number(q[n]["value"]), number(q[n]["error"])) : std::string("-"); };
+      char chi[32];
+      std::snprintf(chi, sizeof chi, "%.2f", number((*f)["chi2_per_dof"]));
+      r << "| " << D << " | " << cell("alpha1") << " | " << cell("alpha2") << " | " << cell("nu") << " | " << chi << " |\n";
+    }
+  }
 
   r << "\n## Collapse of the scaled profiles\n\n" << fits.at("collapse_criterion").get<std::string>() << ".\n\n"
     << "| family | outlet widths | v_y chi2/dof | collapses? | v_y rms spread | phi chi2/dof | collapses? | phi rms spread |\n"
