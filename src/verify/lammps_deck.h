@@ -7,6 +7,8 @@
 //    per pair, which is Eq. (4)'s form; LAMMPS maps its input through Tsuji's polynomial P, so
 //    the deck gives the input e' with P(e') = c (tsuji_input_for). e_n = 1: no dashpot;
 //  - tangential: linear_nohistory, gamma_t = ratio x gamma_n, capped at mu |F_n| (Eq. 3, no spring);
+//    the one difference: LAMMPS turns it into a pair's torques with the arm R_i - delta/2, the
+//    paper's law with R_i (walls: R_i in both), a relative delta/2R, below 1e-3 here;
 //  - discs: atom_style sphere in 2D, m = rho pi r^2 (set density/disc), fix nve/sphere disc;
 //  - walls: fix wall/gran/region with the wall law, one block per side wall and per piece of the
 //    base (0.05 d thick, corners at the outlet's corners), the base closed by a lid for settling;
