@@ -233,6 +233,22 @@ TEST_CASE("eq7_per_width_shows_a_drift_of_nu_with_D_that_the_joint_fit_averages_
   CHECK(analysis_report(fits).find("Eq. (7) for each outlet width alone") != std::string::npos);
 }
 
+TEST_CASE("eq8_near_the_centre_finds_the_shape_not_the_local_minimum_with_gamma_above_1") {
+  // The shipped study's six widths at s = 12: alpha ~ 0, so gamma and mu carry the shape. From
+  // the start (0.1, 1.9, 0.95, 0.45) alone the fit ends at gamma = 1.10, mu = 0.38, chi2/dof 92,
+  // the profile pinned to 0 before the corners; the lowest of several starts is the shape.
+  std::vector<const ConfigResult*> s12;
+  const std::vector<FamilyMember> shipped = read_results(std::string(SILO_SOURCE_DIR) + "/docs/reproduction/study");
+  for (const auto& m : shipped)
+    if (m.by == 's' && m.value == 12) s12.push_back(&m.result);
+  REQUIRE(s12.size() == 6);
+  const FitResult f8 = fit_eq8(s12, "Eq. (8), s=12");
+  INFO("gamma " << f8.at("gamma") << ", mu " << f8.at("mu") << ", chi2/dof " << f8.chi2_per_dof);
+  CHECK(f8.converged);
+  CHECK(f8.at("gamma") < 1);
+  CHECK(f8.chi2_per_dof < 10);
+}
+
 TEST_CASE("the_collapse_metric_ranks_a_collapsing_family_above_a_non_collapsing_one") {
   Rng rng(16);
   auto family = [&](bool collapsing) {

@@ -154,7 +154,16 @@ FitResult fit_eq11(const std::vector<const ConfigResult*>& centric) {
 FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::string& name) {
   ScaledPoints all;
   for (const auto* c : same_s) append(all, scaled_velocity(*c));
-  return fit(problem_of(name, {"alpha", "beta", "gamma", "mu"}, {0.1, 1.9, 0.95, 0.45}, eq8_eccentric_velocity, all, conventions_of(same_s)));
+  // Eq. (8) has local minima with gamma > 1, where the profile is pinned to 0 before the
+  // corners: a few starts (the centric shape among them), the lowest chi^2 kept.
+  FitResult best;
+  bool have = false;
+  for (const std::vector<double>& start : {std::vector<double>{0.1, 1.9, 0.95, 0.45}, std::vector<double>{0, 1.88, 0.98, 0.49},
+                                           std::vector<double>{0.2, 1.8, 0.9, 0.5}}) {
+    FitResult f = fit(problem_of(name, {"alpha", "beta", "gamma", "mu"}, start, eq8_eccentric_velocity, all, conventions_of(same_s)));
+    if (!have || (f.converged && (!best.converged || f.chi2 < best.chi2))) best = std::move(f), have = true;
+  }
+  return best;
 }
 
 FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name) {
