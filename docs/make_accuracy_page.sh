@@ -96,7 +96,9 @@ compares settings with each other, not with the paper.)
 
 Each panel: one line per knob (reference check, time step, stiffness, backend), the bars the
 combined standard error of the difference; dashed grey, members x window: the standard error
-that much averaging leaves, along its Pareto front (each point below every cheaper one). The fourth panel is the averaging effort's standard error of Q, a
+that much averaging leaves, along its Pareto front (each point below every cheaper one); a
+subset's error estimate is itself noisy (2 members: 1 degree of freedom), so the front's lowest
+points are partly luck. The fourth panel is the averaging effort's standard error of Q, a
 line per member count.
 
 ${variants}
