@@ -15,27 +15,39 @@ if ! command -v lmp > /dev/null; then
   exit 77
 fi
 cd "$tmp" || exit 1
+# tsuji_input E: the input e' whose Tsuji damping P(e') sqrt(k m_eff) is Eq. (4)'s for
+# restitution E (LAMMPS maps its input through Tsuji's polynomial P): P inverted by bisection.
+tsuji_input() {
+  /usr/bin/python3 - "$1" << 'PY'
+import math, sys
+l = math.log(float(sys.argv[1]))
+target = 2 * abs(l) / math.sqrt(math.pi ** 2 + l * l)
+P = lambda c: 1.2728 - 4.2783 * c + 11.087 * c**2 - 22.348 * c**3 + 27.467 * c**4 - 18.022 * c**5 + 4.8218 * c**6
+lo, hi = 0.0, 1.0
+for _ in range(100):
+    mid = (lo + hi) / 2
+    lo, hi = (mid, hi) if P(mid) > target else (lo, mid)
+assert abs(P(lo) / target - 1) < 1e-12, "Eq. (4) reached"
+print(f"{lo:.17g}")
+PY
+}
+restitution() { /usr/bin/python3 -c 'import json, sys; t = open(sys.argv[1]).read(); print(json.loads(t[t.index("{"):])["contact"]["restitution"])' "$1"; }
 scene=$src/scenarios/verification/normal_impact_pair.json
 "$silo" run "$scene" --out native --quiet || fail "the native run"
 "$silo" validate "$scene" > resolved.txt || fail "validate"
-/usr/bin/python3 - "$scene" resolved.txt > in.pair << 'PY' || fail "writing the deck"
+input=$(tsuji_input "$(restitution resolved.txt)") || fail "inverting Tsuji's polynomial"
+/usr/bin/python3 - "$scene" resolved.txt "$input" > in.pair << 'PY' || fail "writing the deck"
 import json, math, sys
 scene = json.load(open(sys.argv[1]))
 text = open(sys.argv[2]).read()
 r = json.loads(text[text.index("{"):])
-k, e = r["contact"]["stiffness"], r["contact"]["restitution"]
+k = r["contact"]["stiffness"]
 rho, dt, T = r["grains"]["density"], r["time"]["dt"], r["time"]["duration"]
 g = scene["scene"]["grains"]
 m = [rho * math.pi * (x["diameter"] / 2) ** 2 for x in g]
 meff = m[0] * m[1] / (m[0] + m[1])
-l = math.log(e)
-target = 2 * abs(l) / math.sqrt(math.pi ** 2 + l * l)  # Eq. (4) = target sqrt(k m_eff)
-P = lambda c: 1.2728 - 4.2783 * c + 11.087 * c**2 - 22.348 * c**3 + 27.467 * c**4 - 18.022 * c**5 + 4.8218 * c**6
-lo, hi = 0.0, 1.0  # LAMMPS' Tsuji damping is P(e') sqrt(k m_eff): invert P
-for _ in range(100):
-    mid = (lo + hi) / 2
-    lo, hi = (mid, hi) if P(mid) > target else (lo, mid)
-assert abs(P(lo) / target - 1) < 1e-12 and meff != m[0] / 2, "unequal discs, Eq. (4) reached"
+lo = float(sys.argv[3])
+assert meff != m[0] / 2, "unequal discs"
 print(f"""units lj
 dimension 2
 boundary f f p
@@ -167,19 +179,14 @@ PY
 scene=$src/scenarios/verification/pair_with_spin.json
 "$silo" run "$scene" --out spin --quiet || fail "the native spinning pair"
 "$silo" validate "$scene" > resolved_spin.txt || fail "validate"
-/usr/bin/python3 - "$scene" resolved_spin.txt > in.spin << 'PY' || fail "writing the spinning-pair deck"
+input=$(tsuji_input "$(restitution resolved_spin.txt)") || fail "inverting Tsuji's polynomial"
+/usr/bin/python3 - "$scene" resolved_spin.txt "$input" > in.spin << 'PY' || fail "writing the spinning-pair deck"
 import json, math, sys
 g = json.load(open(sys.argv[1]))["scene"]["grains"]
 text = open(sys.argv[2]).read()
 r = json.loads(text[text.index("{"):])
 c, dt, T = r["contact"], r["time"]["dt"], r["time"]["duration"]
-l = math.log(c["restitution"])
-target = 2 * abs(l) / math.sqrt(math.pi ** 2 + l * l)
-P = lambda x: 1.2728 - 4.2783 * x + 11.087 * x**2 - 22.348 * x**3 + 27.467 * x**4 - 18.022 * x**5 + 4.8218 * x**6
-lo, hi = 0.0, 1.0
-for _ in range(100):
-    mid = (lo + hi) / 2
-    lo, hi = (mid, hi) if P(mid) > target else (lo, mid)
+lo = float(sys.argv[3])
 atoms = "".join(f"create_atoms {k + 1} single {a['x']:.17g} {a['y']:.17g} 0\n" for k, a in enumerate(g))
 sets = "".join(f"set atom {k + 1} diameter {a['diameter']} density/disc {r['grains']['density']} vx {a.get('vx', 0)} vy {a.get('vy', 0)} omega 0 0 {a.get('omega', 0)}\n" for k, a in enumerate(g))
 print(f"""units lj
