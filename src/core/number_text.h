@@ -8,6 +8,14 @@
 
 namespace silo {
 
+// Every digit a double holds (17 significant): text that reads back to the same bits, for
+// scenario overrides and input decks.
+inline std::string exact_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 inline std::string with_error(double value, double error) {
   char buf[96];
   if (!std::isfinite(value)) return "nan";

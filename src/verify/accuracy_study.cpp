@@ -1,5 +1,6 @@
 #include "src/verify/accuracy_study.h"
 #include "src/core/console.h"
+#include "src/core/number_text.h"
 #include "src/sim/backends.h"
 
 #include <algorithm>
@@ -19,11 +20,6 @@
 namespace silo {
 namespace {
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
 
 std::string short_num(double v) {
   char b[32];
@@ -153,7 +149,7 @@ StudyPlan accuracy_plan(const std::string& file, const std::vector<std::string>&
     plan.variants.push_back({group, label, backend, std::move(extra)});
     return true;
   };
-  auto with_dt = [&](double dt) { return std::vector<std::string>{"time.dt=" + num(dt), sample_every_for(base, dt)}; };
+  auto with_dt = [&](double dt) { return std::vector<std::string>{"time.dt=" + exact_text(dt), sample_every_for(base, dt)}; };
   if (!add("reference", "reference: dt / 4", "native", with_dt(dt0 / 4)))
     throw ScenarioError(file + ": the reference (dt / 4) is refused: " + plan.refused.back());
   // Whether the reference is converged: half its step must agree with it within the errors.
@@ -166,7 +162,7 @@ StudyPlan accuracy_plan(const std::string& file, const std::vector<std::string>&
       if (k == k0) continue;  // that is "dt x 1"
       const double dt = dt0 * std::sqrt(k0 / k);
       std::vector<std::string> extra = with_dt(dt);
-      extra.push_back("contact.stiffness=" + num(k));
+      extra.push_back("contact.stiffness=" + exact_text(k));
       add("stiffness", "k_n " + short_num(k) + ", dt " + short_num(dt), "native", extra);
     }
   if (wanted(groups, "backend")) {
@@ -236,7 +232,7 @@ std::string accuracy_csv(const StudyResult& r) {
        "discharge_rate_stderr,vy_rms_diff_stderr,vy_rms_diff,phi_rms_diff_stderr,phi_rms_diff,vy_mean_stderr,"
     << r.p1_name << "," << r.p1_name << "_err," << r.p2_name << "," << r.p2_name << "_err\n";
   auto row = [&](const AccuracyPoint& p) {
-    o << p.group << ",\"" << p.label << "\"," << p.backend << "," << num(p.dt) << "," << num(p.stiffness) << "," << p.members << ","
+    o << p.group << ",\"" << p.label << "\"," << p.backend << "," << exact_text(p.dt) << "," << exact_text(p.stiffness) << "," << p.members << ","
       << p.sampled_fraction << "," << p.wall_seconds << "," << p.cpu_seconds << "," << p.particle_steps << "," << p.rate << ","
       << p.rate_stderr << "," << p.profile_rms_z << "," << p.profile_rms_abs << "," << p.phi_rms_z << "," << p.phi_rms_abs << ","
       << p.profile_stderr << "," << p.p1 << "," << p.p1_err << "," << p.p2 << "," << p.p2_err << "\n";

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "src/core/number_text.h"
 #include "src/sim/filling.h"
 #include "src/sim/outlet_profile.h"
 
@@ -12,20 +13,15 @@ namespace silo {
 
 namespace {
 
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
 
 constexpr double kWallThickness = 0.05;  // the base's blocks; the native base has none
 constexpr long kSettleCheckEvery = 1000;  // MemberRun's chunk
 
 // "hooke k c tangential ... damping tsuji" for a law; e_n = 1 has no dashpot at all.
 std::string law(const ContactParams& p, const std::string& key) {
-  const std::string tangential = " tangential linear_nohistory " + g17(p.tangential_damping_ratio) + " " + g17(p.friction);
-  if (p.restitution == 1) return "hooke " + g17(p.stiffness) + " 0" + tangential + " damping velocity";
-  return "hooke " + g17(p.stiffness) + " " + g17(tsuji_input_for(p.restitution, key)) + tangential + " damping tsuji";
+  const std::string tangential = " tangential linear_nohistory " + exact_text(p.tangential_damping_ratio) + " " + exact_text(p.friction);
+  if (p.restitution == 1) return "hooke " + exact_text(p.stiffness) + " 0" + tangential + " damping velocity";
+  return "hooke " + exact_text(p.stiffness) + " " + exact_text(tsuji_input_for(p.restitution, key)) + tangential + " damping tsuji";
 }
 
 std::string header(const Scenario& s, int member, const char* what) {
@@ -39,9 +35,9 @@ std::string model(const Scenario& s, bool outlet_closed) {
   const SiloGeometry g = silo_geometry(s);
   const double half = g.width / 2, top = 1e6, t = kWallThickness;
   auto block = [&](const std::string& name, double x0, double x1, double y0, double y1) {
-    return "region " + name + " block " + g17(x0) + " " + g17(x1) + " " + g17(y0) + " " + g17(y1) + " INF INF side out units box\n";
+    return "region " + name + " block " + exact_text(x0) + " " + exact_text(x1) + " " + exact_text(y0) + " " + exact_text(y1) + " INF INF side out units box\n";
   };
-  std::string d = "set group all density/disc " + g17(s.grains.density) + "\n";
+  std::string d = "set group all density/disc " + exact_text(s.grains.density) + "\n";
   // Verlet lists: the skin is rebuilt once a grain moved half of it.
   d += "neighbor 0.2 bin\nneigh_modify delay 0 every 1 check yes\n";
   d += "pair_style granular\npair_coeff * * " + law(s.contact, "contact.restitution") + "\n";
@@ -57,9 +53,9 @@ std::string model(const Scenario& s, bool outlet_closed) {
   const std::string wall_law = law(s.walls, "walls.restitution");
   for (const auto& w : walls) d += "fix " + w + " all wall/gran/region granular " + wall_law + " region " + w + "\n";
   // Spins off: positions and velocities only (the spins stay 0, as native's).
-  d += "fix gravity all gravity " + g17(s.gravity) + " vector 0 -1 0\nfix move all " +
+  d += "fix gravity all gravity " + exact_text(s.gravity) + " vector 0 -1 0\nfix move all " +
        (s.effects.rotation ? "nve/sphere disc" : "nve") + "\nfix flat all enforce2d\n";
-  d += "timestep " + g17(s.time.dt) + "\n";
+  d += "timestep " + exact_text(s.time.dt) + "\n";
   return d;
 }
 
@@ -88,7 +84,7 @@ double tsuji_input_for(double restitution, const std::string& key) {
   // P falls monotonically from P(0) = 1.2728 to P(1) = 0.0003: bisection.
   double lo = 0, hi = 1;
   if (!(target <= tsuji_polynomial(lo) && target >= tsuji_polynomial(hi)))
-    throw ScenarioError(key + " = " + g17(restitution) + ": the LAMMPS deck gives Eq. (4)'s damping through Tsuji's form, "
+    throw ScenarioError(key + " = " + exact_text(restitution) + ": the LAMMPS deck gives Eq. (4)'s damping through Tsuji's form, "
                         "which reaches restitutions from 0.075 to 0.9995 (and 1, no damping)");
   for (int k = 0; k < 200 && hi - lo > 0; ++k) {
     const double mid = 0.5 * (lo + hi);
@@ -135,14 +131,14 @@ LammpsDecks lammps_decks(const Scenario& s, int member, const GrainState& filled
   data = "silo-dem filling: scenario " + s.name + ", member " + std::to_string(member) + ", seed " + std::to_string(seed) + "\n\n";
   data += std::to_string(filled.size()) + " atoms\n1 atom types\n";
   // The box holds the reinsertion depth below and room for the pile to rise above.
-  data += g17(-half - 2) + " " + g17(half + 2) + " xlo xhi\n" + g17(-s.reinsertion.below - 2 * d_max) + " " +
-          g17(y_top + 20 * d_max + 20) + " ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
+  data += exact_text(-half - 2) + " " + exact_text(half + 2) + " xlo xhi\n" + exact_text(-s.reinsertion.below - 2 * d_max) + " " +
+          exact_text(y_top + 20 * d_max + 20) + " ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < filled.size(); ++i)
-    data += std::to_string(i + 1) + " 1 " + g17(2 * filled.radius[i]) + " " + g17(s.grains.density) + " " + g17(filled.x[i]) +
-            " " + g17(filled.y[i]) + " 0\n";
+    data += std::to_string(i + 1) + " 1 " + exact_text(2 * filled.radius[i]) + " " + exact_text(s.grains.density) + " " + exact_text(filled.x[i]) +
+            " " + exact_text(filled.y[i]) + " 0\n";
   data += "\nVelocities\n\n";
   for (std::size_t i = 0; i < filled.size(); ++i)
-    data += std::to_string(i + 1) + " " + g17(filled.vx[i]) + " " + g17(filled.vy[i]) + " 0 0 0 " + g17(filled.omega[i]) + "\n";
+    data += std::to_string(i + 1) + " " + exact_text(filled.vx[i]) + " " + exact_text(filled.vy[i]) + " 0 0 0 " + exact_text(filled.omega[i]) + "\n";
 
   const long settle_max = steps_of(s.filling.max_settle_time, dt);
   out.settle = header(s, member, "filling and settling, outlet closed") + "read_data grains.data\n" + model(s, true) +
@@ -153,7 +149,7 @@ LammpsDecks lammps_decks(const Scenario& s, int member, const GrainState& filled
                "compute energy all reduce sum v_translation v_rotation\n"
                "variable kinetic_per_grain equal (c_energy[1]+c_energy[2])/count(all)\n"
                "fix settled all halt " + std::to_string(kSettleCheckEvery) + " v_kinetic_per_grain < " +
-               g17(s.filling.settled_kinetic_energy) + " error continue\n"
+               exact_text(s.filling.settled_kinetic_energy) + " error continue\n"
                "thermo_style custom step v_kinetic_per_grain\nthermo " + std::to_string(kSettleCheckEvery) + "\n"
                "run " + std::to_string(settle_max) + "\n"
                "print \"silo-settled $(step) $(v_kinetic_per_grain:%.17g)\"\n"
@@ -168,7 +164,7 @@ LammpsDecks lammps_decks(const Scenario& s, int member, const GrainState& filled
              "fix events all python/invoke " + std::to_string(events_every(s)) + " end_of_step step\n"
              // The grains the outlet profile can count, every sampling interval.
              "dump band all custom " + std::to_string(s.time.sample_every) + " flow.dump id x y vx vy radius\n"
-             "dump_modify band thresh y >= " + g17(band.y_lo) + " thresh y <= " + g17(band.y_hi) +
+             "dump_modify band thresh y >= " + exact_text(band.y_lo) + " thresh y <= " + exact_text(band.y_hi) +
              " sort id format float %.17g\n"
              "thermo 10000\n"
              "run " + std::to_string(transient + snapshots * s.time.sample_every) + "\n"
@@ -218,7 +214,7 @@ def step(ptr):
         counts.write(f"{t} {discharged} {reinserted}\n")
         counts.flush()
 )",
-                g17(g.width).c_str(), g17(s.reinsertion.below).c_str(), transient, s.time.sample_every,
+                exact_text(g.width).c_str(), exact_text(s.reinsertion.below).c_str(), transient, s.time.sample_every,
                 static_cast<unsigned long long>(seed));
   out.python = py;
   return out;
