@@ -38,7 +38,23 @@ for key in ("parameters", "fits", "collapse", "missing"):
     same(old[key], new[key], key)
 PY
 "$silo" plot "$copy" > "$tmp/plot.log" 2>&1 || fail "plot: $(tail -3 "$tmp/plot.log")"
-for f in velocity_e0 velocity_s solid_fraction; do
+for f in velocity_e0 velocity_s solid_fraction parameters_of_s; do
   [[ -s $copy/figures/$f.png ]] || fail "plot drew no $f.png: $(cat "$tmp/plot.log")"
 done
+# alpha, mu, C and xi against s: each panel's y range is the data's (a fitted curve that runs off
+# cannot hide the points), and each carries the published curve beside ours.
+/usr/bin/python3 - "$copy/figures/parameters_of_s.gp" "$copy/figures/parameters_of_s.csv" << 'PY' || fail "parameters_of_s.gp"
+import csv, math, re, sys
+gp = open(sys.argv[1]).read()
+ranges = [(float(a), float(b)) for a, b in re.findall(r"set yrange \[([^:]+):([^\]]+)\]", gp)]
+assert len(ranges) == 4, ranges
+rows = list(csv.DictReader(open(sys.argv[2])))
+for (lo, hi), p in zip(ranges, ("alpha", "mu", "C", "xi")):
+    for r in rows:
+        v, e = float(r[p]), float(r[p + "_err"])
+        if math.isfinite(v):
+            assert lo < v - (e if math.isfinite(e) else 0) and v + (e if math.isfinite(e) else 0) < hi, (p, r["s"], lo, hi)
+    assert hi - lo < 3 * max(float(r[p]) for r in rows if math.isfinite(float(r[p]))) - 3 * min(float(r[p]) for r in rows if math.isfinite(float(r[p]))) + 1e-9, (p, lo, hi)
+assert gp.count("title 'published'") == 4, gp
+PY
 exit 0

@@ -1,9 +1,11 @@
 #include "src/report/figures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/analysis/analysis.h"
+#include "src/analysis/paper_fits.h"
 #include "src/core/atomic_file.h"
 
 namespace silo {
@@ -71,7 +74,8 @@ std::string profile_plot(const std::vector<Config>& cs, const std::string& dir, 
 }
 
 // pw: the models' power of a base that is negative outside the outlet; 0 there, and only |x| <= 1 drawn.
-const char* kCommon = "set datafile separator ','\nset key top right spacing 1.1 font ',9'\nset grid\nset samples 400\n"
+// The profiles vanish towards the corners, so the bottom centre of each panel is free for the key.
+const char* kCommon = "set datafile separator ','\nset key bottom center maxrows 4 samplen 2 spacing 1.1 font ',9'\nset grid\nset samples 400\n"
                       "pw(b, e) = (b > 0 ? b**e : 0)\nin(x) = (abs(x) <= 1 ? 1 : 1/0)\n";
 
 }  // namespace
@@ -129,6 +133,28 @@ std::string streamlines(const std::string& path, double step, int max_points) {
   return out.str();
 }
 
+namespace {
+
+// A canvas with the field's own aspect ratio (set size ratio -1), room for the colour box and labels.
+std::string field_canvas(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  while (std::getline(in, line)) {
+    char* end;
+    const double x = std::strtod(line.c_str(), &end);
+    const double y = std::strtod(end + 1, nullptr);
+    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  if (!(x1 > x0 && y1 > y0)) return "700,900";
+  const int width = 900;
+  const int height = static_cast<int>(std::clamp(140 + 780 * (y1 - y0) / (x1 - x0), 300.0, 1400.0));
+  return std::to_string(width) + "," + std::to_string(height);
+}
+
+}  // namespace
+
 // Draws `script` (no terminal set) twice: PNG and SVG.
 void draw_gnuplot(const std::string& base, const std::string& script, const std::string& size) {
   write_file_atomically(base + ".gp", script);
@@ -159,11 +185,11 @@ PlotResult plot_run(const std::string& dir, const std::string& out) {
   if (fs::exists(field)) {
     write_file_atomically(out + "/field_streamlines.dat", streamlines(field));
     draw(out + "/field", "set datafile separator ','\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\n"
-                         "set cblabel 'v = (v_x^2 + v_y^2)^{1/2}'\nset palette rgb 33,13,10\n"
+                         "set cblabel 'v = (v_x^2 + v_y^2)^{1/2}' offset 1.5,0\nset palette rgb 33,13,10\n"
                          "set title 'velocity magnitude and streamlines'\nplot '" + field +
                          "' skip 1 using 1:2:5 with image notitle, '" + out +
                          "/field_streamlines.dat' using 1:2 with lines lc rgb 'white' lw 1 notitle\n",
-         "700,900");
+         field_canvas(field));
     r.drawn.push_back(out + "/field");
   } else {
     r.skipped.push_back("field: no field.csv (sampling.field_top = 0)");
@@ -246,33 +272,64 @@ PlotResult plot_results(const std::string& dir) {
   if (F.contains("per_s") && !F["per_s"].empty()) {
     std::ostringstream data;
     data << "s,alpha,alpha_err,mu,mu_err,C,C_err,xi,xi_err\n";
+    // Each panel's y range is the data's, so a fitted curve that runs off (a fit that did not
+    // converge) cannot squash the points.
+    std::map<std::string, std::pair<double, double>> span;
     for (const auto& [key, f] : F["per_s"].items()) {
       const double sv = std::stod(key.substr(2));
       auto pe = [&](const char* eq, const char* p) {
         const json& q = f[eq]["parameters"][p];
-        return num(q["value"].is_number() ? q["value"].get<double>() : NAN) + "," +
-               num(q["error"].is_number() ? q["error"].get<double>() : NAN);
+        const double v = q["value"].is_number() ? q["value"].get<double>() : NAN;
+        const double e = q["error"].is_number() ? q["error"].get<double>() : NAN;
+        const double ee = std::isfinite(e) ? e : 0;
+        if (std::isfinite(v)) {
+          auto [it, fresh] = span.try_emplace(p, v - ee, v + ee);
+          it->second = {std::min(it->second.first, v - ee), std::max(it->second.second, v + ee)};
+        }
+        return num(v) + "," + num(e);
       };
       data << sv << ',' << pe("eq8", "alpha") << ',' << pe("eq8", "mu") << ',' << pe("eq12", "C") << ',' << pe("eq12", "xi") << '\n';
     }
+    auto yrange = [&](const char* p) {
+      if (!span.count(p)) return std::string("set autoscale y\n");
+      const auto [lo, hi] = span[p];
+      const double pad = 0.15 * std::max(hi - lo, 1e-3 * std::max(std::fabs(lo), std::fabs(hi)) + 1e-12);
+      return "set yrange [" + num(lo - pad) + ":" + num(hi + pad) + "]\n";
+    };
     write_file_atomically(out + "/parameters_of_s.csv", data.str());
-    auto curve = [&](const char* eq, const std::string& expr) { return F.contains(eq) ? expr : std::string("1/0 notitle"); };
-    const double nu = F.contains("eq7") ? param(F["eq7"], "nu") : NAN;
+    // Eqs. (9), (10), (13), (14) as gnuplot expressions of x = s, for a source of parameters
+    // (ours from fits.json, or the published values).
+    using Values = std::function<std::string(const char*)>;
+    const std::map<std::string, std::function<std::string(const Values&)>> forms = {
+        {"eq9", [](const Values& p) { return p("a") + "/(1+" + p("b") + "*x)*exp(-" + p("c") + "*x)"; }},
+        {"eq10", [](const Values& p) { return p("nu") + "-" + p("A") + "*exp(-" + p("B") + "*x)"; }},
+        {"eq13", [](const Values& p) { return "(x >= 1 ? " + p("c1") + "-" + p("d1") + "*x**" + p("lambda1") + " : 1/0)"; }},
+        {"eq14", [](const Values& p) { return "(x >= 1 ? " + p("c2") + "-" + p("d2") + "*x**" + p("lambda2") + " : 1/0)"; }},
+    };
+    const Values published = [](const char* name) {
+      for (const auto& v : published_values())
+        if (v.name == name) return num(v.value);
+      throw std::logic_error(std::string("no published ") + name);
+    };
+    auto curves = [&](const char* eq, const char* title) {
+      std::string c = forms.at(eq)(published) + " lw 1 dt 2 lc rgb 'gray40' title 'published', ";
+      if (!F.contains(eq)) return c + "1/0 notitle";
+      const Values ours = [&](const char* name) {
+        return num(std::string(name) == "nu" ? (F.contains("eq7") ? param(F["eq7"], "nu") : NAN) : param(F[eq], name));
+      };
+      return c + forms.at(eq)(ours) + " lw 2 lc rgb 'black' title '" + title + "'";
+    };
     const std::string csv = "'" + out + "/parameters_of_s.csv' skip 1 using 1:";
-    std::string s = std::string(kCommon) + "set multiplot layout 2,2\nset xlabel 's'\nset xrange [-0.5:12.5]\n"
-                    "set ylabel 'α'\nplot " + csv + "2:3 with yerrorbars pt 7 title 'fits of Eq. (8)', " +
-                    curve("eq9", F.contains("eq9") ? num(param(F["eq9"], "a")) + "/(1+" + num(param(F["eq9"], "b")) + "*x)*exp(-" +
-                                                         num(param(F["eq9"], "c")) + "*x) lw 2 lc rgb 'black' title 'Eq. (9)'" : "") +
-                    "\nset ylabel 'μ'\nplot " + csv + "4:5 with yerrorbars pt 7 title 'fits of Eq. (8)', " +
-                    curve("eq10", F.contains("eq10") ? num(nu) + "-" + num(param(F["eq10"], "A")) + "*exp(-" +
-                                                           num(param(F["eq10"], "B")) + "*x) lw 2 lc rgb 'black' title 'Eq. (10)'" : "") +
-                    "\nset ylabel 'C'\nplot " + csv + "6:7 with yerrorbars pt 7 title 'fits of Eq. (12)', " +
-                    curve("eq13", F.contains("eq13") ? "(x >= 1 ? " + num(param(F["eq13"], "c1")) + "-" + num(param(F["eq13"], "d1")) +
-                                                           "*x**" + num(param(F["eq13"], "lambda1")) + " : 1/0) lw 2 lc rgb 'black' title 'Eq. (13)'" : "") +
-                    "\nset ylabel 'ξ'\nplot " + csv + "8:9 with yerrorbars pt 7 title 'fits of Eq. (12)', " +
-                    curve("eq14", F.contains("eq14") ? "(x >= 1 ? " + num(param(F["eq14"], "c2")) + "-" + num(param(F["eq14"], "d2")) +
-                                                           "*x**" + num(param(F["eq14"], "lambda2")) + " : 1/0) lw 2 lc rgb 'black' title 'Eq. (14)'" : "") +
-                    "\nunset multiplot\n";
+    const std::string s = std::string(kCommon) + "set multiplot layout 2,2\nset xlabel 's'\nset xrange [-0.5:12.5]\n"
+                          "set key outside bottom center horizontal\n" +
+                          yrange("alpha") + "set ylabel 'α'\nplot " + csv + "2:3 with yerrorbars pt 7 title 'fits of Eq. (8)', " +
+                          curves("eq9", "Eq. (9)") + "\n" +
+                          yrange("mu") + "set ylabel 'μ'\nplot " + csv + "4:5 with yerrorbars pt 7 title 'fits of Eq. (8)', " +
+                          curves("eq10", "Eq. (10)") + "\n" +
+                          yrange("C") + "set ylabel 'C'\nplot " + csv + "6:7 with yerrorbars pt 7 title 'fits of Eq. (12)', " +
+                          curves("eq13", "Eq. (13)") + "\n" +
+                          yrange("xi") + "set ylabel 'ξ'\nplot " + csv + "8:9 with yerrorbars pt 7 title 'fits of Eq. (12)', " +
+                          curves("eq14", "Eq. (14)") + "\nunset multiplot\n";
     draw(out + "/parameters_of_s", s, "1000,800");
     r.drawn.push_back(out + "/parameters_of_s");
   } else {
@@ -306,7 +363,7 @@ PlotResult plot_results(const std::string& dir) {
     else {
       const std::string head = std::string(kCommon) + "set multiplot layout 2," + std::to_string(panels) +
                                "\nset xrange [-1.1:1.1]\nset xlabel 'x̂, x̄'\n";
-      draw(out + "/solid_fraction", head + s + bottom + "unset multiplot\n", std::to_string(360 * panels) + ",750");
+      draw(out + "/solid_fraction", head + s + bottom + "unset multiplot\n", std::to_string(420 * panels) + ",750");
       r.drawn.push_back(out + "/solid_fraction");
     }
   }
@@ -323,10 +380,11 @@ PlotResult plot_results(const std::string& dir) {
     }
     write_file_atomically(out + "/" + name + "_streamlines.dat", streamlines(field));
     const std::string s = "set datafile separator ','\nset size ratio -1\nset xlabel 'x'\nset ylabel 'y'\n"
-                          "set cblabel 'v = (v_x^2 + v_y^2)^{1/2}'\nset palette rgb 33,13,10\nset title '" + folder +
-                          ": velocity magnitude and streamlines'\nplot '" + field + "' skip 1 using 1:2:5 with image notitle, '" +
-                          out + "/" + name + "_streamlines.dat' using 1:2 with lines lc rgb 'white' lw 1 notitle\n";
-    draw(out + "/" + name, s, "700,900");
+                          "set cblabel 'v = (v_x^2 + v_y^2)^{1/2}' offset 1.5,0\nset palette rgb 33,13,10\nset title 'D = " + num(D) + ", " +
+                          by + " = " + num(v) + ": velocity magnitude and streamlines'\nplot '" + field +
+                          "' skip 1 using 1:2:5 with image notitle, '" + out + "/" + name +
+                          "_streamlines.dat' using 1:2 with lines lc rgb 'white' lw 1 notitle\n";
+    draw(out + "/" + name, s, field_canvas(field));
     r.drawn.push_back(out + "/" + name);
   }
 
