@@ -58,6 +58,8 @@ add_test(NAME cli_install_puts_silo_and_its_scenarios_where_the_installed_silo_f
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_install.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 add_test(NAME shipped_study_reanalyses_to_the_committed_fits_and_plots
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shipped_study_reanalyses.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
+add_test(NAME reproduction_page_regenerates_from_the_shipped_study
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduction_page_regenerates.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME readme_commands_all_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME lammps_reproduces_native_pair_impact_and_sliding_to_rolling
@@ -118,6 +120,7 @@ set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_
                      cli_export_writes_the_scaled_profiles_and_the_field_and_the_example_plots_them
                      cli_install_puts_silo_and_its_scenarios_where_the_installed_silo_finds_them
                      shipped_study_reanalyses_to_the_committed_fits_and_plots readme_commands_all_run
+                     reproduction_page_regenerates_from_the_shipped_study
                      lammps_reproduces_native_pair_impact_and_sliding_to_rolling
                      PROPERTIES LABELS fast)
 

@@ -57,6 +57,8 @@ while IFS= read -r cmd; do
       [[ $rc -eq 0 || $rc -eq 4 || $rc -eq 6 ]] && grep -q "detectable" cc.log || fail "$cmd: exit $rc: $(tail -3 cc.log)" ;;
     "./build/silo "*) run_ok "${a[@]}" ;;
     "python3 examples/"*) run_ok /usr/bin/python3 "${a[@]:1}" ;;
+    docs/make_reproduction_page.sh)  # rewrites the tree's own page: tests/reproduction_page_regenerates.sh runs it in a copy
+      [[ -x $src/$cmd ]] || fail "$cmd is not an executable script" ;;
     *) fail "README command covered by no rule in $(basename "$0"): $cmd" ;;
   esac
   covered=$((covered + 1))
