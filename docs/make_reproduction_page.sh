@@ -76,6 +76,10 @@ State: ${state}.
 
 $(section "Parameters against the published values")
 
+## The published curves on our data
+
+$(section "The published curves on our data")
+
 ## The conventions, each an option of \`silo analyze\`
 
 The defaults are the paper's reading, from its own description:

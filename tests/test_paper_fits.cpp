@@ -200,6 +200,47 @@ TEST_CASE("fit_errors_are_honest_about_68_percent_of_fits_fall_within_one_error"
   CHECK(fraction < 0.78);
 }
 
+TEST_CASE("the_test_of_a_published_set_rejects_the_truth_at_its_rate_and_a_shifted_set_always") {
+  // Profiles drawn from (1.88, 0.98, 0.49): the true set as reference has p uniform, so z > 2
+  // about 4.6% of the time; a set with nu off by 0.05 (about 5 of its errors here) is rejected.
+  Rng rng(15);
+  int true_rejected = 0, shifted_rejected = 0;
+  const int trials = 200;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<ConfigResult> centric;
+    for (double D : {10.0, 12.0})
+      centric.push_back(synthetic(D, (40 - D) / 2, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.02, 0.01, rng));
+    const FitResult truth = fit_eq7(pointers(centric), {1.88, 0.98, 0.49});
+    const FitResult shifted = fit_eq7(pointers(centric), {1.88, 0.98, 0.44});
+    REQUIRE(truth.reference.value.size() == 3);
+    CHECK(truth.reference.delta_chi2 >= -1e-9);  // the fit's minimum is no worse than any fixed set
+    if (truth.reference.z > 2) ++true_rejected;
+    if (shifted.reference.z > 3) ++shifted_rejected;
+  }
+  INFO("true set rejected at z > 2: " << true_rejected << ", shifted at z > 3: " << shifted_rejected << " of " << trials);
+  CHECK(true_rejected <= 20);  // binomial(200, 0.0455): 9.1 +- 2.9
+  CHECK(true_rejected >= 1);
+  CHECK(shifted_rejected >= 190);
+  // Without a reference there is no test, and the JSON says nothing of one.
+  std::vector<ConfigResult> centric{synthetic(10, 15, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.02, 0.01, rng)};
+  CHECK(fit_eq7(pointers(centric)).reference.value.empty());
+  CHECK_FALSE(fit_eq7(pointers(centric)).to_json().contains("reference"));
+  CHECK(fit_eq7(pointers(centric), {1.88, 0.98, 0.49}).to_json()["reference"]["parameters"]["nu"] == 0.49);
+}
+
+TEST_CASE("the_published_profile_at_s_follows_eqs_9_10_13_and_14") {
+  const auto v = published_eq8_at(2);
+  CHECK(v[0] == doctest::Approx(0.42 / (1 + 1.07 * 2) * std::exp(-0.046 * 2)));
+  CHECK(v[1] == 1.86);
+  CHECK(v[2] == 0.98);
+  CHECK(v[3] == doctest::Approx(0.49 - 0.17 * std::exp(-0.59 * 2)));
+  const auto p1 = published_eq12_at(4), p0 = published_eq12_at(0);
+  CHECK(p1[0] == doctest::Approx(0.17 - 0.053 * std::pow(4.0, 0.2)));
+  CHECK(p1[1] == doctest::Approx(0.025 - 0.0005 * 8));
+  CHECK(p0[0] == 0.089);
+  CHECK(p0[1] == -0.0425);
+}
+
 TEST_CASE("phi0_is_interpolated_at_the_centre_when_no_bin_sits_on_it") {
   Rng rng(15);
   // D = 9: bins at xhat = +-1/9, +-3/9, ...; a linear phi makes the interpolation exact.

@@ -72,8 +72,9 @@ json parameter(double value, double error) {
 FitResult fit_of_s(const std::string& name, std::vector<std::string> params, std::vector<double> start, Model m,
                    const std::vector<double>& s, const std::vector<double>& y, const std::vector<double>& err,
                    const Conventions& conv) {
-  FitProblem f{name, std::move(params), std::move(start), std::move(m), s, y, floored_sigmas(err)};
+  FitProblem f{name, params, std::move(start), std::move(m), s, y, floored_sigmas(err)};
   f.covariance = conv.shrink_covariance ? CovarianceScaling::by_chi2 : CovarianceScaling::up_only;
+  f.reference = published(params);
   return fit(f);
 }
 
@@ -169,7 +170,7 @@ json analyze(const std::vector<FamilyMember>& members) {
   double nu = NAN;
   if (by_e.count(0.0)) {
     const auto& centric = by_e.at(0.0);
-    const FitResult f7 = fit_eq7(centric);
+    const FitResult f7 = fit_eq7(centric, published({"alpha1", "alpha2", "nu"}));
     fits["eq7"] = f7.to_json();
     for (const char* p : {"alpha1", "alpha2", "nu"}) params[p] = parameter(f7.at(p), f7.error_of(p));
     nu = f7.at("nu");
@@ -177,13 +178,13 @@ json analyze(const std::vector<FamilyMember>& members) {
     // a drift of the parameters with D shows where they do not.
     json per_width = json::object();
     for (const ConfigResult* c : centric) {
-      const FitResult f = fit_eq7({c});
+      const FitResult f = fit_eq7({c}, published({"alpha1", "alpha2", "nu"}));
       char key[32];
       std::snprintf(key, sizeof key, "D=%g", c->D);
       per_width[key] = f.to_json();
     }
     fits["eq7_per_width"] = per_width;
-    const FitResult f11 = fit_eq11(centric);
+    const FitResult f11 = fit_eq11(centric, published({"eta"}));
     fits["eq11"] = f11.to_json();
     params["eta"] = parameter(f11.at("eta"), f11.error_of("eta"));
     if (centric.size() >= 3) {
@@ -199,8 +200,8 @@ json analyze(const std::vector<FamilyMember>& members) {
   std::vector<double> s_pos, xi, xi_err, C, C_err;
   json per_s = json::object();
   for (const auto& [s, configs] : by_s) {
-    const FitResult f8 = fit_eq8(configs, "Eq. (8), " + key_of('s', s));
-    const FitResult f12 = fit_eq12(configs, "Eq. (12), " + key_of('s', s));
+    const FitResult f8 = fit_eq8(configs, "Eq. (8), " + key_of('s', s), published_eq8_at(s));
+    const FitResult f12 = fit_eq12(configs, "Eq. (12), " + key_of('s', s), published_eq12_at(s));
     per_s[key_of('s', s)] = {{"eq8", f8.to_json()}, {"eq12", f12.to_json()}, {"outlet_widths", configs.size()}};
     if (f8.converged) {
       s_all.push_back(s);
@@ -238,7 +239,7 @@ json analyze(const std::vector<FamilyMember>& members) {
     for (const char* p : {"a", "b", "c"}) params[p] = parameter(f9.at(p), f9.error_of(p));
   }
   if (s_all.size() >= 3 && std::isfinite(nu)) {
-    const FitResult f10 = fit_eq10(s_all, mu, mu_err, nu, conv);
+    const FitResult f10 = fit_eq10(s_all, mu, mu_err, nu, conv, published({"A", "B"}));
     fits["eq10"] = f10.to_json();
     for (const char* p : {"A", "B"}) params[p] = parameter(f10.at(p), f10.error_of(p));
   }
@@ -270,6 +271,57 @@ json analyze(const std::vector<FamilyMember>& members) {
   out["collapse_criterion"] = "chi2/dof of the scaled profiles about their common curve below 1 + 3 sqrt(2/dof)";
   return out;
 }
+
+namespace {
+
+// A fit's test of the published parameters (FitResult::reference) as z, for a table cell.
+std::string reference_z(const json& fit) {
+  if (!fit.contains("reference")) return "-";
+  const json& z = fit["reference"]["z"];
+  if (z.is_null()) return "> 37";
+  char t[32];
+  std::snprintf(t, sizeof t, "%.1f", z.get<double>());
+  return t;
+}
+
+std::string chi2_cell(const json& fit) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%.2f", number(fit["chi2_per_dof"]));
+  return t;
+}
+
+// Each fit's points and errors with the published parameters in place of ours.
+std::string published_curves_section(const json& F) {
+  std::ostringstream r;
+  r << "\n## The published curves on our data\n\n"
+    << "Each fit's own points and errors, with the published parameters in place of ours: Delta chi2 = "
+       "chi2(published) - chi2(ours), divided by max(1, chi2/dof) as the errors are, and the two-sided z of its "
+       "p-value (chi2 with a degree of freedom per parameter). Below 3 our data do not tell the published curve from "
+       "ours; Eq. (10) keeps our nu, so it tests the published A and B alone.\n\n"
+    << "| fit | points | chi2/dof, ours | Delta chi2 (scaled), published | z |\n|---|---|---|---|---|\n";
+  for (const char* k : {"eq7", "eq9", "eq10", "eq11", "eq13", "eq14"}) {
+    if (!F.contains(k) || !F[k].contains("reference")) continue;
+    const json& f = F[k];
+    char d[32];
+    std::snprintf(d, sizeof d, "%.4g", number(f["reference"]["delta_chi2_scaled"]));
+    r << "| " << f["fit"].get<std::string>() << " | " << f["points"].get<int>() << " | " << chi2_cell(f) << " | " << d << " | "
+      << reference_z(f) << " |\n";
+  }
+  if (F.contains("per_s") && !F["per_s"].empty()) {
+    r << "\nPer s, the published profile at that s (Eq. 8: alpha from Eq. 9, mu from Eq. 10, the mean beta and gamma; "
+         "Eq. 12: xi and C from Eqs. 13 and 14, at s = 0 the published xi(0) and C(0)):\n\n"
+      << "| s | outlet widths | Eq. (8) chi2/dof | published, z | Eq. (12) chi2/dof | published, z |\n|---|---|---|---|---|---|\n";
+    std::vector<std::pair<double, const json*>> rows;
+    for (const auto& [key, f] : F["per_s"].items()) rows.emplace_back(std::stod(key.substr(2)), &f);
+    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [sv, f] : rows)
+      r << "| " << sv << " | " << (*f)["outlet_widths"].get<int>() << " | " << chi2_cell((*f)["eq8"]) << " | "
+        << reference_z((*f)["eq8"]) << " | " << chi2_cell((*f)["eq12"]) << " | " << reference_z((*f)["eq12"]) << " |\n";
+  }
+  return r.str();
+}
+
+}  // namespace
 
 std::string analysis_report(const json& fits) {
   std::ostringstream r;
@@ -307,7 +359,7 @@ std::string analysis_report(const json& fits) {
   const json* per_width = fits.contains("fits") && fits["fits"].contains("eq7_per_width") ? &fits["fits"]["eq7_per_width"] : nullptr;
   if (per_width && per_width->size() > 1) {
     r << "\nEq. (7) for each outlet width alone (one curve for every D assumes the centric profiles collapse):\n\n"
-      << "| D | alpha1 | alpha2 | nu | chi2/dof |\n|---|---|---|---|---|\n";
+      << "| D | alpha1 | alpha2 | nu | chi2/dof | published set, z |\n|---|---|---|---|---|---|\n";
     std::vector<std::pair<double, const json*>> rows;
     for (const auto& [key, f] : per_width->items()) rows.emplace_back(std::stod(key.substr(2)), &f);
     std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -316,9 +368,11 @@ std::string analysis_report(const json& fits) {
       auto cell = [&](const char* n) { return q.contains(n) ? with_error(number(q[n]["value"]), number(q[n]["error"])) : std::string("-"); };
       char chi[32];
       std::snprintf(chi, sizeof chi, "%.2f", number((*f)["chi2_per_dof"]));
-      r << "| " << D << " | " << cell("alpha1") << " | " << cell("alpha2") << " | " << cell("nu") << " | " << chi << " |\n";
+      r << "| " << D << " | " << cell("alpha1") << " | " << cell("alpha2") << " | " << cell("nu") << " | " << chi << " | "
+        << reference_z(*f) << " |\n";
     }
   }
+  if (fits.contains("fits")) r << published_curves_section(fits["fits"]);
 
   r << "\n## Collapse of the scaled profiles\n\n" << fits.at("collapse_criterion").get<std::string>() << ".\n\n"
     << "| family | outlet widths | v_y chi2/dof | collapses? | v_y rms spread | phi chi2/dof | collapses? | phi rms spread |\n"

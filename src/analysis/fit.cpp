@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <Eigen/Dense>
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <unsupported/Eigen/NumericalDiff>
@@ -54,9 +56,18 @@ nlohmann::json FitResult::to_json() const {
     p[params[k]] = {{"value", value[k]}, {"error", error[k]}};
     if (k < error_from_phi0.size()) p[params[k]]["error_from_phi0"] = error_from_phi0[k];
   }
-  return {{"fit", name},        {"parameters", p},      {"points", points},  {"dof", dof}, {"chi2", chi2},
-          {"chi2_per_dof", chi2_per_dof}, {"r2", r2}, {"converged", converged}, {"status", status},
-          {"covariance", covariance}};
+  nlohmann::json out = {{"fit", name},        {"parameters", p},      {"points", points},  {"dof", dof}, {"chi2", chi2},
+                        {"chi2_per_dof", chi2_per_dof}, {"r2", r2}, {"converged", converged}, {"status", status},
+                        {"covariance", covariance}};
+  if (!reference.value.empty()) {
+    nlohmann::json v = nlohmann::json::object();
+    for (std::size_t k = 0; k < params.size() && k < reference.value.size(); ++k) v[params[k]] = reference.value[k];
+    auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    out["reference"] = {{"parameters", v}, {"chi2", number(reference.chi2)}, {"delta_chi2", number(reference.delta_chi2)},
+                        {"delta_chi2_scaled", number(reference.delta_chi2_scaled)}, {"p_value", number(reference.p_value)},
+                        {"z", number(reference.z)}};
+  }
+  return out;
 }
 
 std::vector<double> floored_sigmas(std::vector<double> sigma, double floor_fraction) {
@@ -136,6 +147,19 @@ FitResult fit(const FitProblem& problem) {
     ss_tot += d * d;
   }
   out.r2 = ss_tot > 0 ? 1 - out.chi2 / ss_tot : 0;
+  if (problem.reference.size() == problem.start.size()) {
+    ReferenceTest& t = out.reference;
+    t.value = problem.reference;
+    Eigen::VectorXd rr(n);
+    res(Eigen::Map<const Eigen::VectorXd>(problem.reference.data(), m), rr);
+    t.chi2 = rr.squaredNorm();
+    t.delta_chi2 = t.chi2 - out.chi2;
+    const double scale = problem.covariance == CovarianceScaling::by_chi2 ? out.chi2_per_dof : std::max(1.0, out.chi2_per_dof);
+    t.delta_chi2_scaled = std::max(0.0, t.delta_chi2) / scale;
+    t.p_value = boost::math::cdf(boost::math::complement(boost::math::chi_squared(m), t.delta_chi2_scaled));
+    // Beyond about 37 sigma p underflows; the deviate is then reported as infinite.
+    t.z = t.p_value > 0 ? boost::math::quantile(boost::math::complement(boost::math::normal(), t.p_value / 2)) : INFINITY;
+  }
   return out;
 }
 

@@ -27,6 +27,18 @@ struct FitProblem {
   Model model;
   std::vector<double> x, y, sigma;  // data; sigma > 0
   CovarianceScaling covariance = CovarianceScaling::by_chi2;
+  // Optional: a parameter set (the published one) tested against the same data and errors.
+  std::vector<double> reference{};
+};
+
+// A fixed parameter set against the fit: the likelihood-ratio statistic Delta chi^2 =
+// chi^2(reference) - chi^2(fit), divided by the same factor as the covariance (chi^2/dof, or
+// max(1, chi^2/dof) for up_only) so that a model that misses the data does not by itself
+// reject every reference; p from chi^2 with one degree of freedom per parameter, and z the
+// two-sided normal deviate with that p.
+struct ReferenceTest {
+  std::vector<double> value;
+  double chi2 = NAN, delta_chi2 = NAN, delta_chi2_scaled = NAN, p_value = NAN, z = NAN;
 };
 
 struct FitResult {
@@ -39,6 +51,7 @@ struct FitResult {
   double chi2 = 0, chi2_per_dof = 0, r2 = 0;
   bool converged = false;
   std::string status;  // why it stopped, or why it could not run
+  ReferenceTest reference;  // when the problem named one
 
   double at(const std::string& param) const;           // value; throws if absent
   double error_of(const std::string& param) const;

@@ -137,21 +137,25 @@ double power_law_decrease(const std::vector<double>& p, double s) { return p[0] 
 
 double beverloo_2d(const std::vector<double>& p, double D) { return p[0] * positive_power(D - p[1], 1.5); }
 
-FitResult fit_eq7(const std::vector<const ConfigResult*>& centric) {
+FitResult fit_eq7(const std::vector<const ConfigResult*>& centric, const std::vector<double>& published) {
   ScaledPoints all;
   for (const auto* c : centric) append(all, scaled_velocity(*c));
-  return fit(problem_of("Eq. (7)", {"alpha1", "alpha2", "nu"}, {1.9, 0.95, 0.5}, eq7_centric_velocity, all, conventions_of(centric)));
+  FitProblem f = problem_of("Eq. (7)", {"alpha1", "alpha2", "nu"}, {1.9, 0.95, 0.5}, eq7_centric_velocity, all, conventions_of(centric));
+  f.reference = published;
+  return fit(f);
 }
 
-FitResult fit_eq11(const std::vector<const ConfigResult*>& centric) {
-  return with_phi0_error(centric, [](const std::vector<const ConfigResult*>& cs) {
+FitResult fit_eq11(const std::vector<const ConfigResult*>& centric, const std::vector<double>& published) {
+  return with_phi0_error(centric, [&published](const std::vector<const ConfigResult*>& cs) {
     ScaledPoints all;
     for (const auto* c : cs) append(all, scaled_solid_fraction(*c));
-    return fit(problem_of("Eq. (11)", {"eta"}, {0.1}, eq11_centric_solid_fraction, all, conventions_of(cs)));
+    FitProblem f = problem_of("Eq. (11)", {"eta"}, {0.1}, eq11_centric_solid_fraction, all, conventions_of(cs));
+    f.reference = published;
+    return fit(f);
   });
 }
 
-FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::string& name) {
+FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::string& name, const std::vector<double>& published) {
   ScaledPoints all;
   for (const auto* c : same_s) append(all, scaled_velocity(*c));
   // Eq. (8) has local minima with gamma > 1, where the profile is pinned to 0 before the
@@ -160,17 +164,21 @@ FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::str
   bool have = false;
   for (const std::vector<double>& start : {std::vector<double>{0.1, 1.9, 0.95, 0.45}, std::vector<double>{0, 1.88, 0.98, 0.49},
                                            std::vector<double>{0.2, 1.8, 0.9, 0.5}}) {
-    FitResult f = fit(problem_of(name, {"alpha", "beta", "gamma", "mu"}, start, eq8_eccentric_velocity, all, conventions_of(same_s)));
+    FitProblem problem = problem_of(name, {"alpha", "beta", "gamma", "mu"}, start, eq8_eccentric_velocity, all, conventions_of(same_s));
+    problem.reference = published;
+    FitResult f = fit(problem);
     if (!have || (f.converged && (!best.converged || f.chi2 < best.chi2))) best = std::move(f), have = true;
   }
   return best;
 }
 
-FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name) {
-  return with_phi0_error(same_s, [&name](const std::vector<const ConfigResult*>& cs) {
+FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name, const std::vector<double>& published) {
+  return with_phi0_error(same_s, [&name, &published](const std::vector<const ConfigResult*>& cs) {
     ScaledPoints all;
     for (const auto* c : cs) append(all, scaled_solid_fraction(*c));
-    return fit(problem_of(name, {"xi", "C"}, {0.1, 0.0}, eq12_eccentric_solid_fraction, all, conventions_of(cs)));
+    FitProblem f = problem_of(name, {"xi", "C"}, {0.1, 0.0}, eq12_eccentric_solid_fraction, all, conventions_of(cs));
+    f.reference = published;
+    return fit(f);
   });
 }
 
@@ -185,10 +193,11 @@ FitResult fit_beverloo(const std::vector<const ConfigResult*>& centric) {
 }
 
 FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu,
-                   const Conventions& conv) {
+                   const Conventions& conv, const std::vector<double>& published) {
   Model m = [nu](const std::vector<double>& p, double x) { return nu - p[0] * std::exp(-p[1] * x); };
   FitProblem f{"Eq. (10)", {"A", "B"}, {0.2, 0.5}, m, s, mu, floored_sigmas(mu_err)};
   f.covariance = conv.shrink_covariance ? CovarianceScaling::by_chi2 : CovarianceScaling::up_only;
+  f.reference = published;
   return fit(f);
 }
 
@@ -203,6 +212,28 @@ const std::vector<Published>& published_values() {
       {"c2", "Eq. (14)", 0.17},      {"d2", "Eq. (14)", 0.053},      {"lambda2", "Eq. (14)", 0.2},
   };
   return v;
+}
+
+std::vector<double> published(const std::vector<std::string>& names) {
+  std::vector<double> out;
+  for (const auto& n : names) {
+    const auto& all = published_values();
+    const auto it = std::find_if(all.begin(), all.end(), [&n](const Published& p) { return p.name == n; });
+    if (it == all.end()) throw std::logic_error("no published value of " + n);
+    out.push_back(it->value);
+  }
+  return out;
+}
+
+std::vector<double> published_eq8_at(double s) {
+  const auto p = published({"a", "b", "c", "beta", "gamma", "nu", "A", "B"});
+  return {eq9_alpha_of_s({p[0], p[1], p[2]}, s), p[3], p[4], p[5] - p[6] * std::exp(-p[7] * s)};
+}
+
+std::vector<double> published_eq12_at(double s) {
+  if (s == 0) return published({"xi_s0", "C_s0"});
+  const auto c = published({"c1", "d1", "lambda1"}), x = published({"c2", "d2", "lambda2"});
+  return {power_law_decrease(x, s), power_law_decrease(c, s)};
 }
 
 }  // namespace silo

@@ -56,14 +56,16 @@ double eq12_eccentric_solid_fraction(const std::vector<double>& p, double xbar);
 double power_law_decrease(const std::vector<double>& p, double s);          // Eqs. 13, 14: c - d s^lambda
 double beverloo_2d(const std::vector<double>& p, double D);                 // C, k: Q = C sqrt(g) (D - k)^(3/2)
 
-FitResult fit_eq7(const std::vector<const ConfigResult*>& centric);
-FitResult fit_eq11(const std::vector<const ConfigResult*>& centric);
-FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::string& name);
-FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name);
+// Each fit tests `published` (a parameter set in the fit's order; empty: none) against the
+// same points and errors (FitResult::reference).
+FitResult fit_eq7(const std::vector<const ConfigResult*>& centric, const std::vector<double>& published = {});
+FitResult fit_eq11(const std::vector<const ConfigResult*>& centric, const std::vector<double>& published = {});
+FitResult fit_eq8(const std::vector<const ConfigResult*>& same_s, const std::string& name, const std::vector<double>& published = {});
+FitResult fit_eq12(const std::vector<const ConfigResult*>& same_s, const std::string& name, const std::vector<double>& published = {});
 FitResult fit_beverloo(const std::vector<const ConfigResult*>& centric);
 // Eq. (10): mu(s) = nu - A exp(-B s), with nu from Eq. (7) held fixed.
 FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu,
-                   const Conventions& conv = {});
+                   const Conventions& conv = {}, const std::vector<double>& published = {});
 
 // The published values (Bhateja & Jain 2021, Eqs. 7-14), by the paper's names.
 struct Published {
@@ -71,5 +73,12 @@ struct Published {
   double value;
 };
 const std::vector<Published>& published_values();
+// The published values of the named parameters, in that order.
+std::vector<double> published(const std::vector<std::string>& names);
+// The published profile parameters at one s: Eq. (8)'s (alpha, beta, gamma, mu) from Eqs. (9)
+// and (10) and the means of beta and gamma; Eq. (12)'s (xi, C) from Eqs. (13) and (14), or the
+// published s = 0 values.
+std::vector<double> published_eq8_at(double s);
+std::vector<double> published_eq12_at(double s);
 
 }  // namespace silo
