@@ -29,7 +29,7 @@ out=$("$silo" crosscheck "$tmp/small.json" --paired --out "$tmp/paired" --thread
 # An effect below what the comparison can detect: too weak, not "agree".
 # (--detect asks another question of the same runs: into the same folder, they are reused.)
 out=$("$silo" crosscheck "$tmp/small.json" --detect Q=2% --out "$tmp/same" --threads 2 2>/dev/null); rc=$?
-[[ $rc -eq 6 ]] && grep -q "cannot detect Q 2.00%" <<<"$out" || fail "--detect Q=2%: exit $rc: $out"
+[[ $rc -eq 6 ]] && grep -q "cannot detect Q 2% (detectable: " <<<"$out" || fail "--detect Q=2%: exit $rc: $out"
 # More small scenes through the harness: an outlet against the right wall (s = 0), and
 # monodisperse frictionless grains with elastic walls.
 for variant in "silo.outlet.gap_to_right_wall=0" "grains.polydispersity=0 contact.friction=0 walls.restitution=1"; do

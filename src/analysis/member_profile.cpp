@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "src/core/number_text.h"
 #include "src/sim/member_run.h"
 #include "src/sim/results.h"
 #include "src/sim/time_series.h"
@@ -88,9 +89,8 @@ void read_member_profile(const std::string& folder, ConfigResult& c, const Conve
     if (with_series > 0) tau /= with_series;
     inflation = with_series > 0 && block_time > 0 ? std::sqrt(1 + 2 * tau / block_time) : 1;
     c.errors = std::to_string(members.size()) + " members x " + std::to_string(groups.size() / members.size()) +
-               " time blocks of " + std::to_string(block_time).substr(0, 5) + " time units" +
-               (with_series > 0 ? ", autocorrelation time " + std::to_string(tau).substr(0, 6) + " (errors x " +
-                                      std::to_string(inflation).substr(0, 6) + ")"
+               " time blocks of " + digits(block_time) + " time units" +
+               (with_series > 0 ? ", autocorrelation time " + digits(tau) + " (errors x " + digits(inflation) + ")"
                                 : ", no series: blocks taken as independent");
   } else {
     c.errors = std::to_string(members.size()) + " members";

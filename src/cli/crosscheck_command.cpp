@@ -191,11 +191,11 @@ int crosscheck_command(const CrosscheckOptions& o) {
   report["minimum_detectable_difference"] = mdd;
   std::string weak;
   if (mt.smallest_p > 0.05)
-    weak = "too few members: the smallest p-value " + std::to_string(mt.smallest_p).substr(0, 5) + " these counts allow is above 0.05";
+    weak = "too few members: the smallest p-value " + digits(mt.smallest_p) + " these counts allow is above 0.05";
   for (const auto& [key, effect] : effects)
     if (!mdd[key].is_number() || mdd[key].get<double>() > effect)
-      weak += std::string(weak.empty() ? "" : "; ") + "cannot detect " + key + " " + std::to_string(100 * effect).substr(0, 4) +
-              "% (detectable: " + (mdd[key].is_number() ? std::to_string(100 * mdd[key].get<double>()).substr(0, 4) + "%" : "-") + ")";
+      weak += std::string(weak.empty() ? "" : "; ") + "cannot detect " + key + " " + digits(100 * effect) +
+              "% (detectable: " + (mdd[key].is_number() ? digits(100 * mdd[key].get<double>()) + "%" : "-") + ")";
   const bool agree = mt.p_value >= 0.05 && c.exact_differences == 0;
   const std::string verdict = !weak.empty() && agree ? "too_weak" : agree ? "agree" : "disagree";
   report["verdict"] = verdict;
@@ -224,7 +224,7 @@ int crosscheck_command(const CrosscheckOptions& o) {
                mt.p_value, o.paired ? "paired" : "independent seeds", mt.relabellings, mt.exhaustive ? "all" : "random",
                c.chi2_per_dof, c.dof, c.rate_z,
                rigid ? "DISTANCE (rigid solver: no verdict)" : verdict == "agree" ? "AGREE" : verdict == "disagree" ? "DISAGREE" : "TOO WEAK TO TELL");
-  auto pct = [&](const char* k) { return mdd[k].is_number() ? std::to_string(100 * mdd[k].get<double>()).substr(0, 4) + "%" : std::string("-"); };
+  auto pct = [&](const char* k) { return mdd[k].is_number() ? digits(100 * mdd[k].get<double>()) + "%" : std::string("-"); };
   console::out("detectable (80%% power, 5%% false alarms): Q %s, outlet v_y %s, outlet phi %s%s%s\n", pct("Q").c_str(),
                pct("vy").c_str(), pct("phi").c_str(), weak.empty() ? "" : "; ", weak.c_str());
   if (c.exact_differences > 0)

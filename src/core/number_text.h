@@ -1,6 +1,6 @@
 #pragma once
 // Numbers as a reader wants them: a value rounded to its error, "29.12 +- 0.48" (the error to
-// two significant digits), and counts in words, "1 member", "2 members".
+// two significant digits), a few significant digits, and counts in words, "1 member", "2 members".
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +13,13 @@ namespace silo {
 inline std::string exact_text(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// A value to `significant` digits for prose: "0.235", "18.5", "1.2e-05".
+inline std::string digits(double v, int significant = 3) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, v);
   return buf;
 }
 
