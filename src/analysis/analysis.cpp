@@ -309,7 +309,8 @@ std::string published_curves_section(const json& F) {
   }
   if (F.contains("per_s") && !F["per_s"].empty()) {
     r << "\nPer s, the published profile at that s (Eq. 8: alpha from Eq. 9, mu from Eq. 10, the mean beta and gamma; "
-         "Eq. 12: xi and C from Eqs. 13 and 14, at s = 0 the published xi(0) and C(0)):\n\n"
+         "Eq. 12: xi and C from Eqs. 13 and 14, at s = 0 the published xi(0) and C(0)). The paper gives beta and gamma "
+         "only as means over s, so at an s where ours differ from their mean this tests the mean too:\n\n"
       << "| s | outlet widths | Eq. (8) chi2/dof | published, z | Eq. (12) chi2/dof | published, z |\n|---|---|---|---|---|---|\n";
     std::vector<std::pair<double, const json*>> rows;
     for (const auto& [key, f] : F["per_s"].items()) rows.emplace_back(std::stod(key.substr(2)), &f);
