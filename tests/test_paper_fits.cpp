@@ -241,6 +241,32 @@ TEST_CASE("the_published_profile_at_s_follows_eqs_9_10_13_and_14") {
   CHECK(p0[1] == -0.0425);
 }
 
+TEST_CASE("the_lambda_profile_finds_a_power_law_and_stays_flat_on_a_constant") {
+  // xi = 0.17 - 0.053 s^0.2 (the published Eq. 14) at s = 1..12 with errors 0.001: the profile's
+  // lowest chi2 sits near lambda = 0.2, far below the constant's. The same s with a constant
+  // and errors 0.01: chi2 hardly changes over lambda, and the constant is as good as any.
+  Rng rng(16);
+  std::vector<double> s, y, flat, sigma(12, 0.001), wide(12, 0.01);
+  for (int k = 1; k <= 12; ++k) {
+    s.push_back(k);
+    y.push_back(0.17 - 0.053 * std::pow(k, 0.2) + 0.001 * rng.normal());
+    flat.push_back(0.083 + 0.01 * rng.normal());
+  }
+  const LambdaProfile p = power_law_lambda_profile(s, y, sigma);
+  REQUIRE(p.lambda.size() == 21);
+  const auto lo = std::min_element(p.chi2.begin(), p.chi2.end()) - p.chi2.begin();
+  INFO("lowest chi2 " << p.chi2[lo] << " at lambda " << p.lambda[lo] << ", constant " << p.constant_chi2);
+  CHECK(p.lambda[lo] > 0.1);
+  CHECK(p.lambda[lo] < 0.4);
+  CHECK(p.chi2[lo] < 30);                 // 10 degrees of freedom
+  CHECK(p.constant_chi2 > 10 * p.chi2[lo]);
+  const LambdaProfile q = power_law_lambda_profile(s, flat, wide);
+  const auto [qlo, qhi] = std::minmax_element(q.chi2.begin(), q.chi2.end());
+  CHECK(*qhi - *qlo < 4);
+  CHECK(q.constant_chi2 - *qlo < 6);
+  CHECK(q.constant == doctest::Approx(0.083).epsilon(0.1));
+}
+
 TEST_CASE("phi0_is_interpolated_at_the_centre_when_no_bin_sits_on_it") {
   Rng rng(15);
   // D = 9: bins at xhat = +-1/9, +-3/9, ...; a linear phi makes the interpolation exact.

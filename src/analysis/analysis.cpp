@@ -247,6 +247,8 @@ json analyze(const std::vector<FamilyMember>& members) {
     const FitResult f13 = fit_of_s("Eq. (13)", {"c1", "d1", "lambda1"}, {0.025, 0.0005, 1.5}, power_law_decrease, s_pos, C, C_err, conv);
     const FitResult f14 = fit_of_s("Eq. (14)", {"c2", "d2", "lambda2"}, {0.17, 0.05, 0.2}, power_law_decrease, s_pos, xi, xi_err, conv);
     fits["eq13"] = f13.to_json(), fits["eq14"] = f14.to_json();
+    fits["eq13"]["lambda_profile"] = power_law_lambda_profile(s_pos, C, floored_sigmas(C_err)).to_json();
+    fits["eq14"]["lambda_profile"] = power_law_lambda_profile(s_pos, xi, floored_sigmas(xi_err)).to_json();
     for (const char* p : {"c1", "d1", "lambda1"}) params[p] = parameter(f13.at(p), f13.error_of(p));
     for (const char* p : {"c2", "d2", "lambda2"}) params[p] = parameter(f14.at(p), f14.error_of(p));
   }
@@ -318,6 +320,22 @@ std::string published_curves_section(const json& F) {
     for (const auto& [sv, f] : rows)
       r << "| " << sv << " | " << (*f)["outlet_widths"].get<int>() << " | " << chi2_cell((*f)["eq8"]) << " | "
         << reference_z((*f)["eq8"]) << " | " << chi2_cell((*f)["eq12"]) << " | " << reference_z((*f)["eq12"]) << " |\n";
+  }
+  bool lambda_header = false;
+  for (const char* k : {"eq13", "eq14"}) {
+    if (!F.contains(k) || !F[k].contains("lambda_profile")) continue;
+    const json& lp = F[k]["lambda_profile"];
+    const auto chi2 = lp["chi2"].get<std::vector<double>>(), lambda = lp["lambda"].get<std::vector<double>>();
+    if (chi2.empty()) continue;
+    if (!lambda_header)
+      r << "\nEqs. (13) and (14) with lambda held at each value from 0.05 to 10 (c and d then a linear fit): a chi2 "
+           "that barely changes over lambda says the data fix neither lambda nor d. The constant is the fit with d = 0.\n\n"
+        << "| fit | points | chi2 over lambda 0.05 to 10 | lowest at lambda | constant | its chi2 |\n|---|---|---|---|---|---|\n";
+    lambda_header = true;
+    const auto lo = std::min_element(chi2.begin(), chi2.end()), hi = std::max_element(chi2.begin(), chi2.end());
+    r << "| " << F[k]["fit"].get<std::string>() << " | " << lp["points"].get<int>() << " | " << digits(*lo) << " to " << digits(*hi)
+      << " | " << digits(lambda[static_cast<std::size_t>(lo - chi2.begin())], 2) << " | " << digits(number(lp["constant"]))
+      << " | " << digits(number(lp["constant_chi2"])) << " |\n";
   }
   return r.str();
 }

@@ -214,6 +214,43 @@ const std::vector<Published>& published_values() {
   return v;
 }
 
+LambdaProfile power_law_lambda_profile(const std::vector<double>& s, const std::vector<double>& y, const std::vector<double>& sigma) {
+  LambdaProfile p;
+  p.points = static_cast<int>(s.size());
+  if (s.size() < 3) return p;
+  auto weighted = [&](const std::function<double(double)>& basis, double& c, double& d) {
+    // Minimise sum ((y - c + d b(s)) / sigma)^2: the 2 x 2 normal equations.
+    double S = 0, Sb = 0, Sbb = 0, Sy = 0, Sby = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const double w = 1 / (sigma[i] * sigma[i]), b = basis(s[i]);
+      S += w, Sb += w * b, Sbb += w * b * b, Sy += w * y[i], Sby += w * b * y[i];
+    }
+    const double det = S * Sbb - Sb * Sb;
+    c = (Sbb * Sy - Sb * Sby) / det, d = -(S * Sby - Sb * Sy) / det;
+    double chi2 = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) chi2 += std::pow((y[i] - (c - d * basis(s[i]))) / sigma[i], 2);
+    return chi2;
+  };
+  const int steps = 20;
+  for (int k = 0; k <= steps; ++k) {
+    const double lambda = 0.05 * std::pow(10 / 0.05, static_cast<double>(k) / steps);
+    double c, d;
+    const double chi2 = weighted([lambda](double x) { return std::pow(x, lambda); }, c, d);
+    p.lambda.push_back(lambda), p.chi2.push_back(chi2), p.c.push_back(c), p.d.push_back(d);
+  }
+  double S = 0, Sy = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) S += 1 / (sigma[i] * sigma[i]), Sy += y[i] / (sigma[i] * sigma[i]);
+  p.constant = Sy / S;
+  p.constant_chi2 = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) p.constant_chi2 += std::pow((y[i] - p.constant) / sigma[i], 2);
+  return p;
+}
+
+nlohmann::json LambdaProfile::to_json() const {
+  return {{"lambda", lambda}, {"chi2", chi2}, {"c", c}, {"d", d}, {"points", points},
+          {"constant", constant}, {"constant_chi2", constant_chi2}};
+}
+
 std::vector<double> published(const std::vector<std::string>& names) {
   std::vector<double> out;
   for (const auto& n : names) {

@@ -67,6 +67,18 @@ FitResult fit_beverloo(const std::vector<const ConfigResult*>& centric);
 FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, const std::vector<double>& mu_err, double nu,
                    const Conventions& conv = {}, const std::vector<double>& published = {});
 
+// Eqs. (13) and (14), c - d s^lambda, with lambda held at each value of a grid (0.05 to 10,
+// logarithmic): c and d are then a linear least-squares fit, so chi^2(lambda) is exact, without
+// a start or a local minimum. A flat chi^2(lambda) says that the data determine neither lambda
+// nor d; the constant (d = 0) is the comparison.
+struct LambdaProfile {
+  std::vector<double> lambda, chi2, c, d;
+  double constant = NAN, constant_chi2 = NAN;
+  int points = 0;
+  nlohmann::json to_json() const;
+};
+LambdaProfile power_law_lambda_profile(const std::vector<double>& s, const std::vector<double>& y, const std::vector<double>& sigma);
+
 // The published values (Bhateja & Jain 2021, Eqs. 7-14), by the paper's names.
 struct Published {
   std::string name, equation;
