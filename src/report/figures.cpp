@@ -75,8 +75,18 @@ std::string profile_plot(const std::vector<Config>& cs, const std::string& dir, 
 
 // pw: the models' power of a base that is negative outside the outlet; 0 there, and only |x| <= 1 drawn.
 // The profiles vanish towards the corners, so the bottom centre of each panel is free for the key.
-const char* kCommon = "set datafile separator ','\nset key bottom center maxrows 4 samplen 2 spacing 1.1 font ',9'\nset grid\nset samples 400\n"
+const char* kCommon = "set datafile separator ','\nset key bottom center maxrows 5 samplen 2 spacing 1.1 font ',9'\nset grid\nset samples 400\n"
                       "pw(b, e) = (b > 0 ? b**e : 0)\nin(x) = (abs(x) <= 1 ? 1 : 1/0)\n";
+
+// Eqs. (7), (8), (11), (12) as gnuplot expressions of x, and the style of the published curves.
+std::string eq7_of(double alpha1, double alpha2, double nu) {
+  return "in(x)*" + num(alpha1) + "*pw(1-" + num(alpha2) + "*x**2, " + num(nu) + ")";
+}
+std::string eq8_of(const std::vector<double>& p) {  // alpha, beta, gamma, mu
+  return "in(x)*(" + num(p[0]) + "*x+" + num(p[1]) + "*pw(1-" + num(p[2]) + "*x**2, " + num(p[3]) + "))";
+}
+std::string eq12_of(double xi, double C) { return "pw(1-x**2, " + num(xi) + ")*exp(-(" + num(C) + ")*x)"; }
+const char* kPublished = " lw 1 dt 2 lc rgb 'gray40' title 'published'";
 
 }  // namespace
 
@@ -229,9 +239,11 @@ PlotResult plot_results(const std::string& dir) {
       continue;
     }
     std::string fit;
-    if (e == 0 && F.contains("eq7"))
-      fit = "in(x)*" + num(param(F["eq7"], "alpha1")) + "*pw(1-" + num(param(F["eq7"], "alpha2")) + "*x**2, " +
-            num(param(F["eq7"], "nu")) + ") with lines lw 2 lc rgb 'black' title 'Eq. (7)'";
+    if (e == 0 && F.contains("eq7")) {
+      const auto pub = published({"alpha1", "alpha2", "nu"});
+      fit = eq7_of(param(F["eq7"], "alpha1"), param(F["eq7"], "alpha2"), param(F["eq7"], "nu")) +
+            " with lines lw 2 lc rgb 'black' title 'Eq. (7)', " + eq7_of(pub[0], pub[1], pub[2]) + kPublished;
+    }
     const std::string s = std::string(kCommon) + "set multiplot layout 1,2\nset xrange [-1.1:1.1]\nset xlabel 'x̂ = 2(x - e)/D'\n"
                           "set ylabel '-v_y'\nset title '(a) e = " + num(e) + "'\n" +
                           profile_plot(cs, dir, "-$3", "$4", "") + "set ylabel '-v_y / (gD)^{1/2}'\nset title '(b) scaled'\n" +
@@ -253,8 +265,8 @@ PlotResult plot_results(const std::string& dir) {
       const std::string key = "s=" + num(sv);
       if (F.contains("per_s") && F["per_s"].contains(key)) {
         const json& f = F["per_s"][key]["eq8"];
-        fit = "in(x)*(" + num(param(f, "alpha")) + "*x+" + num(param(f, "beta")) + "*pw(1-" + num(param(f, "gamma")) +
-              "*x**2, " + num(param(f, "mu")) + ")) with lines lw 2 lc rgb 'black' title 'Eq. (8)'";
+        fit = eq8_of({param(f, "alpha"), param(f, "beta"), param(f, "gamma"), param(f, "mu")}) +
+              " with lines lw 2 lc rgb 'black' title 'Eq. (8)', " + eq8_of(published_eq8_at(sv)) + kPublished;
       }
       bottom += "set ylabel '-v_y / (gD)^{1/2}'\nset title 's = " + num(sv) + ", scaled'\n" +
                 profile_plot(cs, dir, "-$3/sqrt(D_)", "$4/sqrt(D_)", fit);
@@ -349,12 +361,14 @@ PlotResult plot_results(const std::string& dir) {
       s += "set ylabel 'φ'\nset title '" + label + "'\n" + profile_plot(cs, dir, "$5", "$6", "");
       // phi0 of each configuration: the profile at its centre, from the analysis (phibar panels use the data's own centre).
       std::string fit;
-      if (by == 'e' && v == 0 && std::isfinite(eta)) fit = "pw(1-x**2, " + num(eta) + ") lw 2 lc rgb 'black' title 'Eq. (11)'";
+      if (by == 'e' && v == 0 && std::isfinite(eta))
+        fit = eq12_of(eta, 0) + " lw 2 lc rgb 'black' title 'Eq. (11)', " + eq12_of(published({"eta"})[0], 0) + kPublished;
       const std::string key = "s=" + num(v);
       if (by == 's' && F.contains("per_s") && F["per_s"].contains(key)) {
         const json& f = F["per_s"][key]["eq12"];
-        fit = "pw(1-x**2, " + num(param(f, "xi")) + ")*exp(-(" + num(param(f, "C")) + ")*x) lw 2 lc rgb 'black' title 'Eq. (12)'";
-        if (std::isfinite(eta)) fit += ", pw(1-x**2, " + num(eta) + ") lw 1 lc rgb 'red' title 'C = 0, ξ = η'";
+        const auto pub = published_eq12_at(v);
+        fit = eq12_of(param(f, "xi"), param(f, "C")) + " lw 2 lc rgb 'black' title 'Eq. (12)', " + eq12_of(pub[0], pub[1]) + kPublished;
+        if (std::isfinite(eta)) fit += ", " + eq12_of(eta, 0) + " lw 1 lc rgb 'red' title 'C = 0, ξ = η'";
       }
       bottom += "set ylabel 'φ / φ_0'\nset title '" + label + ", scaled'\n" +
                 profile_plot(cs, dir, "$5/PHI0_", "$6/PHI0_", fit);
