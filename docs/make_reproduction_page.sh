@@ -33,6 +33,15 @@ print(f"{done} of the {planned} members of {len(configs)} configurations have fi
       f"{speed:.2g} particle-steps/s")
 PY
 )
+# The autocorrelation times the block errors are corrected by, and the correction.
+tau=$(/usr/bin/python3 - "$study" << 'PY'
+import json, math, sys
+pc = json.load(open(sys.argv[1] + "/fits.json"))["per_configuration"].values()
+t = [c["autocorrelation_time"] for c in pc if c.get("autocorrelation_time") is not None]
+print(f"{min(t):.2f} to {max(t):.2f} time units, against blocks of 6: the errors grow by a factor "
+      f"{math.sqrt(1 + 2 * min(t) / 6):.2f} to {math.sqrt(1 + 2 * max(t) / 6):.2f}")
+PY
+)
 report=$study/report.md
 section() { sed -n "/^## $1/,/^## /p" "$report" | sed '1,2d;$d'; }
 last_section() { sed -n "/^## $1/,\$p" "$report" | sed '1d'; }
@@ -72,6 +81,15 @@ guards the version), so the study runs in pieces on any machine and survives reb
 
 State: ${state}.
 
+**How the sampling was chosen.** The outlet velocity's autocorrelation time is ${tau}. A
+member's 60 time units of sampling therefore hold 10 nearly independent blocks, and a longer
+window lowers the error as fast as more members do, at 60 time units per doubling where another
+member costs its own 30-unit transient as well. So the study keeps 2 members (two independent
+fillings, so that the block errors also see the filling) and a long window, and the errors it
+reaches are checked against the targets (alpha(s) to about 0.005, C(s) to about 0.003) in
+"Precision at each s" below: there, the part of an error the sampling noise alone gives is
+what more data would shrink; the rest is one curve missing several widths.
+
 ## The paper's parameters
 
 $(section "Parameters against the published values")
@@ -79,6 +97,10 @@ $(section "Parameters against the published values")
 ## The published curves on our data
 
 $(section "The published curves on our data")
+
+## Precision at each s
+
+$(section "Precision at each s")
 
 ## The conventions, each an option of \`silo analyze\`
 
@@ -109,6 +131,10 @@ $(section "Collapse of the scaled profiles")
 ## Steady state, member by member
 
 $(last_section "Steady state" | sed '1d')
+
+The quick tier's transient of 5 time units (docs/QUICK_TIER.md, where nu moved by 7.5 of its
+errors between transients of 5 and 50) is shorter than the latest start MSER-5 finds here;
+the study's 30 holds every member's.
 
 ## Figures
 

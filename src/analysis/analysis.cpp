@@ -340,6 +340,38 @@ std::string published_curves_section(const json& F) {
   return r.str();
 }
 
+// A per-s parameter's error, and the part the sampling noise alone gives: the covariance
+// part unscaled by chi2/dof (which grows it where one curve misses several widths), with
+// phi0's part kept.
+std::pair<double, double> error_and_noise(const json& fit, const char* p) {
+  const json& q = fit["parameters"][p];
+  const double e = number(q["error"]), from_phi0 = q.contains("error_from_phi0") ? number(q["error_from_phi0"]) : 0;
+  const double scale = std::max(1.0, number(fit["chi2_per_dof"]));
+  const double cov = std::max(0.0, e * e - from_phi0 * from_phi0);
+  return {e, std::sqrt(cov / scale + from_phi0 * from_phi0)};
+}
+
+std::string precision_section(const json& F) {
+  if (!F.contains("per_s") || F["per_s"].empty()) return "";
+  std::ostringstream r;
+  r << "\n## Precision at each s\n\n"
+    << "The errors of alpha(s) (Eq. 8) and C(s) (Eq. 12), and in brackets the part the sampling noise alone gives "
+       "(the covariance not scaled up by chi2/dof, phi0's part kept): where the two differ, one curve misses the "
+       "widths by more than their error bars, and more sampling would not shrink the difference.\n\n"
+    << "| s | outlet widths | alpha | error (noise alone) | C | error (noise alone) |\n|---|---|---|---|---|---|\n";
+  std::vector<std::pair<double, const json*>> rows;
+  for (const auto& [key, f] : F["per_s"].items()) rows.emplace_back(std::stod(key.substr(2)), &f);
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [sv, f] : rows) {
+    const auto [ea, na] = error_and_noise((*f)["eq8"], "alpha");
+    const auto [ec, nc] = error_and_noise((*f)["eq12"], "C");
+    r << "| " << sv << " | " << (*f)["outlet_widths"].get<int>() << " | " << digits(number((*f)["eq8"]["parameters"]["alpha"]["value"]), 3)
+      << " | " << digits(ea, 2) << " (" << digits(na, 2) << ") | " << digits(number((*f)["eq12"]["parameters"]["C"]["value"]), 2)
+      << " | " << digits(ec, 2) << " (" << digits(nc, 2) << ") |\n";
+  }
+  return r.str();
+}
+
 }  // namespace
 
 std::string analysis_report(const json& fits) {
@@ -391,7 +423,7 @@ std::string analysis_report(const json& fits) {
         << reference_z(*f) << " |\n";
     }
   }
-  if (fits.contains("fits")) r << published_curves_section(fits["fits"]);
+  if (fits.contains("fits")) r << published_curves_section(fits["fits"]) << precision_section(fits["fits"]);
 
   r << "\n## Collapse of the scaled profiles\n\n" << fits.at("collapse_criterion").get<std::string>() << ".\n\n"
     << "| family | outlet widths | v_y chi2/dof | collapses? | v_y rms spread | phi chi2/dof | collapses? | phi rms spread |\n"
