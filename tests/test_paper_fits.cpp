@@ -265,6 +265,9 @@ TEST_CASE("the_lambda_profile_finds_a_power_law_and_stays_flat_on_a_constant") {
   CHECK(*qhi - *qlo < 4);
   CHECK(q.constant_chi2 - *qlo < 6);
   CHECK(q.constant == doctest::Approx(0.083).epsilon(0.1));
+  CHECK(q.constant_error >= 0.01 / std::sqrt(12.0) * 0.999);  // never below the error bars' own
+  CHECK(q.constant_error < 0.01);
+  CHECK(std::fabs(q.constant - 0.083) < 3 * q.constant_error);
 }
 
 TEST_CASE("phi0_is_interpolated_at_the_centre_when_no_bin_sits_on_it") {

@@ -329,13 +329,15 @@ std::string published_curves_section(const json& F) {
     if (chi2.empty()) continue;
     if (!lambda_header)
       r << "\nEqs. (13) and (14) with lambda held at each value from 0.05 to 10 (c and d then a linear fit): a chi2 "
-           "that barely changes over lambda says the data fix neither lambda nor d. The constant is the fit with d = 0.\n\n"
+           "that barely changes over lambda says the data fix neither lambda nor d. The constant is the fit with d = 0 "
+           "(its error scaled up by chi2/dof when above 1).\n\n"
         << "| fit | points | chi2 over lambda 0.05 to 10 | lowest at lambda | constant | its chi2 |\n|---|---|---|---|---|---|\n";
     lambda_header = true;
     const auto lo = std::min_element(chi2.begin(), chi2.end()), hi = std::max_element(chi2.begin(), chi2.end());
     r << "| " << F[k]["fit"].get<std::string>() << " | " << lp["points"].get<int>() << " | " << digits(*lo) << " to " << digits(*hi)
-      << " | " << digits(lambda[static_cast<std::size_t>(lo - chi2.begin())], 2) << " | " << digits(number(lp["constant"]))
-      << " | " << digits(number(lp["constant_chi2"])) << " |\n";
+      << " | " << digits(lambda[static_cast<std::size_t>(lo - chi2.begin())], 2) << " | "
+      << with_error(number(lp["constant"]), lp.contains("constant_error") ? number(lp["constant_error"]) : NAN) << " | "
+      << digits(number(lp["constant_chi2"])) << " |\n";
   }
   return r.str();
 }

@@ -243,12 +243,13 @@ LambdaProfile power_law_lambda_profile(const std::vector<double>& s, const std::
   p.constant = Sy / S;
   p.constant_chi2 = 0;
   for (std::size_t i = 0; i < s.size(); ++i) p.constant_chi2 += std::pow((y[i] - p.constant) / sigma[i], 2);
+  p.constant_error = std::sqrt(std::max(1.0, p.constant_chi2 / static_cast<double>(s.size() - 1)) / S);
   return p;
 }
 
 nlohmann::json LambdaProfile::to_json() const {
   return {{"lambda", lambda}, {"chi2", chi2}, {"c", c}, {"d", d}, {"points", points},
-          {"constant", constant}, {"constant_chi2", constant_chi2}};
+          {"constant", constant}, {"constant_error", constant_error}, {"constant_chi2", constant_chi2}};
 }
 
 std::vector<double> published(const std::vector<std::string>& names) {

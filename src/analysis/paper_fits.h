@@ -73,7 +73,7 @@ FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, 
 // nor d; the constant (d = 0) is the comparison.
 struct LambdaProfile {
   std::vector<double> lambda, chi2, c, d;
-  double constant = NAN, constant_chi2 = NAN;
+  double constant = NAN, constant_error = NAN, constant_chi2 = NAN;  // error scaled up by chi2/dof when above 1
   int points = 0;
   nlohmann::json to_json() const;
 };
