@@ -276,6 +276,14 @@ json analyze(const std::vector<FamilyMember>& members) {
 
 namespace {
 
+// The entries of an object keyed "s=3", "D=10", ... in the order of their numbers (not of the keys' text).
+std::vector<std::pair<double, const json*>> by_number(const json& keyed) {
+  std::vector<std::pair<double, const json*>> rows;
+  for (const auto& [key, f] : keyed.items()) rows.emplace_back(std::stod(key.substr(2)), &f);
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return rows;
+}
+
 // A fit's test of the published parameters (FitResult::reference) as z, for a table cell.
 std::string reference_z(const json& fit) {
   if (!fit.contains("reference")) return "-";
@@ -314,10 +322,7 @@ std::string published_curves_section(const json& F) {
          "Eq. 12: xi and C from Eqs. 13 and 14, at s = 0 the published xi(0) and C(0)). The paper gives beta and gamma "
          "only as means over s, so at an s where ours differ from their mean this tests the mean too:\n\n"
       << "| s | outlet widths | Eq. (8) chi2/dof | published, z | Eq. (12) chi2/dof | published, z |\n|---|---|---|---|---|---|\n";
-    std::vector<std::pair<double, const json*>> rows;
-    for (const auto& [key, f] : F["per_s"].items()) rows.emplace_back(std::stod(key.substr(2)), &f);
-    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [sv, f] : rows)
+    for (const auto& [sv, f] : by_number(F["per_s"]))
       r << "| " << sv << " | " << (*f)["outlet_widths"].get<int>() << " | " << chi2_cell((*f)["eq8"]) << " | "
         << reference_z((*f)["eq8"]) << " | " << chi2_cell((*f)["eq12"]) << " | " << reference_z((*f)["eq12"]) << " |\n";
   }
@@ -361,10 +366,7 @@ std::string precision_section(const json& F) {
        "(the covariance not scaled up by chi2/dof, phi0's part kept): where the two differ, one curve misses the "
        "widths by more than their error bars, and more sampling would not shrink the difference.\n\n"
     << "| s | outlet widths | alpha | error (noise alone) | C | error (noise alone) |\n|---|---|---|---|---|---|\n";
-  std::vector<std::pair<double, const json*>> rows;
-  for (const auto& [key, f] : F["per_s"].items()) rows.emplace_back(std::stod(key.substr(2)), &f);
-  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [sv, f] : rows) {
+  for (const auto& [sv, f] : by_number(F["per_s"])) {
     const auto [ea, na] = error_and_noise((*f)["eq8"], "alpha");
     const auto [ec, nc] = error_and_noise((*f)["eq12"], "C");
     r << "| " << sv << " | " << (*f)["outlet_widths"].get<int>() << " | " << digits(number((*f)["eq8"]["parameters"]["alpha"]["value"]), 3)
@@ -413,10 +415,7 @@ std::string analysis_report(const json& fits) {
   if (per_width && per_width->size() > 1) {
     r << "\nEq. (7) for each outlet width alone (one curve for every D assumes the centric profiles collapse):\n\n"
       << "| D | alpha1 | alpha2 | nu | chi2/dof | published set, z |\n|---|---|---|---|---|---|\n";
-    std::vector<std::pair<double, const json*>> rows;
-    for (const auto& [key, f] : per_width->items()) rows.emplace_back(std::stod(key.substr(2)), &f);
-    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [D, f] : rows) {
+    for (const auto& [D, f] : by_number(*per_width)) {
       const json& q = (*f)["parameters"];
       auto cell = [&](const char* n) { return q.contains(n) ? with_error(number(q[n]["value"]), number(q[n]["error"])) : std::string("-"); };
       char chi[32];
