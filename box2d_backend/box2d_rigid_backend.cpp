@@ -75,8 +75,13 @@ void Box2DRigidBackend::set_walls(const std::vector<WallSegment>& walls) {
       b2EdgeShape edge;
       edge.SetTwoSided(b2Vec2(static_cast<float>(walls_[k].a.x), to_box2d_y(walls_[k].a.y)),
                        b2Vec2(static_cast<float>(walls_[k].b.x), to_box2d_y(walls_[k].b.y)));
+      b2CircleShape disc;  // a fixed grain (a rough base): a point with a radius
+      disc.m_p = edge.m_vertex1;
+      disc.m_radius = static_cast<float>(walls_[k].radius);
+      if (walls_[k].radius > 0 && !(walls_[k].a.x == walls_[k].b.x && walls_[k].a.y == walls_[k].b.y))
+        throw std::invalid_argument("box2d_rigid: a wall segment with a radius (only fixed discs, of zero length, are walls with one)");
       b2FixtureDef def;
-      def.shape = &edge;
+      def.shape = walls_[k].radius > 0 ? static_cast<const b2Shape*>(&disc) : &edge;
       def.userData.pointer = k;  // the wall's index, for the contact records
       wall_body_->CreateFixture(&def);
     }

@@ -150,7 +150,8 @@ struct WallKernel {
   // listed wall candidate); < 0: compute it.
   double contact(std::uint32_t i, std::size_t k, double listed_gamma, long& contacts, OverlapRecord& deepest) const {
     const WallGap g = wall_gap(walls[k], Vec2{x[i], y[i]});
-    if (g.d2 >= r[i] * r[i] || g.d2 == 0) return 0.0;
+    const double reach = r[i] + walls[k].radius;
+    if (g.d2 >= reach * reach || g.d2 == 0) return 0.0;
     const double dist = std::sqrt(g.d2);
     const Vec2 nrm = (1 / dist) * g.d;
     Vec2 u{0, 0};
@@ -158,7 +159,7 @@ struct WallKernel {
       u = Vec2{vx[i], vy[i]};
       if constexpr (kRotation) u = u + perp(r[i] * w[i], nrm);
     }
-    const double overlap = r[i] - dist;
+    const double overlap = reach - dist;
     ++contacts;
     // Only a contact at least as deep can be the deepest: the id, an array no other part of the
     // step reads, is loaded only then.

@@ -1079,7 +1079,7 @@ template <class P>
 template <class F>
 void SoftSphereBackend<P>::for_each_grain_near_wall(std::size_t k, F&& f) const {
   const WallSegment& wall = walls_[k];
-  const double reach = cell_size_ / 2;
+  const double reach = cell_size_ / 2 + wall.radius;
   cells_.for_each_grain_near(std::min(wall.a.x, wall.b.x) - reach, std::max(wall.a.x, wall.b.x) + reach,
                              std::min(wall.a.y, wall.b.y) - reach, std::max(wall.a.y, wall.b.y) + reach, f);
 }

@@ -9,8 +9,11 @@
 
 namespace silo {
 
+// A segment swept by a disc of `radius` (a capsule); a fixed grain is one of zero length. A disc
+// of radius r touches it where its centre is nearer than r + radius to the segment.
 struct WallSegment {
   Vec2 a, b;
+  double radius = 0;
 };
 
 struct SiloGeometry {
@@ -18,8 +21,10 @@ struct SiloGeometry {
   double outlet_left = -5;   // x of the outlet's left corner, e - D/2
   double outlet_right = 5;   // x of the outlet's right corner, e + D/2
   double wall_top = 1e6;     // side walls reach this high (far above any grain)
+  double base_grain_diameter = 0;  // > 0: fixed discs along the base, centred on y = 0 (a rough base)
 
-  // Walls of the silo; with `outlet_closed` a lid spans the outlet (filling and settling).
+  // Walls of the silo; with `outlet_closed` a lid spans the outlet (filling and settling). A rough
+  // base adds its fixed discs after the flat segments, touching, the first flush with each corner.
   std::vector<WallSegment> walls(bool outlet_closed) const;
 
   bool over_outlet(double x) const { return x >= outlet_left && x <= outlet_right; }

@@ -23,6 +23,58 @@ double lattice_fill_top(double width, int count, double a) {
   return a / 2 + static_cast<double>(std::max(rows, 1L) - 1) * a * std::sqrt(3.0) / 2 + a / 2;
 }
 
+namespace {
+
+double poured_column_top(const Scenario& s) {
+  const double d = s.grains.diameter, mean_area = std::numbers::pi / 4 * d * d *
+                                                  mean_squared_diameter_ratio(s.grains.size_distribution, s.grains.polydispersity);
+  const double room = s.silo.width - d * (1 + s.grains.polydispersity);
+  return d * (1 + s.grains.polydispersity) + s.grains.count * mean_area / (room * kPouredSolidFraction);
+}
+
+// Random sequential addition in the column [-W/2, W/2] x [0, top]: each grain at the first of its
+// uniform draws that overlaps no grain placed before it (a grid of cells of the largest diameter).
+void pour(const Scenario& s, const SiloGeometry& g, Rng& rng, GrainState& st) {
+  const double d = s.grains.diameter, p = s.grains.polydispersity, d_max = d * (1 + p);
+  const double left = -g.width / 2, top = poured_column_top(s);
+  const int nx = std::max(1, static_cast<int>(g.width / d_max)), ny = std::max(1, static_cast<int>(top / d_max) + 1);
+  const double cx = g.width / nx, cy = top / ny;  // >= d_max: neighbours lie in the 3 x 3 cells around
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx) * ny);
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    const double r = d * draw_diameter_ratio(s.grains.size_distribution, p, rng) / 2;
+    for (long attempt = 0;; ++attempt) {
+      if (attempt == 1000000)
+        throw ScenarioError("filling.method: poured finds no room for grain " + std::to_string(k) + " of " +
+                            std::to_string(st.size()) + " after 1e6 tries");
+      const double x = rng.uniform(left + r, -left - r), y = rng.uniform(r, top - r);
+      const int ix = std::clamp(static_cast<int>((x - left) / cx), 0, nx - 1), iy = std::clamp(static_cast<int>(y / cy), 0, ny - 1);
+      bool free = true;
+      for (int jy = std::max(0, iy - 1); free && jy <= std::min(ny - 1, iy + 1); ++jy)
+        for (int jx = std::max(0, ix - 1); free && jx <= std::min(nx - 1, ix + 1); ++jx)
+          for (const std::uint32_t o : cells[static_cast<std::size_t>(jy) * nx + jx]) {
+            const double dx = st.x[o] - x, dy = st.y[o] - y, reach = st.radius[o] + r;
+            if (dx * dx + dy * dy < reach * reach) { free = false; break; }
+          }
+      if (!free) continue;
+      st.x[k] = x, st.y[k] = y, st.radius[k] = r;
+      cells[static_cast<std::size_t>(iy) * nx + ix].push_back(static_cast<std::uint32_t>(k));
+      break;
+    }
+    st.mass[k] = disc_mass(s.grains.density, st.radius[k]);
+    st.vx[k] = 0.1 * rng.uniform(-1, 1);
+    st.vy[k] = 0.1 * rng.uniform(-1, 1);
+    st.omega[k] = 0;
+    st.id[k] = static_cast<std::uint32_t>(k);
+  }
+}
+
+}  // namespace
+
+double initial_fill_top(const Scenario& s) {
+  if (s.filling.poured) return poured_column_top(s);
+  return lattice_fill_top(s.silo.width, s.grains.count, s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity));
+}
+
 GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
   const double d = s.grains.diameter, p = s.grains.polydispersity;
   const double d_max = d * (1 + p);
@@ -37,6 +89,10 @@ GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
   GrainState st;
   const auto n = static_cast<std::size_t>(s.grains.count);
   st.reset(n);
+  if (s.filling.poured) {
+    pour(s, g, rng, st);
+    return st;
+  }
   std::size_t k = 0;
   for (int row = 0; k < n; ++row) {
     const double y = a / 2 + row * row_height;
@@ -44,7 +100,7 @@ GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
       const double phi = rng.uniform(0, 2 * std::numbers::pi), rho = jitter * rng.uniform();
       st.x[k] = x + rho * std::cos(phi);
       st.y[k] = y + rho * std::sin(phi);
-      st.radius[k] = d * (1 + p * rng.uniform(-1, 1)) / 2;
+      st.radius[k] = d * draw_diameter_ratio(s.grains.size_distribution, p, rng) / 2;
       st.mass[k] = disc_mass(s.grains.density, st.radius[k]);
       st.vx[k] = 0.1 * rng.uniform(-1, 1);
       st.vy[k] = 0.1 * rng.uniform(-1, 1);

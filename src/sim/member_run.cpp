@@ -151,13 +151,13 @@ MemberRun::MemberRun(const Scenario& s, const std::string& backend, int member)
 
 std::string member_fingerprint(const Scenario& s, const std::string& backend, int member) {
   char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(s.resolved.dump())));
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(fingerprint_form(s.resolved).dump())));
   return std::string("scenario ") + hash + ", backend " + backend + ", member " + std::to_string(member) +
          ", physics " + std::to_string(kPhysicsVersion) + ", sampling " + std::to_string(kSamplingVersion);
 }
 
 std::string settled_fingerprint(const Scenario& s, const std::string& backend, int member) {
-  nlohmann::json closed = s.resolved;
+  nlohmann::json closed = fingerprint_form(s.resolved);
   closed["silo"].erase("outlet");
   for (const char* k : {"transient", "duration", "sample_every", "jam_after"}) closed["time"].erase(k);
   for (const char* k : {"name", "description", "sampling"}) closed.erase(k);

@@ -339,9 +339,15 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   s.grains.density = number_at(r, "grains.density");
   require(s.grains.density > 0, origin, "grains.density", "must be > 0, got " + num(s.grains.density));
 
-  // <d^2> for diameters uniform in d(1 +- p) is d^2 (1 + p^2/3).
-  const double mean_disc_area =
-      std::numbers::pi / 4 * s.grains.diameter * s.grains.diameter * (1 + s.grains.polydispersity * s.grains.polydispersity / 3);
+  const std::string shape = r.at(pointer_of("grains.size_distribution")).get<std::string>();
+  if (shape == "uniform_diameter") s.grains.size_distribution = SizeDistribution::UniformDiameter;
+  else if (shape == "uniform_area") s.grains.size_distribution = SizeDistribution::UniformArea;
+  else if (shape == "gaussian") s.grains.size_distribution = SizeDistribution::Gaussian;
+  else
+    throw ScenarioError(origin + ": key 'grains.size_distribution' must be uniform_diameter, uniform_area or gaussian, got '" +
+                        shape + "'");
+  const double mean_disc_area = std::numbers::pi / 4 * s.grains.diameter * s.grains.diameter *
+                                mean_squared_diameter_ratio(s.grains.size_distribution, s.grains.polydispersity);
   if (given("silo.fill_height")) {
     s.silo.fill_height = number_at(r, "silo.fill_height");
     require(s.silo.fill_height > 0, origin, "silo.fill_height", "must be > 0, got " + num(s.silo.fill_height));
@@ -412,10 +418,17 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   require(s.filling.lattice_spacing >= 0.7 && s.filling.lattice_spacing <= 3, origin, "filling.lattice_spacing",
           "must be in [0.7, 3] (below 1 the discs overlap by up to 1 - spacing of a diameter), got " +
               num(s.filling.lattice_spacing));
+  const std::string method = r.at(pointer_of("filling.method")).get<std::string>();
+  require(method == "lattice" || method == "poured", origin, "filling.method", "must be lattice or poured, got '" + method + "'");
+  s.filling.poured = method == "poured";
   s.filling.relax_speed = number_at(r, "filling.relax_speed");
   require(s.filling.relax_speed > 0, origin, "filling.relax_speed", "must be > 0, got " + num(s.filling.relax_speed));
   require(s.silo.width >= s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity), origin,
           "silo.width", "(" + num(s.silo.width) + ") is narrower than one grain of the filling");
+
+  s.silo.base_grain_diameter = number_at(r, "silo.base.grain_diameter");
+  require(s.silo.base_grain_diameter >= 0 && s.silo.base_grain_diameter <= half_room, origin, "silo.base.grain_diameter",
+          "must be in [0, (W - D)/2 = " + num(half_room) + "] (0: a flat base), got " + num(s.silo.base_grain_diameter));
 
   s.reinsertion.below = number_at(r, "reinsertion.below");
   require(s.reinsertion.below > 0, origin, "reinsertion.below", "must be > 0 (h_e, a depth below the outlet), got " + num(s.reinsertion.below));
@@ -443,7 +456,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   if (s.scene.given) {
     parse_scene(user, r, s, origin);
     for (const char* silo_only : {"silo", "filling", "reinsertion", "sampling"}) r.erase(silo_only);
-    r["grains"].erase("count"), r["grains"].erase("polydispersity");
+    r["grains"].erase("count"), r["grains"].erase("polydispersity"), r["grains"].erase("size_distribution");
     for (const char* k : {"transient", "sample_every", "jam_after"}) r["time"].erase(k);
     r.erase("ensemble");
   } else {
@@ -472,6 +485,7 @@ SiloGeometry silo_geometry(const Scenario& s) {
   g.outlet_left = s.silo.outlet.center - s.silo.outlet.width / 2;
   g.outlet_right = s.silo.outlet.center + s.silo.outlet.width / 2;
   g.wall_top = std::max(1e4, 100 * s.silo.fill_height);
+  g.base_grain_diameter = s.silo.base_grain_diameter;
   return g;
 }
 

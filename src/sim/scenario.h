@@ -15,6 +15,7 @@
 #include "src/core/effects.h"
 #include "src/core/rigid_solver.h"
 #include "src/core/silo_geometry.h"
+#include "src/sim/size_distribution.h"
 
 namespace silo {
 
@@ -53,6 +54,7 @@ struct Scenario {
     double width = 40;  // W; side walls at x = -W/2 and x = +W/2, base at y = 0
     Outlet outlet;
     double fill_height = 305;  // H, estimated from the grain count (or given instead of it)
+    double base_grain_diameter = 0;  // 0: flat base; > 0: a row of fixed discs on it (rough base)
   } silo;
 
   struct Grains {
@@ -60,6 +62,7 @@ struct Scenario {
     double diameter = 1;         // mean diameter d
     double polydispersity = 0.1; // diameters uniform in d (1 +- polydispersity)
     double density = 1;          // rho; 2D discs: m = rho pi r^2
+    SizeDistribution size_distribution = SizeDistribution::UniformDiameter;
   } grains;
 
   ContactParams contact;  // grain-grain
@@ -81,6 +84,7 @@ struct Scenario {
     double settled_kinetic_energy = 1e-3;  // ... or once the mean kinetic energy per grain drops below this
     double lattice_spacing = 1.02;         // initial lattice spacing / largest diameter (< 1: overlapping)
     double relax_speed = 1;                // speed cap while an overlapping filling relaxes
+    bool poured = false;                   // random places at kPouredSolidFraction instead of the lattice
   } filling;
 
   struct Reinsertion {
@@ -144,6 +148,10 @@ struct KeyInfo {
   std::string help;
 };
 const std::vector<KeyInfo>& scenario_keys();
+
+// The resolved scenario as fingerprints hash it: keys added since studies were shipped are left
+// out where they hold their default, so a new key changes no finished member's fingerprint.
+nlohmann::json fingerprint_form(const nlohmann::json& resolved);
 
 // The command line's --set list: the same key twice is refused (ScenarioError), as a duplicate key
 // in a file is, since which one was meant is unclear. (Overrides applied later, a sweep group's

@@ -50,8 +50,7 @@ void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver s
     top = y_hi;
     v_max = std::sqrt(v2 + 2 * s.gravity * std::max(0.0, y_hi - y_lo));
   } else {
-    const double a = s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity);
-    top = lattice_fill_top(s.silo.width, s.grains.count, a);
+    top = initial_fill_top(s);
     v_max = std::sqrt(2 * s.gravity * (top + s.reinsertion.below));
   }
   s.largest_speed = v_max;

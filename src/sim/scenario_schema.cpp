@@ -13,11 +13,15 @@ const std::vector<Key>& schema() {
       {"silo.outlet.width", Kind::Number, 10.0, "D, outlet width"},
       {"silo.outlet.center", Kind::OptionalNumber, nullptr, "e, outlet centre measured from the base centre (give e or s)"},
       {"silo.outlet.gap_to_right_wall", Kind::OptionalNumber, nullptr, "s, gap between the outlet's right corner and the right wall (give e or s)"},
+      {"silo.base.grain_diameter", Kind::Number, 0.0,
+       "0: a flat base; > 0: a rough base, a row of fixed discs of this diameter centred on y = 0, touching, flush with the outlet corners", false},
       {"silo.fill_height", Kind::OptionalNumber, nullptr, "H, settled fill height; sets grains.count (give one of the two)"},
       {"grains.count", Kind::Integer, 13200, "N, number of grains"},
       {"grains.diameter", Kind::Number, 1.0, "mean diameter d"},
       {"grains.polydispersity", Kind::Number, 0.1, "diameters uniform in d(1 +- p)"},
       {"grains.density", Kind::Number, 1.0, "rho; disc mass rho pi r^2"},
+      {"grains.size_distribution", Kind::String, "uniform_diameter",
+       "uniform_diameter (the paper's reading), uniform_area (d^2 uniform), or gaussian (sd p d / 2, truncated at d(1 +- p))", false},
       {"contact.stiffness", Kind::Number, 1e6, "k_n, grain-grain"},
       {"contact.restitution", Kind::Number, 0.9, "e_n, grain-grain, in (0, 1]"},
       {"contact.friction", Kind::Number, 0.4, "mu_p, grain-grain"},
@@ -39,6 +43,8 @@ const std::vector<Key>& schema() {
       {"filling.settled_kinetic_energy", Kind::Number, 1e-3, "settling ends when mean kinetic energy per grain is below this"},
       {"filling.lattice_spacing", Kind::Number, 1.02, "initial triangular lattice spacing / largest diameter; < 1 overlaps (relaxed first)"},
       {"filling.relax_speed", Kind::Number, 1.0, "speed cap while an overlapping filling relaxes"},
+      {"filling.method", Kind::String, "lattice",
+       "lattice (the loose triangular lattice, settled) or poured (random non-overlapping places at solid fraction 0.45, poured onto the base)", false},
       {"reinsertion.below", Kind::Number, 6.0, "h_e: grains below y = -h_e re-enter at the top"},
       {"sampling.bin_width", Kind::Number, 1.0, "w, width of the Heaviside bins"},
       {"sampling.profile_height", Kind::Number, 0.0, "y of the outlet profile"},
@@ -220,6 +226,18 @@ std::string num(double v) {
 }  // namespace silo::scenario_detail
 
 namespace silo {
+
+nlohmann::json fingerprint_form(const nlohmann::json& resolved) {
+  nlohmann::json f = resolved;
+  for (const auto& k : scenario_detail::schema()) {
+    if (k.fingerprinted_at_default) continue;
+    const auto at = scenario_detail::pointer_of(k.path);
+    if (!f.contains(at) || f.at(at) != k.default_value) continue;
+    // The key, then each section it leaves empty: the form is the one before the key existed.
+    for (auto p = at; !p.empty() && (p == at || f.at(p).empty()); p = p.parent_pointer()) f[p.parent_pointer()].erase(p.back());
+  }
+  return f;
+}
 
 const std::vector<KeyInfo>& scenario_keys() {
   static const std::vector<KeyInfo> info = [] {

@@ -20,6 +20,9 @@ struct Key {
   Kind kind;
   json default_value;
   std::string help;
+  // Keys added after studies were shipped leave the fingerprint alone at their default, so that
+  // a finished member stays valid (fingerprint_form in scenario.h).
+  bool fingerprinted_at_default = true;
 };
 
 // Every key the parser accepts. Defaults are the paper's values (Bhateja & Jain 2021, Sec. II).
