@@ -46,6 +46,8 @@ report=$study/report.md
 section() { sed -n "/^## $1/,/^## /p" "$report" | sed '1,2d;$d'; }
 last_section() { sed -n "/^## $1/,\$p" "$report" | sed '1d'; }
 conventions_table=$(sed -n '/^- (0)/,$p' "$study/conventions.md")
+lammps_section() { /usr/bin/python3 docs/reproduction/page_sections.py lammps "$silo"; }
+sensitivity_section() { /usr/bin/python3 docs/reproduction/page_sections.py sensitivity "$silo"; }
 figure() { [[ -s $study/figures/$1.png ]] && echo "![$2](reproduction/study/figures/$1.png)" || echo "($2: not drawn yet, $study/figures/$1.png missing)"; }
 
 cat > docs/REPRODUCTION.md << EOF
@@ -102,6 +104,10 @@ $(section "The published curves on our data")
 
 $(section "Precision at each s")
 
+## How the per-s parameters run with s
+
+$(section "How the per-s parameters run with s")
+
 ## The conventions, each an option of \`silo analyze\`
 
 The defaults are the paper's reading, from its own description:
@@ -119,6 +125,18 @@ The defaults are the paper's reading, from its own description:
   when it is above 1.
 - **phi0** (\`--no-phi0-error\`): by default each configuration's phi0 is moved by its own
   error and the fit repeated; the shifts are added to the solid-fraction parameters' errors.
+- **Corner bins** (\`--corner-bins\`): the bins centred on an outlet corner lie half over the
+  base and hold 55-60% of an interior bin's samples; the paper does not say whether it fitted
+  them. \`keep\` (default) fits them like the others, \`drop\` leaves them out.
+- **phi0's definition** (\`--phi0\`): "the solid fraction at the outlet centre", interpolated
+  between the two central bins (\`centre\`), or the profile's highest bin in the outlet (\`peak\`).
+- **Members** (\`--members\`): every finished member (\`all\`), or only those the stationarity
+  test does not flag (\`steady\`): the decision on the flagged members below.
+
+The readings the paper leaves open (the fit weights, the corner bins, the s = 0 wall rule and
+phi0's definition) give each parameter's systematic spread in the parameter table: for each
+reading the largest shift it makes, added in quadrature. The error conventions (covariance,
+phi0's error) and the data decision (members) are shown but not counted there.
 
 Each column changes one convention from the default (column 0):
 
@@ -168,6 +186,14 @@ $(figure field_D9_s0 "field D = 9, s = 0")
 Member 0 of D = 10, e = 0 at the end of its sampling, coloured by speed (Fig. 1b):
 
 $(figure snapshot "snapshot")
+
+## LAMMPS at s = 1
+
+$(lammps_section)
+
+## What the paper leaves unstated: a sensitivity budget
+
+$(sensitivity_section)
 
 ## What still differs, and why
 

@@ -18,7 +18,7 @@ for d in "$study"/D*_*/; do
   configs=$((configs + 1))
 done
 (( configs >= 6 )) || fail "the shipped study has $configs finished configurations"
-"$silo" analyze "$copy" --quiet || fail "analyze of the shipped study"
+"$silo" analyze "$copy" --compare --quiet || fail "analyze of the shipped study"
 /usr/bin/python3 - "$study/fits.json" "$copy/fits.json" << 'PY' || fail "the re-analysis differs from the committed fits.json"
 import json, math, sys
 old, new = (json.load(open(f)) for f in sys.argv[1:3])

@@ -3,11 +3,15 @@
 // scalings follow the paper (phi0 interpolated at the centre for odd D, the wall bins left out at
 // s = 0); and the collapse metric tells a collapsing family from one that does not collapse.
 #include <cmath>
+#include <filesystem>
+
+#include <unistd.h>
 
 #include <doctest/doctest.h>
 
 #include "src/analysis/analysis.h"
 #include "src/analysis/collapse.h"
+#include "src/analysis/fit.h"
 #include "src/analysis/paper_fits.h"
 #include "src/core/random.h"
 
@@ -340,6 +344,131 @@ TEST_CASE("the_collapse_metric_ranks_a_collapsing_family_above_a_non_collapsing_
   CHECK(good.chi2_per_dof < 1 + 3 * std::sqrt(2.0 / good.dof) + 0.5);  // noise, plus a little interpolation error
   CHECK(bad.chi2_per_dof > 10 * good.chi2_per_dof);
   CHECK(good.curves == 6);
+}
+
+TEST_CASE("corner_bins_left_out_are_the_bins_that_straddle_an_outlet_corner") {
+  Rng rng(23);
+  // Bins centred on the corners (xhat = +-1) straddle them; moved by half a bin, the corners fall
+  // on bin edges and no bin straddles one.
+  for (const double shift : {0.0, 0.5}) {
+    ConfigResult c = synthetic(10, 15, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.01, 0.005, rng);
+    for (auto& r : c.profile) r.x += shift;
+    const std::size_t kept = scaled_velocity(c).x.size(), kept_phi = scaled_solid_fraction(c).x.size();
+    c.conventions.corner_bins = Conventions::CornerBins::drop;
+    CAPTURE(shift);
+    CHECK(scaled_velocity(c).x.size() == kept - (shift == 0 ? 2 : 0));
+    CHECK(scaled_solid_fraction(c).x.size() == kept_phi);  // phi never uses |xhat| = 1
+    for (double xb : scaled_velocity(c).x) CHECK(std::fabs(xb) < 1 - 1e-9);
+  }
+}
+
+TEST_CASE("phi0_by_the_peak_reading_is_the_highest_bin_in_the_outlet") {
+  Rng rng(29);
+  ConfigResult c = synthetic(10, 15, {0, 1.88, 0.98, 0.49}, {0.083, 0}, 0.8, 0.01, 0.0, rng);
+  for (auto& r : c.profile) r.phi = 0.7 - 0.01 * (r.xhat - 0.4) * (r.xhat - 0.4);  // highest at xhat = 0.4
+  const double centre = centre_solid_fraction(c);
+  c.conventions.phi0 = Conventions::Phi0::peak;
+  CHECK(centre_solid_fraction(c) == doctest::Approx(0.7));  // the bin at x = 2, xhat = 0.4
+  CHECK(centre_solid_fraction(c) > centre);
+}
+
+TEST_CASE("a_median_of_an_even_count_is_the_mean_of_the_middle_two") {
+  CHECK(median({29.04, 7.3}) == doctest::Approx(18.17));
+  CHECK(median({5.0, 1.0, 3.0}) == 3.0);
+  CHECK(median({4.0, 1.0, 3.0, 2.0}) == 2.5);
+  CHECK(std::isnan(median({})));
+}
+
+TEST_CASE("the_verdict_measures_the_distance_outside_the_published_rounding_interval_in_stat_and_sys") {
+  // gamma 0.9832 lies inside [0.975, 0.985]: distance 0 however small its error; alpha2 0.9869
+  // +- 0.0013 lies 0.0019 above 0.985: 1.5 errors, where the raw distance is 5.3; a systematic
+  // spread of 0.0013 beside it divides that by sqrt(2).
+  nlohmann::json fits = {{"configurations", 1}, {"git", "test"}, {"collapse", nlohmann::json::object()},
+                         {"collapse_criterion", "c"},
+                         {"parameters", {{"gamma", {{"value", 0.9832}, {"error", 0.00064}}},
+                                         {"alpha2", {{"value", 0.9869}, {"error", 0.0013}}},
+                                         {"nu", {{"value", 0.4568}, {"error", nullptr}}}}}};
+  const std::string r = analysis_report(fits);
+  auto row = [&](const std::string& name) {
+    const auto at = r.find("| " + name + " |");
+    REQUIRE(at != std::string::npos);
+    return r.substr(at, r.find('\n', at) - at);
+  };
+  CHECK(row("gamma").find("| 0 | yes |") != std::string::npos);
+  CHECK(row("alpha2").find("| 5.3 | 1.5 | yes |") != std::string::npos);
+  CHECK(row("nu").find("undetermined") != std::string::npos);
+  CHECK(r.find("distance <= 3") != std::string::npos);
+  // With the conventions' variants: a reading that moves alpha2 by 0.0013 is its systematic spread.
+  nlohmann::json shifted = fits;
+  shifted["parameters"]["alpha2"]["value"] = 0.9869 + 0.0013;
+  ConventionVariant reading{"corner bins left out", Conventions{}, "corner bins"};
+  ConventionVariant other{"covariance shrunk", Conventions{}, ""};  // an error convention: no spread
+  nlohmann::json far = fits;
+  far["parameters"]["alpha2"]["value"] = 2.0;
+  add_systematics(fits, {{reading, shifted}, {other, far}});
+  CHECK(fits["parameters"]["alpha2"]["systematic"]["value"].get<double>() == doctest::Approx(0.0013));
+  CHECK(row("alpha2").find("| 5.3 | 1.5 |") != std::string::npos);  // the old report
+  const std::string with_sys = analysis_report(fits);
+  const auto at = with_sys.find("| alpha2 |");
+  CHECK(with_sys.substr(at, with_sys.find('\n', at) - at).find("| 0.0013 | 5.3 | 1 | yes |") != std::string::npos);
+}
+
+TEST_CASE("a_published_set_is_tested_with_the_error_bars_as_they_are_and_scaled_by_a_misfit") {
+  // A straight line through a parabola: chi2/dof far above 1. The unscaled Delta chi2 takes the
+  // error bars as they are; the scaled one divides by chi2/dof, and its z is the smaller.
+  FitProblem f{"line", {"c", "m"}, {0, 1}, [](const std::vector<double>& p, double x) { return p[0] + p[1] * x; }, {}, {}, {}};
+  for (int k = 0; k <= 20; ++k) f.x.push_back(k / 10.0), f.y.push_back(k * k / 100.0), f.sigma.push_back(0.01);
+  f.covariance = CovarianceScaling::up_only;
+  f.reference = {-0.2, 2.05};
+  const FitResult r = fit(f);
+  REQUIRE(r.chi2_per_dof > 10);
+  CHECK(r.reference.delta_chi2 == doctest::Approx(r.reference.delta_chi2_scaled * r.chi2_per_dof));
+  CHECK(r.reference.z_unscaled > r.reference.z);
+  CHECK(r.to_json()["reference"].contains("z_unscaled"));
+}
+
+TEST_CASE("the_error_of_beta_and_gamma_a_mean_over_s_holds_their_scatter_over_s") {
+  // On the shipped study: the per-s values of Eq. (8) scatter more than their own errors say,
+  // and the mean's error is their standard error, not sqrt(sum sigma^2) / n.
+  const nlohmann::json fits = read_json_file(std::string(SILO_SOURCE_DIR) + "/docs/reproduction/study/fits.json");
+  for (const char* p : {"beta", "gamma"}) {
+    std::vector<double> v, e;
+    for (const auto& [s, f] : fits["fits"]["per_s"].items())
+      v.push_back(f["eq8"]["parameters"][p]["value"].get<double>()), e.push_back(f["eq8"]["parameters"][p]["error"].get<double>());
+    const double n = static_cast<double>(v.size());
+    double m = 0, ss = 0, var = 0;
+    for (double x : v) m += x / n;
+    for (std::size_t i = 0; i < v.size(); ++i) ss += (v[i] - m) * (v[i] - m), var += e[i] * e[i];
+    const double scatter = std::sqrt(ss / (n - 1) / n), propagated = std::sqrt(var) / n;
+    CAPTURE(p);
+    CHECK(fits["parameters"][p]["value"].get<double>() == doctest::Approx(m).epsilon(1e-12));
+    CHECK(fits["parameters"][p]["error"].get<double>() == doctest::Approx(std::max(scatter, propagated)).epsilon(1e-12));
+    CHECK(scatter > 2 * propagated);  // the study's case: the scatter dominates
+  }
+}
+
+TEST_CASE("eq7_refitted_from_profile_csvs_own_errors_gets_the_fits_chi2") {
+  // A user who refits the shipped centric profiles from profile.csv alone (no member files) uses
+  // its primary error columns; they are the fits' errors, so chi^2 comes out as fits.json's.
+  namespace fs = std::filesystem;
+  const fs::path study = fs::path(SILO_SOURCE_DIR) / "docs/reproduction/study";
+  const nlohmann::json fits = read_json_file((study / "fits.json").string());
+  const fs::path tmp = fs::temp_directory_path() / ("silo_refit_" + std::to_string(::getpid()));
+  std::vector<ConfigResult> centric;
+  for (const int D : {9, 10, 11, 12, 13, 14}) {
+    const std::string name = "D" + std::to_string(D) + "_e0";
+    fs::create_directories(tmp / name);
+    for (const char* f : {"profile.csv", "summary.json"})
+      fs::copy_file(study / name / f, tmp / name / f, fs::copy_options::overwrite_existing);
+    centric.push_back(read_config_result((tmp / name).string(), name));
+  }
+  fs::remove_all(tmp);
+  const FitResult f = fit_eq7(pointers(centric));
+  const double shipped = fits["fits"]["eq7"]["chi2"].get<double>();
+  CAPTURE(f.chi2);
+  CAPTURE(shipped);
+  CHECK(std::fabs(f.chi2 / shipped - 1) < 0.2);
+  CHECK(f.at("nu") == doctest::Approx(fits["parameters"]["nu"]["value"].get<double>()).epsilon(0.01));
 }
 
 TEST_SUITE_END();

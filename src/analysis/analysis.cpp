@@ -29,13 +29,16 @@ std::vector<ProfileRow> read_profile_csv(const std::string& path) {
   std::getline(in, line);  // header: x,xhat,vy,vy_stderr,phi,phi_stderr,samples[,vy_pooled,vy_pooled_stderr]
   if (line.rfind("x,xhat,vy,vy_stderr,phi,phi_stderr,samples", 0) != 0)
     throw std::runtime_error(path + ": not a silo-dem profile (header '" + line + "')");
-  const int columns = line.find(",vy_pooled,vy_pooled_stderr") != std::string::npos ? 9 : 7;
+  // Older files lack the pooled (9 columns) or the member-only errors (11).
+  const int columns = line.find(",vy_member_stderr,phi_member_stderr") != std::string::npos ? 11
+                      : line.find(",vy_pooled,vy_pooled_stderr") != std::string::npos   ? 9
+                                                                                         : 7;
   std::vector<ProfileRow> rows;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    double v[9] = {0, 0, 0, 0, 0, 0, 0, NAN, NAN};
+    double v[11] = {0, 0, 0, 0, 0, 0, 0, NAN, NAN, NAN, NAN};
     if (!read_csv_numbers(line, v, columns)) throw std::runtime_error(path + ": unreadable row '" + line + "'");
-    rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]});
+    rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]});
   }
   return rows;
 }
@@ -222,17 +225,21 @@ json analyze(const std::vector<FamilyMember>& members) {
     }
   }
   fits["per_s"] = per_s;
-  auto mean_with_error = [](const std::vector<double>& v, const std::vector<double>& e) {
-    double m = 0, var = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) m += v[i], var += e[i] * e[i];
+  // The paper's beta and gamma are means over s. The error of a mean over s is the standard
+  // error of the per-s values, which holds their scatter, or the propagated per-s errors where
+  // those are larger (a few s only).
+  auto mean_over_s = [](const std::vector<double>& v, const std::vector<double>& e) {
     const double n = static_cast<double>(v.size());
-    return std::pair{m / n, std::sqrt(var) / n};
+    double m = 0, var = 0, ss = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) m += v[i], var += e[i] * e[i];
+    m /= n;
+    for (double x : v) ss += (x - m) * (x - m);
+    const double propagated = std::sqrt(var) / n, scatter = v.size() > 1 ? std::sqrt(ss / (n - 1) / n) : NAN;
+    json p = parameter(m, std::isfinite(scatter) ? std::max(propagated, scatter) : propagated);
+    p["error_propagated"] = number_or_null(propagated), p["error_from_scatter"] = number_or_null(scatter);
+    return p;
   };
-  if (!beta.empty()) {
-    const auto [bm, be] = mean_with_error(beta, beta_err);
-    const auto [gm, ge] = mean_with_error(gamma, gamma_err);
-    params["beta"] = parameter(bm, be), params["gamma"] = parameter(gm, ge);
-  }
+  if (!beta.empty()) params["beta"] = mean_over_s(beta, beta_err), params["gamma"] = mean_over_s(gamma, gamma_err);
   if (s_all.size() >= 4) {
     const FitResult f9 = fit_of_s("Eq. (9)", {"a", "b", "c"}, {0.4, 1.0, 0.05}, eq9_alpha_of_s, s_all, alpha, alpha_err, conv);
     fits["eq9"] = f9.to_json();
@@ -242,7 +249,38 @@ json analyze(const std::vector<FamilyMember>& members) {
     const FitResult f10 = fit_eq10(s_all, mu, mu_err, nu, conv, published({"A", "B"}));
     fits["eq10"] = f10.to_json();
     for (const char* p : {"A", "B"}) params[p] = parameter(f10.at(p), f10.error_of(p));
+    // B depends on the nu held fixed: with the paper's.
+    fits["eq10_published_nu"] = fit_eq10(s_all, mu, mu_err, published({"nu"})[0], conv).to_json();
   }
+  // How mu(s) and xi(s) run with s away from the wall: straight lines, mu over s >= 2 and xi
+  // over s >= 3 (s = 1, 2 set the exclusion of the published xi decrease), and the published
+  // Eq. (14) on those xi points.
+  auto trend = [&](const char* name, const std::vector<double>& s, const std::vector<double>& y, const std::vector<double>& e,
+                   double from) {
+    std::vector<double> ss, yy, ee;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s[i] >= from) ss.push_back(s[i]), yy.push_back(y[i]), ee.push_back(e[i]);
+    if (ss.size() < 3) return json(nullptr);
+    FitProblem f{name, {"intercept", "slope"}, {yy.front(), 0}, [](const std::vector<double>& p, double x) { return p[0] + p[1] * x; },
+                 ss, yy, floored_sigmas(ee)};
+    f.covariance = conv.shrink_covariance ? CovarianceScaling::by_chi2 : CovarianceScaling::up_only;
+    json j = fit(f).to_json();
+    j["from_s"] = from;
+    return j;
+  };
+  json trends = json::object();
+  if (!mu.empty()) trends["mu"] = trend("mu(s), s >= 2", s_all, mu, mu_err, 2);
+  if (!xi.empty()) {
+    trends["xi"] = trend("xi(s), s >= 3", s_pos, xi, xi_err, 3);
+    const auto pub = published({"c2", "d2", "lambda2"});
+    double chi2 = 0;
+    int n = 0;
+    const auto sig = floored_sigmas(xi_err);
+    for (std::size_t i = 0; i < s_pos.size(); ++i)
+      if (s_pos[i] >= 3) chi2 += std::pow((xi[i] - power_law_decrease(pub, s_pos[i])) / sig[i], 2), ++n;
+    if (!trends["xi"].is_null()) trends["xi"]["published_eq14_chi2"] = chi2, trends["xi"]["published_eq14_points"] = n;
+  }
+  fits["trends"] = trends;
   if (s_pos.size() >= 4) {
     const FitResult f13 = fit_of_s("Eq. (13)", {"c1", "d1", "lambda1"}, {0.025, 0.0005, 1.5}, power_law_decrease, s_pos, C, C_err, conv);
     const FitResult f14 = fit_of_s("Eq. (14)", {"c2", "d2", "lambda2"}, {0.17, 0.05, 0.2}, power_law_decrease, s_pos, xi, xi_err, conv);
@@ -251,6 +289,27 @@ json analyze(const std::vector<FamilyMember>& members) {
     fits["eq14"]["lambda_profile"] = power_law_lambda_profile(s_pos, xi, floored_sigmas(xi_err)).to_json();
     for (const char* p : {"c1", "d1", "lambda1"}) params[p] = parameter(f13.at(p), f13.error_of(p));
     for (const char* p : {"c2", "d2", "lambda2"}) params[p] = parameter(f14.at(p), f14.error_of(p));
+  }
+  // phi at +xbar against -xbar at s = 1, per outlet width: the largest difference in the
+  // outlet and its error (the published C(1) > 0 makes the side towards the wall denser).
+  if (by_s.count(1.0)) {
+    json asym = json::object();
+    for (const ConfigResult* c : by_s.at(1.0)) {
+      double worst = 0, worst_err = NAN, worst_x = NAN;
+      for (const auto& r : c->profile) {
+        const double xb = 2 * (r.x - c->e) / c->D;
+        if (!(xb > 0 && xb < 1 - 1e-9) || !in_solid_fraction_fit(*c, r)) continue;
+        for (const auto& q : c->profile)
+          if (std::fabs((q.x - c->e) + (r.x - c->e)) < 1e-9 && in_solid_fraction_fit(*c, q)) {
+            const double d = r.phi - q.phi;
+            if (std::fabs(d) > std::fabs(worst)) worst = d, worst_err = std::hypot(r.phi_stderr, q.phi_stderr), worst_x = xb;
+          }
+      }
+      char key[32];
+      std::snprintf(key, sizeof key, "D=%g", c->D);
+      asym[key] = {{"largest", worst}, {"error", number_or_null(worst_err)}, {"at_xbar", number_or_null(worst_x)}};
+    }
+    out["asymmetry_s1"] = asym;
   }
   out["parameters"] = params;
   out["fits"] = fits;
@@ -294,6 +353,13 @@ std::string reference_z(const json& fit) {
   return t;
 }
 
+std::string z_cell(const json& reference, const char* key) {
+  if (!reference.contains(key)) return "-";
+  const json& z = reference[key];
+  if (z.is_null()) return "> 37";
+  return digits(z.get<double>(), 2);
+}
+
 std::string chi2_cell(const json& fit) {
   char t[32];
   std::snprintf(t, sizeof t, "%.2f", number(fit["chi2_per_dof"]));
@@ -305,17 +371,18 @@ std::string published_curves_section(const json& F) {
   std::ostringstream r;
   r << "\n## The published curves on our data\n\n"
     << "Each fit's own points and errors, with the published parameters in place of ours: Delta chi2 = "
-       "chi2(published) - chi2(ours), divided by max(1, chi2/dof) as the errors are, and the two-sided z of its "
-       "p-value (chi2 with a degree of freedom per parameter). Below 3 our data do not tell the published curve from "
-       "ours; Eq. (10) keeps our nu, so it tests the published A and B alone.\n\n"
-    << "| fit | points | chi2/dof, ours | Delta chi2 (scaled), published | z |\n|---|---|---|---|---|\n";
+       "chi2(published) - chi2(ours), with the error bars as they are, and the same divided by max(1, chi2/dof) as "
+       "the parameter errors are (a fit that misses its points by more than their errors does not then reject every "
+       "other curve by itself); each with the two-sided z of its p-value (chi2 with a degree of freedom per parameter). "
+       "Below 3 our data do not tell the published curve from ours; Eq. (10) keeps our nu, so it tests the published A "
+       "and B alone.\n\n"
+    << "| fit | points | chi2/dof, ours | Delta chi2 | its z | Delta chi2 / max(1, chi2/dof) | its z |\n|---|---|---|---|---|---|---|\n";
   for (const char* k : {"eq7", "eq9", "eq10", "eq11", "eq13", "eq14"}) {
     if (!F.contains(k) || !F[k].contains("reference")) continue;
     const json& f = F[k];
-    char d[32];
-    std::snprintf(d, sizeof d, "%.4g", number(f["reference"]["delta_chi2_scaled"]));
-    r << "| " << f["fit"].get<std::string>() << " | " << f["points"].get<int>() << " | " << chi2_cell(f) << " | " << d << " | "
-      << reference_z(f) << " |\n";
+    r << "| " << f["fit"].get<std::string>() << " | " << f["points"].get<int>() << " | " << chi2_cell(f) << " | "
+      << digits(number(f["reference"]["delta_chi2"]), 3) << " | " << z_cell(f["reference"], "z_unscaled") << " | "
+      << digits(number(f["reference"]["delta_chi2_scaled"]), 3) << " | " << reference_z(f) << " |\n";
   }
   if (F.contains("per_s") && !F["per_s"].empty()) {
     r << "\nPer s, the published profile at that s (Eq. 8: alpha from Eq. 9, mu from Eq. 10, the mean beta and gamma; "
@@ -376,7 +443,143 @@ std::string precision_section(const json& F) {
   return r.str();
 }
 
+std::string value_cell(double value, double error) {
+  if (!std::isfinite(value)) return "-";
+  return std::isfinite(error) && error > 0 ? with_error(value, error) : digits(value, 2) + ", undetermined";
+}
+
+std::string slope_text(const json& f) {
+  const json& q = f["parameters"]["slope"];
+  return (number(q["value"]) >= 0 ? "+" : "") + with_error(number(q["value"]), number(q["error"])) + " per unit s (chi2/dof " +
+         digits(number(f["chi2_per_dof"]), 2) + ")";
+}
+
+// The numbers the page's sentences about mu(s), xi(s), B and the s = 1 asymmetry rest on.
+std::string trends_section(const json& fits) {
+  const json& F = fits["fits"];
+  std::ostringstream r;
+  const bool mu = F.contains("trends") && F["trends"].contains("mu") && !F["trends"]["mu"].is_null();
+  const bool xi = F.contains("trends") && F["trends"].contains("xi") && !F["trends"]["xi"].is_null();
+  if (!mu && !xi && !fits.contains("asymmetry_s1")) return "";
+  r << "\n## How the per-s parameters run with s\n\n";
+  if (mu) r << "- mu(s), s >= 2, as a straight line: slope " << slope_text(F["trends"]["mu"]) << ".\n";
+  if (F.contains("eq10_published_nu")) {
+    const json& q = F["eq10_published_nu"]["parameters"];
+    r << "- Eq. (10) with the paper's nu = " << published({"nu"})[0] << " held instead of ours: A = "
+      << value_cell(number(q["A"]["value"]), number(q["A"]["error"])) << ", B = " << value_cell(number(q["B"]["value"]), number(q["B"]["error"]))
+      << " (with ours: the parameter table).\n";
+  }
+  if (xi) {
+    const json& x = F["trends"]["xi"];
+    r << "- xi(s), s >= 3, as a straight line: slope " << slope_text(x) << "; the published Eq. (14) on these "
+      << x["published_eq14_points"].get<int>() << " points: chi2 " << digits(number(x["published_eq14_chi2"])) << ".\n";
+  }
+  if (fits.contains("asymmetry_s1")) {
+    r << "- s = 1, phi(+xbar) - phi(-xbar), the largest difference in the outlet per width:";
+    for (const auto& [D, a] : by_number(fits["asymmetry_s1"]))
+      r << " D = " << D << ": " << value_cell(number((*a)["largest"]), number((*a)["error"])) << " (xbar " << digits(number((*a)["at_xbar"]), 2)
+        << ");";
+    r << "\n";
+  }
+  return r.str();
+}
+
+// One rule for every verdict on the page: within 3 errors.
+constexpr double kVerdictSigmas = 3;
+
+struct Verdict {
+  double value = NAN, stat = NAN, sys = NAN;
+  double raw = NAN;       // |ours - published| / stat
+  double distance = NAN;  // outside the rounding interval, in sqrt(stat^2 + sys^2)
+};
+
+Verdict verdict_of(const json& q, const Published& pub) {
+  Verdict v;
+  v.value = number(q["value"]), v.stat = number(q["error"]);
+  if (q.contains("systematic")) v.sys = number(q["systematic"]["value"]);
+  const double total = std::hypot(v.stat, std::isfinite(v.sys) ? v.sys : 0.0);
+  v.raw = std::fabs(v.value - pub.value) / v.stat;
+  v.distance = std::max(0.0, std::fabs(v.value - pub.value) - pub.half_unit) / total;
+  return v;
+}
+
+std::string verdict_rule_text(const json& fits) {
+  const bool with_sys = fits.contains("systematic_readings");
+  std::string t =
+      "The published values are quoted to two or three digits without an error, so each stands for its rounding "
+      "interval, the value +- half a unit of its last digit. *distance*: how far ours lies outside that interval, in our "
+      "total error sqrt(stat^2 + sys^2); *raw distance*: |ours - published| / stat, the interval and sys ignored. stat is "
+      "the fit's error; sys ";
+  t += with_sys ? "the spread of our value over the readings the paper leaves open (the table below)."
+                : "is not estimated here (`silo analyze --compare` estimates it), so the distance uses stat alone.";
+  return t + " Within error: distance <= " + digits(kVerdictSigmas) + ".";
+}
+
+// The systematic spread, reading by reading.
+std::string systematics_section(const json& p) {
+  std::vector<std::string> readings;
+  for (const auto& [name, q] : p.items())
+    if (q.contains("systematic"))
+      for (const auto& [reading, shift] : q["systematic"]["by_reading"].items())
+        if (std::find(readings.begin(), readings.end(), reading) == readings.end()) readings.push_back(reading);
+  if (readings.empty()) return "";
+  std::ostringstream r;
+  r << "\nThe systematic spread: for each reading the paper leaves open, the largest shift of our value when that "
+       "reading alone is changed (the conventions table below), added in quadrature over the readings; beside it the "
+       "statistical error.\n\n| parameter | stat |";
+  for (const auto& k : readings) r << " " << k << " |";
+  r << " sys |\n|---|---|";
+  for (std::size_t k = 0; k < readings.size(); ++k) r << "---|";
+  r << "---|\n";
+  for (const auto& pub : published_values()) {
+    if (!p.contains(pub.name) || !p[pub.name].contains("systematic")) continue;
+    const json& q = p[pub.name];
+    r << "| " << pub.name << " | " << digits(number(q["error"]), 2) << " |";
+    for (const auto& k : readings) {
+      const json& s = q["systematic"]["by_reading"];
+      r << " " << (s.contains(k) && s[k].is_number() ? digits(s[k].get<double>(), 2) : std::string("-")) << " |";
+    }
+    r << " " << digits(number(q["systematic"]["value"]), 2) << " |\n";
+  }
+  return r.str();
+}
+
 }  // namespace
+
+void add_systematics(json& fits, const std::vector<std::pair<ConventionVariant, json>>& variants) {
+  json& params = fits.at("parameters");
+  json readings = json::array();
+  for (const auto& [v, f] : variants)
+    if (!v.reading.empty() && std::find(readings.begin(), readings.end(), v.reading) == readings.end()) readings.push_back(v.reading);
+  fits["systematic_readings"] = readings;
+  for (auto& [name, q] : params.items()) {
+    const double value = number(q["value"]), error = number(q["error"]);
+    if (!std::isfinite(value) || !std::isfinite(error)) continue;  // undetermined: no spread to speak of
+    json by = json::object();
+    double sum2 = 0;
+    for (const auto& [v, f] : variants) {
+      if (v.reading.empty() || !f.at("parameters").contains(name)) continue;
+      const double shift = std::fabs(number(f["parameters"][name]["value"]) - value);
+      if (!std::isfinite(shift)) continue;
+      const double before = by.contains(v.reading) ? by[v.reading].get<double>() : 0.0;
+      by[v.reading] = std::max(before, shift);
+    }
+    for (const auto& [k, s] : by.items()) sum2 += s.get<double>() * s.get<double>();
+    q["systematic"] = {{"value", std::sqrt(sum2)}, {"by_reading", by}};
+  }
+  // The decision on the members the stationarity test flags: how far leaving them out moves
+  // each parameter, in its statistical errors.
+  for (const auto& [v, f] : variants) {
+    if (v.conventions.members != Conventions::Members::steady) continue;
+    json moved = json::object();
+    for (const auto& [name, q] : params.items()) {
+      const double value = number(q["value"]), error = number(q["error"]);
+      if (!std::isfinite(error) || !f.at("parameters").contains(name)) continue;
+      moved[name] = std::fabs(number(f["parameters"][name]["value"]) - value) / error;
+    }
+    fits["without_flagged_members"] = moved;
+  }
+}
 
 std::string analysis_report(const json& fits) {
   std::ostringstream r;
@@ -386,26 +589,25 @@ std::string analysis_report(const json& fits) {
     << fits.at("git").get<std::string>() << ".\n\n";
   if (fits.contains("conventions_text"))
     r << "Conventions: " << fits["conventions_text"].get<std::string>() << " (`silo analyze --help`; `--compare` for the others).\n\n";
-  r << "## Parameters against the published values\n\n"
-    << "Within error: |ours - published| <= 2 standard errors of ours (the published values carry no error).\n\n"
-    << "| parameter | equation | published | ours +- error | within error? |\n|---|---|---|---|---|\n";
+  r << "## Parameters against the published values\n\n" << verdict_rule_text(fits) << "\n\n"
+    << "| parameter | equation | published | ours +- stat | sys | raw distance | distance | within error? |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
   const json& p = fits.at("parameters");
   for (const auto& pub : published_values()) {
     r << "| " << pub.name << " | " << pub.equation << " | " << pub.value << " | ";
     if (!p.contains(pub.name) || p[pub.name]["value"].is_null()) {
-      r << "not measured | - |\n";
+      r << "not measured | - | - | - | - |\n";
       continue;
     }
-    const double v = p[pub.name]["value"].get<double>();
-    const double e = p[pub.name]["error"].is_null() ? NAN : p[pub.name]["error"].get<double>();
-    r << with_error(v, e) << " | ";
-    const double z = std::fabs(v - pub.value) / e;
-    char sigmas[32];
-    std::snprintf(sigmas, sizeof sigmas, "%.1f", z);
-    if (std::isfinite(z)) r << (z <= 2 ? "yes" : "no") << " (" << sigmas << " sigma)";
-    else r << "no error";
-    r << " |\n";
+    const Verdict v = verdict_of(p[pub.name], pub);
+    r << value_cell(v.value, v.stat) << " | " << (std::isfinite(v.sys) ? digits(v.sys, 2) : std::string("-")) << " | ";
+    if (!std::isfinite(v.stat)) {
+      r << "- | - | undetermined |\n";
+      continue;
+    }
+    r << digits(v.raw, 2) << " | " << digits(v.distance, 2) << " | " << (v.distance <= kVerdictSigmas ? "yes" : "no") << " |\n";
   }
+  r << systematics_section(p);
   if (p.contains("beverloo_C"))
     r << "\nBeverloo (2D): Q = C sqrt(g) (D - k d)^(3/2) with C = "
       << with_error(number(p["beverloo_C"]["value"]), number(p["beverloo_C"]["error"])) << " grains per unit time, k = "
@@ -424,7 +626,7 @@ std::string analysis_report(const json& fits) {
         << reference_z(*f) << " |\n";
     }
   }
-  if (fits.contains("fits")) r << published_curves_section(fits["fits"]) << precision_section(fits["fits"]);
+  if (fits.contains("fits")) r << published_curves_section(fits["fits"]) << precision_section(fits["fits"]) << trends_section(fits);
 
   r << "\n## Collapse of the scaled profiles\n\n" << fits.at("collapse_criterion").get<std::string>() << ".\n\n"
     << "| family | outlet widths | v_y chi2/dof | collapses? | v_y rms spread | phi chi2/dof | collapses? | phi rms spread |\n"
@@ -448,17 +650,28 @@ std::string analysis_report(const json& fits) {
     (c["by"] == "e" ? e_spread : s_spread).push_back(vs);
     if (c["by"] == "e" && !c["velocity_collapses"].get<bool>()) e_fail.push_back(k);
   }
-  auto median = [](std::vector<double> v) -> double {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   if (!e_scores.empty() && !s_scores.empty()) {
     const double me = median(e_scores), ms = median(s_scores);
-    r << "\nMedian v_y chi2/dof: " << me << " over the e family, " << ms << " over the s family: "
-      << (ms < me ? "s collapses the velocity profiles better than e" : "s does not collapse the velocity profiles better than e")
-      << ".\nMedian v_y rms spread: " << 100 * median(e_spread) << "% over the e family, " << 100 * median(s_spread)
-      << "% over the s family (no error bars involved).\n";
+    r << "\nMedian v_y chi2/dof: " << digits(me) << " over the e family (" << e_scores.size() << " values), " << digits(ms)
+      << " over the s family (" << s_scores.size() << ").\nMedian v_y rms spread: " << digits(100 * median(e_spread), 2)
+      << "% over the e family, " << digits(100 * median(s_spread), 2) << "% over the s family (no error bars involved).\n";
+  }
+  std::vector<std::string> passing;
+  double lo = INFINITY, hi = 0;
+  for (const auto& [k, c] : rows) {
+    if (c["velocity_collapses"].get<bool>()) passing.push_back(k);
+    const double vs = number(c["velocity"]["rms_spread"]);
+    if (std::isfinite(vs)) lo = std::min(lo, vs), hi = std::max(hi, vs);
+  }
+  if (!rows.empty()) {
+    r << "\n";
+    if (passing.empty()) r << "No family's velocity profiles collapse at the noise level, e = 0 included";
+    else {
+      r << "The velocity profiles collapse at the noise level for:";
+      for (const auto& k : passing) r << " " << k;
+    }
+    r << "; the widths' profiles differ from their common curve by " << digits(100 * lo, 2) << "% to " << digits(100 * hi, 2)
+      << "% rms. Self-similarity holds at that level, not at the level of the error bars.\n";
   }
   if (!e_fail.empty()) {
     r << "By e, the velocity profiles fail to collapse at:";
@@ -485,17 +698,28 @@ std::string analysis_report(const json& fits) {
       char expected[32];
       std::snprintf(expected, sizeof expected, "%.1f", 0.0054 * st["members_tested"].get<int>());
       r << " by chance alone, " << expected << " would be expected (|z| > 3 in one of the two series).\n";
+      if (fits.contains("without_flagged_members") && !fits["without_flagged_members"].empty()) {
+        std::string worst;
+        double most = -1;
+        for (const auto& [name, z] : fits["without_flagged_members"].items())
+          if (z.get<double>() > most) most = z.get<double>(), worst = name;
+        r << "Left out (`members steady` in the conventions table), they move no parameter by more than " << digits(most, 2)
+          << " of its statistical errors (" << worst << "): " << (most <= 1 ? "they are kept" : "they are kept, and the shift is named here")
+          << ".\n";
+      }
     }
   }
   return r.str();
 }
 
-std::string conventions_report(const std::vector<std::pair<std::string, json>>& variants) {
+std::string conventions_report(const std::vector<std::pair<ConventionVariant, json>>& variants) {
   std::ostringstream r;
   r << "# The fits under each convention\n\n"
-    << "Each column changes one convention from the default (the paper's reading); `silo analyze DIR --compare`.\n\n";
+    << "Each column changes one convention from the default (the paper's reading); `silo analyze DIR --compare`. "
+       "A reading the paper leaves open is named in brackets: its shifts make the systematic spread.\n\n";
   for (std::size_t k = 0; k < variants.size(); ++k)
-    r << "- (" << k << ") " << variants[k].first << ": " << variants[k].second.at("conventions_text").get<std::string>() << "\n";
+    r << "- (" << k << ") " << variants[k].first.label << (variants[k].first.reading.empty() ? "" : " [" + variants[k].first.reading + "]")
+      << ": " << variants[k].second.at("conventions_text").get<std::string>() << "\n";
   r << "\n| parameter | published |";
   for (std::size_t k = 0; k < variants.size(); ++k) r << " (" << k << ") |";
   r << "\n|---|---|";
@@ -509,7 +733,7 @@ std::string conventions_report(const std::vector<std::pair<std::string, json>>& 
         r << " - |";
         continue;
       }
-      r << " " << with_error(number(p[pub.name]["value"]), number(p[pub.name]["error"])) << " |";
+      r << " " << value_cell(number(p[pub.name]["value"]), number(p[pub.name]["error"])) << " |";
     }
     r << "\n";
   }

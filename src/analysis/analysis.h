@@ -33,8 +33,12 @@ nlohmann::json read_json_file(const std::string& path);
 ConfigResult read_config_result(const std::string& folder, const std::string& label, const Conventions& conv = {});
 
 nlohmann::json analyze(const std::vector<FamilyMember>& members);
+// Each parameter's systematic spread over the readings the paper leaves open: per reading the
+// largest shift of its value under that reading's variants, added in quadrature (fits.json's
+// parameters gain "systematic"). `variants` are convention_variants() with their fits.json.
+void add_systematics(nlohmann::json& fits, const std::vector<std::pair<ConventionVariant, nlohmann::json>>& variants);
 std::string analysis_report(const nlohmann::json& fits);
 // The published parameters under each variant of the conventions (label, its fits.json), side by side.
-std::string conventions_report(const std::vector<std::pair<std::string, nlohmann::json>>& variants);
+std::string conventions_report(const std::vector<std::pair<ConventionVariant, nlohmann::json>>& variants);
 
 }  // namespace silo

@@ -1,5 +1,6 @@
 #include "src/analysis/collapse.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace silo {
@@ -56,6 +57,13 @@ CollapseScore collapse_score(const std::vector<Curve>& curves, double extent, do
   out.chi2_per_dof = out.dof > 0 ? chi2 / out.dof : NAN;
   out.rms_spread = points > 0 && curve2 > 0 ? std::sqrt(dev2 / curve2) : NAN;
   return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 }  // namespace silo

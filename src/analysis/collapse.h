@@ -28,6 +28,10 @@ struct CollapseScore {
   nlohmann::json to_json() const;
 };
 
+// The median of a family's scores: the middle value, or the mean of the two middle ones of an
+// even count (NAN for none).
+double median(std::vector<double> v);
+
 // Abscissae from -extent to extent in steps of `step`.
 CollapseScore collapse_score(const std::vector<Curve>& curves, double extent = 0.95, double step = 0.05);
 

@@ -26,17 +26,35 @@ struct Conventions {
   bool shrink_covariance = false;
   // Carry phi0's own error into the solid-fraction parameters (Eqs. 11, 12).
   bool phi0_error = true;
+  // The bins that straddle an outlet corner, half over the base, and holding fewer samples:
+  // fitted like the others (keep), or left out of every fit (drop). The paper does not say.
+  enum class CornerBins { keep, drop } corner_bins = CornerBins::keep;
+  // phi0, the solid fraction the profiles are scaled by: at the outlet centre, interpolated
+  // between the two central bins (centre), or the profile's highest bin in the outlet (peak).
+  enum class Phi0 { centre, peak } phi0 = Phi0::centre;
+  // Members the stationarity test flags: kept (all), or left out of the profiles (steady).
+  enum class Members { all, steady } members = Members::all;
 
   nlohmann::json to_json() const;
   std::string describe() const;  // one line
 };
 
 // The default and, one at a time, each alternative, with a short label.
-std::vector<std::pair<std::string, Conventions>> convention_variants();
+struct ConventionVariant {
+  std::string label;
+  Conventions conventions;
+  // A reading the paper leaves open (its fit weights, the corner bins, the s = 0 wall rule,
+  // phi0's definition): its shift is a systematic uncertainty, grouped by `reading`.
+  std::string reading;  // "" : not a reading of the paper (an error convention, or a data decision)
+};
+std::vector<ConventionVariant> convention_variants();
 
 // Names as the command line and fits.json spell them: "up_to_1d", "pooled", ...
 const char* name_of(Conventions::WallRule r);
 const char* name_of(Conventions::BinVelocity v);
 const char* name_of(Conventions::Weights w);
+const char* name_of(Conventions::CornerBins c);
+const char* name_of(Conventions::Phi0 p);
+const char* name_of(Conventions::Members m);
 
 }  // namespace silo

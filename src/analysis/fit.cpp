@@ -65,7 +65,8 @@ nlohmann::json FitResult::to_json() const {
     auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
     out["reference"] = {{"parameters", v}, {"chi2", number(reference.chi2)}, {"delta_chi2", number(reference.delta_chi2)},
                         {"delta_chi2_scaled", number(reference.delta_chi2_scaled)}, {"p_value", number(reference.p_value)},
-                        {"z", number(reference.z)}};
+                        {"z", number(reference.z)}, {"p_value_unscaled", number(reference.p_value_unscaled)},
+                        {"z_unscaled", number(reference.z_unscaled)}};
   }
   return out;
 }
@@ -158,7 +159,10 @@ FitResult fit(const FitProblem& problem) {
     t.delta_chi2_scaled = std::max(0.0, t.delta_chi2) / scale;
     t.p_value = boost::math::cdf(boost::math::complement(boost::math::chi_squared(m), t.delta_chi2_scaled));
     // Beyond about 37 sigma p underflows; the deviate is then reported as infinite.
-    t.z = t.p_value > 0 ? boost::math::quantile(boost::math::complement(boost::math::normal(), t.p_value / 2)) : INFINITY;
+    auto z_of = [](double p) { return p > 0 ? boost::math::quantile(boost::math::complement(boost::math::normal(), p / 2)) : INFINITY; };
+    t.z = z_of(t.p_value);
+    t.p_value_unscaled = boost::math::cdf(boost::math::complement(boost::math::chi_squared(m), std::max(0.0, t.delta_chi2)));
+    t.z_unscaled = z_of(t.p_value_unscaled);
   }
   return out;
 }

@@ -39,6 +39,7 @@ struct FitProblem {
 struct ReferenceTest {
   std::vector<double> value;
   double chi2 = NAN, delta_chi2 = NAN, delta_chi2_scaled = NAN, p_value = NAN, z = NAN;
+  double p_value_unscaled = NAN, z_unscaled = NAN;  // of Delta chi^2 itself: the error bars taken as they are
 };
 
 struct FitResult {

@@ -1,5 +1,6 @@
 #include "src/analysis/member_profile.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -62,40 +63,58 @@ void read_member_profile(const std::string& folder, ConfigResult& c, const Conve
   const std::size_t bins = c.profile.size();
   // The groups the error is taken over.
   const bool by_blocks = conv.weights != Conventions::Weights::members || members.size() == 1;
+  // Every member's stationarity is reported; Members::steady then leaves out the flagged ones
+  // (all of them flagged: none is left out, there would be no profile).
+  std::vector<bool> flagged(members.size(), false);
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const MemberResult& m = members[k];
+    if (m.series_centre_vy.size() <= 8) continue;
+    const double point_time = m.total().duration / static_cast<double>(m.series_centre_vy.size());
+    c.stationarity.push_back(member_stationarity(m.member, m.transient_centre_vy, m.transient_discharged,
+                                                 static_cast<double>(m.transient_series_every) * c.dt, m.series_centre_vy,
+                                                 m.series_discharged, point_time));
+    flagged[k] = !c.stationarity.back().stationary;
+  }
+  if (conv.members == Conventions::Members::steady && std::count(flagged.begin(), flagged.end(), false) > 0) {
+    std::vector<MemberResult> kept;
+    for (std::size_t k = 0; k < members.size(); ++k)
+      if (!flagged[k]) kept.push_back(std::move(members[k]));
+    members = std::move(kept);
+  }
   std::vector<Group> groups;
-  double tau = 0, block_time = 0;
-  int with_series = 0;
   for (const auto& m : members) {
     if (by_blocks)
       for (const auto& b : m.blocks) {
-        if (b.duration > 0) groups.push_back(group_of(b, conv.bin_velocity, bins)), block_time += b.duration;
+        if (b.duration > 0) groups.push_back(group_of(b, conv.bin_velocity, bins));
       }
     else
       groups.push_back(group_of(m.total(), conv.bin_velocity, bins));
-    if (m.series_centre_vy.size() > 8) {
-      // The series' points are series_every snapshots apart; in time units through the blocks.
-      const double point_time = m.total().duration / static_cast<double>(m.series_centre_vy.size());
-      tau += series_statistics(m.series_centre_vy).tau * point_time, ++with_series;
-      c.stationarity.push_back(member_stationarity(m.member, m.transient_centre_vy, m.transient_discharged,
-                                                   static_cast<double>(m.transient_series_every) * c.dt, m.series_centre_vy,
-                                                   m.series_discharged, point_time));
-    }
   }
-  if (groups.size() < 2) return;
+  // The same error model as profile.csv's (block_errors in src/sim/results.h).
+  const BlockErrors be = block_errors(members);
+  const double tau = be.tau;
+  const bool with_series = std::isfinite(be.tau);
+  if (groups.size() < 2) {
+    // One member left: its own value, without an error from a single group.
+    if (members.size() == 1 && members.size() != flagged.size()) {
+      const Group g = group_of(members[0].total(), conv.bin_velocity, bins);
+      for (std::size_t b = 0; b < bins; ++b) c.profile[b].vy = g.vy[b], c.profile[b].phi = g.phi[b];
+      c.phi0 = centre_solid_fraction(c);
+    }
+    return;
+  }
   // Adjacent blocks of one member are correlated over about tau: var of the mean x (1 + 2 tau / T).
   double inflation = 1;
   if (by_blocks) {
-    block_time /= static_cast<double>(groups.size());
-    if (with_series > 0) tau /= with_series;
-    inflation = with_series > 0 && block_time > 0 ? std::sqrt(1 + 2 * tau / block_time) : 1;
+    inflation = be.inflation;
     c.errors = std::to_string(members.size()) + " members x " + std::to_string(groups.size() / members.size()) +
-               " time blocks of " + digits(block_time) + " time units" +
-               (with_series > 0 ? ", autocorrelation time " + digits(tau) + " (errors x " + digits(inflation) + ")"
-                                : ", no series: blocks taken as independent");
+               " time blocks of " + digits(be.block_time) + " time units" +
+               (with_series ? ", autocorrelation time " + digits(tau) + " (errors x " + digits(inflation) + ")"
+                            : ", no series: blocks taken as independent");
   } else {
     c.errors = std::to_string(members.size()) + " members";
   }
-  c.tau = with_series > 0 ? tau : NAN;
+  c.tau = with_series ? tau : NAN;
   // The values are the members' mean, as in profile.csv; only the errors depend on the groups.
   std::vector<Group> totals;
   for (const auto& m : members) totals.push_back(group_of(m.total(), conv.bin_velocity, bins));

@@ -67,12 +67,20 @@ FitResult with_phi0_error(const std::vector<const ConfigResult*>& cs,
 
 }  // namespace
 
+// A bin that straddles an outlet corner (its centre within half a bin of it), when the
+// conventions leave those out.
+bool corner_excluded(const ConfigResult& c, const ProfileRow& r) {
+  if (c.conventions.corner_bins == Conventions::CornerBins::keep || c.profile.size() < 2) return false;
+  const double half_bin = (c.profile[1].x - c.profile[0].x) / 2;
+  return std::fabs(std::fabs(r.x - c.e) - c.D / 2) < half_bin - 1e-9;
+}
+
 bool in_velocity_fit(const ConfigResult& c, const ProfileRow& r) {
-  return std::fabs(xbar_of(c, r)) <= 1 + 1e-9 && !near_wall_excluded(c, r) && r.samples > 0;
+  return std::fabs(xbar_of(c, r)) <= 1 + 1e-9 && !near_wall_excluded(c, r) && !corner_excluded(c, r) && r.samples > 0;
 }
 
 bool in_solid_fraction_fit(const ConfigResult& c, const ProfileRow& r) {
-  return std::fabs(xbar_of(c, r)) < 1 - 1e-9 && !near_wall_excluded(c, r) && r.samples > 0;
+  return std::fabs(xbar_of(c, r)) < 1 - 1e-9 && !near_wall_excluded(c, r) && !corner_excluded(c, r) && r.samples > 0;
 }
 
 ScaledPoints scaled_velocity(const ConfigResult& c) {
@@ -86,6 +94,13 @@ ScaledPoints scaled_velocity(const ConfigResult& c) {
 }
 
 std::vector<std::pair<std::size_t, double>> centre_weights(const ConfigResult& c) {
+  if (c.conventions.phi0 == Conventions::Phi0::peak) {
+    std::size_t best = c.profile.size();
+    for (std::size_t k = 0; k < c.profile.size(); ++k)
+      if (in_solid_fraction_fit(c, c.profile[k]) && (best == c.profile.size() || c.profile[k].phi > c.profile[best].phi)) best = k;
+    if (best == c.profile.size()) return {};
+    return {{best, 1.0}};
+  }
   // The bins nearest the centre on each side; their linear interpolation at xbar = 0.
   std::size_t left = c.profile.size(), right = c.profile.size();
   for (std::size_t k = 0; k < c.profile.size(); ++k) {
@@ -203,13 +218,13 @@ FitResult fit_eq10(const std::vector<double>& s, const std::vector<double>& mu, 
 
 const std::vector<Published>& published_values() {
   static const std::vector<Published> v = {
-      {"alpha1", "Eq. (7)", 1.88},   {"alpha2", "Eq. (7)", 0.98},    {"nu", "Eq. (7)", 0.49},
-      {"beta", "Eq. (8), mean over s", 1.86}, {"gamma", "Eq. (8), mean over s", 0.98},
-      {"a", "Eq. (9)", 0.42},        {"b", "Eq. (9)", 1.07},         {"c", "Eq. (9)", 0.046},
-      {"A", "Eq. (10)", 0.17},       {"B", "Eq. (10)", 0.59},        {"eta", "Eq. (11)", 0.083},
-      {"xi_s0", "Eq. (12), s = 0", 0.089}, {"C_s0", "Eq. (12), s = 0", -0.0425},
-      {"c1", "Eq. (13)", 0.025},     {"d1", "Eq. (13)", 0.0005},     {"lambda1", "Eq. (13)", 1.5},
-      {"c2", "Eq. (14)", 0.17},      {"d2", "Eq. (14)", 0.053},      {"lambda2", "Eq. (14)", 0.2},
+      {"alpha1", "Eq. (7)", 1.88, 0.005},   {"alpha2", "Eq. (7)", 0.98, 0.005},    {"nu", "Eq. (7)", 0.49, 0.005},
+      {"beta", "Eq. (8), mean over s", 1.86, 0.005}, {"gamma", "Eq. (8), mean over s", 0.98, 0.005},
+      {"a", "Eq. (9)", 0.42, 0.005},        {"b", "Eq. (9)", 1.07, 0.005},         {"c", "Eq. (9)", 0.046, 0.0005},
+      {"A", "Eq. (10)", 0.17, 0.005},       {"B", "Eq. (10)", 0.59, 0.005},        {"eta", "Eq. (11)", 0.083, 0.0005},
+      {"xi_s0", "Eq. (12), s = 0", 0.089, 0.0005}, {"C_s0", "Eq. (12), s = 0", -0.0425, 0.00005},
+      {"c1", "Eq. (13)", 0.025, 0.0005},    {"d1", "Eq. (13)", 0.0005, 0.00005},   {"lambda1", "Eq. (13)", 1.5, 0.05},
+      {"c2", "Eq. (14)", 0.17, 0.005},      {"d2", "Eq. (14)", 0.053, 0.0005},     {"lambda2", "Eq. (14)", 0.2, 0.05},
   };
   return v;
 }

@@ -83,6 +83,7 @@ LambdaProfile power_law_lambda_profile(const std::vector<double>& s, const std::
 struct Published {
   std::string name, equation;
   double value;
+  double half_unit;  // half a unit of the last digit quoted: the value is known to +- this
 };
 const std::vector<Published>& published_values();
 // The published values of the named parameters, in that order.

@@ -40,6 +40,20 @@ CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o) {
   c->add_flag("--shrink-covariance", o.conventions.shrink_covariance,
               "scale the parameter errors by chi2/dof also when it is below 1");
   c->add_flag("!--no-phi0-error", o.conventions.phi0_error, "take phi0 as exact in Eqs. (11), (12)");
+  const std::map<std::string, Conventions::CornerBins> corners{{"keep", Conventions::CornerBins::keep},
+                                                                {"drop", Conventions::CornerBins::drop}};
+  c->add_option("--corner-bins", o.conventions.corner_bins,
+                "the bins straddling an outlet corner: fitted like the others (keep, default) or left out (drop)")
+      ->transform(CLI::CheckedTransformer(corners));
+  const std::map<std::string, Conventions::Phi0> phi0{{"centre", Conventions::Phi0::centre}, {"peak", Conventions::Phi0::peak}};
+  c->add_option("--phi0", o.conventions.phi0,
+                "phi0 that scales phi: at the outlet centre, interpolated (centre, default), or the highest bin in the outlet (peak)")
+      ->transform(CLI::CheckedTransformer(phi0));
+  const std::map<std::string, Conventions::Members> members{{"all", Conventions::Members::all},
+                                                            {"steady", Conventions::Members::steady}};
+  c->add_option("--members", o.conventions.members,
+                "every finished member (all, default), or only those the stationarity test does not flag (steady)")
+      ->transform(CLI::CheckedTransformer(members));
   c->add_flag("--compare", o.compare,
               "also fit with each alternative convention: DIR/conventions.md and conventions.json, side by side");
   return c;
@@ -64,7 +78,15 @@ int analyze_command(const AnalyzeOptions& o) {
   const std::string& dir = o.dir;
   require_results_folder(dir, {"sweep.json", "summary.json"}, "a sweep's or a run's results");
   std::vector<std::string> missing;
-  const nlohmann::json fits = analyze_folder(dir, o.conventions, missing);
+  nlohmann::json fits = analyze_folder(dir, o.conventions, missing);
+  // --compare: every alternative convention, and from the readings the paper leaves open each
+  // parameter's systematic spread, which the report's verdicts then include.
+  std::vector<std::pair<ConventionVariant, nlohmann::json>> variants;
+  if (o.compare) {
+    std::vector<std::string> ignored;
+    for (const auto& v : convention_variants()) variants.emplace_back(v, analyze_folder(dir, v.conventions, ignored));
+    add_systematics(fits, variants);
+  }
   write_file_atomically(dir + "/fits.json", fits.dump(2) + "\n");
   std::string report = analysis_report(fits);
   if (!missing.empty()) {
@@ -76,10 +98,9 @@ int analyze_command(const AnalyzeOptions& o) {
   console::out("%s", report.c_str());
   console::out("\nfits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
   if (o.compare) {
-    std::vector<std::pair<std::string, nlohmann::json>> variants;
-    for (const auto& [label, conv] : convention_variants()) variants.emplace_back(label, analyze_folder(dir, conv, missing));
     nlohmann::json all = nlohmann::json::array();
-    for (const auto& [label, f] : variants) all.push_back({{"label", label}, {"conventions", f["conventions"]}, {"parameters", f["parameters"]}});
+    for (const auto& [v, f] : variants)
+      all.push_back({{"label", v.label}, {"reading", v.reading}, {"conventions", f["conventions"]}, {"parameters", f["parameters"]}});
     write_file_atomically(dir + "/conventions.json", all.dump(2) + "\n");
     write_file_atomically(dir + "/conventions.md", conventions_report(variants));
     console::out("conventions compared: %s/conventions.md\n", dir.c_str());

@@ -45,37 +45,86 @@ MeanAndError mean_and_error(const std::vector<double>& v) {
   return {mean, std::sqrt(ss / (k - 1) / k)};
 }
 
+BlockErrors block_errors(const std::vector<MemberResult>& members) {
+  BlockErrors b;
+  b.members = static_cast<int>(members.size());
+  double tau = 0;
+  int with_series = 0;
+  for (const auto& m : members) {
+    for (const auto& blk : m.blocks)
+      if (blk.duration > 0) ++b.blocks, b.block_time += blk.duration;
+    if (m.series_centre_vy.size() > 8) {
+      // The series' points are series_every snapshots apart: in time units through the window.
+      const double point_time = m.total().duration / static_cast<double>(m.series_centre_vy.size());
+      tau += series_statistics(m.series_centre_vy).tau * point_time, ++with_series;
+    }
+  }
+  if (b.blocks > 0) b.block_time /= b.blocks;
+  if (with_series > 0 && b.block_time > 0) b.tau = tau / with_series, b.inflation = std::sqrt(1 + 2 * b.tau / b.block_time);
+  return b;
+}
+
+namespace {
+std::string shortest(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+}  // namespace
+
+std::string BlockErrors::describe() const {
+  return "standard error over " + std::to_string(members) + (members == 1 ? " member" : " members") + " x " +
+         std::to_string(members > 0 ? blocks / members : 0) + " time blocks of " + shortest(block_time) + " time units" +
+         (std::isfinite(tau) ? ", times " + shortest(inflation) + " for the outlet velocity's autocorrelation time " + shortest(tau)
+                             : ", the blocks taken as independent (no series)");
+}
+
 std::string ErrorMethod::describe() const {
-  if (over_members) return "standard error over " + std::to_string(groups) + " independent members (data sets)";
-  return "one member: standard error over " + std::to_string(groups) +
-         " consecutive time blocks of its sampling window, treated as independent (an underestimate if the "
-         "blocks are shorter than the flow's correlation time); run more members for an honest error bar";
+  std::string d = blocks.describe();
+  if (!over_members) d += "; one member: run more for errors that also see the filling";
+  return d;
 }
 
 ErrorMethod error_method(const EnsembleResult& e) {
-  return {e.members.size() > 1, static_cast<int>(error_groups(e).size())};
+  return {e.members.size() > 1, static_cast<int>(error_groups(e).size()), block_errors(e.members)};
 }
 
 std::vector<ProfileRow> ensemble_profile(const Scenario& s, const EnsembleResult& e) {
   const SiloGeometry g = silo_geometry(s);
   const OutletProfile profile(s, g);
   const auto groups = error_groups(e);
+  std::vector<ProfileSums> blocks;
+  for (const auto& m : e.members)
+    for (const auto& blk : m.blocks)
+      if (blk.duration > 0) blocks.push_back(blk);
+  const double inflation = block_errors(e.members).inflation;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Values {
+    std::vector<double> vy, pooled, phi;
+  };
+  auto values_of = [](const std::vector<ProfileSums>& gs, std::size_t b) {
+    Values v;
+    for (const auto& grp : gs) {
+      v.vy.push_back(grp.occupied[b] > 0 ? grp.sum_mean_vy[b] / grp.occupied[b] : nan);
+      v.pooled.push_back(grp.count[b] > 0 ? grp.sum_vy[b] / grp.count[b] : nan);
+      v.phi.push_back(grp.snapshots > 0 ? grp.sum_phi[b] / static_cast<double>(grp.snapshots) : nan);
+    }
+    return v;
+  };
   std::vector<ProfileRow> rows;
   for (std::size_t b = 0; b < profile.bins().size(); ++b) {
     ProfileRow row;
     row.x = profile.bins()[b].x;
     row.xhat = 2 * (row.x - s.silo.outlet.center) / s.silo.outlet.width;
-    std::vector<double> vy, pooled, phi;
-    for (const auto& grp : groups) {
-      vy.push_back(grp.occupied[b] > 0 ? grp.sum_mean_vy[b] / grp.occupied[b] : std::numeric_limits<double>::quiet_NaN());
-      pooled.push_back(grp.count[b] > 0 ? grp.sum_vy[b] / grp.count[b] : std::numeric_limits<double>::quiet_NaN());
-      phi.push_back(grp.snapshots > 0 ? grp.sum_phi[b] / static_cast<double>(grp.snapshots)
-                                      : std::numeric_limits<double>::quiet_NaN());
-      row.samples += grp.count[b];
-    }
-    const auto v = mean_and_error(vy), q = mean_and_error(pooled), p = mean_and_error(phi);
-    row.vy = v.mean, row.vy_stderr = v.stderr_, row.phi = p.mean, row.phi_stderr = p.stderr_;
-    row.vy_pooled = q.mean, row.vy_pooled_stderr = q.stderr_;
+    for (const auto& grp : groups) row.samples += grp.count[b];
+    // The values: the members' mean (a single member's blocks' mean); the errors: over the blocks.
+    const Values m = values_of(groups, b), k = values_of(blocks, b);
+    const auto v = mean_and_error(m.vy), q = mean_and_error(m.pooled), p = mean_and_error(m.phi);
+    row.vy = v.mean, row.phi = p.mean, row.vy_pooled = q.mean;
+    row.vy_stderr = mean_and_error(k.vy).stderr_ * inflation;
+    row.phi_stderr = mean_and_error(k.phi).stderr_ * inflation;
+    row.vy_pooled_stderr = mean_and_error(k.pooled).stderr_ * inflation;
+    if (e.members.size() > 1) row.vy_member_stderr = v.stderr_, row.phi_member_stderr = p.stderr_;
     rows.push_back(row);
   }
   return rows;
@@ -217,12 +266,12 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
 std::string profile_csv(const std::vector<ProfileRow>& rows) {
   std::ostringstream out;
   out.precision(10);
-  out << "x,xhat,vy,vy_stderr,phi,phi_stderr,samples,vy_pooled,vy_pooled_stderr\n";
+  out << "x,xhat,vy,vy_stderr,phi,phi_stderr,samples,vy_pooled,vy_pooled_stderr,vy_member_stderr,phi_member_stderr\n";
   auto v = [](double d) { return std::isfinite(d) ? (std::ostringstream() << std::setprecision(10) << d).str() : std::string("nan"); };
   for (const auto& r : rows)
     out << v(r.x) << ',' << v(r.xhat) << ',' << v(r.vy) << ',' << v(r.vy_stderr) << ',' << v(r.phi) << ','
         << v(r.phi_stderr) << ',' << static_cast<long long>(r.samples) << ',' << v(r.vy_pooled) << ','
-        << v(r.vy_pooled_stderr) << '\n';
+        << v(r.vy_pooled_stderr) << ',' << v(r.vy_member_stderr) << ',' << v(r.phi_member_stderr) << '\n';
   return out.str();
 }
 

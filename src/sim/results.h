@@ -20,6 +20,9 @@ struct ProfileRow {
   double phi = 0, phi_stderr = 0;
   double samples = 0;  // grain-samples counted in the bin, all members
   double vy_pooled = NAN, vy_pooled_stderr = NAN;  // every grain-sample pooled (weights crowded snapshots more)
+  // The errors over the members alone (one degree of freedom each for 2 members); the primary
+  // errors above are over every member's time blocks (block_errors).
+  double vy_member_stderr = NAN, phi_member_stderr = NAN;
 };
 
 struct MeanAndError {
@@ -31,9 +34,22 @@ struct MeanAndError {
 // Mean and standard error of the mean of a set of estimates (NaNs, i.e. empty bins, skipped).
 MeanAndError mean_and_error(const std::vector<double>& v);
 
+// The errors of profile.csv and of the fits: the standard error over every member's kTimeBlocks
+// time blocks, times sqrt(1 + 2 tau / T_block) for the correlation of adjacent blocks, tau the
+// outlet velocity's autocorrelation time (the mean over the members that have a series).
+struct BlockErrors {
+  int members = 0, blocks = 0;  // blocks: all members' together
+  double block_time = 0;        // the mean block's duration
+  double tau = NAN;             // NAN: no series, the blocks are taken as independent
+  double inflation = 1;
+  std::string describe() const;
+};
+BlockErrors block_errors(const std::vector<MemberResult>& members);
+
 struct ErrorMethod {
   bool over_members = true;
   int groups = 0;
+  BlockErrors blocks;
   std::string describe() const;
 };
 
