@@ -21,13 +21,17 @@ version=$("$silo" --version | head -1)
 state=$(/usr/bin/python3 - "$study" << 'PY'
 import glob, json, os, statistics, sys
 study = sys.argv[1]
-configs = json.load(open(study + "/sweep.json"))["configurations"]
-planned = 2 * len(configs)
+record = json.load(open(study + "/sweep.json"))
+configs = record["configurations"]
+same = record.get("same_scenario", {})
+planned = 2 * (len(configs) - len(same))
 done = sum(len(glob.glob(f"{study}/{c['folder']}/members/member_*.json")) for c in configs)
 rows = [json.load(open(f)) for f in sorted(glob.glob(study + "/D*_*/summary.json"))]
+rows = [r for r in rows if "same_scenario_as" not in r]  # another configuration's members: counted there
 cpu = sum(r["wall_seconds"] * r["threads_per_member"] for r in rows) / 3600
 speed = statistics.median(r["particle_steps_per_second"] for r in rows)
-print(f"{done} of the {planned} members of {len(configs)} configurations have finished, and "
+twice = "".join(f"; {a} is {b}'s scenario, run once and shown under both names" for a, b in same.items())
+print(f"{done} of the {planned} members of {len(configs) - len(same)} distinct configurations have finished{twice}, and "
       f"{len(rows)} configurations are reduced from them; they took {cpu:.1f} CPU-hours of "
       f"transient and sampling (settling not counted), a member per core at a median "
       f"{speed:.2g} particle-steps/s")

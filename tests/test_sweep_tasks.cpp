@@ -175,4 +175,39 @@ TEST_CASE("a_sweep_group_adds_its_own_overrides_after_the_sweeps") {
   CHECK_THROWS_WITH_AS(load_sweep(dir + "/bad.sweep.json"), doctest::Contains("groups[0]: key 'set' must be an array"), ScenarioError);
 }
 
+TEST_CASE("a_sweep_runs_an_identical_scenario_once_and_shows_it_under_both_names") {
+  // In a silo 12 wide an outlet 4 wide at e = 4 is the outlet at s = 0: one scenario, two names.
+  const std::string dir = test::scratch_path("same");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/base.json") << R"({"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 120},
+      "filling": {"max_settle_time": 0.5}, "time": {"transient": 0.2, "duration": 0.5, "sample_every": 50},
+      "ensemble": {"members": 2}})";
+  std::ofstream(dir + "/same.sweep.json") << R"({"name": "same", "base": "base.json",
+      "groups": [{"outlet_widths": [4], "e": [4, 0]}, {"outlet_widths": [4], "s": [0]}]})";
+  const Sweep sw = load_sweep(dir + "/same.sweep.json");
+  REQUIRE(sw.configs.size() == 3);
+  CHECK(sw.configs[2].folder == "D4_s0");
+  CHECK(sw.configs[2].same_as == 0);  // D4_e4
+  CHECK(sw.configs[1].same_as == -1);
+  CHECK(sw.to_json()["same_scenario"]["D4_s0"] == "D4_e4");
+  const auto tasks = sweep_tasks(sw);
+  CHECK(tasks.size() == 2 + 4);  // 2 settle, and flow for D4_e4 and D4_e0 only
+  for (const auto& t : tasks) CHECK(t.describe(sw).find("D4_s0") == std::string::npos);
+  const std::string out = dir + "/out";
+  claim_sweep_folder(sw, out);
+  const LocalSweep l = run_sweep_locally(sw, out, 2, TaskControl{}, false);
+  CHECK(l.complete);
+  CHECK(l.ran == 6);
+  for (const auto& r : reduce_sweep(sw, out)) {
+    CHECK(r.written);
+    CHECK(r.missing.empty());
+  }
+  CHECK_FALSE(fs::exists(out + "/D4_s0/members"));
+  CHECK(text_of(out + "/D4_s0/profile.csv") == text_of(out + "/D4_e4/profile.csv"));
+  CHECK(text_of(out + "/D4_s0/summary.json").find("\"same_scenario_as\": \"D4_e4\"") != std::string::npos);
+  // Rerun, the folder is the same sweep (its record is unchanged) and nothing is left to do.
+  claim_sweep_folder(load_sweep(dir + "/same.sweep.json"), out);
+  CHECK(run_sweep_locally(sw, out, 2, TaskControl{}, false).already_done == 6);
+}
+
 TEST_SUITE_END();

@@ -47,7 +47,11 @@ void read_member_profile(const std::string& folder, ConfigResult& c, const Conve
   for (const auto& pm : summary.value("per_member", nlohmann::json::array())) {
     char name[32];
     std::snprintf(name, sizeof name, "member_%04d.json", pm.at("member").get<int>());
-    std::ifstream in(fs::path(folder) / "members" / name);
+    // A sweep's configuration of an earlier one's scenario holds no members of its own.
+    const fs::path members_dir = summary.contains("same_scenario_as")
+                                     ? fs::path(folder).parent_path() / summary["same_scenario_as"].get<std::string>() / "members"
+                                     : fs::path(folder) / "members";
+    std::ifstream in(members_dir / name);
     if (!in) {
       members.clear();  // a member file missing: the profile.csv values and errors stand
       break;

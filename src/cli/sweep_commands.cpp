@@ -42,6 +42,10 @@ int print_plan(const Sweep& sw, const std::string& out, const std::vector<SweepT
     console::out("%6zu  %-22s %14.3g %12.3g  %s\n", i, t.describe(sw).c_str(), t.particle_steps,
                 t.particle_steps / speed.particle_steps_per_second / 3600, done ? "done" : "to do");
   }
+  for (const auto& c : sw.configs)
+    if (c.same_as >= 0)
+      console::out("%6s  %-22s same scenario as %s: run once, shown under both names\n", "-", c.folder.c_str(),
+                  sw.configs[static_cast<std::size_t>(c.same_as)].folder.c_str());
   console::out("tasks: %zu (%d settle, %zu flow), %d done in %s\n", tasks.size(), settle, tasks.size() - settle, finished,
               out.c_str());
   console::out("cost: at most %.3g particle-steps = %.3g core-hours at %.3g particle-steps/s per core "

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -39,9 +40,12 @@ json Sweep::to_json() const {
                  {"set", k.sets}});
   std::error_code ec;
   const std::string base_path = std::filesystem::weakly_canonical(base_file, ec).string();
+  json same = json::object();  // not in "configurations": a folder's claim compares those
+  for (const auto& k : configs)
+    if (k.same_as >= 0) same[k.folder] = configs[static_cast<std::size_t>(k.same_as)].folder;
   return {{"sweep_file", file}, {"name", name},    {"description", description}, {"base", base_file}, {"base_path", base_path}, {"base_hash", base_hash},
           {"set", sets},        {"backend", backend}, {"program", "silo-dem"},     {"git", kGitDescribe},
-          {"configurations", c}};
+          {"configurations", c}, {"same_scenario", same}};
 }
 
 Sweep load_sweep(const std::string& path) {
@@ -131,6 +135,7 @@ Sweep load_sweep(const std::string& path) {
     throw ScenarioError(sw.base_file + ": not valid JSON: " + e.what());
   }
   std::set<std::string> seen;
+  std::map<std::string, int> scenario_keys;  // the resolved scenario, name aside -> its first configuration
   for (const auto& g : groups)
     for (double D : g.widths)
       for (const auto& [by, values] : {std::pair{'e', g.es}, std::pair{'s', g.ss}})
@@ -151,11 +156,16 @@ Sweep load_sweep(const std::string& path) {
           if (!scenario.contains("name") || scenario["name"].get<std::string>().empty()) scenario["name"] = sw.name + "_" + c.folder;
           else scenario["name"] = scenario["name"].get<std::string>() + "_" + c.folder;
           c.scenario_text = scenario.dump(2) + "\n";
+          std::string key;
           try {
-            parse_scenario(c.scenario_text, sw.base_file, c.sets, solver_of(sw.backend));
+            json f = fingerprint_form(parse_scenario(c.scenario_text, sw.base_file, c.sets, solver_of(sw.backend)).resolved);
+            f.erase("name"), f.erase("description");
+            key = f.dump();
           } catch (const ScenarioError& e) {
             throw ScenarioError(path + ": configuration " + c.folder + ": " + e.what());
           }
+          if (const auto it = scenario_keys.find(key); it != scenario_keys.end()) c.same_as = it->second;
+          else scenario_keys.emplace(key, static_cast<int>(sw.configs.size()));
           sw.configs.push_back(std::move(c));
         }
   return sw;

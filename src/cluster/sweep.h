@@ -30,6 +30,10 @@ struct SweepConfig {
   double value = 0;
   std::string scenario_text;  // the base scenario with this outlet
   std::vector<std::string> sets;  // the sweep's overrides, then its group's
+  // The index of an earlier configuration with the same scenario (by its hash, name and
+  // description aside; e.g. D14_e13 is D14_s0 in a silo 40 wide): it is run once, there, and
+  // this folder shows the same results under its own name. -1: its own scenario.
+  int same_as = -1;
 };
 
 struct Sweep {

@@ -56,6 +56,7 @@ std::vector<SweepTask> sweep_tasks(const Sweep& sw) {
     if (fillings.emplace(settled_fingerprint(s, sw.backend, 0), c).second)
       for (int k = 0; k < s.ensemble.members; ++k)
         settle.push_back({SweepTask::Kind::Settle, c, k, s.filling.max_settle_time / s.time.dt * grains});
+    if (sw.configs[static_cast<std::size_t>(c)].same_as >= 0) continue;  // run once, under the first name
     for (int k = 0; k < s.ensemble.members; ++k)
       flow.push_back({SweepTask::Kind::Flow, c, k, (s.time.transient + s.time.duration) / s.time.dt * grains});
   }
@@ -176,12 +177,16 @@ std::vector<ConfigReduction> reduce_sweep(const Sweep& sw, const std::string& ou
     const SweepConfig& config = sw.configs[static_cast<std::size_t>(ci)];
     const Scenario s = config_scenario(sw, ci);
     const std::string dir = config_dir(out, config);
+    // A configuration of an earlier one's scenario reduces that one's members.
+    const int source = config.same_as >= 0 ? config.same_as : ci;
+    const Scenario source_scenario = config_scenario(sw, source);
+    const std::string source_dir = config_dir(out, sw.configs[static_cast<std::size_t>(source)]);
     ConfigReduction r;
     r.folder = config.folder;
     r.members = s.ensemble.members;
     EnsembleResult e;
     for (int k = 0; k < s.ensemble.members; ++k) {
-      if (auto m = finished_member(dir, s, sw.backend, k)) {
+      if (auto m = finished_member(source_dir, source_scenario, sw.backend, k)) {
         e.wall_seconds += m->wall_seconds;
         e.members.push_back(std::move(*m));
       } else {
@@ -198,6 +203,7 @@ std::vector<ConfigReduction> reduce_sweep(const Sweep& sw, const std::string& ou
       summary["complete"] = r.missing.empty();
       summary.erase("members_reused");  // of one silo run's process; a reduction reads every member from its file
       summary.erase("members_resumed_from_checkpoint");
+      if (source != ci) summary["same_scenario_as"] = sw.configs[static_cast<std::size_t>(source)].folder;
       run_record(sw, config).write(dir);
       if (s.effects.sampling) write_file_atomically(dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
       if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(dir + "/field.csv", field);
