@@ -79,6 +79,11 @@ void claim_sweep_folder(const Sweep& sw, const std::string& out) {
       if (old.is_discarded() || !old.contains(k) || old[k] != mine[k])
         throw ScenarioError("--out " + out + " holds another sweep (" + std::string(k) +
                             " differs); choose another folder or remove that one");
+    if (old.value("same_scenario", nlohmann::json::object()) != mine["same_scenario"]) {
+      nlohmann::json updated = old;  // a record from before the pairs were listed: they are added
+      updated["same_scenario"] = mine["same_scenario"];
+      write_file_atomically(record, updated.dump(2) + "\n");
+    }
     return;
   }
   write_file_atomically(record, mine.dump(2) + "\n");
