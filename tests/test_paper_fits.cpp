@@ -394,8 +394,8 @@ TEST_CASE("the_verdict_measures_the_distance_outside_the_published_rounding_inte
     REQUIRE(at != std::string::npos);
     return r.substr(at, r.find('\n', at) - at);
   };
-  CHECK(row("gamma").find("| 0 | yes |") != std::string::npos);
-  CHECK(row("alpha2").find("| 5.3 | 1.5 | yes |") != std::string::npos);
+  CHECK(row("gamma").find("| 0 | 0 | yes |") != std::string::npos);
+  CHECK(row("alpha2").find("| 5.3 | 1.5 | 1.5 | yes |") != std::string::npos);
   CHECK(row("nu").find("undetermined") != std::string::npos);
   CHECK(r.find("distance <= 3") != std::string::npos);
   // With the conventions' variants: a reading that moves alpha2 by 0.0013 is its systematic spread.
@@ -410,7 +410,7 @@ TEST_CASE("the_verdict_measures_the_distance_outside_the_published_rounding_inte
   CHECK(row("alpha2").find("| 5.3 | 1.5 |") != std::string::npos);  // the old report
   const std::string with_sys = analysis_report(fits);
   const auto at = with_sys.find("| alpha2 |");
-  CHECK(with_sys.substr(at, with_sys.find('\n', at) - at).find("| 0.0013 | 5.3 | 1 | yes |") != std::string::npos);
+  CHECK(with_sys.substr(at, with_sys.find('\n', at) - at).find("| 0.0013 | 5.3 | 1.5 | 1 | yes |") != std::string::npos);
 }
 
 TEST_CASE("a_published_set_is_tested_with_the_error_bars_as_they_are_and_scaled_by_a_misfit") {

@@ -490,7 +490,8 @@ constexpr double kVerdictSigmas = 3;
 struct Verdict {
   double value = NAN, stat = NAN, sys = NAN;
   double raw = NAN;       // |ours - published| / stat
-  double distance = NAN;  // outside the rounding interval, in sqrt(stat^2 + sys^2)
+  double outside_stat = NAN;  // outside the rounding interval, in stat
+  double distance = NAN;      // outside the rounding interval, in sqrt(stat^2 + sys^2)
 };
 
 Verdict verdict_of(const json& q, const Published& pub) {
@@ -499,6 +500,7 @@ Verdict verdict_of(const json& q, const Published& pub) {
   if (q.contains("systematic")) v.sys = number(q["systematic"]["value"]);
   const double total = std::hypot(v.stat, std::isfinite(v.sys) ? v.sys : 0.0);
   v.raw = std::fabs(v.value - pub.value) / v.stat;
+  v.outside_stat = std::max(0.0, std::fabs(v.value - pub.value) - pub.half_unit) / v.stat;
   v.distance = std::max(0.0, std::fabs(v.value - pub.value) - pub.half_unit) / total;
   return v;
 }
@@ -508,11 +510,11 @@ std::string verdict_rule_text(const json& fits) {
   std::string t =
       "The published values are quoted to two or three digits without an error, so each stands for its rounding "
       "interval, the value +- half a unit of its last digit. *distance*: how far ours lies outside that interval, in our "
-      "total error sqrt(stat^2 + sys^2); *raw distance*: |ours - published| / stat, the interval and sys ignored. stat is "
-      "the fit's error; sys ";
+      "total error sqrt(stat^2 + sys^2); *outside, in stat*: the same in stat alone; *raw distance*: |ours - published| "
+      "/ stat, the interval and sys ignored. stat is the fit's error; sys ";
   t += with_sys ? "the spread of our value over the readings the paper leaves open (the table below)."
                 : "is not estimated here (`silo analyze --compare` estimates it), so the distance uses stat alone.";
-  return t + " Within error: distance <= " + digits(kVerdictSigmas) + ".";
+  return t + " Within error: distance <= " + digits(kVerdictSigmas) + ", the verdict on statistics and systematics together.";
 }
 
 // The systematic spread, reading by reading.
@@ -590,22 +592,23 @@ std::string analysis_report(const json& fits) {
   if (fits.contains("conventions_text"))
     r << "Conventions: " << fits["conventions_text"].get<std::string>() << " (`silo analyze --help`; `--compare` for the others).\n\n";
   r << "## Parameters against the published values\n\n" << verdict_rule_text(fits) << "\n\n"
-    << "| parameter | equation | published | ours +- stat | sys | raw distance | distance | within error? |\n"
-    << "|---|---|---|---|---|---|---|---|\n";
+    << "| parameter | equation | published | ours +- stat | sys | raw distance | outside, in stat | distance | within error? |\n"
+    << "|---|---|---|---|---|---|---|---|---|\n";
   const json& p = fits.at("parameters");
   for (const auto& pub : published_values()) {
     r << "| " << pub.name << " | " << pub.equation << " | " << pub.value << " | ";
     if (!p.contains(pub.name) || p[pub.name]["value"].is_null()) {
-      r << "not measured | - | - | - | - |\n";
+      r << "not measured | - | - | - | - | - |\n";
       continue;
     }
     const Verdict v = verdict_of(p[pub.name], pub);
     r << value_cell(v.value, v.stat) << " | " << (std::isfinite(v.sys) ? digits(v.sys, 2) : std::string("-")) << " | ";
     if (!std::isfinite(v.stat)) {
-      r << "- | - | undetermined |\n";
+      r << "- | - | - | undetermined |\n";
       continue;
     }
-    r << digits(v.raw, 2) << " | " << digits(v.distance, 2) << " | " << (v.distance <= kVerdictSigmas ? "yes" : "no") << " |\n";
+    r << digits(v.raw, 2) << " | " << digits(v.outside_stat, 2) << " | " << digits(v.distance, 2) << " | "
+      << (v.distance <= kVerdictSigmas ? "yes" : "no") << " |\n";
   }
   r << systematics_section(p);
   if (p.contains("beverloo_C"))
