@@ -30,6 +30,13 @@ out=$("$silo" crosscheck "$tmp/small.json" --paired --out "$tmp/paired" --thread
 # (--detect asks another question of the same runs: into the same folder, they are reused.)
 out=$("$silo" crosscheck "$tmp/small.json" --detect Q=2% --out "$tmp/same" --threads 2 2>/dev/null); rc=$?
 [[ $rc -eq 6 ]] && grep -q "cannot detect Q 2% (detectable: " <<<"$out" || fail "--detect Q=2%: exit $rc: $out"
+/usr/bin/python3 -c "import json, sys; d = json.load(open(sys.argv[1]))['inputs']['detect']; assert d == {'Q': 0.02}, d" \
+  "$tmp/same/crosscheck.json" || fail "crosscheck.json's inputs do not record --detect Q=2% as 0.02"
+# The same effect as a fraction is the same question; a bare number above 1 is refused, not read as a fraction.
+out=$("$silo" crosscheck "$tmp/small.json" --detect Q=0.02 --out "$tmp/same" --threads 2 2>/dev/null); rc=$?
+[[ $rc -eq 6 ]] && grep -q "cannot detect Q 2% (detectable: " <<<"$out" || fail "--detect Q=0.02: exit $rc: $out"
+out=$("$silo" crosscheck "$tmp/small.json" --detect Q=5 --out "$tmp/same" 2>&1); rc=$?
+[[ $rc -eq 2 ]] && grep -q "write Q=5% for 5%, or Q=0.05" <<<"$out" || fail "--detect Q=5: exit $rc: $out"
 # More small scenes through the harness: an outlet against the right wall (s = 0), and
 # monodisperse frictionless grains with elastic walls.
 for variant in "silo.outlet.gap_to_right_wall=0" "grains.polydispersity=0 contact.friction=0 walls.restitution=1"; do

@@ -27,7 +27,7 @@ quiet bench small.json --steps 100 --repeats 1 --cache cache
 quiet study accuracy small.json --plan
 if command -v ffmpeg > /dev/null; then quiet movie run --height 64; fi
 # A warning is silenced too, and still lands in run.log.
-quiet run small.json --set time.duration=0 --out nothing_sampled
+quiet run small.json --set sampling.profile_height=1000 --out nothing_sampled
 
 # run.log: the invocation, then everything printed, even under --quiet.
 for dir in run sweep verify cc nothing_sampled; do
@@ -37,7 +37,7 @@ done
 grep -q "^summary: run/summary.json" run/run.log || fail "run/run.log lacks what run printed: $(cat run/run.log)"
 grep -q "^\[silo\] done in" run/run.log || fail "run/run.log lacks the progress: $(cat run/run.log)"
 grep -q "^figure: run/figures/profile" run/run.log || fail "plot's output is not in run/run.log"
-grep -q "^silo: warning: .*samples nothing" nothing_sampled/run.log || fail "the warning is not in run.log: $(cat nothing_sampled/run.log)"
+grep -q "^silo: warning: .*lies above the fill" nothing_sampled/run.log || fail "the warning is not in run.log: $(cat nothing_sampled/run.log)"
 grep -q "^== .* analyze sweep" sweep/run.log || fail "analyze did not log into the sweep's run.log"
 # A second command appends; the first one's lines stay.
 "$silo" run small.json --out run --threads 2 > /dev/null 2>&1 || fail "rerun into run"

@@ -36,6 +36,24 @@ expect_error "no run.json there" run --resume "$tmp"
 
 "$silo" validate "$tmp/ok.json" --set ensemble.members=1 | grep -q "; 1 member: up to" || fail "validate: not '1 member'"
 # crosscheck refuses a backend compared with itself, and a folder holding another comparison.
+# A run that could produce no result is refused before it starts (exit 2, naming the key), and
+# the analysis of a summary without a discharge rate says which file, not a library's error.
+expect_exit2 "key 'time.duration' = 0 is shorter than one snapshot" run "$tmp/ok.json" --set time.duration=0 --out "$tmp/zero"
+[[ ! -e "$tmp/zero" ]] || fail "a refused run wrote results"
+mkdir -p "$tmp/noresult"
+echo '{"scenario": {"silo": {"width": 40}}, "discharge_rate": {"value": null}}' > "$tmp/noresult/summary.json"
+echo 'x,xhat,vy,vy_stderr,phi,phi_stderr,samples' > "$tmp/noresult/profile.csv"
+for cmd in analyze export plot; do
+  out=$("$silo" $cmd "$tmp/noresult" 2>&1); rc=$?
+  [[ $rc -ne 0 ]] && grep -q "noresult/summary.json: a value silo analyze needs is missing" <<<"$out" && ! grep -q "json.exception" <<<"$out" ||
+    fail "$cmd of a summary without a result: exit $rc: $out"
+done
+# ... a comparison of one member a side (it needs the members' scatter), naming the count it needs,
+# and an explicit scene, without naming a key the user never wrote.
+expect_exit2 "needs at least 2 a side" crosscheck "$tmp/ok.json" --set ensemble.members=1 --out "$tmp/cc1"
+echo '{"scene": {"grains": [{"x": 0, "y": 1}], "box": {"left": -2, "right": 2, "bottom": 0, "top": 4}}}' > "$tmp/scene.json"
+out=$("$silo" crosscheck "$tmp/scene.json" --out "$tmp/cc_scene" 2>&1); rc=$?
+[[ $rc -eq 2 ]] && grep -q "not explicit scenes" <<<"$out" && ! grep -q "ensemble.seed" <<<"$out" || fail "crosscheck of a scene: exit $rc: $out"
 expect_exit2 "compares native with itself" crosscheck "$tmp/ok.json" --backends native,native --out "$tmp/cc"
 expect_exit2 "compares box2d with itself" crosscheck "$tmp/ok.json" --backends box2d --out "$tmp/cc"
 mkdir -p "$tmp/cc_other" && echo '{"inputs": {"backends": ["native", "box2d"], "set": ["grains.count=300"]}}' > "$tmp/cc_other/crosscheck.json"
@@ -60,8 +78,7 @@ expect_exit2 "--checkpoint-steps: must be in [0" run "$tmp/ok.json" --checkpoint
 # Every time key has an upper bound; a run that samples nothing says so.
 expect_exit2 "at most 1e+13 steps are allowed" run "$tmp/ok.json" --set time.duration=1e300 --out "$tmp/never"
 [[ ! -e "$tmp/never" ]] || fail "a refused run wrote its folder"
-out=$("$silo" validate "$tmp/ok.json" --set time.duration=0 2>&1) || fail "duration 0 refused: $out"
-grep -q "samples nothing" <<<"$out" || fail "a run that samples nothing does not warn: $out"
+expect_exit2 "the run would sample nothing" validate "$tmp/ok.json" --set time.duration=0
 # A scenario that is a directory, a FIFO or unreadable is refused with the reason, without hanging.
 expect_exit2 "(it is a directory)" validate "$tmp"
 mkfifo "$tmp/fifo.json"

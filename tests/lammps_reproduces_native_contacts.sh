@@ -152,9 +152,9 @@ PY
 # units: 2000 steps under the lid, the opening, 200 more) the trajectories are the same bits:
 # the decks carry the filling, the masses, gravity and the integrator exactly.
 echo '{"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 200}, "filling": {"max_settle_time": 0.2},
-       "time": {"transient": 0.01, "duration": 0.01}, "ensemble": {"members": 1}}' > silo.json
+       "time": {"transient": 0.01, "duration": 0.01}, "ensemble": {"members": 2}}' > silo.json
 "$silo" crosscheck silo.json --backends native,lammps --paired --out silo --threads 1 --quiet
-[[ $? -eq 6 ]] || fail "crosscheck of one member: not 'too weak' (exit 6)"
+[[ $? -eq 6 ]] || fail "crosscheck of two members: not 'too weak' (exit 6)"
 run=silo/lammps/lammps_runs/member_0000
 sed 's/^print "silo-flowed.*/write_dump all custom final.txt id x y vx vy modify sort id format float %.17g/' $run/flow.in > $run/final.in
 (cd $run && lmp -in final.in -log final.log -screen none) || fail "lmp: $(tail -3 $run/final.log)"

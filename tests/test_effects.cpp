@@ -65,7 +65,7 @@ TEST_CASE("each_effect_switched_off_gives_the_trajectory_of_its_zero_coefficient
     check_identical(run_closed(s, s.effects), run_closed(s, all_on()));  // and rotation off too
   }
   SUBCASE("gravity: g = 0") {
-    const Scenario s = small({"gravity=0"});
+    const Scenario s = small({"gravity=0", "effects.outlet=false"});
     REQUIRE_FALSE(s.effects.gravity);
     check_identical(run_closed(s, s.effects), run_closed(s, all_on()));
   }

@@ -115,4 +115,31 @@ TEST_CASE("command_line_overrides_apply_and_are_checked") {
   CHECK(contains(error_of("{}", {"grains.count=lots"}), "'grains.count' must be an integer"));
 }
 
+TEST_CASE("a_silo_that_can_give_no_result_is_refused_and_a_pointless_one_warned_about") {
+  CHECK(contains(error_of(R"({"gravity": 0})"), "key 'gravity' is 0 in a silo with an open outlet"));
+  CHECK(error_of(R"({"gravity": 0, "effects": {"outlet": false}})").empty());  // a closed box may float
+  CHECK(contains(error_of(R"({"silo": {"width": 20, "outlet": {"width": 20}}})"), "key 'silo.outlet.width' = silo.width"));
+  CHECK(contains(error_of(R"({"silo": {"outlet": {"width": 0.5}}})"), "narrower than the smallest grain (d(1 - p) = 0.9)"));
+  CHECK(contains(error_of(R"({"time": {"duration": 0}})"), "key 'time.duration' = 0 is shorter than one snapshot"));
+  CHECK(error_of(R"({"time": {"duration": 0}, "effects": {"sampling": false}})").empty());
+  const Scenario high = parse_scenario(R"({"sampling": {"profile_height": 1000}})", "high.json");
+  REQUIRE(high.warnings.size() == 1);
+  CHECK(contains(high.warnings[0], "sampling.profile_height = 1000 lies above the fill"));
+}
+
+TEST_CASE("a_scenario_name_that_is_not_a_plain_folder_name_is_refused") {
+  for (const char* bad : {"../../escaped", "a/b", "..", "back\\\\slash", "tab\\there"})
+    CHECK(contains(error_of(std::string(R"({"name": ")") + bad + "\"}"), "key 'name'"));
+  CHECK(error_of(R"({"name": "paper_D10 e0-v2.1"})").empty());
+}
+
+TEST_CASE("a_scene_grain_overlapping_a_wall_is_refused_naming_the_grain_and_the_wall") {
+  const std::string box = R"("box": {"left": -2, "right": 2, "bottom": 0, "top": 4})";
+  CHECK(contains(error_of(R"({"gravity": 0, "scene": {"grains": [{"x": 0, "y": 2}, {"x": 0, "y": 0.1, "id": 7}], )" + box + "}}"),
+                 "scene.grains[1] (id 7) overlaps scene.box's bottom by 0.4"));
+  CHECK(contains(error_of(R"({"gravity": 0, "scene": {"grains": [{"x": 1, "y": 1}], "walls": [{"from": [0, 1.2], "to": [3, 1.2]}]}})"),
+                 "overlaps scene.walls[0]"));
+  CHECK(error_of(R"({"gravity": 0, "scene": {"grains": [{"x": 0, "y": 0.5}], )" + box + "}}").empty());  // touching is fine
+}
+
 TEST_SUITE_END();

@@ -88,6 +88,8 @@ double threshold_of(int dof) { return dof > 0 ? 1 + 3 * std::sqrt(2.0 / dof) : N
 
 }  // namespace
 
+ConfigResult read_config_result_or_throw(const std::string& folder, const std::string& label, const Conventions& conv);
+
 json read_json_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
@@ -99,6 +101,16 @@ json read_json_file(const std::string& path) {
 }
 
 ConfigResult read_config_result(const std::string& folder, const std::string& label, const Conventions& conv) {
+  try {
+    return read_config_result_or_throw(folder, label, conv);
+  } catch (const json::exception&) {
+    // A summary another program wrote, or of a run that produced no result: say which file.
+    throw std::runtime_error(folder + "/summary.json: a value silo analyze needs is missing or not a number (the scenario's "
+                             "outlet, gravity, time step, grain diameter or the discharge rate); is it a finished silo run?");
+  }
+}
+
+ConfigResult read_config_result_or_throw(const std::string& folder, const std::string& label, const Conventions& conv) {
   const json summary = read_json_file(folder + "/summary.json");
   ConfigResult c;
   c.label = label;

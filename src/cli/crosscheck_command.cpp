@@ -44,6 +44,10 @@ std::vector<std::pair<std::string, double>> parse_effects(const std::vector<std:
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
     if (end == v.c_str() || *end != '\0' || !(x > 0)) throw ScenarioError("--detect " + d + ": the effect must be a positive number");
+    // A bare number is a fraction; above 1 it is surely a percentage without its sign.
+    if (!percent && x >= 1)
+      throw ScenarioError("--detect " + d + ": a bare number is a fraction (0.05 = 5%), so this is " + digits(100 * x) +
+                          "%; write " + key + "=" + v + "% for " + v + "%, or " + key + "=" + digits(x / 100) + "");
     out.emplace_back(key, percent ? x / 100 : x);
   }
   return out;
@@ -95,7 +99,7 @@ CLI::App* add_crosscheck_command(CLI::App& app, CrosscheckOptions& o) {
   c->add_flag("--paired", o.paired, "run both sides from the same seeds and compare member by member (default: "
                                     "independent seeds, the second side's ensemble.seed + 1)");
   c->add_option("--detect", o.detect, "an effect the comparison must be able to see, relative: Q=2% (discharge rate), "
-                                      "vy=2% or phi=1% (outlet means); too weak a comparison says so (exit 6)");
+                                      "vy=2% or phi=1% (outlet means), or as a fraction, Q=0.02; too weak a comparison says so (exit 6)");
   return c;
 }
 
@@ -123,12 +127,18 @@ int crosscheck_command(const CrosscheckOptions& o) {
   if (names[0] == kLammpsBackend)
     throw ScenarioError("--backends " + o.backends + ": lammps is the reference's partner, second: e.g. native,lammps");
   const Scenario a = parse_scenario(text, o.file, o.sets, solver_of(names[0]));
+  // Before the second side, whose seed override an explicit scene would refuse.
+  if (a.scene.given) throw ScenarioError(o.file + ": crosscheck compares silo runs, not explicit scenes");
   // Independent sides: the second from the next master seed, unless a --second-set names one.
   const bool seed_given = std::any_of(second.begin(), second.end(), [](const std::string& kv) { return kv.rfind("ensemble.seed=", 0) == 0; });
   if (!o.paired && !seed_given) second.push_back("ensemble.seed=" + std::to_string(a.ensemble.seed + 1));
   const Scenario b = parse_scenario(text, o.file, second, solver_of(names[1]));
   if (o.paired && a.ensemble.seed != b.ensemble.seed) throw ScenarioError("--paired: the two sides' ensemble.seed differ");
-  if (a.scene.given) throw ScenarioError(o.file + ": crosscheck compares silo runs, not explicit scenes");
+  for (const Scenario* s : {&a, &b})
+    if (s->ensemble.members < 2)
+      throw ScenarioError("ensemble.members = " + std::to_string(s->ensemble.members) +
+                          ": a cross-check compares the members' scatter, so it needs at least 2 a side; a p-value below "
+                          "0.05 takes at least 4 a side (6 with --paired)");
   if (names[1] == kLammpsBackend) {  // before the first side runs for minutes
     check_lammps_scenario(b);
     if (const std::string why = lammps_missing(); !why.empty()) throw std::runtime_error("lammps: " + why);
@@ -136,16 +146,22 @@ int crosscheck_command(const CrosscheckOptions& o) {
   const std::string dir = o.out.empty() ? "results/crosscheck_" + a.name : o.out;
   require_output_folder(dir);
   // One folder, one comparison: a rerun with the same inputs continues it, other inputs are refused.
-  const nlohmann::json inputs = {{"scenario_text", text}, {"backends", names}, {"set", o.sets}, {"second_set", o.second_sets},
-                                 {"paired", o.paired}};
+  nlohmann::json detect = nlohmann::json::object();
+  for (const auto& [key, effect] : effects) detect[key] = effect;
+  nlohmann::json inputs = {{"scenario_text", text}, {"backends", names}, {"set", o.sets}, {"second_set", o.second_sets},
+                           {"paired", o.paired}};
   const std::string report_path = dir + "/crosscheck.json";
   if (std::filesystem::exists(report_path)) {
     std::ifstream in(report_path);
     const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
-    if (old.is_discarded() || !old.contains("inputs") || old["inputs"] != inputs)
+    // --detect changes no run: a rerun may ask about another effect.
+    nlohmann::json old_inputs = old.is_discarded() ? nlohmann::json() : old.value("inputs", nlohmann::json());
+    if (old_inputs.is_object()) old_inputs.erase("detect");
+    if (old_inputs != inputs)
       throw ScenarioError("--out " + dir + " holds another cross-check (" + report_path +
                           "); choose another folder or remove that one");
   }
+  inputs["detect"] = detect;  // as fractions: Q=5% is 0.05
   nlohmann::json report = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"scenario_file", o.file}, {"inputs", inputs}};
   std::vector<std::vector<ProfileRow>> profiles;
   std::vector<MeanAndError> rates;

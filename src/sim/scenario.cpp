@@ -3,6 +3,7 @@
 #include "src/sim/scenario_schema.h"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
 #include <cmath>
@@ -204,8 +205,50 @@ void parse_scene(const json& user, const json& r, Scenario& s, const std::string
     s.scene.walls.push_back({rt, tp, l, tp});
     s.scene.walls.push_back({l, tp, l, b});
   }
+  // A grain that overlaps a wall beyond what the stability monitor allows: refused like a pair.
+  for (std::size_t k = 0; k < s.scene.grains.size(); ++k) {
+    const SceneGrain& g = s.scene.grains[k];
+    for (std::size_t w = 0; w < s.scene.walls.size(); ++w) {
+      const SceneWall& sw = s.scene.walls[w];
+      const double ax = sw.x1 - sw.x0, ay = sw.y1 - sw.y0;
+      const double u = std::clamp(((g.x - sw.x0) * ax + (g.y - sw.y0) * ay) / (ax * ax + ay * ay), 0.0, 1.0);
+      const double dist = std::hypot(sw.x0 + u * ax - g.x, sw.y0 + u * ay - g.y), r_g = g.diameter / 2;
+      const double allowed = kMaxOverlapFraction * r_g;
+      if (r_g - dist > allowed) {
+        const std::size_t given = walls.is_array() ? walls.size() : 0;
+        const std::string wall = w < given ? "scene.walls[" + std::to_string(w) + "]"
+                                           : std::string("scene.box's ") + std::array{"bottom", "right", "top", "left"}[w - given];
+        throw ScenarioError(origin + ": scene.grains[" + std::to_string(k) + "] (id " + std::to_string(g.id) + ") overlaps " +
+                            wall + " by " + num(r_g - dist) + ", more than " + num(kMaxOverlapFraction) + " of its radius (" +
+                            num(allowed) + "): the run would stop at once; move it at least " + num(r_g - allowed) +
+                            " from the wall");
+      }
+    }
+  }
   s.grains.count = static_cast<int>(s.scene.grains.size());
   s.ensemble.members = 1;
+}
+
+// A silo that cannot give a result is refused; one whose result would mean little is warned about.
+void check_silo_makes_sense(Scenario& s, const std::string& origin) {
+  const double d_min = s.grains.diameter * (1 - s.grains.polydispersity);
+  if (s.effects.outlet) {
+    require(s.gravity > 0, origin, "gravity", "is 0 in a silo with an open outlet: nothing drains (set effects.outlet = false for a closed box)");
+    require(s.silo.outlet.width < s.silo.width, origin, "silo.outlet.width",
+            "= silo.width (" + num(s.silo.width) + "): the outlet spans the whole base and there is no silo; make it narrower");
+    require(s.silo.outlet.width > d_min, origin, "silo.outlet.width",
+            "= " + num(s.silo.outlet.width) + " is narrower than the smallest grain (d(1 - p) = " + num(d_min) +
+                "): no grain can pass");
+  }
+  if (s.effects.sampling) {
+    require(s.time.duration >= s.time.dt * s.time.sample_every, origin, "time.duration",
+            "= " + num(s.time.duration) + " is shorter than one snapshot (time.sample_every = " + std::to_string(s.time.sample_every) +
+                " steps of " + num(s.time.dt) + "): the run would sample nothing; give at least " +
+                num(s.time.dt * s.time.sample_every) + ", or effects.sampling = false");
+    if (s.sampling.profile_height > s.silo.fill_height)
+      s.warnings.push_back("sampling.profile_height = " + num(s.sampling.profile_height) + " lies above the fill (H ~ " +
+                           num(s.silo.fill_height) + "): the profile will sample little or nothing");
+  }
 }
 
 // Effects: each inferred from its parameters, or stated; a stated effect must agree with them.
@@ -301,6 +344,13 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   s.scene.given = given("scene.grains") || given("scene.walls") || given("scene.box.left") || given("scene.box.right") ||
                   given("scene.box.bottom") || given("scene.box.top");
   s.name = r["name"].get<std::string>();
+  if (!s.name.empty()) {
+    // The name becomes a folder name (results/<name>): one path segment, printable.
+    const bool control = std::any_of(s.name.begin(), s.name.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; });
+    require(s.name.find('/') == std::string::npos && s.name.find('\\') == std::string::npos && s.name != "." &&
+                s.name != ".." && s.name.find("..") == std::string::npos && !control,
+            origin, "name", "= " + json(s.name).dump() + " must be a plain name: it becomes a folder name, so no '/', '\\', '..' or control characters");
+  }
   if (s.name.empty()) s.name = std::filesystem::path(origin).stem().string();
   r["name"] = s.name;
 
@@ -410,10 +460,6 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     require(time / s.time.dt <= kMaxSteps, origin, key,
             "= " + num(time) + " is " + num(time / s.time.dt) + " steps of time.dt = " + num(s.time.dt) + "; at most " +
                 num(kMaxSteps) + " steps are allowed");
-  if (!s.scene.given && s.time.duration < s.time.dt * s.time.sample_every)
-    s.warnings.push_back("time.duration = " + num(s.time.duration) + " is shorter than one snapshot (time.sample_every = " +
-                         std::to_string(s.time.sample_every) + " steps of " + num(s.time.dt) +
-                         "): the run samples nothing, and its profile will be empty");
   s.filling.lattice_spacing = number_at(r, "filling.lattice_spacing");
   require(s.filling.lattice_spacing >= 0.7 && s.filling.lattice_spacing <= 3, origin, "filling.lattice_spacing",
           "must be in [0.7, 3] (below 1 the discs overlap by up to 1 - spacing of a diameter), got " +
@@ -464,6 +510,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   }
 
   resolve_effects(user, r, s, origin);
+  if (!s.scene.given) check_silo_makes_sense(s, origin);
 
   check_time_step_and_speeds(s, origin, solver);
   s.resolved = r;
