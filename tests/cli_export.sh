@@ -35,6 +35,10 @@ for c in sweep["configurations"]:
         inside = abs(float(p["xhat"])) <= 1 + 1e-9
         near_wall = c["by"] == "s" and c["value"] == 0 and x >= 14 / 2 - 1 - 1e-9
         assert r["in_velocity_fit"] == str(int(inside and not near_wall and float(p["samples"]) > 0)), (c, r)
+        # The error bars are profile.csv's own (its primary, block-based columns).
+        for k in ("vy_stderr", "phi_stderr"):
+            a, b = float(r[k]), float(p[k])
+            assert (math.isnan(a) and math.isnan(b)) or abs(a - b) <= 1e-8 * max(1e-12, abs(b)), (c["folder"], k, a, b)
     # phi0: the solid fraction at the outlet centre, between the two central bins for an odd D.
     phi = {round(float(p["xhat"]), 9): float(p["phi"]) for p in prof}
     phi0 = float(mine[0]["phi0"])
@@ -69,4 +73,10 @@ PY
 # The example in examples/ draws the exported table.
 out=$(/usr/bin/python3 "$src/examples/plot_scaled_profiles.py" sweep/export/profiles.csv scaled.png 2>&1) || fail "example: $out"
 [[ -s scaled.png ]] && grep -q "4 configuration" <<<"$out" || fail "the example drew nothing: $out"
+# plot draws and names what it drew; its own analysis prints no report. The report compares with
+# the paper only with a caveat here: this silo is 14 wide, not the paper's 40.
+out=$("$silo" plot sweep 2>&1) || fail "plot: $out"
+grep -qv -e "^figure: " -e "^skipped " -e "^fits: " -e "^report: " <<<"$out" && fail "plot printed more than what it drew: $out"
+grep -q "^figure: " <<<"$out" || fail "plot named no figure: $out"
+grep -q "Not the paper's silo" sweep/report.md || fail "report.md has no caveat for a silo 14 wide"
 exit 0

@@ -398,6 +398,12 @@ TEST_CASE("the_verdict_measures_the_distance_outside_the_published_rounding_inte
   CHECK(row("alpha2").find("| 5.3 | 1.5 | 1.5 | yes |") != std::string::npos);
   CHECK(row("nu").find("undetermined") != std::string::npos);
   CHECK(r.find("distance <= 3") != std::string::npos);
+  CHECK(r.find("**Not the paper's silo**") == std::string::npos);  // nothing said: no papers_silo record
+  fits["papers_silo"] = {{"law", true}, {"size", false}};
+  CHECK(analysis_report(fits).find("**The paper's law, not its size**") != std::string::npos);
+  fits["papers_silo"] = {{"law", false}, {"size", false}};
+  CHECK(analysis_report(fits).find("**Not the paper's silo**") != std::string::npos);
+  fits.erase("papers_silo");
   // With the conventions' variants: a reading that moves alpha2 by 0.0013 is its systematic spread.
   nlohmann::json shifted = fits;
   shifted["parameters"]["alpha2"]["value"] = 0.9869 + 0.0013;

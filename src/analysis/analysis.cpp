@@ -122,6 +122,14 @@ ConfigResult read_config_result_or_throw(const std::string& folder, const std::s
   c.gravity = sc.at("gravity").get<double>();
   c.dt = sc.at("time").at("dt").get<double>();
   c.diameter = sc.at("grains").at("diameter").get<double>();
+  c.grains = sc.at("grains").value("count", 0);
+  {
+    const json& k = sc.at("contact");
+    c.papers_law = c.W == 40 && c.diameter == 1 && sc.at("grains").value("polydispersity", 0.0) == 0.1 &&
+                   k.value("stiffness", 0.0) == 1e6 && k.value("restitution", 0.0) == 0.9 && k.value("friction", 0.0) == 0.4 &&
+                   k.value("tangential_damping_ratio", 0.0) == 1 && c.gravity == 1 && c.dt == 1e-4 &&
+                   fingerprint_form(sc).value("silo", json::object()).value("base", json::object()).empty();
+  }
   c.rate.mean = summary.at("discharge_rate").at("value").get<double>();
   c.rate.stderr_ = summary.at("discharge_rate").at("stderr").get<double>();
   c.profile = read_profile_csv(folder + "/profile.csv");
@@ -157,7 +165,10 @@ std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::
 
 json analyze(const std::vector<FamilyMember>& members) {
   const Conventions conv = members.empty() ? Conventions{} : members.front().result.conventions;
+  bool papers_law = !members.empty(), papers_size = !members.empty();
+  for (const auto& m : members) papers_law = papers_law && m.result.papers_law, papers_size = papers_size && m.result.grains == 13200;
   json out = {{"program", "silo-dem"}, {"git", kGitDescribe}, {"configurations", members.size()},
+              {"papers_silo", {{"law", papers_law}, {"size", papers_size}}},
               {"conventions", conv.to_json()}, {"conventions_text", conv.describe()}};
   json per_config = json::object();
   for (const auto& m : members)
@@ -603,7 +614,16 @@ std::string analysis_report(const json& fits) {
     << fits.at("git").get<std::string>() << ".\n\n";
   if (fits.contains("conventions_text"))
     r << "Conventions: " << fits["conventions_text"].get<std::string>() << " (`silo analyze --help`; `--compare` for the others).\n\n";
-  r << "## Parameters against the published values\n\n" << verdict_rule_text(fits) << "\n\n"
+  const bool law = !fits.contains("papers_silo") || fits["papers_silo"].value("law", true);
+  const bool size = !fits.contains("papers_silo") || fits["papers_silo"].value("size", true);
+  r << "## Parameters against the published values\n\n";
+  if (!law)
+    r << "**Not the paper's silo** (its width, grains, contact law, gravity or time step differ): the published values "
+         "stand beside ours for orientation; the verdicts do not test the paper.\n\n";
+  else if (!size)
+    r << "**The paper's law, not its size** (13200 grains, H ~ 305): a shorter column changes the outlet flow by more "
+         "than these errors, so the verdicts test this silo against the paper's numbers, not the reproduction.\n\n";
+  r << verdict_rule_text(fits) << "\n\n"
     << "| parameter | equation | published | ours +- stat | sys | raw distance | outside, in stat | distance | within error? |\n"
     << "|---|---|---|---|---|---|---|---|---|\n";
   const json& p = fits.at("parameters");

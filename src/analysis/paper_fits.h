@@ -30,6 +30,9 @@ struct ConfigResult {
   double tau = NAN;                      // the outlet velocity's autocorrelation time, when known
   std::string errors;                    // what the error bars are taken over
   double dt = 1e-4;
+  int grains = 0;             // grains.count
+  bool papers_law = false;    // W = 40, d = 1 +- 10%, the paper's k_n, e_n, mu, gamma_t and dt
+
   std::vector<MemberStationarity> stationarity;  // per member, when its series are known
 };
 

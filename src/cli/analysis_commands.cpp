@@ -95,8 +95,8 @@ int analyze_command(const AnalyzeOptions& o) {
     report += "\n";
   }
   write_file_atomically(dir + "/report.md", report);
-  console::out("%s", report.c_str());
-  console::out("\nfits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
+  if (o.print_report) console::out("%s\n", report.c_str());
+  console::out("fits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
   if (o.compare) {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& [v, f] : variants)
@@ -120,6 +120,7 @@ int plot_command(const std::string& dir) {
   if (!std::filesystem::exists(dir + "/fits.json")) {
     AnalyzeOptions defaults;
     defaults.dir = dir;
+    defaults.print_report = false;  // plot draws, and names what it drew and wrote
     analyze_command(defaults);
   }
   const PlotResult r = plot_results(dir);

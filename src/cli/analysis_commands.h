@@ -16,6 +16,7 @@ struct AnalyzeOptions {
   std::string dir;
   Conventions conventions;  // the paper's reading unless an option says otherwise
   bool compare = false;
+  bool print_report = true;  // false: write fits.json and report.md only (silo plot's own analysis)
 };
 CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o);
 int analyze_command(const AnalyzeOptions& o);
