@@ -48,6 +48,14 @@ for cmd in analyze export plot; do
   [[ $rc -ne 0 ]] && grep -q "noresult/summary.json: a value silo analyze needs is missing" <<<"$out" && ! grep -q "json.exception" <<<"$out" ||
     fail "$cmd of a summary without a result: exit $rc: $out"
 done
+# Two runs into one folder: the second is refused while the first writes, naming it.
+echo '{"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 200}, "time": {"transient": 1, "duration": 200},
+       "ensemble": {"members": 1}}' > "$tmp/long.json"
+"$silo" run "$tmp/long.json" --out "$tmp/busy" --threads 1 --quiet & first=$!
+for _ in $(seq 50); do [[ -s $tmp/busy/.lock ]] && break; sleep 0.1; done
+out=$("$silo" run "$tmp/long.json" --out "$tmp/busy" --threads 1 2>&1); rc=$?
+kill -TERM $first; wait $first
+[[ $rc -eq 2 ]] && grep -q "is being written by silo run (pid $first)" <<<"$out" || fail "a second run into a busy folder: exit $rc: $out"
 # ... a comparison of one member a side (it needs the members' scatter), naming the count it needs,
 # and an explicit scene, without naming a key the user never wrote.
 expect_exit2 "needs at least 2 a side" crosscheck "$tmp/ok.json" --set ensemble.members=1 --out "$tmp/cc1"

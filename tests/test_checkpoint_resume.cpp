@@ -108,7 +108,7 @@ TEST_CASE("a_damaged_or_foreign_checkpoint_is_refused_with_the_reason") {
   flipped[flipped.size() / 2] ^= 0x10;
   write(flipped);
   MemberRun a(s, "native", 0);
-  CHECK_THROWS_WITH(a.load_checkpoint(path), doctest::Contains("checksum mismatch"));
+  CHECK_THROWS_WITH(a.load_checkpoint(path), doctest::Contains("checksum mismatch (truncated or corrupted); deleting this file restarts"));
   write(bytes.substr(0, bytes.size() - 100));
   CHECK_THROWS_WITH(a.load_checkpoint(path), doctest::Contains("not a usable checkpoint"));
   write("not a checkpoint at all, but long enough to have a header........");

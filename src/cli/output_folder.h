@@ -5,6 +5,10 @@
 #include <initializer_list>
 #include <string>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "src/core/atomic_file.h"
 #include "src/core/console.h"
 #include "src/sim/scenario.h"
@@ -19,6 +23,28 @@ inline void require_output_folder(const std::string& dir) {
     throw ScenarioError(std::string("--out: ") + e.what());
   }
   console::open_log(dir + "/run.log");
+}
+
+// One writer per results folder: a second `silo run` (or crosscheck) into a folder another one is
+// writing is refused, naming it, instead of computing everything twice. The lock is the kernel's
+// (flock on DIR/.lock), so it goes with the process however that ends.
+inline void lock_output_folder(const std::string& dir, const std::string& what) {
+  const std::string path = (std::filesystem::path(dir) / ".lock").string();
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw ScenarioError("--out " + dir + ": cannot create " + path);
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    char holder[256] = {0};
+    const ssize_t n = ::pread(fd, holder, sizeof holder - 1, 0);
+    std::string who = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string("another process");
+    while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
+    ::close(fd);
+    throw ScenarioError("--out " + dir + " is being written by " + who + "; wait for it to finish (or stop it: it checkpoints) "
+                        "and rerun, or choose another folder");
+  }
+  const std::string me = "silo " + what + " (pid " + std::to_string(::getpid()) + ")\n";
+  if (::ftruncate(fd, 0) == 0 && ::pwrite(fd, me.data(), me.size(), 0) < 0) {
+  }  // the holder's name is a courtesy; the lock is what counts
+  // fd stays open, and so the lock held, until the process exits.
 }
 
 // A results folder a command reads (analyze, plot, movie, export): it must hold one of `markers`;

@@ -95,6 +95,7 @@ int run_command(RunOptions o) {
   if (o.out_dir.empty()) o.out_dir = "results/" + s.name;
   if (o.threads <= 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   require_output_folder(o.out_dir);
+  lock_output_folder(o.out_dir, "run");
   console::open_log(o.out_dir + "/run.log");
 
   // One folder, one run: a folder holding another run's results is never mixed or overwritten.

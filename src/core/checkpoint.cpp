@@ -73,7 +73,10 @@ CheckpointReader::CheckpointReader(const std::string& path, const std::string& f
   std::ostringstream buf;
   buf << in.rdbuf();
   const std::string all = buf.str();
-  auto bad = [&](const std::string& why) { throw std::runtime_error(path + ": not a usable checkpoint: " + why); };
+  auto bad = [&](const std::string& why) {
+    throw std::runtime_error(path + ": not a usable checkpoint: " + why +
+                             "; deleting this file restarts what it held from its beginning and loses nothing else");
+  };
   if (all.size() < 8 + 8 * 4 || std::memcmp(all.data(), kMagic, 8) != 0) bad("wrong magic (not a silo checkpoint)");
   if (fnv1a(all.substr(0, all.size() - 8)) != get_u64(all, all.size() - 8)) bad("checksum mismatch (truncated or corrupted)");
   if (get_u64(all, 8) != kFormatVersion) bad("format version " + std::to_string(get_u64(all, 8)) + ", expected " + std::to_string(kFormatVersion));
