@@ -70,7 +70,10 @@ def lammps():
     print(f"The paper's silo at D = {D:g}, s = 1 (13200 discs, its law and time step), run by both codes from "
           f"independent fillings: `silo crosscheck --backends native,lammps`, {sm['ensemble']['members']} members a side, "
           f"{sm['time']['transient']:g} time units of transient and {sm['time']['duration']:g} of sampling "
-          f"(`docs/reproduction/lammps_s1/`). The errors are each side's block errors (profile.csv's primary columns).\n")
+          f"(`docs/reproduction/lammps_s1/`: each side's profile, summary and members, LAMMPS's decks and logs). The errors "
+          f"are each side's block errors (profile.csv's primary columns). About 1.2 CPU-hours, LAMMPS's side most of it:\n")
+    print("```sh\n./build/silo crosscheck scenarios/paper/s01_D10.json --backends native,lammps --set ensemble.members=2 "
+          "time.transient=20 time.duration=40 --threads 1 --out results/lammps_s1\n```\n")
     verdict = c.get("verdict", "-")
     mt = c.get("member_test", {})
     print(f"Verdict of the member test: **{verdict}**" + (f" (p = {digits(mt.get('p_value'), 2)})" if isinstance(mt, dict) and
@@ -89,7 +92,7 @@ def lammps():
     print(f"\nOver the {n} bins of the outlet, chi2/dof of the differences: {z2v / n:.2f} for v_y, {z2p / n:.2f} for phi "
           f"(bins taken as independent).\n")
     print("The solid fraction's asymmetry, phi(+xbar) - phi(-xbar), the bins next to the corners first (a positive C(1), as "
-          "published, makes it negative):\n\n| xbar | native | LAMMPS |\n|---|---|---|")
+          "published, makes it negative):\n")
     def asym(rows):
         by_x = {round(r["x"] - e, 6): r for r in rows}
         out = []
@@ -99,13 +102,44 @@ def lammps():
             q = by_x[-x]
             out.append((2 * x / D, r["phi"] - q["phi"], math.hypot(r["phi_stderr"], q["phi_stderr"])))
         return out
-    for (xb, da, ea), (_, db, eb) in zip(asym(nat), asym(lmp)):
-        print(f"| {xb:.2f} | {with_error(da, ea)} | {with_error(db, eb)} |")
     # What the published Eq. (12) gives at s = 1 for the same bins: phi0 (1 - x^2)^xi exp(-C x).
     xi1, C1 = PUBLISHED["xi(1)"][0], PUBLISHED["C(1)"][0]
-    print(f"\nThe published Eq. (12) at s = 1 (xi = {xi1:.3g}, C = {C1:.3g} from Eqs. 13 and 14) gives phi(+xbar) - "
-          f"phi(-xbar) = phi0 (1 - xbar^2)^xi (exp(-C xbar) - exp(C xbar)): about "
-          f"{0.8 * (1 - 0.8 ** 2) ** xi1 * (math.exp(-C1 * 0.8) - math.exp(C1 * 0.8)):.3f} at xbar = 0.8 for phi0 = 0.8.")
+    phi0 = next(r["phi"] for r in nat if abs(r["xhat"]) < 1e-9)
+    print("| xbar | native | LAMMPS | the published Eq. (12) |\n|---|---|---|---|")
+    for (xb, da, ea), (_, db, eb) in zip(asym(nat), asym(lmp)):
+        pub = phi0 * (1 - xb * xb) ** xi1 * (math.exp(-C1 * xb) - math.exp(C1 * xb))
+        print(f"| {xb:.2f} | {with_error(da, ea)} | {with_error(db, eb)} | {pub:.3f} |")
+    print(f"\n(The published column: xi = {xi1:.3g} and C = {C1:.3g} from Eqs. (13) and (14) at s = 1, with the native "
+          f"phi0 = {phi0:.3f}.)\n")
+    # Eq. (12) fitted to each side alone: ln(phi / phi0) = xi ln(1 - x^2) - C x, linear in (xi, C).
+    def eq12(rows):
+        c0 = next(r["phi"] for r in rows if abs(r["xhat"]) < 1e-9)
+        S = [[0.0, 0.0], [0.0, 0.0]]
+        b = [0.0, 0.0]
+        for r in rows:
+            x = r["xhat"]
+            if abs(x) >= 1 - 1e-9 or abs(x) < 1e-9 or r["phi"] <= 0:
+                continue
+            w = (r["phi"] / r["phi_stderr"]) ** 2
+            f = (math.log(1 - x * x), -x)
+            y = math.log(r["phi"] / c0)
+            for i in range(2):
+                b[i] += w * f[i] * y
+                for j in range(2):
+                    S[i][j] += w * f[i] * f[j]
+        det = S[0][0] * S[1][1] - S[0][1] * S[1][0]
+        inv = [[S[1][1] / det, -S[0][1] / det], [-S[1][0] / det, S[0][0] / det]]
+        xi = inv[0][0] * b[0] + inv[0][1] * b[1]
+        C = inv[1][0] * b[0] + inv[1][1] * b[1]
+        return xi, math.sqrt(inv[0][0]), C, math.sqrt(inv[1][1])
+    (xn, xne, cn, cne), (xl, xle, cl, cle) = eq12(nat), eq12(lmp)
+    print(f"Eq. (12) fitted to each side's profile alone (ln(phi/phi0) linear in xi and C over 0 < |xbar| < 1, phi0 the "
+          f"centre bin taken as exact): native C(1) = {with_error(cn, cne)}, xi(1) = {with_error(xn, xne)}; LAMMPS C(1) = "
+          f"{with_error(cl, cle)}, xi(1) = {with_error(xl, xle)}; their difference in C {digits((cn - cl) / math.hypot(cne, cle))} "
+          f"and in xi {digits((xn - xl) / math.hypot(xne, xle))} combined errors. The published values: C(1) = {C1:.3g}, "
+          f"xi(1) = {xi1:.3g}. The discharge rates differ by {100 * (c['runs'][1]['discharge_rate'] / c['runs'][0]['discharge_rate'] - 1):+.1f}% "
+          f"(each side's error from its 2 members, one degree of freedom: the rate's z of "
+          f"{digits(c['comparison'].get('discharge_rate_z', math.nan)) if isinstance(c.get('comparison'), dict) else '-'} says little).")
 
 
 def analyze(silo, folder):
