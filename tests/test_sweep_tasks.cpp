@@ -208,6 +208,18 @@ TEST_CASE("a_sweep_runs_an_identical_scenario_once_and_shows_it_under_both_names
   // Rerun, the folder is the same sweep (its record is unchanged) and nothing is left to do.
   claim_sweep_folder(load_sweep(dir + "/same.sweep.json"), out);
   CHECK(run_sweep_locally(sw, out, 2, TaskControl{}, false).already_done == 6);
+  // Without its settled silos (a shipped sweep does not ship them), nothing is settled again:
+  // every member they would serve is done; an interrupted rerun still counts what is done.
+  fs::remove_all(out + "/settled");
+  for (const auto& t : tasks) CHECK_FALSE(task_needed(sw, out, t));
+  const LocalSweep again = run_sweep_locally(sw, out, 2, TaskControl{}, false);
+  CHECK(again.ran == 0);
+  CHECK(again.already_done == 6);
+  CHECK((!fs::exists(out + "/settled") || fs::is_empty(out + "/settled")));
+  std::atomic<bool> stop{true};
+  TaskControl stopped;
+  stopped.stop = &stop;
+  CHECK(run_sweep_locally(sw, out, 2, stopped, false).already_done == 6);
 }
 
 TEST_SUITE_END();

@@ -28,7 +28,7 @@ Calibration speed_of(const Sweep& sw, const SweepCommandOptions& o) {
 // Every task with its cost and whether it is done; the total in core-hours at the measured speed.
 int print_plan(const Sweep& sw, const std::string& out, const std::vector<SweepTask>& tasks, const Calibration& speed) {
   int settle = 0, finished = 0;
-  double total = 0;
+  double total = 0, left = 0;
   console::out("sweep %s: %zu configurations of %s, backend %s\n", sw.name.c_str(), sw.configs.size(), sw.base_file.c_str(),
               sw.backend.c_str());
   console::out("speed: %.3g particle-steps/s per core (%s)\n", speed.particle_steps_per_second, speed.how.c_str());
@@ -36,21 +36,25 @@ int print_plan(const Sweep& sw, const std::string& out, const std::vector<SweepT
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     const SweepTask& t = tasks[i];
     const bool done = fs::exists(out) && task_finished(sw, out, t);
+    const bool needed = !fs::exists(out) || (!done && task_needed(sw, out, t));
     settle += t.kind == SweepTask::Kind::Settle;
-    finished += done;
+    finished += !needed;
     total += t.particle_steps;
+    if (needed) left += t.particle_steps;
     console::out("%6zu  %-22s %14.3g %12.3g  %s\n", i, t.describe(sw).c_str(), t.particle_steps,
-                t.particle_steps / speed.particle_steps_per_second / 3600, done ? "done" : "to do");
+                t.particle_steps / speed.particle_steps_per_second / 3600,
+                done ? "done" : needed ? "to do" : "not needed (every member it settles for is done)");
   }
   for (const auto& c : sw.configs)
     if (c.same_as >= 0)
       console::out("%6s  %-22s same scenario as %s: run once, shown under both names\n", "-", c.folder.c_str(),
                   sw.configs[static_cast<std::size_t>(c.same_as)].folder.c_str());
-  console::out("tasks: %zu (%d settle, %zu flow), %d done in %s\n", tasks.size(), settle, tasks.size() - settle, finished,
-              out.c_str());
-  console::out("cost: at most %.3g particle-steps = %.3g core-hours at %.3g particle-steps/s per core "
-              "(settling counted in full; it usually ends earlier)\n",
-              total, total / speed.particle_steps_per_second / 3600, speed.particle_steps_per_second);
+  console::out("tasks: %zu (%d settle, %zu flow), %d done or not needed in %s\n", tasks.size(), settle, tasks.size() - settle,
+              finished, out.c_str());
+  console::out("cost left: at most %.3g particle-steps = %.3g core-hours at %.3g particle-steps/s per core "
+              "(settling counted in full; it usually ends earlier); the whole sweep: %.3g core-hours\n",
+              left, left / speed.particle_steps_per_second / 3600, speed.particle_steps_per_second,
+              total / speed.particle_steps_per_second / 3600);
   return 0;
 }
 

@@ -127,6 +127,17 @@ bool task_finished(const Sweep& sw, const std::string& out, const SweepTask& tas
       .has_value();
 }
 
+bool task_needed(const Sweep& sw, const std::string& out, const SweepTask& task) {
+  if (task_finished(sw, out, task)) return false;
+  if (task.kind == SweepTask::Kind::Flow) return true;
+  const std::string filling = settled_fingerprint(config_scenario(sw, task.config), sw.backend, task.member);
+  for (const SweepTask& t : sweep_tasks(sw))
+    if (t.kind == SweepTask::Kind::Flow && t.member == task.member &&
+        settled_fingerprint(config_scenario(sw, t.config), sw.backend, t.member) == filling && !task_finished(sw, out, t))
+      return true;
+  return false;
+}
+
 LocalSweep run_sweep_locally(const Sweep& sw, const std::string& out, int threads, const TaskControl& control, bool verbose) {
   LocalSweep result;
   const std::vector<SweepTask> tasks = sweep_tasks(sw);
@@ -136,10 +147,15 @@ LocalSweep run_sweep_locally(const Sweep& sw, const std::string& out, int thread
   int finished = 0;
   const auto t0 = std::chrono::steady_clock::now();
   // The settle tasks, then the flow tasks: a flow task would otherwise settle its member itself.
+  // What is left: finished tasks, and settle tasks whose members are all done, are counted as
+  // done at once (so an interrupted sweep's summary counts them too).
+  std::vector<std::size_t> left[2];
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    if (task_needed(sw, out, tasks[i])) left[tasks[i].kind == SweepTask::Kind::Flow].push_back(i);
+    else ++result.already_done, ++finished;
+  }
   for (const SweepTask::Kind kind : {SweepTask::Kind::Settle, SweepTask::Kind::Flow}) {
-    std::vector<std::size_t> todo;
-    for (std::size_t i = 0; i < tasks.size(); ++i)
-      if (tasks[i].kind == kind) todo.push_back(i);
+    const std::vector<std::size_t>& todo = left[kind == SweepTask::Kind::Flow];
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
       for (std::size_t n; (n = next++) < todo.size();) {

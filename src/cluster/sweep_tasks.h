@@ -55,10 +55,14 @@ TaskOutcome run_sweep_task(const Sweep& sw, const std::string& out, const SweepT
 // or its settled silo.
 bool task_finished(const Sweep& sw, const std::string& out, const SweepTask& task);
 
+// Whether a task still has something to do: a flow task not finished, or a settle task whose
+// settled silo is missing while a flow task it serves (that member, that filling) is not done.
+bool task_needed(const Sweep& sw, const std::string& out, const SweepTask& task);
+
 struct LocalSweep {
   bool complete = false;   // false: stopped (control.stop) before every task finished
   int ran = 0;             // tasks computed (or continued from a checkpoint) by this call
-  int already_done = 0;    // tasks whose result was on disk
+  int already_done = 0;    // tasks whose result was on disk, or settle tasks no longer needed
 };
 
 // Every task on `threads` local threads, settle tasks first; stops (with checkpoints) when
