@@ -53,6 +53,8 @@ add_test(NAME cli_rejects_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects_bad_input.sh $<TARGET_FILE:silo> ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME cli_quiet_prints_only_errors_and_every_results_folder_keeps_a_run_log
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_quiet_and_run_log.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli_analysis_names_jammed_members_and_leaves_them_out
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_analysis_leaves_out_jams.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_export_writes_the_scaled_profiles_and_the_field_and_the_example_plots_them
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_export.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_install_puts_silo_and_its_scenarios_where_the_installed_silo_finds_them
@@ -119,6 +121,7 @@ set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_
                      cli_bench_reports_speed_phases_and_reuses_its_flowing_state layers_include_only_downward
                      cli_quiet_prints_only_errors_and_every_results_folder_keeps_a_run_log
                      cli_export_writes_the_scaled_profiles_and_the_field_and_the_example_plots_them
+                     cli_analysis_names_jammed_members_and_leaves_them_out
                      cli_install_puts_silo_and_its_scenarios_where_the_installed_silo_finds_them
                      shipped_study_reanalyses_to_the_committed_fits_and_plots readme_commands_all_run
                      reproduction_page_regenerates_from_the_shipped_study

@@ -130,8 +130,8 @@ ConfigResult read_config_result_or_throw(const std::string& folder, const std::s
                    k.value("tangential_damping_ratio", 0.0) == 1 && c.gravity == 1 && c.dt == 1e-4 &&
                    fingerprint_form(sc).value("silo", json::object()).value("base", json::object()).empty();
   }
-  c.rate.mean = summary.at("discharge_rate").at("value").get<double>();
-  c.rate.stderr_ = summary.at("discharge_rate").at("stderr").get<double>();
+  c.rate.mean = number(summary.at("discharge_rate").at("value"));  // null: nothing flowed (a jam)
+  c.rate.stderr_ = number(summary.at("discharge_rate").value("stderr", json()));
   c.profile = read_profile_csv(folder + "/profile.csv");
   c.conventions = conv;
   read_member_profile(folder, c, conv);
@@ -145,6 +145,8 @@ std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::
     if (!fs::exists(dir + "/summary.json"))
       throw std::runtime_error(dir + ": neither a sweep (sweep.json) nor a run's results (summary.json)");
     FamilyMember m{read_config_result(dir, fs::path(dir).filename().string(), conv), 'e', 0};
+    if (m.result.all_jammed)
+      throw ScenarioError(dir + ": every member jammed (summary.json, per_member): there is no flowing profile to fit");
     m.value = m.result.e;
     out.push_back(m);
     return out;
@@ -158,6 +160,10 @@ std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::
     }
     FamilyMember m{read_config_result(folder, c.at("folder").get<std::string>(), conv), c.at("by").get<std::string>().at(0),
                    c.at("value").get<double>()};
+    if (m.result.all_jammed) {
+      if (missing) missing->push_back(c.at("folder").get<std::string>() + " (every member jammed)");
+      continue;
+    }
     out.push_back(m);
   }
   return out;
@@ -175,13 +181,17 @@ json analyze(const std::vector<FamilyMember>& members) {
     per_config[m.result.label] = {{"errors", m.result.errors},
                                   {"phi0", {{"value", number_or_null(m.result.phi0)}, {"error", number_or_null(m.result.phi0_stderr)}}},
                                   {"autocorrelation_time", number_or_null(m.result.tau)}};
+  json jams = json::array();
+  for (const auto& m : members)
+    for (int k : m.result.jammed) jams.push_back("configuration " + m.result.label + ", member " + std::to_string(k));
+  out["jammed_members_left_out"] = jams;
   json flagged = json::array();
   int tested = 0;
   for (const auto& m : members) {
     json st = json::array();
     for (const auto& q : m.result.stationarity) {
       st.push_back(q.to_json()), ++tested;
-      if (!q.stationary) flagged.push_back(m.result.label + " member " + std::to_string(q.member));
+      if (!q.stationary) flagged.push_back("configuration " + m.result.label + ", member " + std::to_string(q.member));
     }
     per_config[m.result.label]["stationarity"] = st;
   }
@@ -712,6 +722,12 @@ std::string analysis_report(const json& fits) {
     r << "By e, the velocity profiles fail to collapse at:";
     for (const auto& k : e_fail) r << " " << k;
     r << ".\n";
+  }
+  if (fits.contains("jammed_members_left_out") && !fits["jammed_members_left_out"].empty()) {
+    r << "\n## Jammed members\n\nLeft out of the profiles and fits (no grain passed the outlet for time.jam_after, so "
+         "their window is not a steady discharge):";
+    for (const auto& j : fits["jammed_members_left_out"]) r << " " << j.get<std::string>() << ";";
+    r << "\n";
   }
   if (fits.contains("stationarity") && fits["stationarity"]["members_tested"].get<int>() > 0) {
     const json& st = fits["stationarity"];

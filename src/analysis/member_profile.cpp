@@ -59,6 +59,15 @@ void read_member_profile(const std::string& folder, ConfigResult& c, const Conve
     const nlohmann::json j = nlohmann::json::parse(in);  // {fingerprint, result}
     members.push_back(member_result_from_json(j.contains("result") ? j.at("result") : j));
   }
+  // A jammed member stopped flowing: its window is not the steady discharge the fits describe.
+  for (const auto& pm : summary.value("per_member", nlohmann::json::array()))
+    if (pm.value("jammed", false)) c.jammed.push_back(pm.at("member").get<int>());
+  std::erase_if(members, [](const MemberResult& m) { return m.jammed; });
+  if (!c.jammed.empty() && members.empty()) {
+    c.all_jammed = !summary.value("per_member", nlohmann::json::array()).empty() &&
+                   static_cast<std::size_t>(c.jammed.size()) == summary["per_member"].size();
+    if (c.all_jammed) return;
+  }
   if (members.empty()) {
     if (conv.bin_velocity == Conventions::BinVelocity::pooled)
       for (auto& r : c.profile) r.vy = r.vy_pooled, r.vy_stderr = r.vy_pooled_stderr;

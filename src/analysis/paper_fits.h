@@ -34,6 +34,8 @@ struct ConfigResult {
   bool papers_law = false;    // W = 40, d = 1 +- 10%, the paper's k_n, e_n, mu, gamma_t and dt
 
   std::vector<MemberStationarity> stationarity;  // per member, when its series are known
+  std::vector<int> jammed;  // members that jammed: left out of the profile and the fits
+  bool all_jammed = false;  // every member jammed: no flowing profile, the configuration is left out
 };
 
 // Points of one configuration, scaled as above.

@@ -90,7 +90,7 @@ int analyze_command(const AnalyzeOptions& o) {
   write_file_atomically(dir + "/fits.json", fits.dump(2) + "\n");
   std::string report = analysis_report(fits);
   if (!missing.empty()) {
-    report += "\nNot finished yet, left out:";
+    report += "\nLeft out (not finished yet, or every member jammed):";
     for (const auto& m : missing) report += " " + m;
     report += "\n";
   }
