@@ -10,11 +10,16 @@ use are drawn. Needs Debian's python3-numpy and python3-matplotlib.
 """
 import sys
 
-import matplotlib
+try:
+    import numpy as np
+    import matplotlib
 
-matplotlib.use("Agg")  # no display needed
-import matplotlib.pyplot as plt
-import numpy as np
+    matplotlib.use("Agg")  # no display needed
+    import matplotlib.pyplot as plt
+except ImportError as missing:
+    package = {"numpy": "python3-numpy"}.get(missing.name, "python3-matplotlib")
+    sys.exit(f"{sys.argv[0]}: this example needs {missing.name or 'matplotlib'}, which {sys.executable} cannot import; "
+             f"on Debian: apt-get install {package} (and run it with /usr/bin/python3)")
 
 
 def main(csv_path, png_path):

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   auto* plot_cmd = add_plot_command(app, plot_dir);
   auto* export_cmd = add_export_command(app, export_dir);
   for (auto* command : app.get_subcommands({})) {
-    add_quiet_flag(command);
+    if (command != keys_cmd) add_quiet_flag(command);  // keys prints the list it is asked for, nothing else
     for (const char* name : {"scenario", "sweep"})
       if (auto* file = command->get_option_no_throw(name)) file->transform(installed_scenario());
   }
@@ -64,6 +64,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // An unknown subcommand or option: name the nearest real one instead of CLI11's generic text.
+    if (e.get_exit_code() != 0)
+      if (const std::string hint = usage_hint(app, argc, argv); !hint.empty()) {
+        silo::console::error("%s\n", hint.c_str());
+        return 2;
+      }
     const int rc = app.exit(e);  // prints the message, or the help or version asked for
     return rc == 0 ? 0 : 2;      // every usage error is bad input
   }

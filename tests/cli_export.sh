@@ -73,6 +73,11 @@ PY
 # The example in examples/ draws the exported table.
 out=$(/usr/bin/python3 "$src/examples/plot_scaled_profiles.py" sweep/export/profiles.csv scaled.png 2>&1) || fail "example: $out"
 [[ -s scaled.png ]] && grep -q "4 configuration" <<<"$out" || fail "the example drew nothing: $out"
+# Where python3 cannot import matplotlib, the example names the package to install.
+mkdir -p nomatplotlib/matplotlib && echo 'raise ImportError("no matplotlib here", name="matplotlib")' > nomatplotlib/matplotlib/__init__.py
+out=$(PYTHONPATH=nomatplotlib /usr/bin/python3 "$src/examples/plot_scaled_profiles.py" sweep/export/profiles.csv x.png 2>&1); rc=$?
+[[ $rc -ne 0 ]] && grep -q "apt-get install python3-matplotlib" <<<"$out" && ! grep -q Traceback <<<"$out" ||
+  fail "the example without matplotlib: exit $rc: $out"
 # plot draws and names what it drew; its own analysis prints no report. The report compares with
 # the paper only with a caveat here: this silo is 14 wide, not the paper's 40.
 out=$("$silo" plot sweep 2>&1) || fail "plot: $out"

@@ -14,7 +14,8 @@ quiet() {  # quiet ARGS...: runs silo ARGS --quiet, which must succeed and print
 }
 quiet run small.json --out run --dump 200 --threads 2
 quiet validate small.json
-quiet keys
+# keys prints the list it is asked for and nothing else: it has no --quiet.
+out=$("$silo" keys --quiet 2>&1); [[ $? -eq 2 ]] && grep -q "unknown option '--quiet'" <<<"$out" || fail "keys --quiet: $out"
 quiet sweep tiny.json --out sweep --threads 2
 quiet sweep tiny.json --out sweep --plan --speed 5e7
 quiet task tiny.json --out sweep --index 0

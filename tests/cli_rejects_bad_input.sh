@@ -56,6 +56,25 @@ for _ in $(seq 50); do [[ -s $tmp/busy/.lock ]] && break; sleep 0.1; done
 out=$("$silo" run "$tmp/long.json" --out "$tmp/busy" --threads 1 2>&1); rc=$?
 kill -TERM $first; wait $first
 [[ $rc -eq 2 ]] && grep -q "is being written by silo run (pid $first)" <<<"$out" || fail "a second run into a busy folder: exit $rc: $out"
+# Usage errors name the nearest real subcommand or option; help and messages read as text.
+expect_exit2 "unknown subcommand 'runn' (did you mean 'run'?)" runn "$tmp/ok.json"
+expect_exit2 "unknown option '--thread' (did you mean '--threads'?)" run "$tmp/ok.json" --thread 1
+out=$("$silo" movie "$tmp" --fps 0 2>&1); [[ $? -eq 2 ]] && grep -q "must be a number > 0, got 0" <<<"$out" &&
+  ! grep -qE "[0-9]{30}" <<<"$out" || fail "movie --fps 0: $out"
+for sub in analyze verify keys bench movie; do
+  help=$("$silo" $sub --help)
+  ! grep -qE -- "->|\{false\}|\{true\}|OR \{" <<<"$help" || fail "silo $sub --help shows CLI11's internals: $(grep -E -- '->|OR \{|\{false' <<<"$help")"
+done
+"$silo" verify --help | grep -q -- "--backend.*box2d" || fail "verify --help does not say which backends"
+echo '{"contact": {"stiffness": null}}' > "$tmp/null.json"
+out=$("$silo" validate "$tmp/null.json" 2>&1); grep -q "got null$" <<<"$out" || fail "a null value: $out"
+expect_exit2 "key 'ensemble.seed' must be >= 0, got -1" validate "$tmp/ok.json" --set ensemble.seed=-1
+echo '{"name": "s", "base": "ok.json", "set": ["silo.outlet.width=3"], "outlet_widths": [9], "e": [0]}' > "$tmp/grid.sweep.json"
+expect_exit2 "'set' has silo.outlet.width=3, but the sweep's grid sets silo.outlet.width" sweep "$tmp/grid.sweep.json" --plan
+echo '{"name": "s", "base": "ok.json", "groups": [{"outlet_widths": [9], "e": ["x"]}]}' > "$tmp/words.sweep.json"
+out=$("$silo" sweep "$tmp/words.sweep.json" --plan 2>&1); grep -q "words.sweep.json: groups\[0\]: key 'e' must hold numbers" <<<"$out" &&
+  ! grep -q ": : " <<<"$out" || fail "a sweep's bad number: $out"
+! "$silo" study accuracy "$src/scenarios/accuracy_small.json" --plan | grep -qE "[0-9]\.[0-9]{12,}" || fail "study --plan prints 17 digits"
 # ... a comparison of one member a side (it needs the members' scatter), naming the count it needs,
 # and an explicit scene, without naming a key the user never wrote.
 expect_exit2 "needs at least 2 a side" crosscheck "$tmp/ok.json" --set ensemble.members=1 --out "$tmp/cc1"
@@ -77,7 +96,7 @@ grep -q "e = 15, s = 0" <<<"$out" || fail "--set s did not replace the file's e:
 out=$("$silo" validate "$tmp/e.json" --set silo.fill_height=20 2>&1) || fail "--set H over a file's N: $out"
 grep -q "fill height ~ 20.0" <<<"$out" || fail "--set H did not replace the file's N: $out"
 # Usage errors exit 2 with a short message naming the option: CLI11's own and the range checks.
-expect_exit2 "not expected: --bogus" run "$tmp/ok.json" --bogus
+expect_exit2 "unknown option '--bogus'; silo run --help lists them" run "$tmp/ok.json" --bogus
 expect_exit2 "--threads: must be a whole number in [1, 4096], got 0" run "$tmp/ok.json" --threads 0
 expect_exit2 "--threads: must be a whole number in [1, 4096], got -2" sweep "$tmp/ok.json" --threads -2
 expect_exit2 "--dump: must be in [1" run "$tmp/ok.json" --dump 0

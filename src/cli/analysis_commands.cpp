@@ -1,5 +1,6 @@
 #include "src/cli/analysis_commands.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -16,6 +17,34 @@
 
 namespace silo::cli {
 
+namespace {
+
+// A choice among named values, shown in --help as its names: {up_to_1d,nearer_than_1d}.
+template <class E>
+std::string choice_names(const std::map<std::string, E>& names);
+template <class E>
+CLI::Validator choices(const std::map<std::string, E>& names) {
+  return CLI::Validator(
+      [names](std::string& v) -> std::string {
+        const auto it = names.find(v);
+        if (it == names.end()) return "must be one of " + choice_names(names) + ", got '" + v + "'";
+        v = std::to_string(static_cast<int>(it->second));  // the enum's value, which CLI11 then stores
+        return "";
+      },
+      "");
+}
+template <class E>
+std::string choice_names(const std::map<std::string, E>& names) {
+  std::vector<std::pair<E, std::string>> by_value;
+  for (const auto& [k, v] : names) by_value.emplace_back(v, k);
+  std::sort(by_value.begin(), by_value.end());
+  std::string s;
+  for (const auto& [v, k] : by_value) s += (s.empty() ? "{" : ",") + k;
+  return s + "}";
+}
+
+}  // namespace
+
 CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o) {
   auto* c = app.add_subcommand("analyze", "fit the paper's equations (7)-(14) and the Beverloo law, measure the "
                                           "collapse; writes DIR/fits.json and DIR/report.md");
@@ -24,36 +53,36 @@ CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o) {
                                                            {"nearer_than_1d", Conventions::WallRule::nearer_than_1d}};
   c->add_option("--wall-rule", o.conventions.wall_rule,
                 "s = 0: leave out the bins up to 1 d from the wall (up_to_1d, the paper's), or nearer than 1 d")
-      ->transform(CLI::CheckedTransformer(walls));
+      ->transform(choices(walls))->type_name(choice_names(walls));
   const std::map<std::string, Conventions::BinVelocity> readings{{"snapshot_mean", Conventions::BinVelocity::snapshot_mean},
                                                                   {"pooled", Conventions::BinVelocity::pooled}};
   c->add_option("--bin-velocity", o.conventions.bin_velocity,
                 "Eq. (5): each snapshot's bin mean, then over snapshots (snapshot_mean, the paper's), or all grain-samples pooled")
-      ->transform(CLI::CheckedTransformer(readings));
+      ->transform(choices(readings))->type_name(choice_names(readings));
   const std::map<std::string, Conventions::Weights> weights{{"blocks", Conventions::Weights::blocks},
                                                             {"members", Conventions::Weights::members},
                                                             {"unweighted", Conventions::Weights::unweighted}};
   c->add_option("--weights", o.conventions.weights,
                 "fit weights: errors over members x time blocks with the autocorrelation time (blocks, default), over "
                 "members (members), or none (unweighted)")
-      ->transform(CLI::CheckedTransformer(weights));
+      ->transform(choices(weights))->type_name(choice_names(weights));
   c->add_flag("--shrink-covariance", o.conventions.shrink_covariance,
               "scale the parameter errors by chi2/dof also when it is below 1");
-  c->add_flag("!--no-phi0-error", o.conventions.phi0_error, "take phi0 as exact in Eqs. (11), (12)");
+  c->add_flag_callback("--no-phi0-error", [&o] { o.conventions.phi0_error = false; }, "take phi0 as exact in Eqs. (11), (12)");
   const std::map<std::string, Conventions::CornerBins> corners{{"keep", Conventions::CornerBins::keep},
                                                                 {"drop", Conventions::CornerBins::drop}};
   c->add_option("--corner-bins", o.conventions.corner_bins,
                 "the bins straddling an outlet corner: fitted like the others (keep, default) or left out (drop)")
-      ->transform(CLI::CheckedTransformer(corners));
+      ->transform(choices(corners))->type_name(choice_names(corners));
   const std::map<std::string, Conventions::Phi0> phi0{{"centre", Conventions::Phi0::centre}, {"peak", Conventions::Phi0::peak}};
   c->add_option("--phi0", o.conventions.phi0,
                 "phi0 that scales phi: at the outlet centre, interpolated (centre, default), or the highest bin in the outlet (peak)")
-      ->transform(CLI::CheckedTransformer(phi0));
+      ->transform(choices(phi0))->type_name(choice_names(phi0));
   const std::map<std::string, Conventions::Members> members{{"all", Conventions::Members::all},
                                                             {"steady", Conventions::Members::steady}};
   c->add_option("--members", o.conventions.members,
                 "every finished member (all, default), or only those the stationarity test does not flag (steady)")
-      ->transform(CLI::CheckedTransformer(members));
+      ->transform(choices(members))->type_name(choice_names(members));
   c->add_flag("--compare", o.compare,
               "also fit with each alternative convention: DIR/conventions.md and conventions.json, side by side");
   return c;
@@ -132,7 +161,7 @@ int plot_command(const std::string& dir) {
 CLI::App* add_movie_command(CLI::App& app, MovieCommandOptions& o) {
   auto* c = app.add_subcommand("movie", "render DIR/dump (a run with --dump) into DIR/movie.mp4 and DIR/last_frame.png");
   c->add_option("results", o.dir, "results folder of silo run --dump")->required();
-  c->add_option("--fps", o.movie.fps, "frames per second (default 25)")->check(CLI::PositiveNumber);
+  c->add_option("--fps", o.movie.fps, "frames per second (default 25)")->check(positive());
   c->add_option("--from", o.movie.from, "first simulated time shown");
   c->add_option("--to", o.movie.to, "last simulated time shown");
   c->add_option("--height", o.movie.height, "frame height in pixels (default 720)")->check(CLI::Range(64, 4320));

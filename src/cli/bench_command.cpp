@@ -222,15 +222,15 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
   c->add_option("scenario", o.file, "scenario JSON file, e.g. scenarios/paper/centric_D10.json")->required();
   c->add_option("--backend", o.backend, "native (default), box2d or box2d_rigid");
   c->add_option("--set", o.sets, "override a scenario key (repeatable), e.g. --set grains.count=100000");
-  c->add_option("--steps", o.steps, "steps timed per repetition (default 2000)")->check(CLI::PositiveNumber);
-  c->add_option("--repeats", o.repeats, "repetitions (default 5); the median is reported")->check(CLI::PositiveNumber);
+  c->add_option("--steps", o.steps, "steps timed per repetition (default 2000)")->check(positive());
+  c->add_option("--repeats", o.repeats, "repetitions (default 5); the median is reported")->check(positive());
   c->add_option("--threads", o.threads, "threads inside the one silo (default 1); above 1, one-thread repetitions "
                                         "alternate with them and the speed-up is reported")->check(thread_count());
-  c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(CLI::PositiveNumber);
+  c->add_option("--copies", o.copies, "copies run at once, as a sweep runs its members (default 1)")->check(positive());
   c->add_option("--tile", o.tile, "time K copies of the flowing state side by side in a K times wider silo (K odd), the middle one flowing through its outlet, "
-                                  "timed after 1000 untimed steps that put the grains in the cells' order and let the others come to rest (the scaling table; default 1: the silo as it is)")->check(CLI::PositiveNumber);
+                                  "timed after 1000 untimed steps that put the grains in the cells' order and let the others come to rest (the scaling table; default 1: the silo as it is)")->check(positive());
   c->add_option("--stack", o.stack, "time K copies of the flowing state one above the other in a K times taller silo, the lowest flowing "
-                                   "through the outlet, each other on a closed floor; timed after 1000 untimed steps, as --tile; with --tile, K rows of its copies (default 1)")->check(CLI::PositiveNumber);
+                                   "through the outlet, each other on a closed floor; timed after 1000 untimed steps, as --tile; with --tile, K rows of its copies (default 1)")->check(positive());
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
   c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "

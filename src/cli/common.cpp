@@ -47,6 +47,17 @@ CLI::Validator in_range(double lo, double hi) {
       name.str());
 }
 
+CLI::Validator positive() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0' || !(x > 0) || !std::isfinite(x)) return "must be a number > 0, got " + v;
+        return "";
+      },
+      "> 0");
+}
+
 CLI::Validator thread_count() {
   return CLI::Validator(
       [](std::string& v) -> std::string {
@@ -101,8 +112,68 @@ CLI::Validator installed_scenario() {
 }
 
 void add_quiet_flag(CLI::App* command) {
+  const bool writes_a_folder = command->get_name() != "validate";
   command->add_flag_callback("-q,--quiet", [] { console::set_quiet(true); },
-                             "print nothing but errors (run.log in the results folder still records everything)");
+                             writes_a_folder ? "print nothing but errors (run.log in the results folder still records everything)"
+                                             : "print nothing but errors");
+}
+
+namespace {
+
+std::size_t distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string nearest(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t d = std::string::npos;
+  for (const auto& n : names)
+    if (distance(word, n) < d) d = distance(word, n), best = n;
+  return d <= std::max<std::size_t>(2, word.size() / 3) ? best : "";
+}
+
+}  // namespace
+
+std::string usage_hint(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> subcommands;
+  for (const auto* s : app.get_subcommands([](const CLI::App*) { return true; })) subcommands.push_back(s->get_name());
+  const CLI::App* chosen = nullptr;
+  for (const auto* s : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (s->parsed()) chosen = s;
+  if (!chosen) {
+    for (int k = 1; k < argc; ++k) {
+      const std::string a = argv[k];
+      if (a.empty() || a[0] == '-') continue;
+      const std::string near = nearest(a, subcommands);
+      return "unknown subcommand '" + a + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+             "; silo --help lists them";
+    }
+    return "";
+  }
+  std::vector<std::string> options;
+  for (const auto* o : chosen->get_options())
+    for (const auto& l : o->get_lnames()) options.push_back("--" + l);
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a.rfind("--", 0) != 0) continue;
+    const std::string name = a.substr(0, a.find('='));
+    if (std::find(options.begin(), options.end(), name) != options.end()) continue;
+    const std::string near = nearest(name, options);
+    return "silo " + chosen->get_name() + ": unknown option '" + name + "'" +
+           (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; silo " + chosen->get_name() + " --help lists them";
+  }
+  return "";
 }
 
 std::string read_text(const std::string& path) { return read_input_file(path, "scenario file"); }

@@ -33,6 +33,13 @@ std::string installed_data_folder();
 // -q, --quiet on a subcommand: nothing but errors on the terminal (src/core/console.h).
 void add_quiet_flag(CLI::App* command);
 
+// A number > 0, said so in words (CLI11's PositiveNumber prints its range's 300-digit bounds).
+CLI::Validator positive();
+
+// A usage error with a hint: an unknown subcommand or option named with the nearest real one
+// ("unknown subcommand 'runn' (did you mean 'run'?)"); "" when the error is of another kind.
+std::string usage_hint(const CLI::App& app, int argc, char** argv);
+
 std::string read_text(const std::string& path);  // bad input (ScenarioError) when unreadable
 void print_warnings(const Scenario& s);           // on stderr, "silo: warning: ..."
 

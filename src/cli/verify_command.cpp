@@ -20,7 +20,7 @@ CLI::App* add_verify_command(CLI::App& app, VerifyOptions& o) {
                                          "of incidence and compare with the analytic answer");
   c->add_option("scenario", o.file, "explicit scene, e.g. scenarios/verification/oblique_impact_wall.json")->required();
   c->add_option("--set", o.sets, "override a scenario key (repeatable)");
-  c->add_option("--backend", o.backend, "native");
+  c->add_option("--backend", o.backend, "backend that runs the impacts: native (default), box2d or box2d_rigid");
   c->add_option("--out", o.out, "folder for oblique_impact.csv/.gp/.png (default results/<name>)");
   c->add_option("--step", o.step, "angle step in degrees (default 5)");
   return c;

@@ -90,8 +90,8 @@ Sweep load_sweep(const std::string& path) {
     for (const auto& [k, v] : g.items())
       if (k != "outlet_widths" && k != "e" && k != "s" && k != "set")
         throw ScenarioError(path + ": " + where + "unknown key '" + k + "'; a group has outlet_widths, e, s, set");
-    Group gr{numbers_at(g, "outlet_widths", path + ": " + where), numbers_at(g, "e", path + ": " + where),
-             numbers_at(g, "s", path + ": " + where), sw.sets};
+    const std::string at = where.empty() ? path : path + ": " + where.substr(0, where.size() - 2);  // "f.json: groups[1]"
+    Group gr{numbers_at(g, "outlet_widths", at), numbers_at(g, "e", at), numbers_at(g, "s", at), sw.sets};
     if (g.contains("set")) {
       if (!g["set"].is_array()) throw ScenarioError(path + ": " + where + "key 'set' must be an array of \"key=value\" strings");
       for (const auto& s : g["set"]) {
@@ -100,6 +100,12 @@ Sweep load_sweep(const std::string& path) {
       }
     }
     if (gr.widths.empty()) throw ScenarioError(path + ": " + where + "key 'outlet_widths' (D values) is required");
+    // The grid sets the outlet: a "set" of its keys would be silently overridden.
+    for (const auto& kv : gr.sets)
+      for (const char* grid : {"silo.outlet.width", "silo.outlet.center", "silo.outlet.gap_to_right_wall"})
+        if (kv.rfind(std::string(grid) + "=", 0) == 0)
+          throw ScenarioError(path + ": " + where + "'set' has " + kv + ", but the sweep's grid sets " + grid +
+                              " (outlet_widths, e, s): give it there instead");
     if (gr.es.empty() && gr.ss.empty())
       throw ScenarioError(path + ": " + where + "give the eccentricities as 'e' (from the base centre) or 's' (gap to the right wall), or both");
     groups.push_back(gr);

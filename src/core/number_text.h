@@ -4,15 +4,27 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace silo {
 
 // Every digit a double holds (17 significant): text that reads back to the same bits, for
-// scenario overrides and input decks.
+// input decks.
 inline std::string exact_text(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// The shortest text that reads back to the same bits, for what a person reads and may retype
+// (a study's --set lines): 2.5e-05, not 2.5000000000000001e-05.
+inline std::string round_trip_text(double v) {
+  char buf[32];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::isnan(v) || std::strtod(buf, nullptr) == v) break;
+  }
   return buf;
 }
 

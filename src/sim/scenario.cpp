@@ -496,7 +496,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   require(members >= 1 && members <= 1e6, origin, "ensemble.members", "must be an integer >= 1, got " + num(members));
   s.ensemble.members = static_cast<int>(members);
   const json& seed = r.at(pointer_of("ensemble.seed"));
-  require(!seed.is_number_integer() || seed.is_number_unsigned() || seed.get<long long>() >= 0, origin, "ensemble.seed", "must be >= 0");
+  require(!seed.is_number_integer() || seed.is_number_unsigned() || seed.get<long long>() >= 0, origin, "ensemble.seed",
+          "must be >= 0, got " + seed.dump());
   s.ensemble.seed = seed.is_number_float() ? static_cast<std::uint64_t>(seed.get<double>()) : seed.get<std::uint64_t>();
 
   if (s.scene.given) {

@@ -123,8 +123,8 @@ std::string type_name(const json& v) { return v.type_name(); }
 
 void check_type(const Key& key, const json& v, const std::string& origin) {
   auto fail = [&](const std::string& want) {
-    throw ScenarioError(origin + ": key '" + key.path + "' must be " + want + ", got " + type_name(v) + " " +
-                        v.dump(-1, ' ', false, json::error_handler_t::replace));
+    throw ScenarioError(origin + ": key '" + key.path + "' must be " + want + ", got " + type_name(v) +
+                        (v.is_null() ? std::string() : " " + v.dump(-1, ' ', false, json::error_handler_t::replace)));
   };
   switch (key.kind) {
     case Kind::String:

@@ -149,7 +149,7 @@ StudyPlan accuracy_plan(const std::string& file, const std::vector<std::string>&
     plan.variants.push_back({group, label, backend, std::move(extra)});
     return true;
   };
-  auto with_dt = [&](double dt) { return std::vector<std::string>{"time.dt=" + exact_text(dt), sample_every_for(base, dt)}; };
+  auto with_dt = [&](double dt) { return std::vector<std::string>{"time.dt=" + round_trip_text(dt), sample_every_for(base, dt)}; };
   if (!add("reference", "reference: dt / 4", "native", with_dt(dt0 / 4)))
     throw ScenarioError(file + ": the reference (dt / 4) is refused: " + plan.refused.back());
   // Whether the reference is converged: half its step must agree with it within the errors.
