@@ -121,6 +121,10 @@ install(DIRECTORY scenarios examples DESTINATION ${CMAKE_INSTALL_DATADIR}/silo-d
 install(DIRECTORY docs DESTINATION ${CMAKE_INSTALL_DATADIR}/silo-dem PATTERN "*.sh" EXCLUDE
         REGEX "/(settled|slurm|checkpoints|failed|dump)$" EXCLUDE PATTERN "snapshot.csv" EXCLUDE PATTERN "run.log" EXCLUDE)
 install(FILES README.md LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DATADIR}/silo-dem)
+# Where Debian looks: the man page (docs/make_man_page.sh keeps it equal to --help) and the docs.
+install(FILES packaging/silo.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+file(GLOB silo_doc_pages ${CMAKE_SOURCE_DIR}/docs/*.md)
+install(FILES README.md LICENSE CITATION.cff ${silo_doc_pages} DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/silo-dem)
 
 # A Debian package (cpack -G DEB in the build folder; packaging/test_deb.sh installs and runs it).
 set(CPACK_GENERATOR DEB)

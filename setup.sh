@@ -12,7 +12,8 @@ packages=(build-essential cmake git libbox2d-dev libeigen3-dev libcli11-dev doct
           python3-vtk9 ffmpeg       # the VTK read-back test and silo movie
           python3-numpy python3-matplotlib  # examples/
           lammps python3-lammps     # the external reference (silo crosscheck --backends native,lammps; tests/lammps_*.sh)
-          slurm-wlm munge)          # the cluster test: a single-node Slurm (tests/slurm/)
+          slurm-wlm munge           # the cluster test: a single-node Slurm (tests/slurm/)
+          man-db)                   # man silo, in the .deb's test (packaging/test_deb.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -17,6 +17,15 @@ DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$deb" > "$work/apt.log" 2
 trap 'DEBIAN_FRONTEND=noninteractive apt-get remove -y -qq silo-dem > /dev/null 2>&1; rm -rf "$work"' EXIT
 [[ $(command -v silo) == /usr/bin/silo ]] || { echo "test_deb: silo is not /usr/bin/silo" >&2; exit 1; }
 silo --version
+# The man page and the docs where Debian keeps them.
+[[ -s /usr/share/man/man1/silo.1 ]] || { echo "test_deb: no /usr/share/man/man1/silo.1" >&2; exit 1; }
+if command -v man > /dev/null; then
+  MANPAGER=cat MANWIDTH=100 man silo 2> /dev/null | grep -q "silo crosscheck" || { echo "test_deb: man silo shows no subcommands" >&2; exit 1; }
+fi
+for f in README.md LICENSE CITATION.cff USER_GUIDE.md CLI.md RESULTS.md; do
+  [[ -s /usr/share/doc/silo-dem/$f ]] || { echo "test_deb: no /usr/share/doc/silo-dem/$f" >&2; exit 1; }
+done
+echo "[test_deb] man silo and /usr/share/doc/silo-dem are installed"
 cd "$work"
 silo run demo.json --set grains.count=200 --set silo.width=12 --set silo.outlet.width=4 --set time.transient=0.5 \
   --set time.duration=0.5 --set ensemble.members=1 --set filling.max_settle_time=1 --out tiny --quiet
