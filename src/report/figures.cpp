@@ -95,16 +95,16 @@ std::string streamlines(const std::string& path, double step, int max_points) {
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
   std::getline(in, line);
-  std::vector<double> xs, ys, vx, vy;
+  std::vector<double> xs, ys, vx, vy, phi;
   while (std::getline(in, line)) {
-    double v[4];
+    double v[6];  // x, y, vx, vy, speed, phi
     const char* p = line.c_str();
     for (double& x : v) {
       char* end;
       x = std::strtod(p, &end);
       p = *end ? end + 1 : end;
     }
-    xs.push_back(v[0]), ys.push_back(v[1]), vx.push_back(v[2]), vy.push_back(v[3]);
+    xs.push_back(v[0]), ys.push_back(v[1]), vx.push_back(v[2]), vy.push_back(v[3]), phi.push_back(v[5]);
   }
   if (xs.size() < 4) return "";
   // The grid: row-major, x fastest.
@@ -125,10 +125,22 @@ std::string streamlines(const std::string& path, double step, int max_points) {
     u = lerp(vx), v = lerp(vy);
     return std::isfinite(u) && std::isfinite(v) && std::hypot(u, v) > 1e-6;
   };
+  // Each streamline starts where there is flow: below the highest row of its column that is
+  // filled (phi above half the field's largest), not at the field's top, which may lie above the
+  // free surface.
+  double phi_max = 0;
+  for (double f : phi)
+    if (std::isfinite(f)) phi_max = std::max(phi_max, f);
+  auto seed_height = [&](double x) -> double {
+    const auto i = std::min(static_cast<std::size_t>(std::max(0.0, std::round((x - x0) / w))), nx - 1);
+    for (std::size_t j = ny; j-- > 0;)
+      if (std::isfinite(phi[j * nx + i]) && phi[j * nx + i] > 0.5 * phi_max) return y0 + (static_cast<double>(j) - 0.5) * w;
+    return NAN;
+  };
   std::ostringstream out;
-  const double top = y0 + static_cast<double>(ny - 1) * w;
   for (double sx = x0 + w; sx < x0 + static_cast<double>(nx - 1) * w; sx += 2 * w) {
-    double x = sx, y = top - 0.5 * w;
+    double x = sx, y = seed_height(sx);
+    if (!std::isfinite(y)) continue;
     for (int k = 0; k < max_points; ++k) {
       out << x << ',' << y << '\n';
       double u, v, u2, v2;

@@ -20,7 +20,8 @@ PlotResult plot_results(const std::string& dir);
 void draw_gnuplot(const std::string& base, const std::string& script, const std::string& size);
 
 // Streamlines of a 2D field on a regular grid (field.csv), by midpoint integration of the
-// bilinearly interpolated velocity from seeds along the top: "x,y" polylines separated by blank
+// bilinearly interpolated velocity from seeds along the top of the filled region (not of the
+// field, which may reach above the free surface): "x,y" polylines separated by blank
 // lines (gnuplot's format).
 std::string streamlines(const std::string& field_csv_path, double step = 0.25, int max_points = 2000);
 
