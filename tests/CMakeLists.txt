@@ -135,7 +135,9 @@ add_test(NAME docs_scenario_keys_page_matches_the_schema
          COMMAND bash -c "$<TARGET_FILE:silo> keys --markdown | diff -u ${CMAKE_SOURCE_DIR}/docs/SCENARIO_KEYS.md -")
 add_test(NAME docs_cli_page_matches_every_subcommands_help
          COMMAND bash ${CMAKE_SOURCE_DIR}/docs/make_cli_page.sh $<TARGET_FILE:silo> --check ${CMAKE_SOURCE_DIR}/docs/CLI.md)
+add_test(NAME docs_state_the_figures_the_program_gives
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_figures_agree.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME man_page_matches_every_subcommands_help
          COMMAND bash ${CMAKE_SOURCE_DIR}/docs/make_man_page.sh $<TARGET_FILE:silo> --check ${CMAKE_SOURCE_DIR}/packaging/silo.1)
 set_tests_properties(docs_scenario_keys_page_matches_the_schema docs_cli_page_matches_every_subcommands_help
-                     man_page_matches_every_subcommands_help PROPERTIES LABELS fast)
+                     man_page_matches_every_subcommands_help docs_state_the_figures_the_program_gives PROPERTIES LABELS fast)
