@@ -37,6 +37,18 @@ out=$("$silo" crosscheck "$tmp/small.json" --detect Q=0.02 --out "$tmp/same" --t
 [[ $rc -eq 6 ]] && grep -q "cannot detect Q 2% (detectable: " <<<"$out" || fail "--detect Q=0.02: exit $rc: $out"
 out=$("$silo" crosscheck "$tmp/small.json" --detect Q=5 --out "$tmp/same" 2>&1); rc=$?
 [[ $rc -eq 2 ]] && grep -q "write Q=5% for 5%, or Q=0.05" <<<"$out" || fail "--detect Q=5: exit $rc: $out"
+# Interrupted, a crosscheck checkpoints its running members and says so (exit 130); each side is
+# a run folder that silo run --resume continues, and the same crosscheck then reuses them.
+echo '{"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 200}, "filling": {"max_settle_time": 1},
+       "time": {"transient": 0.5, "duration": 60}, "ensemble": {"members": 2}}' > "$tmp/long.json"
+out=$(timeout --preserve-status -s INT 2 "$silo" crosscheck "$tmp/long.json" --out "$tmp/int" --threads 2 2>&1); rc=$?
+[[ $rc -eq 130 ]] && grep -q "interrupted: .* the running ones checkpointed" <<<"$out" || fail "an interrupted crosscheck: exit $rc: $out"
+ls "$tmp"/int/*/checkpoints/member_*.ckpt > /dev/null 2>&1 || fail "the interrupted crosscheck left no checkpoint"
+side=$(dirname "$(dirname "$(ls "$tmp"/int/*/checkpoints/member_*.ckpt | head -1)")")
+"$silo" run --resume "$side" --quiet --threads 2 || fail "silo run --resume $side"
+[[ -s $side/profile.csv ]] || fail "the resumed side wrote no profile"
+out=$("$silo" crosscheck "$tmp/long.json" --out "$tmp/int" --threads 2 2>&1); rc=$?
+[[ $rc -eq 6 ]] || fail "the continued crosscheck: exit $rc: $out"
 # More small scenes through the harness: an outlet against the right wall (s = 0), and
 # monodisperse frictionless grains with elastic walls.
 for variant in "silo.outlet.gap_to_right_wall=0" "grains.polydispersity=0 contact.friction=0 walls.restitution=1"; do

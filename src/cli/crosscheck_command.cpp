@@ -17,6 +17,7 @@
 #include "src/sim/backends.h"
 #include "src/sim/ensemble.h"
 #include "src/sim/results.h"
+#include "src/sim/run_record.h"
 #include "src/sim/outlet_profile.h"
 #include "src/verify/crosscheck.h"
 #include "src/verify/lammps_deck.h"
@@ -146,6 +147,7 @@ int crosscheck_command(const CrosscheckOptions& o) {
   const std::string dir = o.out.empty() ? "results/crosscheck_" + a.name : o.out;
   require_output_folder(dir);
   lock_output_folder(dir, "crosscheck");
+  catch_stop_signals();
   // One folder, one comparison: a rerun with the same inputs continues it, other inputs are refused.
   nlohmann::json detect = nlohmann::json::object();
   for (const auto& [key, effect] : effects) detect[key] = effect;
@@ -177,7 +179,18 @@ int crosscheck_command(const CrosscheckOptions& o) {
     console::progress("crosscheck: %s on %s (%d members) ...\n", s.name.c_str(), names[static_cast<std::size_t>(k)].c_str(),
                  s.ensemble.members);
     const bool lammps = names[static_cast<std::size_t>(k)] == kLammpsBackend;
+    // A silo-dem side is an ordinary run folder: its run.json lets `silo run --resume` continue
+    // it, and SIGINT/SIGTERM checkpoint its running members (LAMMPS's members restart).
+    if (!lammps)
+      RunRecord{o.file, text, names[static_cast<std::size_t>(k)], k == 0 ? o.sets : second}.write(sub);
+    opt.stop = &stop_flag();
     const EnsembleResult e = lammps ? run_lammps_ensemble(s, opt) : run_ensemble(s, names[static_cast<std::size_t>(k)], opt);
+    if (e.interrupted || stop_flag().load()) {
+      console::progress("interrupted: %s has %zu of %d members finished%s; rerun the same crosscheck to continue\n",
+                        sub.c_str(), e.members.size(), s.ensemble.members,
+                        lammps ? " (a LAMMPS member restarts)" : ", the running ones checkpointed");
+      return stop_exit_code(130);
+    }
     const auto summary = make_summary(s, names[static_cast<std::size_t>(k)], e, opt.threads);
     write_file_atomically(sub + "/summary.json", summary.dump(2) + "\n");
     profiles.push_back(ensemble_profile(s, e));
