@@ -38,6 +38,7 @@ add_executable(silo_tests
   test_lammps_deck.cpp
   test_filling_variants.cpp
   test_streamlines.cpp
+  test_disc_overlap.cpp
 )
 target_link_libraries(silo_tests PRIVATE silo_report silo_verify silo_cluster doctest::doctest)
 target_compile_options(silo_tests PRIVATE ${SILO_WARNINGS})

@@ -1,5 +1,7 @@
 #include "src/sim/outlet_profile.h"
 
+#include "src/sim/disc_overlap.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -20,7 +22,8 @@ void ProfileSums::add(const ProfileSums& o) {
   duration += o.duration;
 }
 
-OutletProfile::OutletProfile(const Scenario& s, const SiloGeometry& g) : w_(s.sampling.bin_width) {
+OutletProfile::OutletProfile(const Scenario& s, const SiloGeometry& g)
+    : w_(s.sampling.bin_width), phi_by_area_(s.sampling.phi_by_area) {
   const double left = -g.width / 2, right = g.width / 2, h = s.sampling.profile_height;
   // Centres at outlet_left + k w, for every k that keeps the centre inside the silo.
   const double eps = 1e-9 * w_;
@@ -60,9 +63,19 @@ void OutletProfile::sample(const GrainState& st, ProfileSums& sums) const {
       sums.count[static_cast<std::size_t>(b)] += 1;
       vy[static_cast<std::size_t>(b)] += st.vy[i];
       n[static_cast<std::size_t>(b)] += 1;
-      area[static_cast<std::size_t>(b)] += std::numbers::pi * st.radius[i] * st.radius[i];
+      if (!phi_by_area_) area[static_cast<std::size_t>(b)] += std::numbers::pi * st.radius[i] * st.radius[i];
     }
   }
+  if (phi_by_area_)  // each disc's area inside each bin it reaches
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const double x = st.x[i], y = st.y[i], r = st.radius[i];
+      if (y + r < y_band_lo_ || y - r > y_band_hi_) continue;
+      const long k = std::lround((x - first_center_) / w_), reach = static_cast<long>(std::ceil(r / w_)) + 1;
+      for (long b = std::max(0L, k - reach); b <= std::min(nb - 1, k + reach); ++b) {
+        const ProfileBin& bin = bins_[static_cast<std::size_t>(b)];
+        area[static_cast<std::size_t>(b)] += disc_rectangle_overlap(x, y, r, bin.x_lo, bin.x_hi, bin.y_lo, bin.y_hi);
+      }
+    }
   for (std::size_t b = 0; b < bins_.size(); ++b) {
     sums.sum_phi[b] += area[b] * inv_area;
     if (n[b] > 0) sums.sum_mean_vy[b] += vy[b] / n[b], sums.occupied[b] += 1;

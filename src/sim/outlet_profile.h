@@ -59,6 +59,7 @@ class OutletProfile {
   double w_;
   double first_center_;
   double y_band_lo_, y_band_hi_;  // union of the bins' y windows
+  bool phi_by_area_ = false;      // sampling.phi_kernel = area
 };
 
 }  // namespace silo

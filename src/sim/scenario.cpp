@@ -488,6 +488,9 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   s.sampling.field_top = number_at(r, "sampling.field_top");
   require(s.sampling.field_top >= 0 && s.sampling.field_top <= 1e5, origin, "sampling.field_top",
           "must be in [0, 1e5] (0: no field), got " + num(s.sampling.field_top));
+  const std::string phi_kernel = r.at(pointer_of("sampling.phi_kernel")).get<std::string>();
+  require(phi_kernel == "centre" || phi_kernel == "area", origin, "sampling.phi_kernel", "must be centre or area, got '" + phi_kernel + "'");
+  s.sampling.phi_by_area = phi_kernel == "area";
   s.sampling.field_kernel = r.at(pointer_of("sampling.field_kernel")).get<std::string>();
   require(s.sampling.field_kernel == "heaviside" || s.sampling.field_kernel == "lucy", origin, "sampling.field_kernel",
           "must be heaviside or lucy, got '" + s.sampling.field_kernel + "'");

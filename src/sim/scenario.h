@@ -96,6 +96,7 @@ struct Scenario {
     double profile_height = 0;  // y of the outlet profile
     double field_top = 60;      // the 2D field spans the silo from y = 0 to here (0: no field)
     std::string field_kernel = "heaviside";  // or "lucy" (src/sim/coarse_graining.h)
+    bool phi_by_area = false;  // the outlet's phi from each disc's area inside the bin, not Eq. (6)'s centre rule
   } sampling;
 
   struct Ensemble {

@@ -49,6 +49,8 @@ const std::vector<Key>& schema() {
       {"sampling.bin_width", Kind::Number, 1.0, "w, width of the Heaviside bins"},
       {"sampling.profile_height", Kind::Number, 0.0, "y of the outlet profile"},
       {"sampling.field_top", Kind::Number, 60.0, "the 2D field (field.csv) spans the silo from y = 0 to here; 0: no field"},
+      {"sampling.phi_kernel", Kind::String, "centre",
+       "outlet phi: centre (Eq. 6: a disc's whole area in the bin of its centre, so phi may exceed 1 by a wall) or area (the disc's area inside each bin)", false},
       {"sampling.field_kernel", Kind::String, "heaviside", "coarse-graining kernel of the 2D field: heaviside (the paper's) or lucy"},
       {"ensemble.members", Kind::Integer, 50, "number of independent data sets (initial fillings)"},
       {"ensemble.seed", Kind::Integer, 1, "master seed; member k uses a seed derived from it"},
