@@ -55,6 +55,8 @@ add_test(NAME cli_rejects_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects_bad_input.sh $<TARGET_FILE:silo> ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME cli_quiet_prints_only_errors_and_every_results_folder_keeps_a_run_log
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_quiet_and_run_log.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
+add_test(NAME readme_crosscheck_example_gives_a_verdict
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_crosscheck_gives_a_verdict.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_analysis_names_jammed_members_and_leaves_them_out
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_analysis_leaves_out_jams.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_export_writes_the_scaled_profiles_and_the_field_and_the_example_plots_them
@@ -116,6 +118,7 @@ set_tests_properties(fuzz_smoke_scenario_loader_never_crashes
                      cli_sweep_analyze_and_plot_a_tiny_sweep
                      cli_crosscheck_agrees_across_backends_and_catches_a_physics_change
                      crosscheck_native_agrees_with_lammps_and_sees_friction_removed
+                     readme_crosscheck_example_gives_a_verdict
                      PROPERTIES LABELS slow)
 set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_gives_the_same_profile
                      cli_explicit_scenes_trajectories_and_verify cli_dump_is_read_back_by_vtk_and_the_movie_plays
