@@ -15,6 +15,12 @@ echo '{"name": "tiny", "base": "small.json", "outlet_widths": [4, 5, 6], "e": [0
 [[ -s out/D5_s1/profile.csv && -s out/D4_e0/summary.json && -s out/sweep.json ]] || fail "results missing"
 [[ $(ls out/settled | wc -l) -eq 2 ]] || fail "expected one settled silo per member: $(ls out/settled)"
 grep -q '"settled_shared": true' out/D6_s3/summary.json || fail "later configurations do not start from the shared settled silo"
+# Finished, --plan has nothing left to cost; without its settled silos nothing needs settling again.
+mv out/settled settled.keep
+"$silo" sweep tiny.json --out out --plan --speed 5e7 > plan.log 2>&1 || fail "--plan: $(tail -3 plan.log)"
+grep -q "^cost left: at most 0 particle-steps = 0 core-hours" plan.log && grep -q "44 done or not needed" plan.log &&
+  grep -q "not needed (every member it settles for is done)" plan.log || fail "--plan of a finished sweep: $(tail -4 plan.log)"
+mv settled.keep out/settled
 
 # The shared settled silo changes nothing: D5_s2 alone gives the same profile, bit for bit.
 /usr/bin/python3 -c "import json; print(json.load(open('out/D5_s2/run.json'))['scenario_text'])" > alone.json
