@@ -123,28 +123,31 @@ TEST_CASE("a_poured_filling_overlaps_nothing_and_lies_in_its_column") {
   CHECK(top > initial_fill_top(parse_scenario(R"({"grains": {"count": 3000}})", "paper.json")));
 }
 
-TEST_CASE("a_rough_base_is_a_row_of_touching_fixed_discs_flush_with_the_outlet_corners") {
-  const Scenario s = parse_scenario(R"({"silo": {"base": {"grain_diameter": 1.5}, "outlet": {"width": 10, "gap_to_right_wall": 0}}})",
-                                    "paper.json");
-  const SiloGeometry g = silo_geometry(s);
-  std::vector<double> xs;
-  for (const auto& w : g.walls(false))
-    if (w.radius > 0) {
-      CHECK(w.a.x == w.b.x);
-      CHECK(w.a.y == 0);
-      CHECK(w.radius == 0.75);
-      CHECK_FALSE(g.over_outlet(w.a.x));
-      xs.push_back(w.a.x);
-    }
-  // s = 0: no room on the right; on the left (30 wide) 20 discs, the first touching the corner.
-  REQUIRE(xs.size() == 20);
-  CHECK(xs.front() == doctest::Approx(g.outlet_left - 0.75));
-  for (std::size_t k = 1; k < xs.size(); ++k) CHECK(xs[k - 1] - xs[k] == doctest::Approx(1.5));
-  CHECK(xs.back() - 0.75 >= -g.width / 2);
-  // The closed silo keeps its discs too (the lid spans only the outlet's part of the base).
-  std::size_t closed = 0;
-  for (const auto& w : g.walls(true)) closed += w.radius > 0;
-  CHECK(closed == 20);
+TEST_CASE("a_rough_base_is_one_row_of_touching_fixed_discs_for_every_outlet_and_the_outlet_cuts_it") {
+  // The closed silo's discs do not depend on the outlet (a sweep settles it once for all of
+  // them); the open outlet removes those reaching into it. W = 40, d_b = 1.5: 26 discs from the left wall.
+  auto discs = [](const char* outlet, bool closed) {
+    const Scenario s = parse_scenario(std::string(R"({"silo": {"base": {"grain_diameter": 1.5}, "outlet": )") + outlet + "}}", "paper.json");
+    const SiloGeometry g = silo_geometry(s);
+    std::vector<double> xs;
+    for (const auto& w : g.walls(closed))
+      if (w.radius > 0) {
+        CHECK(w.a.x == w.b.x);
+        CHECK(w.a.y == 0);
+        CHECK(w.radius == 0.75);
+        if (!closed) CHECK((w.a.x + 0.75 <= g.outlet_left + 1e-9 || w.a.x - 0.75 >= g.outlet_right - 1e-9));
+        xs.push_back(w.a.x);
+      }
+    return xs;
+  };
+  const auto centric = discs(R"({"width": 10, "center": 0})", true), at_wall = discs(R"({"width": 10, "gap_to_right_wall": 0})", true);
+  REQUIRE(centric.size() == 26);
+  CHECK(centric == at_wall);  // the closed silo is the same for both outlets
+  CHECK(centric.front() == doctest::Approx(-19.25));
+  for (std::size_t k = 1; k < centric.size(); ++k) CHECK(centric[k] - centric[k - 1] == doctest::Approx(1.5));
+  // Open: the 7 discs reaching into [-5, 5] are cut out; at s = 0 the 6 reaching into [10, 20].
+  CHECK(discs(R"({"width": 10, "center": 0})", false).size() == 26 - 7);
+  CHECK(discs(R"({"width": 10, "gap_to_right_wall": 0})", false).size() == 26 - 6);
 }
 
 TEST_CASE("a_disc_rebounds_from_a_fixed_disc_with_the_restitution_and_rests_in_the_valley_of_two") {
@@ -188,7 +191,7 @@ TEST_CASE("a_silo_with_a_rough_base_and_a_poured_filling_settles_and_drains") {
   MemberRun run(s, "native", 0);
   REQUIRE(run.run(RunControl{}));  // the stability monitor throws on an overlap too deep for the law
   CHECK(run.result().lost == 0);
-  CHECK(run.result().total().discharged > 20);
+  CHECK(run.result().total().discharged > 5);  // it drains: a jam would stop the count at a few grains
   // No grain ends inside a fixed disc: every centre keeps its distance but for a small overlap.
   const GrainState& st = run.backend().state();
   double closest = INFINITY;

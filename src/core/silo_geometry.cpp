@@ -18,9 +18,12 @@ std::vector<WallSegment> SiloGeometry::walls(bool outlet_closed) const {
     if (outlet_right < R) w.push_back({{outlet_right, 0}, {R, 0}});
   }
   if (base_grain_diameter > 0) {
+    // One row from the left wall, whatever the outlet: the closed silo (which every outlet of a
+    // sweep settles once and shares) is the same for each, and opening cuts out the discs that
+    // reach into the outlet.
     const double db = base_grain_diameter, rb = db / 2;
-    for (double x = outlet_left - rb; x - rb >= L - 1e-12; x -= db) w.push_back({{x, 0}, {x, 0}, rb});
-    for (double x = outlet_right + rb; x + rb <= R + 1e-12; x += db) w.push_back({{x, 0}, {x, 0}, rb});
+    for (double x = L + rb; x + rb <= R + 1e-9; x += db)
+      if (outlet_closed || x + rb <= outlet_left + 1e-9 || x - rb >= outlet_right - 1e-9) w.push_back({{x, 0}, {x, 0}, rb});
   }
   return w;
 }

@@ -24,7 +24,8 @@ struct SiloGeometry {
   double base_grain_diameter = 0;  // > 0: fixed discs along the base, centred on y = 0 (a rough base)
 
   // Walls of the silo; with `outlet_closed` a lid spans the outlet (filling and settling). A rough
-  // base adds its fixed discs after the flat segments, touching, the first flush with each corner.
+  // base adds its fixed discs after the flat segments: touching, from the left wall, the same for
+  // every outlet; an open outlet has those that reach into it cut out.
   std::vector<WallSegment> walls(bool outlet_closed) const;
 
   bool over_outlet(double x) const { return x >= outlet_left && x <= outlet_right; }

@@ -14,7 +14,7 @@ const std::vector<Key>& schema() {
       {"silo.outlet.center", Kind::OptionalNumber, nullptr, "e, outlet centre measured from the base centre (give e or s)"},
       {"silo.outlet.gap_to_right_wall", Kind::OptionalNumber, nullptr, "s, gap between the outlet's right corner and the right wall (give e or s)"},
       {"silo.base.grain_diameter", Kind::Number, 0.0,
-       "0: a flat base; > 0: a rough base, a row of fixed discs of this diameter centred on y = 0, touching, flush with the outlet corners", false},
+       "0: a flat base; > 0: a rough base, a row of fixed discs of this diameter centred on y = 0, touching, from the left wall; the open outlet cuts out those reaching into it", false},
       {"silo.fill_height", Kind::OptionalNumber, nullptr, "H, settled fill height; sets grains.count (give one of the two)"},
       {"grains.count", Kind::Integer, 13200, "N, number of grains"},
       {"grains.diameter", Kind::Number, 1.0, "mean diameter d"},
