@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 #include "src/core/console.h"
+#include "src/core/edit_distance.h"
 
 namespace silo::cli {
 namespace {
@@ -120,26 +121,11 @@ void add_quiet_flag(CLI::App* command) {
 
 namespace {
 
-std::size_t distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string nearest(const std::string& word, const std::vector<std::string>& names) {
   std::string best;
   std::size_t d = std::string::npos;
   for (const auto& n : names)
-    if (distance(word, n) < d) d = distance(word, n), best = n;
+    if (edit_distance(word, n) < d) d = edit_distance(word, n), best = n;
   return d <= std::max<std::size_t>(2, word.size() / 3) ? best : "";
 }
 
