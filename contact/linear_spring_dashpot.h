@@ -8,16 +8,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "contact/contact_params.h"
 #include "contact/vec2.h"
 
 namespace silo {
-
-struct ContactParams {
-  double stiffness = 1e6;               // k_n
-  double restitution = 0.9;             // e_n, in (0, 1]
-  double friction = 0.4;                // mu_p
-  double tangential_damping_ratio = 1;  // gamma_t / gamma_n (the paper: 1)
-};
 
 // Eq. (4): gamma_n = 2 sqrt(k_n m_e (ln e_n)^2 / (pi^2 + (ln e_n)^2)).
 inline double normal_damping(double stiffness, double effective_mass, double restitution) {

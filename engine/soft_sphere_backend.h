@@ -34,7 +34,9 @@
 #include <vector>
 
 #include "contact/linear_spring_dashpot.h"
+#include "contact/material_law.h"
 #include "engine/contact_batch.h"
+#include "engine/contact_history.h"
 #include "engine/contact_kernels.h"
 #include "src/core/backend.h"
 #include "src/core/scene_events.h"
@@ -109,7 +111,12 @@ class SoftSphereBackend final : public Backend {
   // One indirect call per step into the loop of the active effects. kick: advance()'s fused step,
   // in which each grain completes its step as soon as its forces are complete (complete, in the
   // loop): see advance_impl.
-  void compute_forces(bool kick = false);
+  // step: the evaluation of a time step (the history-keeping laws advance their springs), not a
+  // re-evaluation after the grains or walls were changed from outside.
+  void compute_forces(bool kick = false, bool step = false);
+  // The laws beyond the paper's (engine/material_forces.h), with their contact history.
+  void compute_material_forces(bool advance);
+  void rename_wall_history(const std::vector<WallSegment>& before);
   template <bool kDamping, bool kFriction, bool kRotation, bool kPoly, bool kRecord, bool kKick>
   void compute_forces_impl();
   // Its stages (soft_sphere_backend_impl.h), each over one evaluation's ForceStep.
@@ -152,6 +159,16 @@ class SoftSphereBackend final : public Backend {
 
   GrainState s_;
   BackendConfig cfg_;
+  // A law beyond the paper's on either contact (ContactParams::paper_law): compute_material_forces.
+  bool material_law_ = false;
+  MaterialLaw grain_law_, wall_law_;
+  ContactHistory pair_history_, wall_history_;
+  struct ContactOut {  // one listed contact's forces (compute_material_forces, pass 1)
+    double fx, fy, arm, roll, overlap, normal, tangential, nx, ny, energy;
+  };
+  std::vector<ContactOut> contact_out_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> material_pairs_;  // a finder's pairs, where it lists none
+  std::vector<std::uint64_t> history_keys_;
   ContactParams grain_params_;
   ContactParams wall_params_;
   struct Uniform {              // equal grains (effects.polydispersity off)

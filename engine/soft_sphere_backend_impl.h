@@ -27,7 +27,9 @@ SoftSphereBackend<P>::SoftSphereBackend(GrainState initial, const BackendConfig&
     : s_(std::move(initial)), cfg_(config), grain_params_(config.contact), wall_params_(config.walls), walls_(walls),
       events_(events) {
   const Effects& e = cfg_.effects;
-  if (e.friction && !e.normal_damping)
+  material_law_ = !grain_params_.paper_law() || !wall_params_.paper_law();
+  if (material_law_) grain_law_ = MaterialLaw(grain_params_, cfg_.dt), wall_law_ = MaterialLaw(wall_params_, cfg_.dt);
+  if (e.friction && !e.normal_damping && !material_law_)
     throw std::invalid_argument("effects: friction without normal damping (gamma_t = ratio x gamma_n)");
   refresh_derived();
   compute_forces();
@@ -44,7 +46,8 @@ constexpr std::array<typename SoftSphereBackend<P>::ForceLoop, sizeof...(I)> Sof
 }
 
 template <class P>
-void SoftSphereBackend<P>::compute_forces(bool kick) {
+void SoftSphereBackend<P>::compute_forces(bool kick, bool step) {
+  if (material_law_) return compute_material_forces(step);
   static constexpr auto loops = force_loops(std::make_index_sequence<48>{});
   const Effects& e = cfg_.effects;
   const std::size_t index = (e.normal_damping ? 1 : 0) | (e.friction ? 2 : 0) | (e.rotation ? 4 : 0) |
@@ -134,7 +137,9 @@ void SoftSphereBackend<P>::state_changed() {
 
 template <class P>
 void SoftSphereBackend<P>::set_walls(const std::vector<WallSegment>& walls) {
+  const std::vector<WallSegment> before = std::move(walls_);
   walls_ = walls;
+  if (material_law_) rename_wall_history(before);
   refresh_derived();
   compute_forces();
 }
@@ -246,7 +251,7 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
   // same bits. Not with a pair finder that keeps no list (Box2D), while recording contacts, or
   // with a speed limit (it changes the velocities between the scene's scan and its handling);
   // nor in the last step, which ends on its second half kick, without a drift.
-  const bool fused = ListsPairs<P> && !record_ && !(events_ && events_->limits_speed());
+  const bool fused = ListsPairs<P> && !record_ && !(events_ && events_->limits_speed()) && !material_law_;
   // One slot per thread for the scene's grains, the check and the farthest drift, and one more
   // for the second wave of a sweep that takes two steps.
   const std::size_t slots = static_cast<std::size_t>(threads_) + 1;
@@ -340,7 +345,7 @@ void SoftSphereBackend<P>::advance_impl(long steps) {
       }
     } else {
       step_end_.valid = false;
-      compute_forces();
+      compute_forces(false, true);
       forces_zeroed_ = false;
       if (step + 1 < steps) {
         kick_drift.template operator()<2, true>();  // this step's last half kick, the next one's first
@@ -1206,6 +1211,8 @@ std::size_t SoftSphereBackend<P>::memory_bytes() const {
   bytes += (wall_keys_.capacity() + wall_keys_merged_.capacity()) * sizeof(std::uint64_t) +
            (wall_key_runs_.capacity() + wall_key_runs_next_.capacity()) * sizeof(std::size_t);
   for (const auto& runs : runs_) bytes += runs.capacity() * sizeof(Run);
+  bytes += pair_history_.memory_bytes() + wall_history_.memory_bytes() + contact_out_.capacity() * sizeof(ContactOut) +
+           material_pairs_.capacity() * sizeof(material_pairs_[0]) + history_keys_.capacity() * sizeof(std::uint64_t);
   return bytes + cells_.memory_bytes() + contacts_.capacity() * sizeof(ContactRecord) + blocks_.capacity() * sizeof(PairBlock) +
          owner_.capacity() + batches_.capacity() * sizeof(ContactBatch);
 }
@@ -1227,6 +1234,7 @@ void SoftSphereBackend<P>::save(CheckpointWriter& w) const {
   w.f64(cell_size_), w.f64(x_min_), w.f64(x_max_);
   w.f64(elastic_energy_);
   if constexpr (KeepsPairs<P>) cells_.save(w);
+  if (material_law_) pair_history_.save(w), wall_history_.save(w);
 }
 
 template <class P>
@@ -1248,6 +1256,7 @@ void SoftSphereBackend<P>::load(CheckpointReader& r) {
   // next multiple of 100, and a Verlet list is rebuilt from its saved reference positions.
   if constexpr (KeepsPairs<P>) cells_.load(r);
   else cells_.build(s_.x.data(), s_.y.data(), s_.size(), cell_size_, x_min_, x_max_);
+  if (material_law_) pair_history_.load(r), wall_history_.load(r);
 }
 
 template <class P>
@@ -1277,3 +1286,5 @@ void SoftSphereBackend<P>::reorder_by_cell() {
 }
 
 }  // namespace silo
+
+#include "engine/material_forces.h"  // the laws beyond the paper's: after the concepts above

@@ -7,6 +7,9 @@ add_executable(silo_tests
   test_contact_law.cpp
   test_contact_law_vectors.cpp
   test_binary_collision.cpp
+  test_contact_submodels.cpp
+  test_material_impacts.cpp
+  test_contact_history.cpp
   test_sliding_disc.cpp
   test_free_fall_and_energy.cpp
   test_cell_list.cpp

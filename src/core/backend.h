@@ -87,7 +87,8 @@ class Backend {
   virtual long steps_done() const = 0;
   // The largest overlap over every force evaluation since the last call; resets it.
   virtual OverlapRecord take_largest_overlap() = 0;
-  // Energy stored in the normal springs at the last force evaluation, sum of k delta^2 / 2.
+  // Energy stored in the springs at the last force evaluation: k delta^2 / 2 per contact (the
+  // laws beyond the paper's: contact/material_law.h, MaterialLaw::energy).
   virtual double elastic_energy() const = 0;
   // While on, every force evaluation keeps its contacts (replacing the previous list).
   virtual void set_contact_recording(bool on) = 0;

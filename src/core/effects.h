@@ -17,6 +17,13 @@ struct Effects {
   bool outlet = true;          // silo: the outlet opens after settling (off: a closed silo)
   bool reinsertion = true;     // silo: grains below -h_e re-enter on top (off: they are removed)
   bool sampling = true;        // silo: the outlet profile is sampled
+  // The laws beyond the paper's (contact/contact_params.h), inferred from contact.* and walls.*
+  // alone; listed in summary.json only when on, so a paper scene's files read as before.
+  bool hertz = false;               // a Hertz (or DMT) normal force: its square root per contact
+  bool adhesion = false;            // DMT's pull
+  bool tangential_spring = false;   // spring or mindlin: a memory per contact
+  bool rolling_resistance = false;  // rolling sds: a memory per contact and a rolling torque
+  bool contact_history() const { return tangential_spring || rolling_resistance; }
 };
 
 }  // namespace silo

@@ -22,6 +22,7 @@
 #include <string>
 
 #include "contact/linear_spring_dashpot.h"
+#include "contact/material_law.h"
 
 namespace silo {
 
@@ -49,7 +50,21 @@ double damping_ratio(double restitution);
 // Bound of one isolated contact (no packing factor): w dt < 2 (sqrt(1 + zeta^2) - zeta).
 double isolated_contact_stability_bound(const ContactParams& p, double effective_mass);
 
+// What the laws beyond the paper's need to bound dt. A Hertz contact stiffens as it is pressed
+// (dF/d delta = 1.5 k_n sqrt(R_e delta)): its bound is taken at the deepest overlap the scene can
+// reach, the larger of an impact at the scene's largest speed (contact/hertz.h) and the static
+// overlap under its largest load. The tangential and rolling springs oscillate on the discs'
+// translation and spin together: w_t^2 = k_t (1/m_i + 1/m_j + R_i^2/I_i + R_j^2/I_j) = 3 k_t / m_e
+// for equal discs, w_r^2 = k_r R_e^2 (1/I_i + 1/I_j); both in a packing as the normal mode.
+struct SceneReach {
+  double smallest_radius = 0.5;  // of a grain
+  double largest_speed = 0;      // of an impact
+  double largest_load = 0;       // the largest static force one contact may carry
+};
+
 // The bounds for grains no lighter than `lightest_mass`, grain-grain law `grain`, wall law `wall`.
-TimeStepBounds time_step_bounds(const ContactParams& grain, const ContactParams& wall, double lightest_mass);
+// `reach` is read only by the laws beyond the paper's.
+TimeStepBounds time_step_bounds(const ContactParams& grain, const ContactParams& wall, double lightest_mass,
+                                const SceneReach& reach = {});
 
 }  // namespace silo

@@ -97,7 +97,7 @@ nlohmann::json scene_summary(const Scenario& s, const std::string& backend, cons
           {"energy", {{"initial", r.energy_initial},
                       {"final", r.energy_final},
                       {"change", r.energy_final - r.energy_initial},
-                      {"note", "kinetic + rotational + gravitational (m g y) + elastic (k delta^2 / 2)"}}},
+                      {"note", "kinetic + rotational + gravitational (m g y) + elastic (k delta^2 / 2; Hertz 2/5 k sqrt(R_e) delta^(5/2), and the tangential and rolling springs)"}}},
           {"trajectory", trajectory.path.empty() ? json(nullptr)
                                                  : json{{"grains", trajectory.path},
                                                         {"contacts", TrajectoryWriter::contacts_path(trajectory.path)},

@@ -280,13 +280,17 @@ void resolve_effects(const json& user, json& r, Scenario& s, const std::string& 
   const bool damped = s.contact.restitution < 1 || s.walls.restitution < 1;
   fx.normal_damping = settle("normal_damping", damped, "every restitution is 1 (no damping)",
                              {"contact.restitution", "walls.restitution"});
-  auto has_friction = [&](const ContactParams& p) { return p.friction > 0 && p.tangential_damping_ratio > 0 && p.restitution < 1; };
-  const bool rubs = fx.normal_damping && (has_friction(s.contact) || has_friction(s.walls));
+  // The paper's dashpot needs normal damping (gamma_t = ratio x gamma_n); a tangential spring does not.
+  auto has_friction = [&](const ContactParams& p) {
+    return p.friction > 0 && (p.tangential != TangentialModel::dashpot || (fx.normal_damping && p.tangential_damping_ratio > 0 && p.restitution < 1));
+  };
+  const bool rubs = has_friction(s.contact) || has_friction(s.walls);
   fx.friction = settle("friction", rubs,
                        "there is no tangential force: it needs friction > 0, tangential_damping_ratio > 0 and normal "
                        "damping (gamma_t = ratio x gamma_n in the paper's law)",
                        {"contact.friction", "walls.friction", "contact.tangential_damping_ratio", "walls.tangential_damping_ratio"});
-  fx.rotation = settle("rotation", fx.friction, "nothing exerts a torque without a tangential force (effects.friction)", {});
+  const bool rolls = s.contact.rolling != RollingModel::none || s.walls.rolling != RollingModel::none;
+  fx.rotation = settle("rotation", fx.friction || rolls, "nothing exerts a torque without a tangential force (effects.friction)", {});
   bool unequal = s.grains.polydispersity > 0;
   if (scene)
     for (const auto& g : s.scene.grains) unequal = unequal || g.diameter != s.scene.grains.front().diameter;
@@ -315,6 +319,13 @@ void resolve_effects(const json& user, json& r, Scenario& s, const std::string& 
   if (scene) {
     auto& e = r["effects"];
     e.erase("outlet"), e.erase("reinsertion"), e.erase("sampling");
+  }
+  // After the resolved scenario's section, which has no keys for these (summary.json lists them).
+  for (const ContactParams* p : {&s.contact, &s.walls}) {
+    fx.hertz = fx.hertz || p->normal != NormalModel::linear;
+    fx.adhesion = fx.adhesion || (p->normal == NormalModel::dmt && p->surface_energy > 0);
+    fx.tangential_spring = fx.tangential_spring || (fx.friction && p->tangential != TangentialModel::dashpot);
+    fx.rolling_resistance = fx.rolling_resistance || p->rolling != RollingModel::none;
   }
 }
 
@@ -418,10 +429,15 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   validate_contact(s.contact, "contact", origin);
   s.walls = contact_from(r, "walls", &s.contact);
   validate_contact(s.walls, "walls", origin);
+  const json wall_keys = r["walls"];
   r["walls"] = {{"stiffness", s.walls.stiffness},
                 {"restitution", s.walls.restitution},
                 {"friction", s.walls.friction},
                 {"tangential_damping_ratio", s.walls.tangential_damping_ratio}};
+  for (const auto& [name, v] : wall_keys.items())
+    if (!r["walls"].contains(name)) r["walls"][name] = v;
+  parse_materials(user, r, s, origin, solver);
+  if (r["walls"]["stiffness"] != s.walls.stiffness) r["walls"]["stiffness"] = s.walls.stiffness;
 
   s.gravity = number_at(r, "gravity");
   require(s.gravity >= 0, origin, "gravity", "must be >= 0 (it points down, -y), got " + num(s.gravity));
@@ -541,9 +557,15 @@ SiloGeometry silo_geometry(const Scenario& s) {
 }
 
 json effects_json(const Effects& e) {
-  return {{"gravity", e.gravity}, {"normal_damping", e.normal_damping}, {"friction", e.friction},
-          {"rotation", e.rotation}, {"polydispersity", e.polydispersity}, {"walls", e.walls},
-          {"outlet", e.outlet}, {"reinsertion", e.reinsertion}, {"sampling", e.sampling}};
+  json j = {{"gravity", e.gravity}, {"normal_damping", e.normal_damping}, {"friction", e.friction},
+            {"rotation", e.rotation}, {"polydispersity", e.polydispersity}, {"walls", e.walls},
+            {"outlet", e.outlet}, {"reinsertion", e.reinsertion}, {"sampling", e.sampling}};
+  for (const auto& [name, on] : {std::pair{"hertz", e.hertz}, std::pair{"adhesion", e.adhesion},
+                                 std::pair{"tangential_spring", e.tangential_spring},
+                                 std::pair{"rolling_resistance", e.rolling_resistance},
+                                 std::pair{"contact_history", e.contact_history()}})
+    if (on) j[name] = true;
+  return j;
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {

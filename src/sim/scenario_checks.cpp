@@ -16,24 +16,6 @@ void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver s
     for (const auto& g : s.scene.grains) r_min = std::min(r_min, g.diameter / 2);
   }
   s.smallest_radius = r_min;
-  if (solver == Solver::SoftContact) {
-    const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min));
-    require(s.time.dt < tb.stability, origin, "time.dt",
-            "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
-                tb.stability_limited_by + " (velocity-Verlet diverges there, docs/USER_GUIDE.md, 'Time step'); use dt <= " +
-                num(std::min(tb.accuracy, 0.9 * tb.stability)) + " (" + num(kMinStepsPerContact) +
-                " steps per contact, and below the bound)");
-    if (s.time.dt > tb.accuracy)
-      s.warnings.push_back("time.dt = " + num(s.time.dt) + " resolves the shortest contact (t_c = " +
-                           num(tb.shortest_contact()) + ") with " + num(tb.shortest_contact() / s.time.dt) +
-                           " steps, fewer than " + num(kMinStepsPerContact) +
-                           ": the restitution that comes out may be off by more than 1.5% (docs/USER_GUIDE.md, 'Time step'); "
-                           "dt <= " + num(tb.accuracy) + " avoids this");
-    else if (s.time.dt > 0.9 * tb.stability)
-      s.warnings.push_back("time.dt = " + num(s.time.dt) + " is within 10% of the stability bound " + num(tb.stability) +
-                           " (" + tb.stability_limited_by + "): a denser local packing than assumed may diverge");
-  }
-
   // The fastest a grain can move in this scene: free fall from the top of the initial filling to
   // the reinsertion depth. It must move a small fraction of the smallest radius per step (no
   // tunnelling through the base), and its impact overlap sqrt(m / k) v should stay small.
@@ -54,6 +36,34 @@ void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver s
     v_max = std::sqrt(2 * s.gravity * (top + s.reinsertion.below));
   }
   s.largest_speed = v_max;
+  if (solver == Solver::SoftContact) {
+    // The laws beyond the paper's are bounded where the scene presses them hardest: impacts at
+    // its largest speed, and the weight of every grain on one contact (a loose upper bound).
+    const double grains = s.scene.given ? static_cast<double>(s.scene.grains.size()) : s.grains.count;
+    double r_max = s.grains.diameter * (1 + s.grains.polydispersity) / 2;
+    if (s.scene.given) {
+      r_max = 0;
+      for (const auto& g : s.scene.grains) r_max = std::max(r_max, g.diameter / 2);
+    }
+    const double heaviest = disc_mass(s.grains.density, r_max);
+    const SceneReach reach{r_min, v_max, grains * heaviest * s.gravity};
+    const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min), reach);
+    require(s.time.dt < tb.stability, origin, "time.dt",
+            "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
+                tb.stability_limited_by + " (velocity-Verlet diverges there, docs/USER_GUIDE.md, 'Time step'); use dt <= " +
+                num(std::min(tb.accuracy, 0.9 * tb.stability)) + " (" + num(kMinStepsPerContact) +
+                " steps per contact, and below the bound)");
+    if (s.time.dt > tb.accuracy)
+      s.warnings.push_back("time.dt = " + num(s.time.dt) + " resolves the shortest contact (t_c = " +
+                           num(tb.shortest_contact()) + ") with " + num(tb.shortest_contact() / s.time.dt) +
+                           " steps, fewer than " + num(kMinStepsPerContact) +
+                           ": the restitution that comes out may be off by more than 1.5% (docs/USER_GUIDE.md, 'Time step'); "
+                           "dt <= " + num(tb.accuracy) + " avoids this");
+    else if (s.time.dt > 0.9 * tb.stability)
+      s.warnings.push_back("time.dt = " + num(s.time.dt) + " is within 10% of the stability bound " + num(tb.stability) +
+                           " (" + tb.stability_limited_by + "): a denser local packing than assumed may diverge");
+  }
+
   if (solver == Solver::Rigid) {
     // A rigid solver has no contact time to resolve; what it must not do is step over a wall
     // (continuous collision is off) or past Box2D's per-step translation clamp of 2 length units.

@@ -28,10 +28,34 @@ const std::vector<Key>& schema() {
       {"contact.restitution", Kind::Number, 0.9, "e_n, grain-grain, in (0, 1]"},
       {"contact.friction", Kind::Number, 0.4, "mu_p, grain-grain"},
       {"contact.tangential_damping_ratio", Kind::Number, 1.0, "gamma_t / gamma_n, grain-grain"},
+      {"contact.normal", Kind::String, "linear",
+       "normal law: linear (the paper's Eq. 1), hertz (F = k_n sqrt(R_e delta) delta) or dmt (hertz with an adhesive pull 4 pi w R_e)", false},
+      {"contact.youngs_modulus", Kind::OptionalNumber, nullptr,
+       "E, with hertz or dmt: k_n = 4/3 E / (2 (1 - nu^2)) for two grains of this material, and mindlin's 8 G_eff (give E or contact.stiffness)", false},
+      {"contact.poisson_ratio", Kind::Number, 0.3, "nu, with contact.youngs_modulus", false},
+      {"contact.surface_energy", Kind::Number, 0.0, "w of dmt: the pull-off force 4 pi w R_e while the grains touch", false},
+      {"contact.tangential", Kind::String, "dashpot",
+       "tangential law: dashpot (the paper's Eq. 3, no memory), spring (Cundall-Strack: a spring on the tangential displacement, kept per contact) or mindlin (the spring with k_t a, a the contact radius)", false},
+      {"contact.tangential_stiffness", Kind::OptionalNumber, nullptr,
+       "k_t of spring (default 2/7 k_n), or mindlin's factor of a (default 8 G_eff from contact.youngs_modulus)", false},
+      {"contact.rolling", Kind::String, "none", "rolling resistance: none, or sds (a rolling spring-dashpot-slider)", false},
+      {"contact.rolling_stiffness", Kind::Number, 0.0, "k_r of sds", false},
+      {"contact.rolling_damping", Kind::Number, 0.0, "gamma_r of sds", false},
+      {"contact.rolling_friction", Kind::Number, 0.0, "mu_r of sds: the rolling force is capped by mu_r |F_n|", false},
       {"walls.stiffness", Kind::OptionalNumber, nullptr, "k_n against walls (default: contact.stiffness)"},
       {"walls.restitution", Kind::OptionalNumber, nullptr, "e_n against walls (default: contact.restitution)"},
       {"walls.friction", Kind::OptionalNumber, nullptr, "mu_p against walls (default: contact.friction)"},
       {"walls.tangential_damping_ratio", Kind::OptionalNumber, nullptr, "gamma_t / gamma_n against walls (default: contact's)"},
+      {"walls.normal", Kind::OptionalString, nullptr, "normal law against walls (default: contact.normal)", false, "linear"},
+      {"walls.youngs_modulus", Kind::OptionalNumber, nullptr, "E against walls (default: contact's)", false},
+      {"walls.poisson_ratio", Kind::OptionalNumber, nullptr, "nu against walls (default: contact's)", false, 0.3},
+      {"walls.surface_energy", Kind::OptionalNumber, nullptr, "w of dmt against walls (default: contact's)", false, 0.0},
+      {"walls.tangential", Kind::OptionalString, nullptr, "tangential law against walls (default: contact.tangential)", false, "dashpot"},
+      {"walls.tangential_stiffness", Kind::OptionalNumber, nullptr, "k_t against walls (default: as contact's)", false},
+      {"walls.rolling", Kind::OptionalString, nullptr, "rolling resistance against walls (default: contact.rolling)", false, "none"},
+      {"walls.rolling_stiffness", Kind::OptionalNumber, nullptr, "k_r against walls (default: contact's)", false, 0.0},
+      {"walls.rolling_damping", Kind::OptionalNumber, nullptr, "gamma_r against walls (default: contact's)", false, 0.0},
+      {"walls.rolling_friction", Kind::OptionalNumber, nullptr, "mu_r against walls (default: contact's)", false, 0.0},
       {"rigid.velocity_iterations", Kind::Integer, 8, "box2d_rigid only: Box2D's velocity iterations per step"},
       {"rigid.position_iterations", Kind::Integer, 3, "box2d_rigid only: Box2D's position iterations per step"},
       {"rigid.restitution_threshold", Kind::Number, 1.0, "box2d_rigid only: impacts slower than this are perfectly inelastic (Box2D's default)"},
@@ -118,6 +142,9 @@ void check_type(const Key& key, const json& v, const std::string& origin) {
   switch (key.kind) {
     case Kind::String:
       if (!v.is_string()) fail("a string");
+      break;
+    case Kind::OptionalString:
+      if (!v.is_null() && !v.is_string()) fail("a string");
       break;
     case Kind::OptionalBool:
       if (!v.is_null() && !v.is_boolean()) fail("true or false");
@@ -221,7 +248,7 @@ nlohmann::json fingerprint_form(const nlohmann::json& resolved) {
   for (const auto& k : scenario_detail::schema()) {
     if (k.fingerprinted_at_default) continue;
     const auto at = scenario_detail::pointer_of(k.path);
-    if (!f.contains(at) || f.at(at) != k.default_value) continue;
+    if (!f.contains(at) || f.at(at) != (k.neutral.is_null() ? k.default_value : k.neutral)) continue;
     // The key, then each section it leaves empty: the form is the one before the key existed.
     for (auto p = at; !p.empty() && (p == at || f.at(p).empty()); p = p.parent_pointer()) f[p.parent_pointer()].erase(p.back());
   }

@@ -13,7 +13,7 @@ namespace silo::scenario_detail {
 
 using nlohmann::json;
 
-enum class Kind { Number, Integer, String, OptionalNumber, OptionalBool, GrainList, WallList };
+enum class Kind { Number, Integer, String, OptionalNumber, OptionalString, OptionalBool, GrainList, WallList };
 
 struct Key {
   std::string path;
@@ -23,6 +23,9 @@ struct Key {
   // Keys added after studies were shipped leave the fingerprint alone at their default, so that
   // a finished member stays valid (fingerprint_form in scenario.h).
   bool fingerprinted_at_default = true;
+  // The resolved value fingerprint_form leaves out, where it is not the default (a walls.* key
+  // whose null default resolves to the contact's value): null, the default.
+  json neutral = nullptr;
 };
 
 // Every key the parser accepts. Defaults are the paper's values (Bhateja & Jain 2021, Sec. II).
@@ -38,6 +41,9 @@ double number_at(const json& j, const std::string& path);
 // Throws ScenarioError "origin: key 'path' why" unless ok.
 void require(bool ok, const std::string& origin, const std::string& path, const std::string& why);
 std::string num(double v);  // shortest readable form, for messages
+// The contact sub-models beyond the paper's law, of contact and walls (scenario_materials.cpp):
+// read into s.contact and s.walls, checked, and written back resolved into r.
+void parse_materials(const json& user, json& r, Scenario& s, const std::string& origin, Solver solver);
 std::string type_name(const json& v);  // "number", "string", ...
 
 // The physical checks of a parsed scenario: the time step against the stability and accuracy

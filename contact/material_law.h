@@ -1,0 +1,117 @@
+#pragma once
+// A contact law composed of sub-models, one per term, as LAMMPS' pair granular composes them:
+// normal (linear | hertz | dmt), its damping (contact/restitution_damping.h), tangential
+// (dashpot | spring | mindlin), rolling (none | sds). The paper's law is one composition; the
+// engine runs it on its own fast path (contact/linear_spring_dashpot.h), and runs this one
+// wherever a scene names another sub-model.
+//
+// The state a contact carries from step to step (the tangential and the rolling springs'
+// stretch) is ContactMemory, kept by the engine per contact for as long as the contact lasts.
+// Sign conventions as in the paper's law: n from i to j, u the velocity of i relative to j at the
+// contact point, forces on i; the stretch is stored as seen from i.
+#include <algorithm>
+#include <cmath>
+
+#include "contact/contact_params.h"
+#include "contact/hertz.h"
+#include "contact/linear_spring_dashpot.h"
+#include "contact/restitution_damping.h"
+#include "contact/rolling_resistance.h"
+#include "contact/tangential_spring.h"
+#include "contact/vec2.h"
+
+namespace silo {
+
+struct ContactMemory {
+  Vec2 slip;  // xi: the tangential spring's stretch
+  Vec2 roll;  // psi: the rolling spring's stretch
+};
+
+// One contact as the law sees it.
+struct PairState {
+  double overlap;           // delta > 0
+  Vec2 n;                   // unit, from i to j
+  Vec2 u;                   // u_i - u_j + (R_i w_i + R_j w_j) z x n
+  double roll_rate;         // w_i - w_j (a wall does not spin)
+  double effective_mass;    // m_i m_j / (m_i + m_j), or m_i against a wall
+  double effective_radius;  // R_i R_j / (R_i + R_j), or R_i against a flat wall
+};
+
+struct MaterialForce {
+  Vec2 force;             // F_n + F_t on i
+  double normal;          // F_n along -n (positive: repulsive), with its dashpot
+  Vec2 tangential;        // F_t on i: the torque on each grain is its radius times n x F_t
+  double rolling_torque;  // on i (on j: minus this)
+};
+
+class MaterialLaw {
+ public:
+  MaterialLaw() = default;
+  MaterialLaw(const ContactParams& p, double dt)
+      : p_(p),
+        dt_(dt),
+        alpha_(p.restitution >= 1 ? 0
+               : p.normal == NormalModel::linear ? linear_damping_factor(p.restitution)
+                                                 : hertz_damping_factor(p.restitution)) {}
+
+  const ContactParams& params() const { return p_; }
+  double damping_factor() const { return alpha_; }
+
+  // The forces of one contact; `memory` is advanced by one step where `advance` is set.
+  MaterialForce evaluate(const PairState& s, ContactMemory& memory, bool advance) const {
+    // Normal: elastic part and the stiffness the dashpot scales with.
+    double elastic, k, a = 0;
+    if (p_.normal == NormalModel::linear) {
+      elastic = p_.stiffness * s.overlap, k = p_.stiffness;
+    } else {
+      const HertzForce h = hertz_force(p_.stiffness, s.effective_radius, s.overlap);
+      elastic = h.elastic, k = h.stiffness, a = h.radius;
+      if (p_.normal == NormalModel::dmt) elastic -= dmt_pull_off(p_.surface_energy, s.effective_radius);
+    }
+    const double gamma_n = alpha_ * std::sqrt(s.effective_mass * k);
+    const double u_n = dot(s.u, s.n);
+    const double fn = elastic + gamma_n * u_n;  // repulsive positive: u_n > 0 approaches
+    // The Coulomb limits count the normal force without the adhesive pull, as DMT's (LAMMPS'):
+    // |F_n + 2 F_pull| for dmt, |F_n| otherwise.
+    const double normal_load = p_.normal == NormalModel::dmt ? std::fabs(fn + 2 * dmt_pull_off(p_.surface_energy, s.effective_radius))
+                                                              : std::fabs(fn);
+    const Vec2 u_t = s.u - u_n * s.n;
+    const double gamma_t = p_.tangential_damping_ratio * gamma_n;
+    const double coulomb = p_.friction * normal_load;
+    Vec2 ft{0, 0};
+    if (p_.tangential == TangentialModel::dashpot) {
+      const double ut = norm(u_t);  // Eq. (3)
+      if (ut > 0) ft = (-std::min(coulomb, gamma_t * ut) / ut) * u_t;
+    } else {
+      const double kt = p_.tangential == TangentialModel::mindlin ? mindlin_stiffness(p_.tangential_stiffness, a)
+                                                                  : p_.tangential_stiffness;
+      const TangentialSpringResult t = tangential_spring(memory.slip, s.n, u_t, kt, gamma_t, coulomb, dt_, advance);
+      ft = t.force, memory.slip = t.displacement;
+    }
+    double rolling_torque = 0;
+    if (p_.rolling == RollingModel::sds) {
+      const RollingResult r = rolling_resistance(memory.roll, s.n, s.roll_rate, s.effective_radius, p_.rolling_stiffness,
+                                                 p_.rolling_damping, p_.rolling_friction * normal_load, dt_, advance);
+      rolling_torque = r.torque, memory.roll = r.displacement;
+    }
+    return {-fn * s.n + ft, fn, ft, rolling_torque};
+  }
+
+  // The elastic energy stored in one contact: the normal spring's (and DMT's pull work), the
+  // tangential and the rolling springs'.
+  double energy(double overlap, double effective_radius, const ContactMemory& m) const {
+    double e = p_.normal == NormalModel::linear ? 0.5 * p_.stiffness * overlap * overlap
+                                                : hertz_energy(p_.stiffness, effective_radius, overlap);
+    if (p_.normal == NormalModel::dmt) e -= dmt_pull_off(p_.surface_energy, effective_radius) * overlap;
+    if (p_.tangential == TangentialModel::spring) e += 0.5 * p_.tangential_stiffness * dot(m.slip, m.slip);
+    if (p_.rolling == RollingModel::sds) e += 0.5 * p_.rolling_stiffness * dot(m.roll, m.roll);
+    return e;
+  }
+
+ private:
+  ContactParams p_;
+  double dt_ = 0;
+  double alpha_ = 0;
+};
+
+}  // namespace silo

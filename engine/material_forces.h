@@ -1,0 +1,174 @@
+#pragma once
+// The force evaluation of the laws beyond the paper's (contact/material_law.h): Hertz, DMT, the
+// tangential spring, rolling resistance. Included by soft_sphere_backend_impl.h; runs in place of
+// the paper's fast path (compute_forces_impl) wherever a scene names such a law, and only then.
+//
+// In two passes, so that the bits do not depend on the thread count:
+//   1. each listed contact, on any thread: the law on the pair state and the contact's memory
+//      (slot p of the history, engine/contact_history.h), its forces written to slot p;
+//   2. the forces added to the grains in list order, on one thread: the same sums for any team.
+// No fused step, no second wave: those serve the paper's law, whose speed is this engine's
+// benchmark. What this path costs on the paper silo: docs/PERFORMANCE.md.
+#include "engine/soft_sphere_backend.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "src/core/parallel_for.h"
+
+namespace silo {
+
+// Pair finders that hand out their pair list (the Verlet list): the history stays aligned with it
+// between rebuilds. Others (Box2D) are realigned by key at every evaluation.
+template <class P>
+concept HandsOutPairs = requires(const P p) { p.pairs(); p.version(); };
+
+template <class P>
+void SoftSphereBackend<P>::compute_material_forces(bool advance) {
+  const std::size_t n = s_.size();
+  const double *x = s_.x.data(), *y = s_.y.data(), *vx = s_.vx.data(), *vy = s_.vy.data(), *w = s_.omega.data();
+  const double *r = s_.radius.data(), *m = s_.mass.data();
+  const std::uint32_t* ids = s_.id.data();
+  const bool rotation = cfg_.effects.rotation;
+
+  if constexpr (KeepsPairs<P>) cells_.build(x, y, n, cell_size_, x_min_, x_max_, known_moved_);
+  else cells_.build(x, y, n, cell_size_, x_min_, x_max_);
+  known_moved_ = -1;
+  lap(times_.neighbour_search);
+
+  // The candidate pairs and the grains near each wall, and the history aligned with them.
+  const std::pair<std::uint32_t, std::uint32_t>* pairs = nullptr;
+  std::size_t np = 0;
+  long version = -1;  // no list kept: a new one at every evaluation
+  if constexpr (HandsOutPairs<P>) {
+    pairs = cells_.pairs().data(), np = cells_.pairs().size(), version = cells_.version();
+  } else {
+    material_pairs_.clear();
+    cells_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) { material_pairs_.emplace_back(i, j); });
+    pairs = material_pairs_.data(), np = material_pairs_.size();
+  }
+  const bool walls_found = version < 0 || wall_rebuild_ != version;
+  if (walls_found) find_wall_candidates();
+  const std::size_t nw = wall_grain_.size();
+  if (version < 0 || pair_history_.version() != version || pair_history_.size() != np) {
+    history_keys_.resize(np);
+    for (std::size_t p = 0; p < np; ++p) history_keys_[p] = ContactHistory::pair_key(ids[pairs[p].first], ids[pairs[p].second]);
+    pair_history_.realign(history_keys_, version);
+  }
+  if (walls_found || wall_history_.version() != version || wall_history_.size() != nw) {
+    history_keys_.resize(nw);
+    for (std::size_t c = 0; c < nw; ++c) history_keys_[c] = ContactHistory::wall_key(ids[wall_grain_[c]], wall_index_[c]);
+    wall_history_.realign(history_keys_, version);
+  }
+
+  // Pass 1: every listed contact's forces, in its own slot.
+  contact_out_.resize(np + nw);
+  ContactOut* out = contact_out_.data();
+  ContactMemory* pair_memory = pair_history_.slots();
+  ContactMemory* wall_memory = wall_history_.slots();
+  const MaterialLaw& grain_law = grain_law_;
+  const MaterialLaw& wall_law = wall_law_;
+  parallel_for(threads_, np, [&](std::size_t p0, std::size_t p1) {
+    for (std::size_t p = p0; p < p1; ++p) {
+      const auto [i, j] = pairs[p];
+      ContactOut& o = out[p];
+      const PairGap g = pair_gap(x, y, i, j, r[i] + r[j]);
+      if (g.d2 >= g.reach * g.reach || g.d2 == 0) {
+        o.overlap = 0, pair_memory[p] = ContactMemory{};
+        continue;
+      }
+      const double dist = std::sqrt(g.d2);
+      const Vec2 nrm{g.dx / dist, g.dy / dist};
+      Vec2 u{vx[i] - vx[j], vy[i] - vy[j]};
+      if (rotation) u = u + perp(r[i] * w[i] + r[j] * w[j], nrm);
+      const PairState st{g.reach - dist, nrm, u, rotation ? w[i] - w[j] : 0.0, m[i] * m[j] / (m[i] + m[j]), r[i] * r[j] / (r[i] + r[j])};
+      // The memory is kept as seen from the grain of smaller id: from j, the slip turns round.
+      const bool flip = ids[i] > ids[j];
+      ContactMemory mem = pair_memory[p];
+      if (flip) mem.slip = -mem.slip;
+      const MaterialForce f = grain_law.evaluate(st, mem, advance);
+      o.fx = f.force.x, o.fy = f.force.y, o.arm = cross(nrm, f.tangential), o.roll = f.rolling_torque;
+      o.overlap = st.overlap, o.normal = f.normal, o.tangential = dot(f.tangential, perp(1, nrm)), o.nx = nrm.x, o.ny = nrm.y;
+      o.energy = grain_law.energy(st.overlap, st.effective_radius, mem);
+      if (flip) mem.slip = -mem.slip;
+      pair_memory[p] = mem;
+    }
+  });
+  parallel_for(threads_, nw, [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t c = c0; c < c1; ++c) {
+      const std::uint32_t i = wall_grain_[c];
+      const WallSegment& wall = walls_[wall_index_[c]];
+      ContactOut& o = out[np + c];
+      const WallGap g = wall_gap(wall, Vec2{x[i], y[i]});
+      const double reach = r[i] + wall.radius;
+      if (g.d2 >= reach * reach || g.d2 == 0) {
+        o.overlap = 0, wall_memory[c] = ContactMemory{};
+        continue;
+      }
+      const double dist = std::sqrt(g.d2);
+      const Vec2 nrm = (1 / dist) * g.d;
+      Vec2 u{vx[i], vy[i]};
+      if (rotation) u = u + perp(r[i] * w[i], nrm);
+      const double radius = wall.radius > 0 ? r[i] * wall.radius / (r[i] + wall.radius) : r[i];
+      const PairState st{reach - dist, nrm, u, rotation ? w[i] : 0.0, m[i], radius};
+      const MaterialForce f = wall_law.evaluate(st, wall_memory[c], advance);
+      o.fx = f.force.x, o.fy = f.force.y, o.arm = cross(nrm, f.tangential), o.roll = f.rolling_torque;
+      o.overlap = st.overlap, o.normal = f.normal, o.tangential = dot(f.tangential, perp(1, nrm)), o.nx = nrm.x, o.ny = nrm.y;
+      o.energy = wall_law.energy(st.overlap, radius, wall_memory[c]);
+    }
+  });
+  lap(times_.pair_forces);
+
+  // Pass 2: the sums, in list order.
+  std::fill(fx_.begin(), fx_.end(), 0.0);
+  std::fill(fy_.begin(), fy_.end(), 0.0);
+  std::fill(torque_.begin(), torque_.end(), 0.0);
+  double* fx = fx_.data();
+  double* fy = fy_.data();
+  double* tq = torque_.data();
+  if (record_) contacts_.clear();
+  OverlapRecord deepest = deepest_;
+  double energy = 0;
+  long pair_contacts = 0, wall_contacts = 0;
+  for (std::size_t p = 0; p < np; ++p) {
+    const ContactOut& o = out[p];
+    if (o.overlap == 0) continue;
+    const auto [i, j] = pairs[p];
+    ++pair_contacts, energy += o.energy;
+    if (o.overlap >= deepest.overlap) deepest = deeper(deepest, {o.overlap, ids[i], static_cast<long>(ids[j])});
+    fx[i] += o.fx, fy[i] += o.fy, fx[j] -= o.fx, fy[j] -= o.fy;
+    if (rotation) tq[i] += r[i] * o.arm + o.roll, tq[j] += r[j] * o.arm - o.roll;
+    if (record_) contacts_.push_back({ids[i], static_cast<long>(ids[j]), -1, o.overlap, o.normal, o.tangential, o.nx, o.ny});
+  }
+  for (std::size_t c = 0; c < nw; ++c) {
+    const ContactOut& o = out[np + c];
+    if (o.overlap == 0) continue;
+    const std::uint32_t i = wall_grain_[c];
+    ++wall_contacts, energy += o.energy;
+    if (o.overlap >= deepest.overlap) deepest = deeper(deepest, {o.overlap, ids[i], -1});
+    fx[i] += o.fx, fy[i] += o.fy;
+    if (rotation) tq[i] += r[i] * o.arm + o.roll;
+    if (record_) contacts_.push_back({ids[i], -1, static_cast<long>(wall_index_[c]), o.overlap, o.normal, o.tangential, o.nx, o.ny});
+  }
+  deepest_ = deepest;
+  elastic_energy_ = energy;
+  pair_contacts_ = pair_contacts, wall_contacts_ = wall_contacts;
+  lap(times_.wall_forces);
+}
+
+// The walls changed (set_walls): a wall contact keeps its memory where its segment is still
+// there, found by its geometry (an outlet opening replaces the base's segments).
+template <class P>
+void SoftSphereBackend<P>::rename_wall_history(const std::vector<WallSegment>& before) {
+  std::vector<long> to(before.size(), -1);
+  for (std::size_t k = 0; k < before.size(); ++k)
+    for (std::size_t q = 0; q < walls_.size(); ++q)
+      if (before[k].a.x == walls_[q].a.x && before[k].a.y == walls_[q].a.y && before[k].b.x == walls_[q].b.x &&
+          before[k].b.y == walls_[q].b.y && before[k].radius == walls_[q].radius) {
+        to[k] = static_cast<long>(q);
+        break;
+      }
+  wall_history_.rename_walls(to);
+}
+
+}  // namespace silo
