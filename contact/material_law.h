@@ -71,9 +71,9 @@ class MaterialLaw {
     const double gamma_n = alpha_ * std::sqrt(s.effective_mass * k);
     const double u_n = dot(s.u, s.n);
     const double fn = elastic + gamma_n * u_n;  // repulsive positive: u_n > 0 approaches
-    // The Coulomb limits count the normal force without the adhesive pull, as DMT's (LAMMPS'):
-    // |F_n + 2 F_pull| for dmt, |F_n| otherwise.
-    const double normal_load = p_.normal == NormalModel::dmt ? std::fabs(fn + 2 * dmt_pull_off(p_.surface_energy, s.effective_radius))
+    // The load the Coulomb limits scale with: |F_n| with its dashpot; for DMT the elastic force
+    // measured from the pull-off point, |F_el + 2 F_pull| (F_el holding -F_pull), as LAMMPS has it.
+    const double normal_load = p_.normal == NormalModel::dmt ? std::fabs(elastic + 2 * dmt_pull_off(p_.surface_energy, s.effective_radius))
                                                               : std::fabs(fn);
     const Vec2 u_t = s.u - u_n * s.n;
     const double gamma_t = p_.tangential_damping_ratio * gamma_n;

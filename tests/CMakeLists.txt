@@ -75,6 +75,9 @@ add_test(NAME readme_commands_all_run
 add_test(NAME lammps_reproduces_native_pair_impact_and_sliding_to_rolling
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_reproduces_native_contacts.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 set_tests_properties(lammps_reproduces_native_pair_impact_and_sliding_to_rolling PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME lammps_reproduces_hertz_the_tangential_spring_and_rolling_resistance
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_reproduces_material_laws.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
+set_tests_properties(lammps_reproduces_hertz_the_tangential_spring_and_rolling_resistance PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME crosscheck_native_agrees_with_lammps_and_sees_friction_removed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_native_agrees_with_lammps.sh $<TARGET_FILE:silo>)
 set_tests_properties(crosscheck_native_agrees_with_lammps_and_sees_friction_removed PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
