@@ -3,7 +3,7 @@
 // tangential spring, rolling resistance. Included by soft_sphere_backend_impl.h; runs in place of
 // the paper's fast path (compute_forces_impl) wherever a scene names such a law, and only then.
 //
-// In two passes, so that the bits do not depend on the thread count:
+// On a team of threads, in two passes, so that the bits do not depend on the thread count:
 //   1. each listed contact, on any thread: the law on the pair state and the contact's memory
 //      (slot p of the history, engine/contact_history.h), its forces written to slot p;
 //   2. the forces added to the grains in list order, on one thread: the same sums for any team.
@@ -61,21 +61,18 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
     wall_history_.realign(history_keys_, version);
   }
 
-  // Pass 1: every listed contact's forces, in its own slot.
-  contact_out_.resize(np + nw);
-  ContactOut* out = contact_out_.data();
+  // Pass 1 (a team of threads): every listed contact's forces, in its own slot.
   ContactMemory* pair_memory = pair_history_.slots();
   ContactMemory* wall_memory = wall_history_.slots();
   const MaterialLaw& grain_law = grain_law_;
   const MaterialLaw& wall_law = wall_law_;
-  parallel_for(threads_, np, [&](std::size_t p0, std::size_t p1) {
-    for (std::size_t p = p0; p < p1; ++p) {
+  // Listed pair p's contact into o (o.overlap 0: none).
+  auto pair_contact = [&](std::size_t p, ContactOut& o) {
       const auto [i, j] = pairs[p];
-      ContactOut& o = out[p];
       const PairGap g = pair_gap(x, y, i, j, r[i] + r[j]);
       if (g.d2 >= g.reach * g.reach || g.d2 == 0) {
         o.overlap = 0, pair_memory[p] = ContactMemory{};
-        continue;
+        return;
       }
       const double dist = std::sqrt(g.d2);
       const Vec2 nrm{g.dx / dist, g.dy / dist};
@@ -92,18 +89,16 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
       o.energy = grain_law.energy(st.overlap, st.effective_radius, mem);
       if (flip) mem.slip = -mem.slip;
       pair_memory[p] = mem;
-    }
-  });
-  parallel_for(threads_, nw, [&](std::size_t c0, std::size_t c1) {
-    for (std::size_t c = c0; c < c1; ++c) {
+  };
+  // Wall candidate c's contact into o.
+  auto wall_contact = [&](std::size_t c, ContactOut& o) {
       const std::uint32_t i = wall_grain_[c];
       const WallSegment& wall = walls_[wall_index_[c]];
-      ContactOut& o = out[np + c];
       const WallGap g = wall_gap(wall, Vec2{x[i], y[i]});
       const double reach = r[i] + wall.radius;
       if (g.d2 >= reach * reach || g.d2 == 0) {
         o.overlap = 0, wall_memory[c] = ContactMemory{};
-        continue;
+        return;
       }
       const double dist = std::sqrt(g.d2);
       const Vec2 nrm = (1 / dist) * g.d;
@@ -115,9 +110,21 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
       o.fx = f.force.x, o.fy = f.force.y, o.arm = cross(nrm, f.tangential), o.roll = f.rolling_torque;
       o.overlap = st.overlap, o.normal = f.normal, o.tangential = dot(f.tangential, perp(1, nrm)), o.nx = nrm.x, o.ny = nrm.y;
       o.energy = wall_law.energy(st.overlap, radius, wall_memory[c]);
-    }
-  });
-  lap(times_.pair_forces);
+  };
+  // On one thread each contact is added as soon as it is found, in list order: the same numbers
+  // added in the same order as the two passes of a team, without the slots' memory traffic.
+  const bool team = worth_threads(threads_, np) || worth_threads(threads_, nw);
+  if (team) {
+    contact_out_.resize(np + nw);
+    ContactOut* slots = contact_out_.data();
+    parallel_for(threads_, np, [&](std::size_t p0, std::size_t p1) {
+      for (std::size_t p = p0; p < p1; ++p) pair_contact(p, slots[p]);
+    });
+    parallel_for(threads_, nw, [&](std::size_t c0, std::size_t c1) {
+      for (std::size_t c = c0; c < c1; ++c) wall_contact(c, slots[np + c]);
+    });
+    lap(times_.pair_forces);
+  }
 
   // Pass 2: the sums, in list order.
   std::fill(fx_.begin(), fx_.end(), 0.0);
@@ -130,8 +137,9 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
   OverlapRecord deepest = deepest_;
   double energy = 0;
   long pair_contacts = 0, wall_contacts = 0;
+  ContactOut one;
   for (std::size_t p = 0; p < np; ++p) {
-    const ContactOut& o = out[p];
+    const ContactOut& o = team ? contact_out_[p] : (pair_contact(p, one), one);
     if (o.overlap == 0) continue;
     const auto [i, j] = pairs[p];
     ++pair_contacts, energy += o.energy;
@@ -140,8 +148,9 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
     if (rotation) tq[i] += r[i] * o.arm + o.roll, tq[j] += r[j] * o.arm - o.roll;
     if (record_) contacts_.push_back({ids[i], static_cast<long>(ids[j]), -1, o.overlap, o.normal, o.tangential, o.nx, o.ny});
   }
+  if (!team) lap(times_.pair_forces);
   for (std::size_t c = 0; c < nw; ++c) {
-    const ContactOut& o = out[np + c];
+    const ContactOut& o = team ? contact_out_[np + c] : (wall_contact(c, one), one);
     if (o.overlap == 0) continue;
     const std::uint32_t i = wall_grain_[c];
     ++wall_contacts, energy += o.energy;

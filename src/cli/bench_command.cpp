@@ -233,6 +233,9 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& o) {
                                    "through the outlet, each other on a closed floor; timed after 1000 untimed steps, as --tile; with --tile, K rows of its copies (default 1)")->check(positive());
   c->add_option("--cache", o.cache, "folder of the cached flowing states (default results/bench_cache)");
   c->add_option("--write-state", o.write_state, "write the flowing state's grains (id,x,y,vx,vy,omega,radius,mass) to this CSV");
+  c->add_option("--from-state", o.from_state,
+                "time from this flowing state (a CSV of --write-state) instead of the scenario's own: another contact law timed on the paper's state, without settling it anew")
+      ->check(CLI::ExistingFile);
   c->add_option("--vectors", o.vectors, "the step's vectorised loops (the contact law, the kicks) on sse2 or avx2 "
                                        "(default: avx2 where the CPU has it; the same bits either way)")->check(CLI::IsMember({"sse2", "avx2"}));
   c->add_option("--two-steps", o.two_steps, "native backend: whether a sweep over the grains may take two steps (on, off; default auto: on one "
@@ -258,7 +261,10 @@ int bench_command(const BenchOptions& o) {
   const std::string cache = (fs::path(o.cache) / (s.name + "_" + o.backend + "_" + name)).string();
 
   json prepared;
-  if (fs::exists(cache)) {
+  const std::string state = o.from_state.empty() ? cache : o.from_state;
+  if (!o.from_state.empty()) {
+    prepared = {{"path", o.from_state}, {"loaded", true}, {"given", true}};
+  } else if (fs::exists(cache)) {
     prepared = {{"path", cache}, {"loaded", true}};
   } else {
     // Filling, settling and the transient of member 0: the state every repetition starts from.
@@ -277,7 +283,7 @@ int bench_command(const BenchOptions& o) {
 
   // The cache is a text file of grains, not a checkpoint: another version of the program (which
   // refuses a checkpoint) times the very same state.
-  GrainState grains = read_grains_csv(cache);
+  GrainState grains = read_grains_csv(state);
   if (!o.write_state.empty()) write_file_atomically(o.write_state, grains_csv(grains));
   // --tile K: K copies of the flowing state side by side (tiled()): one wide silo, its middle copy
   // flowing through the one outlet, the others over a closed base, their grains still moving as
@@ -403,7 +409,7 @@ int bench_command(const BenchOptions& o) {
               s.name.c_str(), last.grains, o.backend.c_str(), o.steps, o.repeats, o.threads, o.copies, o.copies == 1 ? "y" : "ies");
   console::out("machine: %s, %u hardware threads, g++ %s; step vectors %s\n", cpu_model().c_str(), std::thread::hardware_concurrency(),
               __VERSION__, vectors);
-  console::out("flowing state: %s (%s)\n", cache.c_str(),
+  console::out("flowing state: %s (%s)\n", state.c_str(),
               prepared["loaded"].get<bool>() ? "loaded" : ("prepared in " + std::to_string(static_cast<int>(prepared["seconds"].get<double>())) + " s").c_str());
   console::out("particle-steps/s per copy: median %.3g (min %.3g, max %.3g)\n", med, out["particle_steps_per_second_min"].get<double>(),
               out["particle_steps_per_second_max"].get<double>());

@@ -28,6 +28,7 @@ namespace silo::cli {
 struct BenchOptions {
   std::string file, backend = "native", cache = "results/bench_cache";
   std::string write_state;  // the flowing state's grains as CSV (bench/lammps_compare.sh starts LAMMPS from it)
+  std::string from_state;   // time from these grains instead of the scenario's own flowing state
   std::vector<std::string> sets;
   long steps = 2000;
   int repeats = 5, threads = 1, copies = 1, tile = 1, stack = 1;
