@@ -152,6 +152,12 @@ TEST_CASE("the_papers_scenes_keep_no_contact_history") {
   CHECK(h.effects.tangential_spring);
   CHECK(h.contact.tangential_stiffness == doctest::Approx(8 * (1e7 / 2.6) / (2 * 1.7)));
   CHECK(h.contact.stiffness == doctest::Approx(4.0 / 3.0 * 1e7 / (2 * (1 - 0.09))));
+  // The walls inherit the grains' material, k_n derived from E included; given their own k_n, no E.
+  CHECK(h.walls.stiffness == h.contact.stiffness);
+  CHECK(h.walls.tangential_stiffness == h.contact.tangential_stiffness);
+  const Scenario w = parse_scenario("{}", "walls.json", {"contact.normal=hertz", "contact.youngs_modulus=1e7", "walls.stiffness=5e5"});
+  CHECK(w.walls.stiffness == 5e5);
+  CHECK(w.resolved["walls"]["youngs_modulus"].is_null());
 }
 
 TEST_SUITE_END();

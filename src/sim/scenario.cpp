@@ -425,19 +425,15 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r["grains"]["count"] = s.grains.count;
   r["silo"]["fill_height"] = s.silo.fill_height;
 
+  // The grains' law first: the walls' defaults are its resolved values (k_n from a Young's modulus).
   s.contact = contact_from(r, "contact", &s.contact);  // never null: Kind::Number
   validate_contact(s.contact, "contact", origin);
+  parse_material(user, r, "contact", s.contact, origin, solver);
   s.walls = contact_from(r, "walls", &s.contact);
   validate_contact(s.walls, "walls", origin);
-  const json wall_keys = r["walls"];
-  r["walls"] = {{"stiffness", s.walls.stiffness},
-                {"restitution", s.walls.restitution},
-                {"friction", s.walls.friction},
-                {"tangential_damping_ratio", s.walls.tangential_damping_ratio}};
-  for (const auto& [name, v] : wall_keys.items())
-    if (!r["walls"].contains(name)) r["walls"][name] = v;
-  parse_materials(user, r, s, origin, solver);
-  if (r["walls"]["stiffness"] != s.walls.stiffness) r["walls"]["stiffness"] = s.walls.stiffness;
+  parse_material(user, r, "walls", s.walls, origin, solver);
+  r["walls"]["stiffness"] = s.walls.stiffness, r["walls"]["restitution"] = s.walls.restitution;
+  r["walls"]["friction"] = s.walls.friction, r["walls"]["tangential_damping_ratio"] = s.walls.tangential_damping_ratio;
 
   s.gravity = number_at(r, "gravity");
   require(s.gravity >= 0, origin, "gravity", "must be >= 0 (it points down, -y), got " + num(s.gravity));

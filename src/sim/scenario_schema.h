@@ -41,9 +41,11 @@ double number_at(const json& j, const std::string& path);
 // Throws ScenarioError "origin: key 'path' why" unless ok.
 void require(bool ok, const std::string& origin, const std::string& path, const std::string& why);
 std::string num(double v);  // shortest readable form, for messages
-// The contact sub-models beyond the paper's law, of contact and walls (scenario_materials.cpp):
-// read into s.contact and s.walls, checked, and written back resolved into r.
-void parse_materials(const json& user, json& r, Scenario& s, const std::string& origin, Solver solver);
+// The contact sub-models beyond the paper's law of one section, "contact" or "walls" (a walls
+// key left out takes the contact's resolved value), read into p, checked, and written back
+// resolved into r (scenario_materials.cpp).
+void parse_material(const json& user, json& r, const std::string& section, ContactParams& p, const std::string& origin,
+                    Solver solver);
 std::string type_name(const json& v);  // "number", "string", ...
 
 // The physical checks of a parsed scenario: the time step against the stability and accuracy
