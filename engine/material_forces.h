@@ -61,60 +61,55 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
     wall_history_.realign(history_keys_, version);
   }
 
-  // Pass 1 (a team of threads): every listed contact's forces, in its own slot.
   ContactMemory* pair_memory = pair_history_.slots();
   ContactMemory* wall_memory = wall_history_.slots();
   const MaterialLaw& grain_law = grain_law_;
   const MaterialLaw& wall_law = wall_law_;
   // Listed pair p's contact into o (o.overlap 0: none).
   auto pair_contact = [&](std::size_t p, ContactOut& o) {
-      const auto [i, j] = pairs[p];
-      const PairGap g = pair_gap(x, y, i, j, r[i] + r[j]);
-      if (g.d2 >= g.reach * g.reach || g.d2 == 0) {
-        o.overlap = 0, pair_memory[p] = ContactMemory{};
-        return;
-      }
-      const double dist = std::sqrt(g.d2);
-      const Vec2 nrm{g.dx / dist, g.dy / dist};
-      Vec2 u{vx[i] - vx[j], vy[i] - vy[j]};
-      if (rotation) u = u + perp(r[i] * w[i] + r[j] * w[j], nrm);
-      const PairState st{g.reach - dist, nrm, u, rotation ? w[i] - w[j] : 0.0, m[i] * m[j] / (m[i] + m[j]), r[i] * r[j] / (r[i] + r[j])};
-      // The memory is kept as seen from the grain of smaller id: from j, the slip turns round.
-      const bool flip = ids[i] > ids[j];
-      ContactMemory mem = pair_memory[p];
-      if (flip) mem.slip = -mem.slip;
-      const MaterialForce f = grain_law.evaluate(st, mem, advance);
-      o.fx = f.force.x, o.fy = f.force.y, o.arm = cross(nrm, f.tangential), o.roll = f.rolling_torque;
-      o.overlap = st.overlap, o.normal = f.normal, o.tangential = dot(f.tangential, perp(1, nrm)), o.nx = nrm.x, o.ny = nrm.y;
-      o.energy = grain_law.energy(st.overlap, st.effective_radius, mem);
-      if (flip) mem.slip = -mem.slip;
-      pair_memory[p] = mem;
+    const auto [i, j] = pairs[p];
+    const PairGap g = pair_gap(x, y, i, j, r[i] + r[j]);
+    if (g.d2 >= g.reach * g.reach || g.d2 == 0) {
+      o.overlap = 0, pair_memory[p] = ContactMemory{};
+      return;
+    }
+    const double dist = std::sqrt(g.d2);
+    const Vec2 nrm{g.dx / dist, g.dy / dist};
+    Vec2 u{vx[i] - vx[j], vy[i] - vy[j]};
+    if (rotation) u = u + perp(r[i] * w[i] + r[j] * w[j], nrm);
+    const PairState st{g.reach - dist, nrm, u, rotation ? w[i] - w[j] : 0.0, m[i] * m[j] / (m[i] + m[j]), r[i] * r[j] / (r[i] + r[j])};
+    // The memory is kept as seen from the grain of smaller id: from j, the slip turns round.
+    const bool flip = ids[i] > ids[j];
+    ContactMemory mem = pair_memory[p];
+    if (flip) mem.slip = -mem.slip;
+    const MaterialForce f = grain_law.evaluate(st, mem, advance);
+    o = ContactOut::of(f, nrm, st.overlap, grain_law.energy(st.overlap, st.effective_radius, mem));
+    if (flip) mem.slip = -mem.slip;
+    pair_memory[p] = mem;
   };
   // Wall candidate c's contact into o.
   auto wall_contact = [&](std::size_t c, ContactOut& o) {
-      const std::uint32_t i = wall_grain_[c];
-      const WallSegment& wall = walls_[wall_index_[c]];
-      const WallGap g = wall_gap(wall, Vec2{x[i], y[i]});
-      const double reach = r[i] + wall.radius;
-      if (g.d2 >= reach * reach || g.d2 == 0) {
-        o.overlap = 0, wall_memory[c] = ContactMemory{};
-        return;
-      }
-      const double dist = std::sqrt(g.d2);
-      const Vec2 nrm = (1 / dist) * g.d;
-      Vec2 u{vx[i], vy[i]};
-      if (rotation) u = u + perp(r[i] * w[i], nrm);
-      const double radius = wall.radius > 0 ? r[i] * wall.radius / (r[i] + wall.radius) : r[i];
-      const PairState st{reach - dist, nrm, u, rotation ? w[i] : 0.0, m[i], radius};
-      const MaterialForce f = wall_law.evaluate(st, wall_memory[c], advance);
-      o.fx = f.force.x, o.fy = f.force.y, o.arm = cross(nrm, f.tangential), o.roll = f.rolling_torque;
-      o.overlap = st.overlap, o.normal = f.normal, o.tangential = dot(f.tangential, perp(1, nrm)), o.nx = nrm.x, o.ny = nrm.y;
-      o.energy = wall_law.energy(st.overlap, radius, wall_memory[c]);
+    const std::uint32_t i = wall_grain_[c];
+    const WallSegment& wall = walls_[wall_index_[c]];
+    const WallGap g = wall_gap(wall, Vec2{x[i], y[i]});
+    const double reach = r[i] + wall.radius;
+    if (g.d2 >= reach * reach || g.d2 == 0) {
+      o.overlap = 0, wall_memory[c] = ContactMemory{};
+      return;
+    }
+    const double dist = std::sqrt(g.d2);
+    const Vec2 nrm = (1 / dist) * g.d;
+    Vec2 u{vx[i], vy[i]};
+    if (rotation) u = u + perp(r[i] * w[i], nrm);
+    const double radius = wall.radius > 0 ? r[i] * wall.radius / (r[i] + wall.radius) : r[i];
+    const PairState st{reach - dist, nrm, u, rotation ? w[i] : 0.0, m[i], radius};
+    const MaterialForce f = wall_law.evaluate(st, wall_memory[c], advance);
+    o = ContactOut::of(f, nrm, st.overlap, wall_law.energy(st.overlap, radius, wall_memory[c]));
   };
   // On one thread each contact is added as soon as it is found, in list order: the same numbers
   // added in the same order as the two passes of a team, without the slots' memory traffic.
   const bool team = worth_threads(threads_, np) || worth_threads(threads_, nw);
-  if (team) {
+  if (team) {  // pass 1: every listed contact's forces, in its own slot
     contact_out_.resize(np + nw);
     ContactOut* slots = contact_out_.data();
     parallel_for(threads_, np, [&](std::size_t p0, std::size_t p1) {

@@ -163,8 +163,12 @@ class SoftSphereBackend final : public Backend {
   bool material_law_ = false;
   MaterialLaw grain_law_, wall_law_;
   ContactHistory pair_history_, wall_history_;
-  struct ContactOut {  // one listed contact's forces (compute_material_forces, pass 1)
+  struct ContactOut {  // one listed contact's forces (compute_material_forces; overlap 0: none)
     double fx, fy, arm, roll, overlap, normal, tangential, nx, ny, energy;
+    static ContactOut of(const MaterialForce& f, Vec2 n, double overlap, double energy) {
+      return {f.force.x, f.force.y, cross(n, f.tangential), f.rolling_torque, overlap, f.normal, dot(f.tangential, perp(1, n)),
+              n.x, n.y, energy};
+    }
   };
   std::vector<ContactOut> contact_out_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> material_pairs_;  // a finder's pairs, where it lists none

@@ -8,51 +8,14 @@
 #    tangential spring and rolling resistance (`mindlin`, `rolling sds`).
 # Without lmp it skips (exit 77); CI sets SILO_REQUIRE_LAMMPS=1, and there it fails instead.
 source "$(dirname "$0")/cli_preamble.sh" "$@" || exit 1
+source "$(dirname "$0")/lammps_tsuji.sh"
+export PYTHONPATH=$(cd "$(dirname "$0")" && pwd)  # lammps_thermo.py
 if ! command -v lmp > /dev/null; then
   [[ ${SILO_REQUIRE_LAMMPS:-0} == 1 ]] && fail "no lmp, and SILO_REQUIRE_LAMMPS=1 (CI) requires it"
   echo "SKIP: no lmp (apt-get install lammps)"
   exit 77
 fi
 cd "$tmp" || exit 1
-# tsuji_input E NORMAL: the input e' whose Tsuji polynomial P(e') is our damping factor alpha for
-# restitution E (contact/restitution_damping.h: Eq. 4 for linear, the scaled Hertz impact for hertz).
-tsuji_input() {
-  /usr/bin/python3 - "$1" "$2" << 'PY'
-import math, sys
-e, normal = float(sys.argv[1]), sys.argv[2]
-def hertz_restitution(alpha):
-    acc = lambda x, v: -max(x, 0) ** 1.5 - alpha * max(x, 0) ** 0.25 * v
-    h, x, v, step = 2e-4, 0.0, 1.0, 0
-    while True:
-        k1x, k1v = v, acc(x, v)
-        k2x, k2v = v + 0.5 * h * k1v, acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v)
-        k3x, k3v = v + 0.5 * h * k2v, acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v)
-        k4x, k4v = v + h * k3v, acc(x + h * k3x, v + h * k3v)
-        xn, vn = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x), v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        if step > 0 and xn <= 0:
-            f = x / (x - xn)
-            return -(v + f * (vn - v))
-        x, v, step = xn, vn, step + 1
-if normal == "linear":
-    l = math.log(e)
-    target = 2 * abs(l) / math.sqrt(math.pi ** 2 + l * l)
-else:
-    lo, hi = 0.0, 1.0
-    while hertz_restitution(hi) > e: hi *= 2
-    for _ in range(60):
-        if hi - lo <= 1e-12 * hi: break
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if hertz_restitution(mid) > e else (lo, mid)
-    target = 0.5 * (lo + hi)
-P = lambda c: 1.2728 - 4.2783 * c + 11.087 * c**2 - 22.348 * c**3 + 27.467 * c**4 - 18.022 * c**5 + 4.8218 * c**6
-lo, hi = 0.0, 1.0
-for _ in range(100):
-    mid = (lo + hi) / 2
-    lo, hi = (mid, hi) if P(mid) > target else (lo, mid)
-assert abs(P(lo) / target - 1) < 1e-12, "alpha reached"
-print(f"{lo:.17g}")
-PY
-}
 
 # 1. Hertz head-on, unequal discs (d = 1 and 0.6), relative speed 1, e = 0.8.
 cat > pair.json << 'J'
@@ -90,11 +53,10 @@ run 15000
 L
 lmp -in in.pair -log pair.log -screen none || fail "lmp: $(tail -3 pair.log)"
 /usr/bin/python3 - pair/final_state.csv pair.log << 'PY' || fail "LAMMPS and native differ in the Hertz impact"
+from lammps_thermo import thermo_rows
 import csv, sys
 native = {int(r["id"]): float(r["vx"]) for r in csv.DictReader(open(sys.argv[1]))}
-lines = open(sys.argv[2]).read().splitlines()
-start = next(k for k, l in enumerate(lines) if l.split()[:1] == ["Step"]) + 1
-last = [l.split() for l in lines[start:] if len(l.split()) == 3 and l.split()[0].isdigit()][-1]
+last = thermo_rows(sys.argv[2], 3)[-1]
 lmp = {1: float(last[1]), 2: float(last[2])}
 print(f"Hertz + Tsuji rebound: native {native[1]:.12g} {native[2]:.12g}, LAMMPS {lmp[1]:.12g} {lmp[2]:.12g}")
 rel = (native[2] - native[1]) / 1.0
@@ -143,16 +105,10 @@ run 20000
 L
   lmp -in "in.$name" -log "$name.log" -screen none || fail "lmp: $(tail -3 "$name.log")"
   /usr/bin/python3 - "$name.csv" "$name.log" "$name" << 'PY' || fail "LAMMPS and native differ sliding into rolling ($name)"
+from lammps_thermo import thermo_rows
 import csv, sys
 native = [(float(r["vx"]), float(r["omega"])) for r in csv.DictReader(open(sys.argv[1]))]
-lines = open(sys.argv[2]).read().splitlines()
-start = next(k for k, l in enumerate(lines) if l.split()[:1] == ["Step"]) + 1
-lmp = []
-for l in lines[start:]:
-    f = l.split()
-    if len(f) != 3 or not f[0].isdigit():
-        break
-    lmp.append((float(f[1]), float(f[2])))
+lmp = [(row[1], row[2]) for row in thermo_rows(sys.argv[2], 3)]
 assert len(lmp) == len(native) >= 10, (len(lmp), len(native))
 worst = max(max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in zip(native, lmp))
 print(f"{sys.argv[3]}: sliding into rolling, largest |native - LAMMPS| in v_x and spin over {len(lmp)} records: {worst:.2g}; final v_x {native[-1][0]:.9f}")

@@ -9,28 +9,14 @@
 # last bit up to its first contacts; and the one difference, the pair torque's arm, bounded. Without lmp it skips (exit 77), saying so; CI sets
 # SILO_REQUIRE_LAMMPS=1, and there it fails instead.
 source "$(dirname "$0")/cli_preamble.sh" "$@" || exit 1
+source "$(dirname "$0")/lammps_tsuji.sh"
+export PYTHONPATH=$(cd "$(dirname "$0")" && pwd)  # lammps_thermo.py
 if ! command -v lmp > /dev/null; then
   [[ ${SILO_REQUIRE_LAMMPS:-0} == 1 ]] && fail "no lmp, and SILO_REQUIRE_LAMMPS=1 (CI) requires it"
   echo "SKIP: no lmp (apt-get install lammps)"
   exit 77
 fi
 cd "$tmp" || exit 1
-# tsuji_input E: the input e' whose Tsuji damping P(e') sqrt(k m_eff) is Eq. (4)'s for
-# restitution E (LAMMPS maps its input through Tsuji's polynomial P): P inverted by bisection.
-tsuji_input() {
-  /usr/bin/python3 - "$1" << 'PY'
-import math, sys
-l = math.log(float(sys.argv[1]))
-target = 2 * abs(l) / math.sqrt(math.pi ** 2 + l * l)
-P = lambda c: 1.2728 - 4.2783 * c + 11.087 * c**2 - 22.348 * c**3 + 27.467 * c**4 - 18.022 * c**5 + 4.8218 * c**6
-lo, hi = 0.0, 1.0
-for _ in range(100):
-    mid = (lo + hi) / 2
-    lo, hi = (mid, hi) if P(mid) > target else (lo, mid)
-assert abs(P(lo) / target - 1) < 1e-12, "Eq. (4) reached"
-print(f"{lo:.17g}")
-PY
-}
 restitution() { /usr/bin/python3 -c 'import json, sys; t = open(sys.argv[1]).read(); print(json.loads(t[t.index("{"):])["contact"]["restitution"])' "$1"; }
 scene=$src/scenarios/verification/normal_impact_pair.json
 "$silo" run "$scene" --out native --quiet || fail "the native run"
@@ -75,11 +61,10 @@ run {round(T / dt)}
 PY
 lmp -in in.pair -log lammps.log -screen none || fail "lmp: $(tail -3 lammps.log)"
 /usr/bin/python3 - native/final_state.csv lammps.log << 'PY' || fail "LAMMPS and native differ"
+from lammps_thermo import thermo_rows
 import csv, sys
 native = {int(r["id"]): float(r["vx"]) for r in csv.DictReader(open(sys.argv[1]))}
-lines = open(sys.argv[2]).read().splitlines()
-row = [l.split() for l in lines[lines.index(next(l for l in lines if l.split()[:1] == ["Step"])) + 1:] if l.split()[:1] != ["Loop"]]
-last = [l for l in row if len(l) == 3][-1]
+last = thermo_rows(sys.argv[2], 3)[-1]
 lmp = {1: float(last[1]), 2: float(last[2])}
 print(f"rebound velocities: native {native[1]:.12g} {native[2]:.12g}, LAMMPS {lmp[1]:.12g} {lmp[2]:.12g}")
 assert native[1] != 0.5 and native[2] != -0.5, "no collision"
@@ -130,16 +115,10 @@ run {round(T / dt)}
 PY
 lmp -in in.sliding -log sliding.log -screen none || fail "lmp: $(tail -3 sliding.log)"
 /usr/bin/python3 - sliding.csv sliding.log << 'PY' || fail "LAMMPS and native differ sliding into rolling"
+from lammps_thermo import thermo_rows
 import csv, sys
 native = [(float(r["vx"]), float(r["omega"])) for r in csv.DictReader(open(sys.argv[1]))]
-lines = open(sys.argv[2]).read().splitlines()
-start = next(k for k, l in enumerate(lines) if l.split()[:1] == ["Step"]) + 1
-lmp = []
-for l in lines[start:]:
-    f = l.split()
-    if len(f) != 3 or not f[0].isdigit():
-        break
-    lmp.append((float(f[1]), float(f[2])))
+lmp = [(row[1], row[2]) for row in thermo_rows(sys.argv[2], 3)]
 assert len(lmp) == len(native) >= 10, (len(lmp), len(native))
 worst = max(max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in zip(native, lmp))
 print(f"sliding into rolling: largest |native - LAMMPS| in v_x and spin over {len(lmp)} records: {worst:.2g}")
@@ -213,12 +192,11 @@ run {round(T / dt)}
 PY
 lmp -in in.spin -log spin.log -screen none || fail "lmp: $(tail -3 spin.log)"
 /usr/bin/python3 - "$scene" spin/final_state.csv spin.log << 'PY' || fail "the spinning pair: LAMMPS and native differ beyond the torque arm"
+from lammps_thermo import thermo_rows
 import csv, json, math, sys
 g = json.load(open(sys.argv[1]))["scene"]["grains"]
 native = {int(r["id"]): float(r["omega"]) for r in csv.DictReader(open(sys.argv[2]))}
-lines = open(sys.argv[3]).read().splitlines()
-start = next(k for k, l in enumerate(lines) if l.split()[:1] == ["Step"]) + 1
-last = [l.split() for l in lines[start:] if len(l.split()) == 3 and l.split()[0].isdigit()][-1]
+last = thermo_rows(sys.argv[3], 3)[-1]
 lmp = {1: float(last[1]), 2: float(last[2])}
 # The deepest overlap of an impact at the normal speed v_n: v_n sqrt(m_e / k) (undamped bound).
 m = [math.pi * (a["diameter"] / 2) ** 2 for a in g]

@@ -11,9 +11,10 @@ void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver s
   // The time step: refused at or above the stability bound, a warning above the accuracy bound
   // (src/core/time_step.h derives both).
   double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
+  double r_max = s.grains.diameter * (1 + s.grains.polydispersity) / 2;
   if (s.scene.given) {
-    r_min = 1e300;
-    for (const auto& g : s.scene.grains) r_min = std::min(r_min, g.diameter / 2);
+    r_min = 1e300, r_max = 0;
+    for (const auto& g : s.scene.grains) r_min = std::min(r_min, g.diameter / 2), r_max = std::max(r_max, g.diameter / 2);
   }
   s.smallest_radius = r_min;
   // The fastest a grain can move in this scene: free fall from the top of the initial filling to
@@ -40,11 +41,6 @@ void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver s
     // The laws beyond the paper's are bounded where the scene presses them hardest: impacts at
     // its largest speed, and the weight of every grain on one contact (a loose upper bound).
     const double grains = s.scene.given ? static_cast<double>(s.scene.grains.size()) : s.grains.count;
-    double r_max = s.grains.diameter * (1 + s.grains.polydispersity) / 2;
-    if (s.scene.given) {
-      r_max = 0;
-      for (const auto& g : s.scene.grains) r_max = std::max(r_max, g.diameter / 2);
-    }
     const double heaviest = disc_mass(s.grains.density, r_max);
     const SceneReach reach{r_min, v_max, grains * heaviest * s.gravity};
     const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min), reach);
