@@ -10,7 +10,8 @@ if [[ -z "$clang" ]]; then echo "SKIP: clang++ not found (apt-get install clang 
 out="$build/fuzz"
 mkdir -p "$out"
 bin="$out/fuzz_scenario"
-sources=("$src/tests/fuzz/fuzz_scenario.cpp" "$src/src/sim/scenario.cpp" "$src/src/sim/scenario_schema.cpp" "$src/src/sim/scenario_checks.cpp" "$src/src/sim/filling.cpp" "$src/src/core/time_step.cpp" "$src/src/core/silo_geometry.cpp")
+# Every scenario_*.cpp: the loader is split over them, and a new part must not be left out.
+sources=("$src/tests/fuzz/fuzz_scenario.cpp" "$src"/src/sim/scenario*.cpp "$src/src/sim/filling.cpp" "$src/src/core/time_step.cpp" "$src/src/core/silo_geometry.cpp")
 if [[ ! -x "$bin" || -n "$(find "${sources[@]}" "$src/src" "$src/contact" -newer "$bin" -name '*.[ch]*' 2>/dev/null | head -1)" ]]; then
   if ! "$clang" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
       -I"$src" -I"$build/generated" "${sources[@]}" -o "$bin" 2> "$out/build.log"; then
