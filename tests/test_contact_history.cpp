@@ -160,4 +160,21 @@ TEST_CASE("the_papers_scenes_keep_no_contact_history") {
   CHECK(w.resolved["walls"]["youngs_modulus"].is_null());
 }
 
+TEST_CASE("walls_with_a_simpler_law_drop_the_grains_parameters_they_have_no_use_for") {
+  // Inherited, not refused: the user wrote none of these for the walls.
+  const Scenario s = parse_scenario("{}", "mixed.json",
+                                    {"contact.normal=hertz", "contact.youngs_modulus=1e7", "contact.tangential=mindlin", "contact.rolling=sds",
+                                     "contact.rolling_stiffness=1e3", "contact.rolling_friction=0.1", "walls.normal=linear",
+                                     "walls.stiffness=1e6", "walls.tangential=dashpot", "walls.rolling=none"});
+  CHECK(s.walls.paper_law());
+  CHECK(s.walls.rolling_friction == 0);
+  CHECK(s.resolved["walls"]["tangential_stiffness"].is_null());
+  CHECK(s.resolved["walls"]["youngs_modulus"].is_null());
+  CHECK(s.contact.rolling_friction == 0.1);
+  // Written for the walls, they are still refused, naming the key.
+  CHECK_THROWS_WITH_AS(parse_scenario("{}", "w.json", {"contact.tangential=spring", "walls.tangential=dashpot", "walls.tangential_stiffness=5"}),
+                       doctest::Contains("walls.tangential_stiffness"), ScenarioError);
+  CHECK_THROWS_WITH_AS(parse_scenario("{}", "w.json", {"walls.rolling_friction=0.1"}), doctest::Contains("walls.rolling_friction"), ScenarioError);
+}
+
 TEST_SUITE_END();

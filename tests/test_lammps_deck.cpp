@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "contact/restitution_damping.h"
+#include "src/core/number_text.h"
 #include "src/core/random.h"
 #include "src/sim/filling.h"
 #include "src/sim/scenario.h"
@@ -85,4 +87,35 @@ TEST_CASE("the_decks_hold_the_native_filling_the_outlet_corners_and_the_lid") {
   // An outlet flush with the right wall (s = 0) has no base to its right.
   const Scenario flush = parse_scenario(kSmall, "small", {"silo.outlet.gap_to_right_wall=0"});
   CHECK(!contains(lammps_decks(flush, 0, filled, 7).flow, "base_right"));
+}
+
+TEST_CASE("tsuji_input_for_hertz_gives_the_exact_hertz_damping_factor") {
+  for (const double e : {0.3, 0.7, 0.9}) {
+    const double input = tsuji_input_for(e, "contact.restitution", NormalModel::hertz);
+    CHECK(tsuji_polynomial(input) == doctest::Approx(hertz_damping_factor(e)).epsilon(1e-12));
+    // The Hertz factor is not Eq. (4)'s: the two inputs differ.
+    CHECK(std::fabs(input - tsuji_input_for(e, "contact.restitution")) > 1e-3);
+  }
+}
+
+TEST_CASE("the_decks_name_pair_granulars_words_for_each_law_and_refuse_dmt") {
+  const LammpsDecks hmr = lammps_decks(parse_scenario(kSmall, "small", {"contact.normal=hertz", "contact.tangential=mindlin",
+                                                                         "contact.tangential_stiffness=8e5", "contact.rolling=sds",
+                                                                         "contact.rolling_stiffness=1e3", "contact.rolling_damping=0.5",
+                                                                         "contact.rolling_friction=0.25"}),
+                                       0, GrainState{}, 1);
+  const std::string damping = exact_text(tsuji_input_for(0.9, "contact.restitution", NormalModel::hertz));
+  const std::string words = "hertz 1000000 " + damping + " tangential mindlin 800000 1 0.40000000000000002 rolling sds 1000 0.5 0.25 damping tsuji";
+  CHECK(contains(hmr.flow, "pair_coeff * * " + words + "\n"));
+  CHECK(contains(hmr.flow, "wall/gran/region granular " + words + " region base_left"));  // walls inherit the law
+  const LammpsDecks spring = lammps_decks(parse_scenario(kSmall, "small", {"contact.tangential=spring", "walls.tangential=dashpot"}), 0,
+                                          GrainState{}, 1);
+  CHECK(contains(spring.flow, "pair_coeff * * hooke 1000000 0.87556105264220818 tangential linear_history 285714.28571428568 1 "));
+  CHECK(contains(spring.flow, "wall/gran/region granular hooke 1000000 0.87556105264220818 tangential linear_nohistory 1 "));
+  try {
+    check_lammps_scenario(parse_scenario(kSmall, "small", {"walls.normal=dmt", "walls.surface_energy=0.1"}));
+    FAIL("dmt was not refused");
+  } catch (const ScenarioError& e) {
+    CHECK(contains(e.what(), "walls.normal"));
+  }
 }

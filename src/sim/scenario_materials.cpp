@@ -31,6 +31,9 @@ void parse_material(const json& user, json& r, const std::string& section, Conta
     return v.is_null() && walls ? r.at(pointer_of("contact." + name)) : v;
   };
   auto key = [&](const std::string& name) { return section + "." + name; };
+  // An inherited value the walls' own sub-model has no use for is dropped, not refused: walls
+  // with the dashpot under springy grains do not inherit a tangential spring.
+  auto given_here = [&](const std::string& name) { return !walls || user_gave("walls." + name); };
   p.normal = model_of(value("normal").get<std::string>(), {NormalModel::linear, NormalModel::hertz, NormalModel::dmt}, origin,
                       key("normal"));
   p.tangential = model_of(value("tangential").get<std::string>(),
@@ -49,6 +52,7 @@ void parse_material(const json& user, json& r, const std::string& section, Conta
   const double nu = value("poisson_ratio").get<double>();
   require(nu > -1 && nu < 0.5, origin, key("poisson_ratio"), "must be in (-1, 0.5), got " + num(nu));
   const bool own_youngs = !youngs.is_null() && (!walls || user_gave("walls.youngs_modulus") || user_gave("walls.poisson_ratio"));
+  if (!youngs.is_null() && !curved && !given_here("youngs_modulus")) youngs = nullptr;
   if (!youngs.is_null()) {
     const double e = youngs.get<double>();
     require(curved, origin, key("youngs_modulus"), "applies to the hertz and dmt laws; the linear law takes " + key("stiffness"));
@@ -60,12 +64,12 @@ void parse_material(const json& user, json& r, const std::string& section, Conta
       r[section]["stiffness"] = p.stiffness;
     }
   }
-  p.surface_energy = value("surface_energy").get<double>();
+  p.surface_energy = p.normal == NormalModel::dmt || given_here("surface_energy") ? value("surface_energy").get<double>() : 0;
   require(p.surface_energy >= 0, origin, key("surface_energy"), "must be >= 0, got " + num(p.surface_energy));
   require(p.surface_energy == 0 || p.normal == NormalModel::dmt, origin, key("surface_energy"),
           "applies to the dmt law only (" + key("normal") + " is " + name_of(p.normal) + ")");
 
-  const json kt = value("tangential_stiffness");
+  const json kt = p.tangential != TangentialModel::dashpot || given_here("tangential_stiffness") ? value("tangential_stiffness") : json();
   if (p.tangential == TangentialModel::dashpot) {
     require(kt.is_null(), origin, key("tangential_stiffness"), "applies to the spring and mindlin laws; the dashpot has no spring");
   } else if (p.tangential == TangentialModel::spring) {
@@ -88,11 +92,14 @@ void parse_material(const json& user, json& r, const std::string& section, Conta
   if (p.tangential != TangentialModel::dashpot)
     require(p.tangential_stiffness > 0, origin, key("tangential_stiffness"), "must be > 0, got " + num(p.tangential_stiffness));
 
-  p.rolling_stiffness = value("rolling_stiffness").get<double>();
-  p.rolling_damping = value("rolling_damping").get<double>();
-  p.rolling_friction = value("rolling_friction").get<double>();
+  auto rolling_value = [&](const std::string& name) {
+    return p.rolling == RollingModel::sds || given_here(name) ? value(name).get<double>() : 0.0;
+  };
+  p.rolling_stiffness = rolling_value("rolling_stiffness");
+  p.rolling_damping = rolling_value("rolling_damping");
+  p.rolling_friction = rolling_value("rolling_friction");
   for (const char* name : {"rolling_stiffness", "rolling_damping", "rolling_friction"}) {
-    const double v = value(name).get<double>();
+    const double v = rolling_value(name);
     require(v >= 0, origin, key(name), "must be >= 0, got " + num(v));
     require(v == 0 || p.rolling == RollingModel::sds, origin, key(name), "applies to rolling sds (" + key("rolling") + " is none)");
   }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "contact/restitution_damping.h"
 #include "src/core/number_text.h"
 #include "src/sim/filling.h"
 #include "src/sim/outlet_profile.h"
@@ -17,11 +18,22 @@ namespace {
 constexpr double kWallThickness = 0.05;  // the base's blocks; the native base has none
 constexpr long kSettleCheckEvery = 1000;  // MemberRun's chunk
 
-// "hooke k c tangential ... damping tsuji" for a law; e_n = 1 has no dashpot at all.
-std::string law(const ContactParams& p, const std::string& key) {
-  const std::string tangential = " tangential linear_nohistory " + exact_text(p.tangential_damping_ratio) + " " + exact_text(p.friction);
-  if (p.restitution == 1) return "hooke " + exact_text(p.stiffness) + " 0" + tangential + " damping velocity";
-  return "hooke " + exact_text(p.stiffness) + " " + exact_text(tsuji_input_for(p.restitution, key)) + tangential + " damping tsuji";
+// "hooke|hertz k c tangential ... [rolling sds ...] damping tsuji" for a law: pair granular's
+// words for each of contact/material_law.h's sub-models. e_n = 1 has no dashpot at all.
+std::string law(const ContactParams& p, const std::string& section) {
+  const std::string normal = p.normal == NormalModel::linear ? "hooke " : "hertz ";
+  std::string tangential = " tangential ";
+  switch (p.tangential) {
+    case TangentialModel::dashpot: tangential += "linear_nohistory "; break;
+    case TangentialModel::spring: tangential += "linear_history " + exact_text(p.tangential_stiffness) + " "; break;
+    case TangentialModel::mindlin: tangential += "mindlin " + exact_text(p.tangential_stiffness) + " "; break;
+  }
+  tangential += exact_text(p.tangential_damping_ratio) + " " + exact_text(p.friction);
+  if (p.rolling == RollingModel::sds)
+    tangential += " rolling sds " + exact_text(p.rolling_stiffness) + " " + exact_text(p.rolling_damping) + " " + exact_text(p.rolling_friction);
+  if (p.restitution == 1) return normal + exact_text(p.stiffness) + " 0" + tangential + " damping velocity";
+  return normal + exact_text(p.stiffness) + " " + exact_text(tsuji_input_for(p.restitution, section + ".restitution", p.normal)) + tangential +
+         " damping tsuji";
 }
 
 std::string header(const Scenario& s, int member, const char* what) {
@@ -40,7 +52,7 @@ std::string model(const Scenario& s, bool outlet_closed) {
   std::string d = "set group all density/disc " + exact_text(s.grains.density) + "\n";
   // Verlet lists: the skin is rebuilt once a grain moved half of it.
   d += "neighbor 0.2 bin\nneigh_modify delay 0 every 1 check yes\n";
-  d += "pair_style granular\npair_coeff * * " + law(s.contact, "contact.restitution") + "\n";
+  d += "pair_style granular\npair_coeff * * " + law(s.contact, "contact") + "\n";
   std::vector<std::string> walls = {"left_wall", "right_wall"};
   d += block("left_wall", -half - 1, -half, 0, top) + block("right_wall", half, half + 1, 0, top);
   if (outlet_closed) {
@@ -50,7 +62,7 @@ std::string model(const Scenario& s, bool outlet_closed) {
     if (g.outlet_left > -half) d += block("base_left", -half - 1, g.outlet_left, -t, 0), walls.push_back("base_left");
     if (g.outlet_right < half) d += block("base_right", g.outlet_right, half + 1, -t, 0), walls.push_back("base_right");
   }
-  const std::string wall_law = law(s.walls, "walls.restitution");
+  const std::string wall_law = law(s.walls, "walls");
   for (const auto& w : walls) d += "fix " + w + " all wall/gran/region granular " + wall_law + " region " + w + "\n";
   // Spins off: positions and velocities only (the spins stay 0, as native's).
   d += "fix gravity all gravity " + exact_text(s.gravity) + " vector 0 -1 0\nfix move all " +
@@ -78,14 +90,14 @@ double tsuji_polynomial(double c) {
          4.8218 * std::pow(c, 6);
 }
 
-double tsuji_input_for(double restitution, const std::string& key) {
-  const double l = std::log(restitution);
-  const double target = 2 * std::fabs(l) / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);  // Eq. (4) / sqrt(k m_e)
+double tsuji_input_for(double restitution, const std::string& key, NormalModel normal) {
+  // The damping factor alpha of contact/restitution_damping.h, which LAMMPS' c = P(e') is.
+  const double target = normal == NormalModel::linear ? linear_damping_factor(restitution) : hertz_damping_factor(restitution);
   // P falls monotonically from P(0) = 1.2728 to P(1) = 0.0003: bisection.
   double lo = 0, hi = 1;
   if (!(target <= tsuji_polynomial(lo) && target >= tsuji_polynomial(hi)))
     throw ScenarioError(key + " = " + exact_text(restitution) + ": the LAMMPS deck gives Eq. (4)'s damping through Tsuji's form, "
-                        "which reaches restitutions from 0.075 to 0.9995 (and 1, no damping)");
+                        "which reaches damping factors from 0.0003 to 1.2728 (linear: restitutions from 0.075 to 0.9995; and 1, no damping)");
   for (int k = 0; k < 200 && hi - lo > 0; ++k) {
     const double mid = 0.5 * (lo + hi);
     if (mid == lo || mid == hi) break;
@@ -108,8 +120,11 @@ void check_lammps_scenario(const Scenario& s) {
   const long transient = steps_of(s.time.transient, s.time.dt);
   if (transient % s.time.sample_every != 0)
     refuse("time.transient", "not a whole number of sampling intervals (time.sample_every steps)");
-  if (s.contact.restitution < 1) tsuji_input_for(s.contact.restitution, "contact.restitution");
-  if (s.walls.restitution < 1) tsuji_input_for(s.walls.restitution, "walls.restitution");
+  for (const auto& [p, section] : {std::pair{&s.contact, "contact"}, std::pair{&s.walls, "walls"}}) {
+    if (p->normal == NormalModel::dmt)
+      refuse(std::string(section) + ".normal", "dmt: pair granular's dmt takes a Young's modulus and applies its own mixing, not mapped");
+    if (p->restitution < 1) tsuji_input_for(p->restitution, std::string(section) + ".restitution", p->normal);
+  }
 }
 
 DumpBand dump_band(const Scenario& s) {

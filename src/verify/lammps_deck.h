@@ -9,6 +9,10 @@
 //  - tangential: linear_nohistory, gamma_t = ratio x gamma_n, capped at mu |F_n| (Eq. 3, no spring);
 //    the one difference: LAMMPS turns it into a pair's torques with the arm R_i - delta/2, the
 //    paper's law with R_i (walls: R_i in both), a relative delta/2R, below 1e-3 here;
+//  - beyond the paper's law: hertz k_n with the same Tsuji form (gamma_n = alpha sqrt(k_n a m_e)),
+//    tangential linear_history k_t or mindlin k_t (times a), rolling sds k_r gamma_r mu_r: the
+//    same words as contact/material_law.h's sub-models, checked pair by pair by
+//    tests/lammps_reproduces_material_laws.sh. dmt is refused (LAMMPS' takes E and mixes its own);
 //  - discs: atom_style sphere in 2D, m = rho pi r^2 (set density/disc), fix nve/sphere disc;
 //  - walls: fix wall/gran/region with the wall law, one block per side wall and per piece of the
 //    base (0.05 d thick, corners at the outlet's corners), the base closed by a lid for settling;
@@ -31,9 +35,10 @@ namespace silo {
 
 // Tsuji's polynomial, as LAMMPS evaluates it for `damping tsuji`.
 double tsuji_polynomial(double e);
-// The input e' in [0, 1] for which LAMMPS' Tsuji damping is Eq. (4)'s: P(e') = 2 |ln e| /
-// sqrt(pi^2 + ln^2 e). Throws ScenarioError naming `key` where P cannot reach it.
-double tsuji_input_for(double restitution, const std::string& key);
+// The input e' in [0, 1] for which LAMMPS' Tsuji damping is ours: P(e') = alpha(e), Eq. (4)'s
+// 2 |ln e| / sqrt(pi^2 + ln^2 e) for the linear law, the exact Hertz-Tsuji factor for Hertz
+// (contact/restitution_damping.h). Throws ScenarioError naming `key` where P cannot reach it.
+double tsuji_input_for(double restitution, const std::string& key, NormalModel normal = NormalModel::linear);
 
 // What of a scenario the decks cannot express, as a ScenarioError naming the key.
 void check_lammps_scenario(const Scenario& s);
