@@ -118,6 +118,9 @@ get_property(silo_cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${silo_cli_tests} PROPERTIES ENVIRONMENT "${SILO_TEST_ENVIRONMENT}")
 
 # The layers include only downward (docs/ARCHITECTURE.md).
+add_test(NAME engine_files_stay_short
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine_files_stay_short.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(engine_files_stay_short PROPERTIES LABELS fast)
 add_test(NAME layers_include_only_downward
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_include_only_downward.sh ${CMAKE_SOURCE_DIR})
 
