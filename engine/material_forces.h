@@ -65,6 +65,8 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
   ContactMemory* wall_memory = wall_history_.slots();
   const MaterialLaw& grain_law = grain_law_;
   const MaterialLaw& wall_law = wall_law_;
+  const std::size_t species = species_count_;  // 0: one material
+  const std::uint8_t* kind = species_of_id_.data();
   // Listed pair p's contact into o (o.overlap 0: none).
   auto pair_contact = [&](std::size_t p, ContactOut& o) {
     const auto [i, j] = pairs[p];
@@ -82,8 +84,9 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
     const bool flip = ids[i] > ids[j];
     ContactMemory mem = pair_memory[p];
     if (flip) mem.slip = -mem.slip;
-    const MaterialForce f = grain_law.evaluate(st, mem, advance);
-    o = ContactOut::of(f, nrm, st.overlap, grain_law.energy(st.overlap, st.effective_radius, mem));
+    const MaterialLaw& law = species == 0 ? grain_law : species_laws_[kind[ids[i]] * species + kind[ids[j]]];
+    const MaterialForce f = law.evaluate(st, mem, advance);
+    o = ContactOut::of(f, nrm, st.overlap, law.energy(st.overlap, st.effective_radius, mem));
     if (flip) mem.slip = -mem.slip;
     pair_memory[p] = mem;
   };
@@ -103,8 +106,9 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
     if (rotation) u = u + perp(r[i] * w[i], nrm);
     const double radius = wall.radius > 0 ? r[i] * wall.radius / (r[i] + wall.radius) : r[i];
     const PairState st{reach - dist, nrm, u, rotation ? w[i] : 0.0, m[i], radius};
-    const MaterialForce f = wall_law.evaluate(st, wall_memory[c], advance);
-    o = ContactOut::of(f, nrm, st.overlap, wall_law.energy(st.overlap, radius, wall_memory[c]));
+    const MaterialLaw& law = species == 0 ? wall_law : species_wall_laws_[kind[ids[i]]];
+    const MaterialForce f = law.evaluate(st, wall_memory[c], advance);
+    o = ContactOut::of(f, nrm, st.overlap, law.energy(st.overlap, radius, wall_memory[c]));
   };
   // On one thread each contact is added as soon as it is found, in list order: the same numbers
   // added in the same order as the two passes of a team, without the slots' memory traffic.

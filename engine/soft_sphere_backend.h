@@ -162,6 +162,11 @@ class SoftSphereBackend final : public Backend {
   // A law beyond the paper's on either contact (ContactParams::paper_law): compute_material_forces.
   bool material_law_ = false;
   MaterialLaw grain_law_, wall_law_;
+  // Several species of different materials (BackendConfig::species): each pair's law, and each
+  // species' against the walls, looked up by the grains' ids.
+  std::size_t species_count_ = 0;
+  std::vector<MaterialLaw> species_laws_, species_wall_laws_;
+  std::vector<std::uint8_t> species_of_id_;
   ContactHistory pair_history_, wall_history_;
   struct ContactOut {  // one listed contact's forces (compute_material_forces; overlap 0: none)
     double fx, fy, arm, roll, overlap, normal, tangential, nx, ny, energy;

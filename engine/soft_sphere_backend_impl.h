@@ -28,6 +28,17 @@ SoftSphereBackend<P>::SoftSphereBackend(GrainState initial, const BackendConfig&
       events_(events) {
   const Effects& e = cfg_.effects;
   material_law_ = !grain_params_.paper_law() || !wall_params_.paper_law();
+  if (!cfg_.species.empty()) {
+    const SpeciesLaws& sl = cfg_.species;
+    material_law_ = true, species_count_ = sl.first_id.size();
+    for (const ContactParams& p : sl.pair) species_laws_.emplace_back(p, cfg_.dt);
+    for (const ContactParams& p : sl.wall) species_wall_laws_.emplace_back(p, cfg_.dt);
+    std::uint32_t ids_end = 0;
+    for (const std::uint32_t id : s_.id) ids_end = std::max(ids_end, id + 1);
+    species_of_id_.assign(ids_end, 0);
+    for (std::size_t a = 1; a < species_count_; ++a)
+      std::fill(species_of_id_.begin() + std::min<std::size_t>(sl.first_id[a], ids_end), species_of_id_.end(), static_cast<std::uint8_t>(a));
+  }
   if (material_law_) grain_law_ = MaterialLaw(grain_params_, cfg_.dt), wall_law_ = MaterialLaw(wall_params_, cfg_.dt);
   if (e.friction && !e.normal_damping && !material_law_)
     throw std::invalid_argument("effects: friction without normal damping (gamma_t = ratio x gamma_n)");

@@ -39,6 +39,7 @@ add_executable(silo_tests
   test_member_test.cpp
   test_convergence.cpp
   test_lammps_deck.cpp
+  test_species.cpp
   test_filling_variants.cpp
   test_streamlines.cpp
   test_disc_overlap.cpp

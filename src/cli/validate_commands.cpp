@@ -12,7 +12,7 @@ namespace silo::cli {
 namespace {
 
 void print_derived(const Scenario& s, Solver solver) {
-  const TimeStepBounds b = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, s.smallest_radius));
+  const TimeStepBounds& b = s.step_bounds;
   if (s.scene.given) {
     console::out("explicit scene: %zu grains, %zu wall segments, gravity %g\n", s.scene.grains.size(), s.scene.walls.size(),
                 s.gravity);

@@ -17,6 +17,15 @@
 
 namespace silo {
 
+// Several species of different materials: grain ids [first_id[a], first_id[a + 1]) are species
+// a's (the last runs to the end); a meets b with pair[a * n + b] and the walls with wall[a].
+// Empty: every grain is of one material, `contact` and `walls`.
+struct SpeciesLaws {
+  std::vector<std::uint32_t> first_id;
+  std::vector<ContactParams> pair, wall;
+  bool empty() const { return first_id.empty(); }
+};
+
 struct BackendConfig {
   ContactParams contact;  // grain-grain
   ContactParams walls;    // grain-wall
@@ -24,6 +33,7 @@ struct BackendConfig {
   double dt = 1e-4;
   Effects effects;        // what the force loop computes (all on: the general law)
   RigidSolverParams rigid;  // box2d_rigid only
+  SpeciesLaws species;    // several materials (then the engine's material path)
 };
 
 // The deepest overlap a backend saw since it was last asked (run-time stability checks).

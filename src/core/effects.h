@@ -23,6 +23,7 @@ struct Effects {
   bool adhesion = false;            // DMT's pull
   bool tangential_spring = false;   // spring or mindlin: a memory per contact
   bool rolling_resistance = false;  // rolling sds: a memory per contact and a rolling torque
+  bool species = false;             // grains.species of different materials: each pair's law looked up
   bool contact_history() const { return tangential_spring || rolling_resistance; }
 };
 

@@ -26,22 +26,48 @@ double lattice_fill_top(double width, int count, double a) {
 namespace {
 
 double poured_column_top(const Scenario& s) {
-  const double d = s.grains.diameter, mean_area = std::numbers::pi / 4 * d * d *
-                                                  mean_squared_diameter_ratio(s.grains.size_distribution, s.grains.polydispersity);
-  const double room = s.silo.width - d * (1 + s.grains.polydispersity);
-  return d * (1 + s.grains.polydispersity) + s.grains.count * mean_area / (room * kPouredSolidFraction);
+  const double d_max = s.largest_diameter(), mean_area = s.mean_disc_area();
+  const double room = s.silo.width - d_max;
+  return d_max + s.grains.count * mean_area / (room * kPouredSolidFraction);
+}
+
+// Which species each grain of the filling is, in filling order, and its id: one species takes
+// ids 0, 1, ...; several are shuffled over the sites (Fisher-Yates on the member's stream), each
+// taking the ids of its range in turn.
+struct SpeciesDraw {
+  const Scenario& s;
+  std::vector<std::uint8_t> order;
+  std::vector<std::uint32_t> next_id;
+  SpeciesDraw(const Scenario& sc, Rng& rng) : s(sc) {
+    if (!s.several_species()) return;
+    for (std::size_t a = 0; a < s.species.size(); ++a) {
+      order.insert(order.end(), static_cast<std::size_t>(s.species[a].count), static_cast<std::uint8_t>(a));
+      next_id.push_back(s.species[a].first_id);
+    }
+    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[static_cast<std::size_t>(rng.uniform() * k) % k]);
+  }
+  const Scenario::Species& of(std::size_t k) const { return s.species[order.empty() ? 0 : order[k]]; }
+  std::uint32_t id(std::size_t k) { return order.empty() ? static_cast<std::uint32_t>(k) : next_id[order[k]]++; }
+};
+
+// Grain k's radius and mass, drawn from its species.
+void draw_grain(const Scenario::Species& sp, Rng& rng, GrainState& st, std::size_t k) {
+  st.radius[k] = sp.diameter * draw_diameter_ratio(sp.size_distribution, sp.polydispersity, rng) / 2;
+  st.mass[k] = disc_mass(sp.density, st.radius[k]);
 }
 
 // Random sequential addition in the column [-W/2, W/2] x [0, top]: each grain at the first of its
 // uniform draws that overlaps no grain placed before it (a grid of cells of the largest diameter).
 void pour(const Scenario& s, const SiloGeometry& g, Rng& rng, GrainState& st) {
-  const double d = s.grains.diameter, p = s.grains.polydispersity, d_max = d * (1 + p);
+  const double d_max = s.largest_diameter();
+  SpeciesDraw species(s, rng);
   const double left = -g.width / 2, top = poured_column_top(s);
   const int nx = std::max(1, static_cast<int>(g.width / d_max)), ny = std::max(1, static_cast<int>(top / d_max) + 1);
   const double cx = g.width / nx, cy = top / ny;  // >= d_max: neighbours lie in the 3 x 3 cells around
   std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx) * ny);
   for (std::size_t k = 0; k < st.size(); ++k) {
-    const double r = d * draw_diameter_ratio(s.grains.size_distribution, p, rng) / 2;
+    draw_grain(species.of(k), rng, st, k);
+    const double r = st.radius[k];
     for (long attempt = 0;; ++attempt) {
       if (attempt == 1000000)
         throw ScenarioError("filling.method: poured finds no room for grain " + std::to_string(k) + " of " +
@@ -56,15 +82,14 @@ void pour(const Scenario& s, const SiloGeometry& g, Rng& rng, GrainState& st) {
             if (dx * dx + dy * dy < reach * reach) { free = false; break; }
           }
       if (!free) continue;
-      st.x[k] = x, st.y[k] = y, st.radius[k] = r;
+      st.x[k] = x, st.y[k] = y;
       cells[static_cast<std::size_t>(iy) * nx + ix].push_back(static_cast<std::uint32_t>(k));
       break;
     }
-    st.mass[k] = disc_mass(s.grains.density, st.radius[k]);
     st.vx[k] = 0.1 * rng.uniform(-1, 1);
     st.vy[k] = 0.1 * rng.uniform(-1, 1);
     st.omega[k] = 0;
-    st.id[k] = static_cast<std::uint32_t>(k);
+    st.id[k] = species.id(k);
   }
 }
 
@@ -72,12 +97,11 @@ void pour(const Scenario& s, const SiloGeometry& g, Rng& rng, GrainState& st) {
 
 double initial_fill_top(const Scenario& s) {
   if (s.filling.poured) return poured_column_top(s);
-  return lattice_fill_top(s.silo.width, s.grains.count, s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity));
+  return lattice_fill_top(s.silo.width, s.grains.count, s.filling.lattice_spacing * s.largest_diameter());
 }
 
 GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
-  const double d = s.grains.diameter, p = s.grains.polydispersity;
-  const double d_max = d * (1 + p);
+  const double d_max = s.largest_diameter();
   // Lattice spacing a little above the largest diameter (by default); each site is jittered by at
   // most half the spare gap, so two grains are never closer than d_max: no initial overlap.
   const double a = s.filling.lattice_spacing * d_max;
@@ -93,6 +117,7 @@ GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
     pour(s, g, rng, st);
     return st;
   }
+  SpeciesDraw species(s, rng);
   std::size_t k = 0;
   for (int row = 0; k < n; ++row) {
     const double y = a / 2 + row * row_height;
@@ -100,12 +125,11 @@ GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
       const double phi = rng.uniform(0, 2 * std::numbers::pi), rho = jitter * rng.uniform();
       st.x[k] = x + rho * std::cos(phi);
       st.y[k] = y + rho * std::sin(phi);
-      st.radius[k] = d * draw_diameter_ratio(s.grains.size_distribution, p, rng) / 2;
-      st.mass[k] = disc_mass(s.grains.density, st.radius[k]);
+      draw_grain(species.of(k), rng, st, k);
       st.vx[k] = 0.1 * rng.uniform(-1, 1);
       st.vy[k] = 0.1 * rng.uniform(-1, 1);
       st.omega[k] = 0;
-      st.id[k] = static_cast<std::uint32_t>(k);
+      st.id[k] = species.id(k);
     }
   }
   return st;

@@ -107,7 +107,11 @@ SiloSetup silo_around(const Scenario& s, const std::string& backend, std::uint64
   silo.geometry = silo_geometry(s);
   silo.events = std::make_unique<SceneEvents>(silo.geometry, s.reinsertion.below, s.time.dt, s.gravity, splitmix64(seed),
                                               s.effects.reinsertion);
-  const BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects, s.rigid};
+  BackendConfig cfg{s.contact, s.walls, s.gravity, s.time.dt, s.effects, s.rigid};
+  if (s.effects.species) {
+    for (const auto& sp : s.species) cfg.species.first_id.push_back(sp.first_id), cfg.species.wall.push_back(sp.walls);
+    cfg.species.pair = s.pair_contact;
+  }
   silo.backend = make_backend(backend, std::move(grains), cfg, silo.geometry.walls(outlet_closed), silo.events.get());
   return silo;
 }
@@ -277,8 +281,7 @@ void MemberRun::end_relaxation_if_relaxed() {
   // Relaxed when the deepest overlap of the last chunk is no deeper than an impact at the speed
   // cap makes (heaviest grain on the softer law, delta = v sqrt(m / k)): what the springs still
   // hold is then no more than the capped motion carries, and releasing it launches nothing.
-  const double r_max = s_.grains.diameter * (1 + s_.grains.polydispersity) / 2;
-  const double m_max = disc_mass(s_.grains.density, r_max);
+  const double m_max = s_.heaviest_grain_mass();
   // A rigid solver keeps its slop at rest whatever the stiffness.
   const double relaxed = s_.filling.relax_speed * std::sqrt(m_max / std::min(s_.contact.stiffness, s_.walls.stiffness)) +
                          2 * silo_.backend->resting_overlap();

@@ -118,15 +118,6 @@ ContactParams contact_from(const json& j, const std::string& section, const Cont
   return p;
 }
 
-void validate_contact(const ContactParams& p, const std::string& section, const std::string& origin) {
-  require(p.stiffness > 0, origin, section + ".stiffness", "must be > 0, got " + num(p.stiffness));
-  require(p.restitution > 0 && p.restitution <= 1, origin, section + ".restitution",
-          "must be in (0, 1], got " + num(p.restitution));
-  require(p.friction >= 0, origin, section + ".friction", "must be >= 0, got " + num(p.friction));
-  require(p.tangential_damping_ratio >= 0, origin, section + ".tangential_damping_ratio",
-          "must be >= 0, got " + num(p.tangential_damping_ratio));
-}
-
 // The explicit scene: its grains, walls and box, and the silo keys it must not be given.
 void parse_scene(const json& user, const json& r, Scenario& s, const std::string& origin) {
   // Keys of the silo protocol have no meaning here; giving one is a mistake worth naming.
@@ -277,24 +268,37 @@ void resolve_effects(const json& user, json& r, Scenario& s, const std::string& 
   Effects& fx = s.effects;
   const bool scene = s.scene.given;
   fx.gravity = settle("gravity", s.gravity > 0, "gravity is 0", {"gravity"});
-  const bool damped = s.contact.restitution < 1 || s.walls.restitution < 1;
+  // Every contact the scene has: its species' pairs and their walls (one species: contact, walls).
+  std::vector<ContactParams*> contacts = {&s.contact, &s.walls};
+  if (s.several_species()) {
+    for (auto& p : s.pair_contact) contacts.push_back(&p);
+    for (auto& sp : s.species) contacts.push_back(&sp.walls);
+  }
+  const bool damped = std::any_of(contacts.begin(), contacts.end(), [](const ContactParams* p) { return p->restitution < 1; });
   fx.normal_damping = settle("normal_damping", damped, "every restitution is 1 (no damping)",
                              {"contact.restitution", "walls.restitution"});
   // The paper's dashpot needs normal damping (gamma_t = ratio x gamma_n); a tangential spring does not.
   auto has_friction = [&](const ContactParams& p) {
     return p.friction > 0 && (p.tangential != TangentialModel::dashpot || (fx.normal_damping && p.tangential_damping_ratio > 0 && p.restitution < 1));
   };
-  const bool rubs = has_friction(s.contact) || has_friction(s.walls);
+  const bool rubs = std::any_of(contacts.begin(), contacts.end(), [&](const ContactParams* p) { return has_friction(*p); });
   fx.friction = settle("friction", rubs,
                        "there is no tangential force: it needs friction > 0, tangential_damping_ratio > 0 and normal "
                        "damping (gamma_t = ratio x gamma_n in the paper's law)",
                        {"contact.friction", "walls.friction", "contact.tangential_damping_ratio", "walls.tangential_damping_ratio"});
   const bool rolls = s.contact.rolling != RollingModel::none || s.walls.rolling != RollingModel::none;
   fx.rotation = settle("rotation", fx.friction || rolls, "nothing exerts a torque without a tangential force (effects.friction)", {});
-  bool unequal = s.grains.polydispersity > 0;
+  bool unequal = !s.several_species() && s.grains.polydispersity > 0, species_unequal = false;
+  for (const auto& sp : s.species) {
+    unequal = unequal || sp.polydispersity > 0;
+    species_unequal = species_unequal || sp.diameter != s.species.front().diameter || sp.density != s.species.front().density;
+  }
+  unequal = unequal || species_unequal;
   if (scene)
     for (const auto& g : s.scene.grains) unequal = unequal || g.diameter != s.scene.grains.front().diameter;
   fx.polydispersity = settle("polydispersity", unequal, "every grain has the same diameter", {"grains.polydispersity"});
+  if (species_unequal && !fx.polydispersity)
+    throw ScenarioError(origin + ": key 'effects.polydispersity' is off, but the species differ in diameter or density");
   if (scene && unequal && !fx.polydispersity)
     throw ScenarioError(origin + ": key 'effects.polydispersity' is off, but the scene's grains differ in diameter");
   fx.walls = settle("walls", !scene || !s.scene.walls.empty(), "the scene has no walls", {"scene.walls", "scene.box.left"});
@@ -308,9 +312,21 @@ void resolve_effects(const json& user, json& r, Scenario& s, const std::string& 
 
   // What ran is what is written: neutral coefficients for the effects that are off.
   if (!fx.gravity) s.gravity = 0;
-  if (!fx.normal_damping) s.contact.restitution = s.walls.restitution = 1;
-  if (!fx.friction) s.contact.friction = s.walls.friction = 0;
+  for (ContactParams* p : contacts) {
+    if (!fx.normal_damping) p->restitution = 1;
+    if (!fx.friction) p->friction = 0;
+  }
   if (!fx.polydispersity && !scene) s.grains.polydispersity = 0;
+  if (!s.several_species()) {
+    auto& one = s.species.front();
+    one.material.contact = s.pair_contact.front() = s.contact, one.walls = s.walls, one.polydispersity = s.grains.polydispersity;
+  } else {
+    const std::size_t ns = s.species.size();
+    for (std::size_t a = 0; a < ns; ++a) {
+      s.species[a].material.contact = s.pair_contact[a * ns + a];
+      if (!fx.polydispersity) s.species[a].polydispersity = 0;
+    }
+  }
   r["gravity"] = s.gravity;
   r["contact"]["restitution"] = s.contact.restitution, r["walls"]["restitution"] = s.walls.restitution;
   r["contact"]["friction"] = s.contact.friction, r["walls"]["friction"] = s.walls.friction;
@@ -321,7 +337,8 @@ void resolve_effects(const json& user, json& r, Scenario& s, const std::string& 
     e.erase("outlet"), e.erase("reinsertion"), e.erase("sampling");
   }
   // After the resolved scenario's section, which has no keys for these (summary.json lists them).
-  for (const ContactParams* p : {&s.contact, &s.walls}) {
+  fx.species = s.several_species() && s.species_materials_differ();
+  for (const ContactParams* p : contacts) {
     fx.hertz = fx.hertz || p->normal != NormalModel::linear;
     fx.adhesion = fx.adhesion || (p->normal == NormalModel::dmt && p->surface_energy > 0);
     fx.tangential_spring = fx.tangential_spring || (fx.friction && p->tangential != TangentialModel::dashpot);
@@ -407,8 +424,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   else
     throw ScenarioError(origin + ": key 'grains.size_distribution' must be uniform_diameter, uniform_area or gaussian, got '" +
                         shape + "'");
-  const double mean_disc_area = std::numbers::pi / 4 * s.grains.diameter * s.grains.diameter *
-                                mean_squared_diameter_ratio(s.grains.size_distribution, s.grains.polydispersity);
+  parse_species_sizes(user, r, s, origin);
+  const double mean_disc_area = s.mean_disc_area();
   if (given("silo.fill_height")) {
     s.silo.fill_height = number_at(r, "silo.fill_height");
     require(s.silo.fill_height > 0, origin, "silo.fill_height", "must be > 0, got " + num(s.silo.fill_height));
@@ -434,6 +451,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   parse_material(user, r, "walls", s.walls, origin, solver);
   r["walls"]["stiffness"] = s.walls.stiffness, r["walls"]["restitution"] = s.walls.restitution;
   r["walls"]["friction"] = s.walls.friction, r["walls"]["tangential_damping_ratio"] = s.walls.tangential_damping_ratio;
+  parse_species_materials(user, r, s, origin, solver);
 
   s.gravity = number_at(r, "gravity");
   require(s.gravity >= 0, origin, "gravity", "must be >= 0 (it points down, -y), got " + num(s.gravity));
@@ -481,7 +499,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   s.filling.poured = method == "poured";
   s.filling.relax_speed = number_at(r, "filling.relax_speed");
   require(s.filling.relax_speed > 0, origin, "filling.relax_speed", "must be > 0, got " + num(s.filling.relax_speed));
-  require(s.silo.width >= s.filling.lattice_spacing * s.grains.diameter * (1 + s.grains.polydispersity), origin,
+  require(s.silo.width >= s.filling.lattice_spacing * s.largest_diameter(), origin,
           "silo.width", "(" + num(s.silo.width) + ") is narrower than one grain of the filling");
 
   s.silo.base_grain_diameter = number_at(r, "silo.base.grain_diameter");
@@ -526,6 +544,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   }
 
   resolve_effects(user, r, s, origin);
+  write_species(r, s);
   if (!s.scene.given) check_silo_makes_sense(s, origin);
 
   check_time_step_and_speeds(s, origin, solver);
@@ -557,7 +576,7 @@ json effects_json(const Effects& e) {
             {"rotation", e.rotation}, {"polydispersity", e.polydispersity}, {"walls", e.walls},
             {"outlet", e.outlet}, {"reinsertion", e.reinsertion}, {"sampling", e.sampling}};
   for (const auto& [name, on] : {std::pair{"hertz", e.hertz}, std::pair{"adhesion", e.adhesion},
-                                 std::pair{"tangential_spring", e.tangential_spring},
+                                 std::pair{"tangential_spring", e.tangential_spring}, std::pair{"species", e.species},
                                  std::pair{"rolling_resistance", e.rolling_resistance},
                                  std::pair{"contact_history", e.contact_history()}})
     if (on) j[name] = true;

@@ -12,9 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "contact/linear_spring_dashpot.h"
+#include "contact/mixing_rules.h"
 #include "src/core/effects.h"
 #include "src/core/rigid_solver.h"
 #include "src/core/silo_geometry.h"
+#include "src/core/time_step.h"
 #include "src/sim/size_distribution.h"
 
 namespace silo {
@@ -67,6 +69,32 @@ struct Scenario {
 
   ContactParams contact;  // grain-grain
   ContactParams walls;    // grain-wall (defaults to contact)
+
+  // The grains' species (grains.species): one, from grains.* and contact.*, unless several are
+  // given. Grain ids [first_id, first_id + count) are a species' (ids survive reordering and
+  // reinsertion, so a grain's species is a function of its id).
+  struct Species {
+    std::string name;
+    double fraction = 1;
+    int count = 0;
+    std::uint32_t first_id = 0;
+    double diameter = 1, polydispersity = 0.1, density = 1;
+    SizeDistribution size_distribution = SizeDistribution::UniformDiameter;
+    SpeciesMaterial material;  // its contact with its own kind
+    ContactParams walls;       // its contact with the walls
+    double largest_diameter() const { return diameter * (1 + polydispersity); }
+    double smallest_diameter() const { return diameter * (1 - polydispersity); }
+  };
+  std::vector<Species> species;
+  std::vector<ContactParams> pair_contact;  // species a with b at a * species.size() + b
+  bool several_species() const { return species.size() > 1; }
+  // Whether two species' contacts differ (then the engine looks each pair's law up).
+  bool species_materials_differ() const;
+  double largest_diameter() const;   // of any grain
+  double smallest_diameter() const;
+  double heaviest_grain_mass() const;
+  double lightest_grain_mass() const;
+  double mean_disc_area() const;     // over the grains, species weighted by their fractions
   RigidSolverParams rigid;  // the box2d_rigid backend's solver (no meaning for soft spheres)
 
   double gravity = 1;
@@ -108,6 +136,7 @@ struct Scenario {
   // the fastest a grain moves in this scene (checked against dt and the wall stiffness).
   double largest_speed = 0;
   double smallest_radius = 0;  // of any grain: sets the time-step bounds and the overlap limit
+  TimeStepBounds step_bounds;  // for the soft-contact backends: every law and species pair of the scene
   Effects effects;  // what runs: inferred from the parameters or stated, checked against them
 
   std::vector<std::string> warnings;  // accepted, but worth saying (printed, and kept in summary.json)

@@ -10,8 +10,8 @@ namespace silo::scenario_detail {
 void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver solver) {
   // The time step: refused at or above the stability bound, a warning above the accuracy bound
   // (src/core/time_step.h derives both).
-  double r_min = s.grains.diameter * (1 - s.grains.polydispersity) / 2;
-  double r_max = s.grains.diameter * (1 + s.grains.polydispersity) / 2;
+  double r_min = s.smallest_diameter() / 2;
+  double r_max = s.largest_diameter() / 2;
   if (s.scene.given) {
     r_min = 1e300, r_max = 0;
     for (const auto& g : s.scene.grains) r_min = std::min(r_min, g.diameter / 2), r_max = std::max(r_max, g.diameter / 2);
@@ -41,9 +41,23 @@ void check_time_step_and_speeds(Scenario& s, const std::string& origin, Solver s
     // The laws beyond the paper's are bounded where the scene presses them hardest: impacts at
     // its largest speed, and the weight of every grain on one contact (a loose upper bound).
     const double grains = s.scene.given ? static_cast<double>(s.scene.grains.size()) : s.grains.count;
-    const double heaviest = disc_mass(s.grains.density, r_max);
+    const double heaviest = s.scene.given ? disc_mass(s.grains.density, r_max) : s.heaviest_grain_mass();
     const SceneReach reach{r_min, v_max, grains * heaviest * s.gravity};
-    const TimeStepBounds tb = time_step_bounds(s.contact, s.walls, disc_mass(s.grains.density, r_min), reach);
+    TimeStepBounds tb = time_step_bounds(s.contact, s.walls, s.scene.given ? disc_mass(s.grains.density, r_min) : s.lightest_grain_mass(), reach);
+    // Several species: the tightest of every pair's bounds, each at the lighter species' lightest grain.
+    const std::size_t ns = s.species.size();
+    for (std::size_t a = 0; ns > 1 && a < ns; ++a)
+      for (std::size_t b = 0; b < ns; ++b) {
+        const auto& sa = s.species[a];
+        const double lightest = std::min(disc_mass(sa.density, sa.smallest_diameter() / 2),
+                                         disc_mass(s.species[b].density, s.species[b].smallest_diameter() / 2));
+        const TimeStepBounds pb = time_step_bounds(s.pair_contact[a * ns + b], sa.walls, lightest, reach);
+        if (pb.stability < tb.stability) tb.stability = pb.stability, tb.stability_limited_by = pb.stability_limited_by;
+        tb.accuracy = std::min(tb.accuracy, pb.accuracy);
+        tb.contact_duration_pair = std::min(tb.contact_duration_pair, pb.contact_duration_pair);
+        tb.contact_duration_wall = std::min(tb.contact_duration_wall, pb.contact_duration_wall);
+      }
+    s.step_bounds = tb;
     require(s.time.dt < tb.stability, origin, "time.dt",
             "= " + num(s.time.dt) + " is at or above the stability bound " + num(tb.stability) + " set by the " +
                 tb.stability_limited_by + " (velocity-Verlet diverges there, docs/USER_GUIDE.md, 'Time step'); use dt <= " +

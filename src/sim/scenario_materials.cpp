@@ -21,6 +21,15 @@ Model model_of(const std::string& text, std::initializer_list<Model> models, con
 
 }  // namespace
 
+void validate_contact(const ContactParams& p, const std::string& section, const std::string& origin) {
+  require(p.stiffness > 0, origin, section + ".stiffness", "must be > 0, got " + num(p.stiffness));
+  require(p.restitution > 0 && p.restitution <= 1, origin, section + ".restitution",
+          "must be in (0, 1], got " + num(p.restitution));
+  require(p.friction >= 0, origin, section + ".friction", "must be >= 0, got " + num(p.friction));
+  require(p.tangential_damping_ratio >= 0, origin, section + ".tangential_damping_ratio",
+          "must be >= 0, got " + num(p.tangential_damping_ratio));
+}
+
 void parse_material(const json& user, json& r, const std::string& section, ContactParams& p, const std::string& origin,
                     Solver solver) {
   auto user_gave = [&](const std::string& path) { return user.contains(pointer_of(path)) && !user.at(pointer_of(path)).is_null(); };

@@ -24,6 +24,14 @@ const std::vector<Key>& schema() {
       {"grains.density", Kind::Number, 1.0, "rho; disc mass rho pi r^2"},
       {"grains.size_distribution", Kind::String, "uniform_diameter",
        "uniform_diameter (the paper's reading), uniform_area (d^2 uniform), or gaussian (sd p d / 2, truncated at d(1 +- p))", false},
+      {"grains.species", Kind::SpeciesList, nullptr,
+       "several species: [{\"name\", \"fraction\", and any of diameter, polydispersity, size_distribution, density and the "
+       "material keys of contact.* (stiffness, youngs_modulus, poisson_ratio, restitution, friction, tangential_damping_ratio, "
+       "tangential_stiffness, surface_energy, rolling_stiffness, rolling_damping, rolling_friction)}, ...]; what an entry leaves "
+       "out is grains.* and contact.*; two species meet by the mixing rules (docs/MATERIALS.md)", false},
+      {"contact.pairs", Kind::PairList, nullptr,
+       "with grains.species: [{\"species\": [a, b], and material keys}, ...], the contact of two species where the mixing rules "
+       "should not set it", false},
       {"contact.stiffness", Kind::Number, 1e6, "k_n, grain-grain"},
       {"contact.restitution", Kind::Number, 0.9, "e_n, grain-grain, in (0, 1]"},
       {"contact.friction", Kind::Number, 0.4, "mu_p, grain-grain"},
@@ -134,6 +142,41 @@ std::string unknown_key_message(const std::string& path) {
 
 std::string type_name(const json& v) { return v.type_name(); }
 
+// One entry of grains.species or contact.pairs: an object of known fields, each of its type.
+void check_species_entry(const json& e, const std::string& at, bool species, const std::string& origin) {
+  if (!e.is_object()) throw ScenarioError(origin + ": '" + at + "' must be an object, got " + type_name(e));
+  std::vector<std::string> fields = species_material_fields();
+  const std::vector<std::string> own = species ? std::vector<std::string>{"name", "fraction", "diameter", "polydispersity", "size_distribution", "density"}
+                                               : std::vector<std::string>{"species"};
+  fields.insert(fields.begin(), own.begin(), own.end());
+  for (auto f = e.begin(); f != e.end(); ++f) {
+    if (std::find(fields.begin(), fields.end(), f.key()) == fields.end()) {
+      std::string best, list;
+      std::size_t best_d = 1000;
+      for (const auto& c : fields) {
+        if (edit_distance(f.key(), c) < best_d) best_d = edit_distance(f.key(), c), best = c;
+        list += (list.empty() ? "" : ", ") + c;
+      }
+      throw ScenarioError(origin + ": unknown field '" + f.key() + "' in '" + at + "'" + (best_d <= 2 ? " (did you mean '" + best + "'?)" : "") +
+                          "; fields: " + list);
+    }
+    const json& x = f.value();
+    const std::string what = at + "." + f.key();
+    auto bad = [&](const std::string& want) {
+      throw ScenarioError(origin + ": '" + what + "' must be " + want + ", got " + x.dump(-1, ' ', false, json::error_handler_t::replace));
+    };
+    if (f.key() == "name" || f.key() == "size_distribution") {
+      if (!x.is_string()) bad("a string");
+    } else if (f.key() == "species") {
+      if (!(x.is_array() && x.size() == 2 && x[0].is_string() && x[1].is_string())) bad("two species' names [a, b]");
+    } else if (!x.is_number() || !std::isfinite(x.get<double>())) {
+      bad("a finite number");
+    }
+  }
+  for (const char* req : species ? std::vector<const char*>{"name", "fraction"} : std::vector<const char*>{"species"})
+    if (!e.contains(req)) throw ScenarioError(origin + ": '" + at + "' needs '" + req + "'");
+}
+
 void check_type(const Key& key, const json& v, const std::string& origin) {
   auto fail = [&](const std::string& want) {
     throw ScenarioError(origin + ": key '" + key.path + "' must be " + want + ", got " + type_name(v) +
@@ -196,6 +239,13 @@ void check_type(const Key& key, const json& v, const std::string& origin) {
       }
       break;
     }
+    case Kind::SpeciesList:
+    case Kind::PairList:
+      if (v.is_null()) break;
+      if (!v.is_array() || v.empty()) fail("a non-empty list");
+      for (std::size_t k = 0; k < v.size(); ++k)
+        check_species_entry(v[k], key.path + "[" + std::to_string(k) + "]", key.kind == Kind::SpeciesList, origin);
+      break;
     case Kind::Integer:
       if (!v.is_number_integer()) {
         if (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>() && std::fabs(v.get<double>()) < 9e15) break;

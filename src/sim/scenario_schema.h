@@ -13,7 +13,7 @@ namespace silo::scenario_detail {
 
 using nlohmann::json;
 
-enum class Kind { Number, Integer, String, OptionalNumber, OptionalString, OptionalBool, GrainList, WallList };
+enum class Kind { Number, Integer, String, OptionalNumber, OptionalString, OptionalBool, GrainList, WallList, SpeciesList, PairList };
 
 struct Key {
   std::string path;
@@ -47,6 +47,18 @@ std::string num(double v);  // shortest readable form, for messages
 void parse_material(const json& user, json& r, const std::string& section, ContactParams& p, const std::string& origin,
                     Solver solver);
 std::string type_name(const json& v);  // "number", "string", ...
+// The paper's four coefficients of one contact in range, or a ScenarioError naming section.key.
+void validate_contact(const ContactParams& p, const std::string& section, const std::string& origin);
+// The material keys a species or a pair of species may give (grains.species, contact.pairs).
+const std::vector<std::string>& species_material_fields();
+// grains.species, in two parts (scenario_species.cpp): the species' sizes and fractions, before
+// the grain count is known (the mean disc area sets it from silo.fill_height); then their counts
+// and materials, after contact.* and walls.* are resolved. Without grains.species, one species
+// from grains.* and contact.*.
+void parse_species_sizes(const json& user, const json& r, Scenario& s, const std::string& origin);
+void parse_species_materials(const json& user, json& r, Scenario& s, const std::string& origin, Solver solver);
+// The species and their pairs written back resolved into r, after the effects have set what is off.
+void write_species(json& r, const Scenario& s);
 
 // The physical checks of a parsed scenario: the time step against the stability and accuracy
 // bounds, the fastest grain's travel per step and its impact overlap (scenario_checks.cpp). Sets
