@@ -527,3 +527,80 @@ TEST_CASE("a_fast_grain_into_a_packed_bed_stops_in_it_without_tunnelling") {
 }
 
 TEST_SUITE_END();
+
+// The laws beyond the paper's at their hard cases, on both soft-contact backends: each runs to
+// its end under the stability monitor (an instability throws), loses no grain, and does what its
+// physics says.
+TEST_CASE("hertz_at_a_size_ratio_of_4_runs_stable_and_the_smallest_grains_stay_inside") {
+  for (const std::string backend : {"native", "box2d"}) {
+    CAPTURE(backend);
+    const Scenario s = hard("hertz_size_ratio_4");
+    REQUIRE(s.effects.hertz);
+    GrainState st;
+    const MemberResult m = run(s, &st, backend);
+    double smallest = 1e9, largest = 0;
+    for (double r : st.radius) smallest = std::min(smallest, r), largest = std::max(largest, r);
+    MESSAGE(backend << ": radii " << smallest << " to " << largest << ", discharge rate " << rate(m));
+    CHECK(largest / smallest > 3);
+    CHECK(m.lost == 0);
+    CHECK(rate(m) > 0);
+    int outside = 0;
+    for (std::size_t i = 0; i < st.size(); ++i) outside += std::fabs(st.x[i]) > s.silo.width / 2 - 0.9 * st.radius[i];
+    CHECK(outside == 0);
+  }
+}
+
+TEST_CASE("a_tangential_spring_as_stiff_as_the_normal_one_sets_the_bound_and_runs_stable_below_it") {
+  const Scenario s = hard("tangential_spring_kt_kn");
+  CHECK(s.step_bounds.stability_limited_by.find("tangential spring") != std::string::npos);
+  CHECK(s.time.dt > 0.8 * s.step_bounds.stability);
+  for (const std::string backend : {"native", "box2d"}) {
+    CAPTURE(backend);
+    const MemberResult m = run(s, nullptr, backend);
+    CHECK(m.lost == 0);
+    CHECK(rate(m) > 0);
+  }
+  // At the bound the loader refuses, naming the spring.
+  try {
+    hard("tangential_spring_kt_kn", {"time.dt=" + std::to_string(1.01 * s.step_bounds.stability)});
+    FAIL("dt above the tangential spring's bound was accepted");
+  } catch (const ScenarioError& e) {
+    CHECK(std::string(e.what()).find("tangential spring") != std::string::npos);
+  }
+}
+
+TEST_CASE("rolling_resistance_on_nearly_inelastic_grains_runs_stable" * doctest::test_suite("slow")) {
+  const Scenario s = hard("rolling_restitution_002");
+  REQUIRE(s.effects.rolling_resistance);
+  for (const std::string backend : {"native", "box2d"}) {
+    CAPTURE(backend);
+    GrainState st;
+    const MemberResult m = run(s, &st, backend);
+    CHECK(m.lost == 0);
+    CHECK(rate(m) > 0);
+    double fastest_spin = 0;
+    for (double w : st.omega) fastest_spin = std::max(fastest_spin, std::fabs(w));
+    MESSAGE(backend << ": fastest spin " << fastest_spin << " at the end");
+    CHECK(fastest_spin < 50);  // no spin runs away: free fall from the top gives |v| / r of about 20
+  }
+}
+
+TEST_CASE("strong_cohesion_arches_over_the_outlet_and_the_run_says_so" * doctest::test_suite("slow")) {
+  const Scenario s = hard("cohesion_arch");
+  REQUIRE(s.effects.adhesion);
+  for (const std::string backend : {"native", "box2d"}) {
+    CAPTURE(backend);
+    GrainState st;
+    const MemberResult m = run(s, &st, backend);
+    CHECK(m.jammed);
+    CHECK(m.total().discharged == 0);
+    CHECK(m.lost == 0);
+    int below = 0;
+    for (double y : st.y) below += y < 0;
+    CHECK(below == 0);  // the arch holds every grain above the outlet
+  }
+  // Without the pull the same silo flows.
+  const MemberResult free = run(hard("cohesion_arch", {"contact.normal=hertz", "contact.surface_energy=0", "time.duration=3"}));
+  CHECK_FALSE(free.jammed);
+  CHECK(rate(free) > 0);
+}
