@@ -98,7 +98,7 @@ add_test(NAME cli_crosscheck_agrees_across_backends_and_catches_a_physics_change
 add_test(NAME cli_sweep_analyze_and_plot_a_tiny_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_and_analyze.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_validates_every_shipped_scenario_and_sweep
-         COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json; do case $f in *.sweep.json) $<TARGET_FILE:silo> sweep $f --plan --speed 2e7 > /dev/null || exit 1;; *) $<TARGET_FILE:silo> validate $f > /dev/null || exit 1;; esac; done")
+         COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*.json ${CMAKE_SOURCE_DIR}/scenarios/*/*/*.json; do case $f in *.sweep.json) $<TARGET_FILE:silo> sweep $f --plan --speed 2e7 > /dev/null || exit 1;; *) $<TARGET_FILE:silo> validate $f > /dev/null || exit 1;; esac; done")
 add_test(NAME cli_study_accuracy_runs_the_variants_against_a_fine_reference
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_study_accuracy.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_bench_reports_speed_phases_and_reuses_its_flowing_state
