@@ -2,7 +2,8 @@
 # LAMMPS (Debian's lmp: pair_style granular, fix wall/gran/region granular) reproduces the laws
 # beyond the paper's, each scene one `run`, to 1e-9:
 #  - the head-on impact of unequal discs with Hertz and Tsuji's damping (LAMMPS' `hertz ...
-#    damping tsuji`, its input e' chosen so that Tsuji's polynomial gives our exact alpha(e));
+#    damping tsuji`, its input e' chosen so that Tsuji's polynomial gives our exact alpha(e)),
+#    and with DMT's adhesion (`dmt E e' nu w`);
 #  - a disc sliding into rolling on a floor, in v_x and the spin every 0.2 time units, for the
 #    linear law with the tangential spring (`linear_history`), and for Hertz with Mindlin's
 #    tangential spring and rolling resistance (`mindlin`, `rolling sds`).
@@ -17,16 +18,18 @@ if ! command -v lmp > /dev/null; then
 fi
 cd "$tmp" || exit 1
 
-# 1. Hertz head-on, unequal discs (d = 1 and 0.6), relative speed 1, e = 0.8.
-cat > pair.json << 'J'
-{"gravity": 0, "time": {"dt": 2e-6, "duration": 0.03},
- "contact": {"normal": "hertz", "restitution": 0.8, "friction": 0},
+# 1. Head-on impacts of unequal discs (d = 1 and 0.6), relative speed 1, e = 0.8: Hertz, and DMT
+# with a pull-off 4 pi w R_e (LAMMPS' dmt takes E and nu: E = 1.5 k_n (1 - nu^2) gives our k_n).
+# pair_impact NAME CONTACT_JSON LAMMPS_NORMAL_WORDS
+pair_impact() {
+  local name=$1 contact=$2 words=$3
+  cat > "$name.json" << J
+{"gravity": 0, "time": {"dt": 2e-6, "duration": 0.03}, "contact": $contact,
  "scene": {"grains": [{"x": -0.5005, "y": 0, "vx": 0.5, "diameter": 1, "id": 1},
                       {"x": 0.3005, "y": 0, "vx": -0.5, "diameter": 0.6, "id": 2}]}}
 J
-"$silo" run pair.json --out pair --quiet || fail "the native Hertz pair"
-input=$(tsuji_input 0.8 hertz) || fail "inverting Tsuji's polynomial"
-cat > in.pair << L
+  "$silo" run "$name.json" --out "$name" --quiet || fail "the native $name pair"
+  cat > "in.$name" << L
 units lj
 dimension 2
 boundary f f p
@@ -40,7 +43,7 @@ set atom 1 diameter 1 density/disc 1 vx 0.5
 set atom 2 diameter 0.6 density/disc 1 vx -0.5
 comm_modify vel yes
 pair_style granular
-pair_coeff * * hertz 1000000 $input tangential linear_nohistory 1 0 damping tsuji
+pair_coeff * * $words tangential linear_nohistory 1 0 damping tsuji
 fix move all nve/sphere disc
 fix flat all enforce2d
 timestep 2e-6
@@ -51,19 +54,28 @@ thermo_modify format float %.15g
 thermo 15000
 run 15000
 L
-lmp -in in.pair -log pair.log -screen none || fail "lmp: $(tail -3 pair.log)"
-/usr/bin/python3 - pair/final_state.csv pair.log << 'PY' || fail "LAMMPS and native differ in the Hertz impact"
+  lmp -in "in.$name" -log "$name.log" -screen none || fail "lmp: $(tail -3 "$name.log")"
+  /usr/bin/python3 - "$name/final_state.csv" "$name.log" "$name" << 'PY' || fail "LAMMPS and native differ in the $name impact"
 from lammps_thermo import thermo_rows
 import csv, sys
 native = {int(r["id"]): float(r["vx"]) for r in csv.DictReader(open(sys.argv[1]))}
 last = thermo_rows(sys.argv[2], 3)[-1]
 lmp = {1: float(last[1]), 2: float(last[2])}
-print(f"Hertz + Tsuji rebound: native {native[1]:.12g} {native[2]:.12g}, LAMMPS {lmp[1]:.12g} {lmp[2]:.12g}")
+print(f"{sys.argv[3]} + Tsuji rebound: native {native[1]:.12g} {native[2]:.12g}, LAMMPS {lmp[1]:.12g} {lmp[2]:.12g}")
 rel = (native[2] - native[1]) / 1.0
 assert abs(rel - 0.8) < 2e-3, ("restitution", rel)
 for i in (1, 2):
     assert abs(native[i] - lmp[i]) < 1e-9, (i, native[i], lmp[i])
 PY
+}
+input=$(tsuji_input 0.8 hertz) || fail "inverting Tsuji's polynomial"
+pair_impact hertz '{"normal": "hertz", "restitution": 0.8, "friction": 0}' "hertz 1000000 $input"
+pair_impact dmt '{"normal": "dmt", "surface_energy": 0.01, "restitution": 0.8, "friction": 0}' "dmt 1365000 $input 0.3 0.01"
+# The pull does no net work over a contact that opens where it closed, but it acts: the rebound moves.
+/usr/bin/python3 -c "
+import csv, sys
+v = [{r['id']: float(r['vx']) for r in csv.DictReader(open(f))} for f in sys.argv[1:]]
+assert abs(v[0]['1'] - v[1]['1']) > 1e-6, v" hertz/final_state.csv dmt/final_state.csv || fail "DMT's pull changed nothing"
 
 # 2. Sliding into rolling on a floor, gravity 1, for two laws: our keys, then LAMMPS' words.
 slide() {  # NAME, our contact keys (JSON), restitution, normal, LAMMPS' law after the stiffness and damping input
