@@ -137,6 +137,12 @@ echo '{"gravity": 0, "time": {"duration": 0.01}, "scene": {"grains": [{"x": 0, "
 expect_exit2 "scene.grains[0] (id 4) and scene.grains[2] (id 9) are at the same point" validate "$tmp/same.json"
 echo '{"gravity": 0, "time": {"duration": 0.01}, "scene": {"grains": [{"x": 0, "y": 0}, {"x": 0.5, "y": 0}]}}' > "$tmp/deep.json"
 expect_exit2 "scene.grains[0] (id 0) and scene.grains[1] (id 1) overlap by 0.5" validate "$tmp/deep.json"
+# Species: a bad entry is refused naming the field; a good mixture is summarised, species by species.
+echo '{"grains": {"count": 100, "species": [{"name": "a", "fraction": 0.6}, {"name": "b", "fraction": 0.3}]}}' > "$tmp/mix.json"
+expect_exit2 "fractions add up to 0.9" validate "$tmp/mix.json"
+out=$("$silo" validate "$tmp/mix.json" --set 'grains.species=[{"name": "a", "fraction": 0.6}, {"name": "b", "fraction": 0.4, "friction": 0.1}]' 2>&1) ||
+  fail "a good mixture: $out"
+grep -qF "species: a 60 (d 1 +- 0.1, rho 1, e_n 0.9, mu 0.4), b 40 (d 1 +- 0.1, rho 1, e_n 0.9, mu 0.1)" <<<"$out" || fail "species line: $out"
 # -V is --version.
 [[ $("$silo" -V) == $("$silo" --version) && -n $("$silo" -V) ]] || fail "-V does not print the version"
 echo "ok"

@@ -1,6 +1,7 @@
 #include "src/cli/validate_commands.h"
 
 #include <cstdio>
+#include <string>
 
 #include "src/cli/common.h"
 #include "src/core/console.h"
@@ -19,6 +20,19 @@ void print_derived(const Scenario& s, Solver solver) {
   } else {
     console::out("grains: %d, fill height ~ %.1f (solid fraction %.2f assumed)\n", s.grains.count, s.silo.fill_height,
                 kSettledSolidFraction);
+    if (s.several_species()) {
+      std::string line;
+      for (const auto& sp : s.species) {
+        char part[200];
+        std::snprintf(part, sizeof part, "%s%s %d (d %g +- %g, rho %g, e_n %g, mu %g)", line.empty() ? "" : ", ", sp.name.c_str(),
+                      sp.count, sp.diameter, sp.diameter * sp.polydispersity, sp.density, sp.material.contact.restitution,
+                      sp.material.contact.friction);
+        line += part;
+      }
+      console::out("species: %s; %s\n", line.c_str(),
+                   s.effects.species ? "each pair's law by the mixing rules or contact.pairs (the resolved scenario lists them)"
+                                     : "one material: the paper's path");
+    }
     console::out("outlet: D = %g, e = %g, s = %g (corners at x = %g and %g)\n", s.silo.outlet.width, s.silo.outlet.center,
                 s.silo.outlet.gap_to_right_wall, s.silo.outlet.center - s.silo.outlet.width / 2,
                 s.silo.outlet.center + s.silo.outlet.width / 2);
