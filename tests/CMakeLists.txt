@@ -41,6 +41,7 @@ add_executable(silo_tests
   test_lammps_deck.cpp
   test_species.cpp
   test_angle_of_repose.cpp
+  test_obstacles.cpp
   test_filling_variants.cpp
   test_streamlines.cpp
   test_disc_overlap.cpp

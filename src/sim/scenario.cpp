@@ -506,6 +506,18 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   require(s.silo.base_grain_diameter >= 0 && s.silo.base_grain_diameter <= half_room, origin, "silo.base.grain_diameter",
           "must be in [0, (W - D)/2 = " + num(half_room) + "] (0: a flat base), got " + num(s.silo.base_grain_diameter));
 
+  const json& obstacles = r.at(pointer_of("silo.obstacles"));
+  for (std::size_t k = 0; !obstacles.is_null() && k < obstacles.size(); ++k) {
+    const std::string at = "silo.obstacles[" + std::to_string(k) + "]";
+    const SiloGeometry::Obstacle o{obstacles[k]["x"].get<double>(), obstacles[k]["y"].get<double>(),
+                                   obstacles[k]["diameter"].get<double>() / 2};
+    require(o.radius > 0, origin, at + ".diameter", "must be > 0, got " + num(2 * o.radius));
+    require(std::fabs(o.x) + o.radius < s.silo.width / 2, origin, at, "reaches the side walls (|x| + diameter/2 must be < W/2 = " +
+            num(s.silo.width / 2) + ")");
+    require(o.y - o.radius > 0, origin, at, "reaches the base (y - diameter/2 must be > 0)");
+    s.silo.obstacles.push_back(o);
+  }
+
   s.reinsertion.below = number_at(r, "reinsertion.below");
   require(s.reinsertion.below > 0, origin, "reinsertion.below", "must be > 0 (h_e, a depth below the outlet), got " + num(s.reinsertion.below));
 
@@ -568,6 +580,7 @@ SiloGeometry silo_geometry(const Scenario& s) {
   g.outlet_right = s.silo.outlet.center + s.silo.outlet.width / 2;
   g.wall_top = std::max(1e4, 100 * s.silo.fill_height);
   g.base_grain_diameter = s.silo.base_grain_diameter;
+  g.obstacles = s.silo.obstacles;
   return g;
 }
 

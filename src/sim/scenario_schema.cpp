@@ -17,6 +17,8 @@ const std::vector<Key>& schema() {
       {"silo.outlet.gap_to_right_wall", Kind::OptionalNumber, nullptr, "s, gap between the outlet's right corner and the right wall (give e or s)"},
       {"silo.base.grain_diameter", Kind::Number, 0.0,
        "0: a flat base; > 0: a rough base, a row of fixed discs of this diameter centred on y = 0, touching, from the left wall; the open outlet cuts out those reaching into it", false},
+      {"silo.obstacles", Kind::ObstacleList, nullptr,
+       "fixed discs in the silo, [{\"x\", \"y\", \"diameter\"}, ...] (x from the base centre, y above the base): an insert above the outlet", false},
       {"silo.fill_height", Kind::OptionalNumber, nullptr, "H, settled fill height; sets grains.count (give one of the two)"},
       {"grains.count", Kind::Integer, 13200, "N, number of grains"},
       {"grains.diameter", Kind::Number, 1.0, "mean diameter d"},
@@ -239,6 +241,23 @@ void check_type(const Key& key, const json& v, const std::string& origin) {
       }
       break;
     }
+    case Kind::ObstacleList:
+      if (v.is_null()) break;
+      if (!v.is_array()) fail("a list");
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        const std::string at = key.path + "[" + std::to_string(k) + "]";
+        if (!v[k].is_object()) throw ScenarioError(origin + ": '" + at + "' must be an object, got " + type_name(v[k]));
+        for (auto f = v[k].begin(); f != v[k].end(); ++f) {
+          if (f.key() != "x" && f.key() != "y" && f.key() != "diameter")
+            throw ScenarioError(origin + ": unknown field '" + f.key() + "' in '" + at + "'; fields: x, y, diameter");
+          if (!f.value().is_number() || !std::isfinite(f.value().get<double>()))
+            throw ScenarioError(origin + ": '" + at + "." + f.key() + "' must be a finite number, got " +
+                                f.value().dump(-1, ' ', false, json::error_handler_t::replace));
+        }
+        for (const char* req : {"x", "y", "diameter"})
+          if (!v[k].contains(req)) throw ScenarioError(origin + ": '" + at + "' needs '" + req + "'");
+      }
+      break;
     case Kind::SpeciesList:
     case Kind::PairList:
       if (v.is_null()) break;

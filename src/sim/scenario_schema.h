@@ -13,7 +13,7 @@ namespace silo::scenario_detail {
 
 using nlohmann::json;
 
-enum class Kind { Number, Integer, String, OptionalNumber, OptionalString, OptionalBool, GrainList, WallList, SpeciesList, PairList };
+enum class Kind { Number, Integer, String, OptionalNumber, OptionalString, OptionalBool, GrainList, WallList, SpeciesList, PairList, ObstacleList };
 
 struct Key {
   std::string path;
