@@ -33,7 +33,7 @@ struct BackendConfig {
   double dt = 1e-4;
   Effects effects;        // what the force loop computes (all on: the general law)
   RigidSolverParams rigid;  // box2d_rigid only
-  SpeciesLaws species;    // several materials (then the engine's material path)
+  SpeciesLaws species = {};  // several materials (then the engine's material path)
 };
 
 // The deepest overlap a backend saw since it was last asked (run-time stability checks).
