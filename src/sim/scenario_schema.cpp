@@ -144,6 +144,19 @@ std::string unknown_key_message(const std::string& path) {
 
 std::string type_name(const json& v) { return v.type_name(); }
 
+// A list entry's field that is not one of `fields`: refused, with the nearest field and the list.
+void refuse_unknown_field(const std::string& origin, const std::string& at, const std::string& field,
+                          const std::vector<std::string>& fields) {
+  std::string best, list;
+  std::size_t best_d = 1000;
+  for (const auto& c : fields) {
+    if (edit_distance(field, c) < best_d) best_d = edit_distance(field, c), best = c;
+    list += (list.empty() ? "" : ", ") + c;
+  }
+  throw ScenarioError(origin + ": unknown field '" + field + "' in '" + at + "'" + (best_d <= 2 ? " (did you mean '" + best + "'?)" : "") +
+                      "; fields: " + list);
+}
+
 // One entry of grains.species or contact.pairs: an object of known fields, each of its type.
 void check_species_entry(const json& e, const std::string& at, bool species, const std::string& origin) {
   if (!e.is_object()) throw ScenarioError(origin + ": '" + at + "' must be an object, got " + type_name(e));
@@ -152,16 +165,7 @@ void check_species_entry(const json& e, const std::string& at, bool species, con
                                                : std::vector<std::string>{"species"};
   fields.insert(fields.begin(), own.begin(), own.end());
   for (auto f = e.begin(); f != e.end(); ++f) {
-    if (std::find(fields.begin(), fields.end(), f.key()) == fields.end()) {
-      std::string best, list;
-      std::size_t best_d = 1000;
-      for (const auto& c : fields) {
-        if (edit_distance(f.key(), c) < best_d) best_d = edit_distance(f.key(), c), best = c;
-        list += (list.empty() ? "" : ", ") + c;
-      }
-      throw ScenarioError(origin + ": unknown field '" + f.key() + "' in '" + at + "'" + (best_d <= 2 ? " (did you mean '" + best + "'?)" : "") +
-                          "; fields: " + list);
-    }
+    if (std::find(fields.begin(), fields.end(), f.key()) == fields.end()) refuse_unknown_field(origin, at, f.key(), fields);
     const json& x = f.value();
     const std::string what = at + "." + f.key();
     auto bad = [&](const std::string& want) {
@@ -212,16 +216,7 @@ void check_type(const Key& key, const json& v, const std::string& origin) {
         const std::string at = key.path + "[" + std::to_string(k) + "]";
         if (!v[k].is_object()) throw ScenarioError(origin + ": '" + at + "' must be an object, got " + type_name(v[k]));
         for (auto f = v[k].begin(); f != v[k].end(); ++f) {
-          if (std::find(fields.begin(), fields.end(), f.key()) == fields.end()) {
-            std::string best;
-            std::size_t best_d = 1000;
-            for (const auto& c : fields)
-              if (edit_distance(f.key(), c) < best_d) best_d = edit_distance(f.key(), c), best = c;
-            std::string list;
-            for (const auto& c : fields) list += (list.empty() ? "" : ", ") + c;
-            throw ScenarioError(origin + ": unknown field '" + f.key() + "' in '" + at + "'" +
-                                (best_d <= 2 ? " (did you mean '" + best + "'?)" : "") + "; fields: " + list);
-          }
+          if (std::find(fields.begin(), fields.end(), f.key()) == fields.end()) refuse_unknown_field(origin, at, f.key(), fields);
           const json& x = f.value();
           if (grains) {
             const bool ok = f.key() == "id" ? (x.is_number_unsigned() || (x.is_number_integer() && x.get<long long>() >= 0))
@@ -248,8 +243,7 @@ void check_type(const Key& key, const json& v, const std::string& origin) {
         const std::string at = key.path + "[" + std::to_string(k) + "]";
         if (!v[k].is_object()) throw ScenarioError(origin + ": '" + at + "' must be an object, got " + type_name(v[k]));
         for (auto f = v[k].begin(); f != v[k].end(); ++f) {
-          if (f.key() != "x" && f.key() != "y" && f.key() != "diameter")
-            throw ScenarioError(origin + ": unknown field '" + f.key() + "' in '" + at + "'; fields: x, y, diameter");
+          if (f.key() != "x" && f.key() != "y" && f.key() != "diameter") refuse_unknown_field(origin, at, f.key(), {"x", "y", "diameter"});
           if (!f.value().is_number() || !std::isfinite(f.value().get<double>()))
             throw ScenarioError(origin + ": '" + at + "." + f.key() + "' must be a finite number, got " +
                                 f.value().dump(-1, ' ', false, json::error_handler_t::replace));
