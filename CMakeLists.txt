@@ -69,7 +69,7 @@ target_link_libraries(silo_box2d PUBLIC silo_engine box2d::box2d)
 
 # src/sim/: scenarios, filling, a member's run, ensembles, sampling, results.
 silo_layer(silo_sim
-  src/sim/scenario.cpp src/sim/scenario_schema.cpp src/sim/scenario_checks.cpp src/sim/scenario_materials.cpp src/sim/scenario_species.cpp src/sim/filling.cpp src/sim/outlet_profile.cpp src/sim/member_run.cpp
+  src/sim/scenario.cpp src/sim/scenario_schema.cpp src/sim/scenario_checks.cpp src/sim/scenario_materials.cpp src/sim/scenario_species.cpp src/sim/filling.cpp src/sim/outlet_profile.cpp src/sim/member_run.cpp src/sim/clogging.cpp
   src/sim/ensemble.cpp src/sim/stability_monitor.cpp src/sim/results.cpp src/sim/explicit_scene.cpp
   src/sim/trajectory.cpp src/sim/backends.cpp src/sim/time_series.cpp src/sim/vtk_output.cpp)
 target_link_libraries(silo_sim PUBLIC silo_native silo_box2d nlohmann_json::nlohmann_json)

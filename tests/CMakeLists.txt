@@ -42,6 +42,8 @@ add_executable(silo_tests
   test_species.cpp
   test_angle_of_repose.cpp
   test_obstacles.cpp
+  test_hopper.cpp
+  test_clogging.cpp
   test_filling_variants.cpp
   test_streamlines.cpp
   test_disc_overlap.cpp

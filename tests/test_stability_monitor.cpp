@@ -111,7 +111,7 @@ TEST_CASE("energy_gained_without_input_is_reported_and_reinsertion_is_not_mistak
   StabilityMonitor monitor(0.5, 1);
   monitor.check(*b, &events, 0);
   // Reinsertion lifts grains: an energy input the monitor is told about.
-  events.reinsertion_energy += 10 * b->state().mass[0];
+  events.energy_added += 10 * b->state().mass[0];
   b->state().y[0] += 10;
   CHECK_NOTHROW(monitor.check(*b, &events, 1));
   // A kick nobody accounts for is an instability, and the fastest grain is named.

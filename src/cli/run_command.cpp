@@ -134,7 +134,8 @@ int run_command(RunOptions o) {
   const auto summary = make_summary(s, record.backend, e, o.threads);
   for (std::size_t k = s.warnings.size(); k < summary["warnings"].size(); ++k)  // the scenario's were printed already
     console::warning("%s\n", summary["warnings"][k].get<std::string>().c_str());
-  if (s.effects.sampling) write_file_atomically(o.out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
+  if (s.effects.sampling && !s.clogging.on()) write_file_atomically(o.out_dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
+  if (const std::string a = avalanches_csv(s, e); !a.empty()) write_file_atomically(o.out_dir + "/avalanches.csv", a);
   if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(o.out_dir + "/field.csv", field);
   write_file_atomically(o.out_dir + "/summary.json", summary.dump(2) + "\n");
   const auto& rate = summary["discharge_rate"];
@@ -148,13 +149,22 @@ int run_command(RunOptions o) {
       std::snprintf(buf, sizeof buf, "%.3g particle-steps/s per member", summary["particle_steps_per_second"].get<double>());
       speed += buf;
     }
-    console::progress("done in %.1f s%s%s: discharge rate %s grains/time%s\n", e.wall_seconds, speed.c_str(),
-                 computed ? "" : " (every member reused from this folder)",
-                 with_error(number(rate["value"]), number(rate["stderr"])).c_str(),
-                 summary["jammed"].get<bool>() ? ", JAMMED (see summary.json)" : "");
-    console::progress("error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
+    if (s.clogging.on()) {
+      const auto& c = summary["clogging"];
+      console::progress("done in %.1f s%s%s: %s avalanches after the first, of %s grains on average\n", e.wall_seconds,
+                        speed.c_str(), computed ? "" : " (every member reused from this folder)",
+                        c["avalanches_counted"].dump().c_str(),
+                        with_error(number(c["mean_avalanche_grains"]["value"]), number(c["mean_avalanche_grains"]["stderr"])).c_str());
+    } else {
+      console::progress("done in %.1f s%s%s: discharge rate %s grains/time%s\n", e.wall_seconds, speed.c_str(),
+                        computed ? "" : " (every member reused from this folder)",
+                        with_error(number(rate["value"]), number(rate["stderr"])).c_str(),
+                        summary["jammed"].get<bool>() ? ", JAMMED (see summary.json)" : "");
+      console::progress("error bars: %s\n", summary["error_estimate"].get<std::string>().c_str());
+    }
   }
-  if (s.effects.sampling) console::out("profile: %s/profile.csv\n", o.out_dir.c_str());
+  if (s.clogging.on()) console::out("avalanches: %s/avalanches.csv\n", o.out_dir.c_str());
+  else if (s.effects.sampling) console::out("profile: %s/profile.csv\n", o.out_dir.c_str());
   console::out("summary: %s/summary.json\n", o.out_dir.c_str());
   return 0;
 }

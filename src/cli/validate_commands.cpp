@@ -54,7 +54,7 @@ void print_derived(const Scenario& s, Solver solver) {
     console::out("steps: %.3g\n", s.time.duration / s.time.dt);
     return;
   }
-  const double steps = (s.time.transient + s.time.duration) / s.time.dt;
+  const double steps = (s.clogging.on() ? s.clogging.max_time : s.time.transient + s.time.duration) / s.time.dt;
   console::out("per member: up to %.3g settling + %.3g flowing steps; %s: up to %.3g particle-steps\n",
               s.filling.max_settle_time / s.time.dt, steps, count_of(s.ensemble.members, "member", "members").c_str(),
               (s.filling.max_settle_time / s.time.dt + steps) * s.grains.count * s.ensemble.members);

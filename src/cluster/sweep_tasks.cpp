@@ -58,7 +58,7 @@ std::vector<SweepTask> sweep_tasks(const Sweep& sw) {
         settle.push_back({SweepTask::Kind::Settle, c, k, s.filling.max_settle_time / s.time.dt * grains});
     if (sw.configs[static_cast<std::size_t>(c)].same_as >= 0) continue;  // run once, under the first name
     for (int k = 0; k < s.ensemble.members; ++k)
-      flow.push_back({SweepTask::Kind::Flow, c, k, (s.time.transient + s.time.duration) / s.time.dt * grains});
+      flow.push_back({SweepTask::Kind::Flow, c, k, (s.clogging.on() ? s.clogging.max_time : s.time.transient + s.time.duration) / s.time.dt * grains});
   }
   settle.insert(settle.end(), flow.begin(), flow.end());
   return settle;
@@ -226,7 +226,8 @@ std::vector<ConfigReduction> reduce_sweep(const Sweep& sw, const std::string& ou
       summary.erase("members_resumed_from_checkpoint");
       if (source != ci) summary["same_scenario_as"] = sw.configs[static_cast<std::size_t>(source)].folder;
       run_record(sw, config).write(dir);
-      if (s.effects.sampling) write_file_atomically(dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
+      if (s.effects.sampling && !s.clogging.on()) write_file_atomically(dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
+      if (const std::string a = avalanches_csv(s, e); !a.empty()) write_file_atomically(dir + "/avalanches.csv", a);
       if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(dir + "/field.csv", field);
       write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
       r.written = true;

@@ -143,14 +143,15 @@ void SceneEvents::record_loss(const GrainState& s, std::size_t i, const char* th
 void SceneEvents::reinsert(GrainState& s, std::size_t i) {
   // A random x, then just above the highest grain in the column the grain will occupy (every
   // grain whose disc reaches within r of that x): it cannot overlap anything, and it lands on
-  // the local surface of the pile instead of stacking on the grains still in flight elsewhere.
+  // the local surface of the pile instead of stacking on the grains still in flight elsewhere;
+  // never below a hopper wall.
   const double r = s.radius[i];
   const double x = rng_.uniform(-geom_.width / 2 + r, geom_.width / 2 - r);
-  double top = 0;
+  double top = geom_.floor_under(x, r);
   for (std::size_t j = 0; j < s.size(); ++j)
     if (j != i && std::fabs(s.x[j] - x) < r + s.radius[j]) top = std::max(top, s.y[j] + s.radius[j]);
   const double y_new = top + r + 1e-3 * r;
-  reinsertion_energy += s.mass[i] * gravity_ * (y_new - s.y[i]);
+  energy_added += s.mass[i] * gravity_ * (y_new - s.y[i]);
   s.x[i] = x;
   s.y[i] = y_new;
   ++reinserted;
@@ -158,14 +159,14 @@ void SceneEvents::reinsert(GrainState& s, std::size_t i) {
 
 void SceneEvents::save(CheckpointWriter& w) const {
   w.i64(reinserted), w.i64(removed), w.i64(lost), w.i64(discharged);
-  w.f64(reinsertion_energy);
+  w.f64(energy_added);
   w.f64(speed_limit_);
   w.text(rng_.state());
 }
 
 void SceneEvents::load(CheckpointReader& r) {
   reinserted = r.i64(), removed = r.i64(), lost = r.i64(), discharged = r.i64();
-  reinsertion_energy = r.f64();
+  energy_added = r.f64();
   speed_limit_ = r.f64();
   rng_.set_state(r.text());
 }

@@ -82,7 +82,7 @@ class SceneEvents {
   long removed = 0;                // without reinsertion
   long lost = 0;
   long discharged = 0;             // net downward crossings of y = 0 over the outlet
-  double reinsertion_energy = 0;   // potential energy m g dy added by reinsertion
+  double energy_added = 0;  // by the scene: reinsertion (m g dy), the clogging protocol's pulses (m dv^2 / 2)
   GrainLoss first_loss;            // valid when lost > 0
 
   void save(CheckpointWriter& w) const;

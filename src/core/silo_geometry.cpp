@@ -7,15 +7,26 @@ namespace silo {
 std::vector<WallSegment> SiloGeometry::walls(bool outlet_closed) const {
   const double L = -width / 2, R = width / 2;
   std::vector<WallSegment> w;
-  w.push_back({{L, 0}, {L, wall_top}});
-  w.push_back({{R, 0}, {R, wall_top}});
-  if (outlet_closed) {
-    w.push_back({{L, 0}, {R, 0}});
+  if (has_hopper()) {
+    // The side walls from where the hopper walls meet them; a hopper wall of zero length (outlet
+    // flush with a wall) is left out, as a base segment is.
+    const double hl = hopper_top_left(), hr = hopper_top_right();
+    w.push_back({{L, hl}, {L, wall_top}});
+    w.push_back({{R, hr}, {R, wall_top}});
+    if (outlet_left > L) w.push_back({{L, hl}, {outlet_left, 0}});
+    if (outlet_right < R) w.push_back({{outlet_right, 0}, {R, hr}});
+    if (outlet_closed) w.push_back({{outlet_left, 0}, {outlet_right, 0}});
   } else {
-    // A base segment of zero length (outlet flush with a wall, s = 0) is left out: the wall's
-    // lower end is then the outlet corner.
-    if (outlet_left > L) w.push_back({{L, 0}, {outlet_left, 0}});
-    if (outlet_right < R) w.push_back({{outlet_right, 0}, {R, 0}});
+    w.push_back({{L, 0}, {L, wall_top}});
+    w.push_back({{R, 0}, {R, wall_top}});
+    if (outlet_closed) {
+      w.push_back({{L, 0}, {R, 0}});
+    } else {
+      // A base segment of zero length (outlet flush with a wall, s = 0) is left out: the wall's
+      // lower end is then the outlet corner.
+      if (outlet_left > L) w.push_back({{L, 0}, {outlet_left, 0}});
+      if (outlet_right < R) w.push_back({{outlet_right, 0}, {R, 0}});
+    }
   }
   if (base_grain_diameter > 0) {
     // One row from the left wall, whatever the outlet: the closed silo (which every outlet of a

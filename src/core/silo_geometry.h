@@ -3,6 +3,10 @@
 // A segment's end points are real corners: a disc hanging over the outlet touches the outlet
 // corner (the closest point of the base segment is its end), not a phantom continuation.
 // Coordinates: x = 0 at the base centre, base at y = 0, side walls at x = -W/2 and x = +W/2.
+// A hopper replaces the base on either side of the outlet by walls inclined from the vertical,
+// from the outlet's corners up to the side walls, which then begin where they meet them.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "contact/vec2.h"
@@ -26,6 +30,17 @@ struct SiloGeometry {
     double x = 0, y = 0, radius = 0;
   };
   std::vector<Obstacle> obstacles;  // fixed discs inside the silo (an insert above the outlet)
+  double hopper_angle = 0;  // the hopper walls' angle from the vertical, radians in (0, pi/2); 0: a flat base
+
+  bool has_hopper() const { return hopper_angle > 0; }
+  // Where each hopper wall meets its side wall (0 on a flat base, and where the outlet is flush
+  // with that wall).
+  double hopper_top_left() const { return has_hopper() ? (outlet_left + width / 2) / std::tan(hopper_angle) : 0; }
+  double hopper_top_right() const { return has_hopper() ? (width / 2 - outlet_right) / std::tan(hopper_angle) : 0; }
+  // The area between the hopper walls and the silo's full width below their tops.
+  double hopper_missing_area() const {
+    return ((outlet_left + width / 2) * hopper_top_left() + (width / 2 - outlet_right) * hopper_top_right()) / 2;
+  }
 
   // Walls of the silo; with `outlet_closed` a lid spans the outlet (filling and settling). A rough
   // base adds its fixed discs after the flat segments: touching, from the left wall, the same for
@@ -37,6 +52,26 @@ struct SiloGeometry {
     for (const Obstacle& o : obstacles)
       if ((x - o.x) * (x - o.x) + (y - o.y) * (y - o.y) < (r + o.radius) * (r + o.radius)) return true;
     return false;
+  }
+
+  // Whether a disc of radius r at (x, y) would stick out of a hopper wall (or lie behind it).
+  bool outside_hopper(double x, double y, double r) const {
+    if (!has_hopper()) return false;
+    const double c = std::cos(hopper_angle), t = std::tan(hopper_angle);
+    // Horizontal distances to the wall lines x = left corner - y tan, x = right corner + y tan.
+    return (x - (outlet_left - y * t)) * c < r || ((outlet_right + y * t) - x) * c < r;
+  }
+  // Whether the filling must leave a site free: an obstacle or a hopper wall in the way.
+  bool blocks(double x, double y, double r) const { return hits_obstacle(x, y, r) || outside_hopper(x, y, r); }
+  // Where the bottom of a disc of radius r at x may sit: 0 on a flat base and over the outlet,
+  // over a hopper wall where the disc just clears it.
+  double floor_under(double x, double r) const {
+    if (!has_hopper()) return 0;
+    const double c = std::cos(hopper_angle), t = std::tan(hopper_angle);
+    double y = 0;
+    if (x < outlet_left + r / c) y = std::max(y, (r / c - (x - outlet_left)) / t);
+    if (x > outlet_right - r / c) y = std::max(y, (r / c - (outlet_right - x)) / t);
+    return std::max(0.0, y - r);
   }
 
   bool over_outlet(double x) const { return x >= outlet_left && x <= outlet_right; }

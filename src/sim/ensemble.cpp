@@ -126,7 +126,8 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
   // Progress on stderr while the members run (the estimate of the total assumes full settling);
   // the loop also relays a stop request to the running members.
   const double dt = s.time.dt;
-  const double steps_per_member = (s.filling.max_settle_time + s.time.transient + s.time.duration) / dt;
+  const double flowing = s.clogging.on() ? s.clogging.max_time : s.time.transient + s.time.duration;
+  const double steps_per_member = (s.filling.max_settle_time + flowing) / dt;
   const double total = steps_per_member * s.grains.count * (m - out.reused);
   auto last = t0;
   while (members_done.load() < m) {

@@ -25,9 +25,9 @@ double lattice_fill_top(double width, int count, double a) {
 
 namespace {
 
-// The obstacles' area, which the poured column must rise around.
-double obstacle_area(const Scenario& s) {
-  double area = 0;
+// The obstacles' area and the hopper's missing corners, which the poured column must rise around.
+double blocked_area(const Scenario& s) {
+  double area = silo_geometry(s).hopper_missing_area();
   for (const auto& o : s.silo.obstacles) area += std::numbers::pi * o.radius * o.radius;
   return area;
 }
@@ -35,7 +35,7 @@ double obstacle_area(const Scenario& s) {
 double poured_column_top(const Scenario& s) {
   const double d_max = s.largest_diameter(), mean_area = s.mean_disc_area();
   const double room = s.silo.width - d_max;
-  return d_max + (s.grains.count * mean_area + obstacle_area(s)) / (room * kPouredSolidFraction);
+  return d_max + (s.grains.count * mean_area + blocked_area(s)) / (room * kPouredSolidFraction);
 }
 
 // Which species each grain of the filling is, in filling order, and its id: one species takes
@@ -88,7 +88,7 @@ void pour(const Scenario& s, const SiloGeometry& g, Rng& rng, GrainState& st) {
             const double dx = st.x[o] - x, dy = st.y[o] - y, reach = st.radius[o] + r;
             if (dx * dx + dy * dy < reach * reach) { free = false; break; }
           }
-      if (!free || g.hits_obstacle(x, y, r)) continue;
+      if (!free || g.blocks(x, y, r)) continue;
       st.x[k] = x, st.y[k] = y;
       cells[static_cast<std::size_t>(iy) * nx + ix].push_back(static_cast<std::uint32_t>(k));
       break;
@@ -105,8 +105,8 @@ void pour(const Scenario& s, const SiloGeometry& g, Rng& rng, GrainState& st) {
 double initial_fill_top(const Scenario& s) {
   if (s.filling.poured) return poured_column_top(s);
   const double a = s.filling.lattice_spacing * s.largest_diameter();
-  if (s.silo.obstacles.empty()) return lattice_fill_top(s.silo.width, s.grains.count, a);
-  // The lattice of fill_silo, its sites near an obstacle left out, counted up to the last grain.
+  if (s.silo.obstacles.empty() && s.silo.hopper_angle == 0) return lattice_fill_top(s.silo.width, s.grains.count, a);
+  // The lattice of fill_silo, its sites near an obstacle or a hopper wall left out, counted up to the last grain.
   const SiloGeometry g = silo_geometry(s);
   const double left = -g.width / 2, right = g.width / 2;
   long k = 0;
@@ -114,7 +114,7 @@ double initial_fill_top(const Scenario& s) {
   for (int row = 0; k < s.grains.count; ++row) {
     y = a / 2 + row * a * std::sqrt(3.0) / 2;
     for (double x = left + a / 2 + (row % 2) * a / 2; x <= right - a / 2 && k < s.grains.count; x += a)
-      k += !g.hits_obstacle(x, y, a / 2);
+      k += !g.blocks(x, y, a / 2);
   }
   return y + a / 2;
 }
@@ -141,7 +141,7 @@ GrainState fill_silo(const Scenario& s, const SiloGeometry& g, Rng& rng) {
   for (int row = 0; k < n; ++row) {
     const double y = a / 2 + row * row_height;
     for (double x = left + a / 2 + (row % 2) * a / 2; x <= right - a / 2 && k < n; x += a) {
-      if (g.hits_obstacle(x, y, a / 2)) continue;  // a site that could touch an obstacle stays empty
+      if (g.blocks(x, y, a / 2)) continue;  // a site that could touch an obstacle or a hopper wall stays empty
       const double phi = rng.uniform(0, 2 * std::numbers::pi), rho = jitter * rng.uniform();
       st.x[k] = x + rho * std::cos(phi);
       st.y[k] = y + rho * std::sin(phi);

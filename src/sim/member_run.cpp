@@ -56,7 +56,7 @@ ProfileSums MemberResult::total() const {
 nlohmann::json to_json(const MemberResult& m) {
   nlohmann::json blocks = nlohmann::json::array();
   for (const auto& b : m.blocks) blocks.push_back(sums_to_json(b));
-  return {{"member", m.member}, {"seed", m.seed}, {"relax_steps", m.relax_steps}, {"settle_steps", m.settle_steps},
+  nlohmann::json j = {{"member", m.member}, {"seed", m.seed}, {"relax_steps", m.relax_steps}, {"settle_steps", m.settle_steps},
           {"transient_steps", m.transient_steps}, {"sampling_steps", m.sampling_steps},
           {"settled_kinetic_energy", m.settled_kinetic_energy}, {"reinserted", m.reinserted}, {"lost", m.lost},
           {"jammed", m.jammed}, {"jam_time", m.jam_time}, {"drained", m.drained}, {"removed", m.removed}, {"wall_seconds", m.wall_seconds},
@@ -66,6 +66,13 @@ nlohmann::json to_json(const MemberResult& m) {
           {"transient_centre_vy", m.transient_centre_vy}, {"transient_discharged", m.transient_discharged},
           {"field", {{"snapshots", m.field.snapshots}, {"sum_w", m.field.sum_w}, {"sum_wvx", m.field.sum_wvx},
                      {"sum_wvy", m.field.sum_wvy}, {"sum_phi", m.field.sum_phi}}}};
+  if (!m.avalanches.empty() || m.avalanche_censored >= 0) {  // the clogging protocol's, only where it ran
+    nlohmann::json a = nlohmann::json::array();
+    for (const Avalanche& v : m.avalanches) a.push_back(to_json(v));
+    j["avalanches"] = a;
+    j["avalanche_censored"] = m.avalanche_censored;
+  }
+  return j;
 }
 
 MemberResult member_result_from_json(const nlohmann::json& j) {
@@ -98,6 +105,9 @@ MemberResult member_result_from_json(const nlohmann::json& j) {
   m.removed = j.at("removed").get<long>();
   m.wall_seconds = j.at("wall_seconds").get<double>();
   for (const auto& b : j.at("blocks")) m.blocks.push_back(sums_from_json(b));
+  if (j.contains("avalanches"))
+    for (const auto& a : j.at("avalanches")) m.avalanches.push_back(avalanche_from_json(a));
+  m.avalanche_censored = j.value("avalanche_censored", -1L);
   return m;
 }
 
@@ -162,7 +172,8 @@ std::string member_fingerprint(const Scenario& s, const std::string& backend, in
 
 std::string settled_fingerprint(const Scenario& s, const std::string& backend, int member) {
   nlohmann::json closed = fingerprint_form(s.resolved);
-  closed["silo"].erase("outlet");
+  // The closed silo is the same for every outlet, but for a hopper's, whose walls meet its corners.
+  if (s.silo.hopper_angle == 0) closed["silo"].erase("outlet");
   for (const char* k : {"transient", "duration", "sample_every", "jam_after"}) closed["time"].erase(k);
   for (const char* k : {"name", "description", "sampling"}) closed.erase(k);
   for (const char* k : {"outlet", "sampling"}) closed["effects"].erase(k);
@@ -213,6 +224,7 @@ void MemberRun::save_checkpoint(const std::string& path) const {
   w.text(to_json(res_).dump());
   w.i64(snapshots_), w.i64(outlet_open_step_), w.i64(last_discharge_step_), w.i64(discharged_seen_);
   w.i64(steps_since_check_);
+  if (s_.clogging.on()) w.i64(avalanche_start_step_), w.i64(discharged_at_start_), w.i64(pulses_);
   silo_.events->save(w);
   silo_.backend->save(w);
   w.write_file(path, fingerprint());
@@ -224,9 +236,9 @@ void MemberRun::load_checkpoint(const std::string& path) {
   res_ = member_result_from_json(nlohmann::json::parse(r.text()));
   snapshots_ = r.i64(), outlet_open_step_ = r.i64(), last_discharge_step_ = r.i64(), discharged_seen_ = r.i64();
   steps_since_check_ = r.i64();
+  if (s_.clogging.on()) avalanche_start_step_ = r.i64(), discharged_at_start_ = r.i64(), pulses_ = static_cast<int>(r.i64());
   silo_.events->load(r);
-  const bool open = s_.effects.outlet && (phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Done);
-  silo_.backend->set_walls(silo_.geometry.walls(!open));  // before load(): it re-derives the forces
+  silo_.backend->set_walls(silo_.geometry.walls(!outlet_is_open()));  // before load(): it re-derives the forces
   silo_.backend->load(r);
   r.expect_end();
   monitor_.set_relaxing(phase_ == Phase::Relaxing);
@@ -305,8 +317,54 @@ void MemberRun::open_outlet() {
   silo_.events->reinserted = 0;
   outlet_open_step_ = last_discharge_step_ = silo_.backend->steps_done();
   discharged_seen_ = silo_.events->discharged;
-  phase_ = s_.time.transient > 0 ? Phase::Transient : Phase::Sampling;
+  phase_ = s_.clogging.on() ? Phase::Avalanches : s_.time.transient > 0 ? Phase::Transient : Phase::Sampling;
+  avalanche_start_step_ = outlet_open_step_, discharged_at_start_ = discharged_seen_, pulses_ = 0;
   dump_walls();
+}
+
+bool MemberRun::outlet_is_open() const {
+  return s_.effects.outlet && (phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Avalanches ||
+                               phase_ == Phase::Done);
+}
+
+void MemberRun::check_for_clog() {
+  Backend& b = *silo_.backend;
+  const Scenario::Clogging& c = s_.clogging;
+  const double dt = s_.time.dt;
+  const long now = b.steps_done();
+  if (silo_.events->discharged > discharged_seen_) {
+    discharged_seen_ = silo_.events->discharged;
+    last_discharge_step_ = now;
+  } else if (static_cast<double>(now - last_discharge_step_) * dt >= c.detect_time &&
+             at_rest_near_outlet(b.state(), silo_.geometry, c.rest_speed)) {
+    // A clog. Its arch from one force evaluation's contacts (the same forces, now recorded).
+    b.set_contact_recording(true);
+    b.state_changed();
+    b.set_contact_recording(false);
+    const Arch arch = find_arch(b.state(), b.recorded_contacts(), silo_.geometry, 2 * s_.silo.outlet.width);
+    const long grains = discharged_seen_ - discharged_at_start_;
+    if (grains > 0) {  // else the last pulse left the clog standing: the same avalanche goes on waiting
+      res_.avalanches.push_back({static_cast<double>(avalanche_start_step_ - outlet_open_step_) * dt,
+                                 static_cast<double>(last_discharge_step_ - avalanche_start_step_) * dt, grains, pulses_, arch});
+      pulses_ = 0;
+    }
+    if (static_cast<long>(res_.avalanches.size()) >= c.avalanches) {
+      finish();
+      return;
+    }
+    GrainState& st = b.state();
+    const double kinetic_before = kinetic_energy(st);
+    apply_pulse(st, silo_.geometry, c.pulse_height, c.pulse_speed);
+    silo_.events->energy_added += kinetic_energy(st) - kinetic_before;  // the stability monitor's budget
+    b.state_changed();
+    ++pulses_;
+    avalanche_start_step_ = last_discharge_step_ = now;
+    discharged_at_start_ = discharged_seen_;
+  }
+  if (static_cast<double>(now - outlet_open_step_) * dt >= c.max_time) {
+    res_.avalanche_censored = discharged_seen_ - discharged_at_start_;
+    finish();
+  }
 }
 
 void MemberRun::finish() {
@@ -382,6 +440,11 @@ long MemberRun::advance_chunk() {
       if (++snapshots_ >= snapshots_total_) finish();
       return s_.time.sample_every;
     }
+    case Phase::Avalanches: {  // the clogging protocol's steps count as sampling steps
+      advance_steps(kChunk);
+      res_.sampling_steps += kChunk;
+      return kChunk;
+    }
     case Phase::Done:
       return 0;
   }
@@ -428,7 +491,7 @@ bool MemberRun::run(const RunControl& control) {
     steps_since_check_ += k, steps_since_checkpoint += k;
 
     // Drained (no reinsertion): no grain left in the silo; the member ends.
-    const bool open = s_.effects.outlet && (phase_ == Phase::Transient || phase_ == Phase::Sampling || phase_ == Phase::Done);
+    const bool open = outlet_is_open();
     if (open && !s_.effects.reinsertion && phase_ != Phase::Done) {
       const GrainState& st = b.state();
       if (std::none_of(st.y.begin(), st.y.end(), [](double y) { return y > 0; })) {
@@ -436,8 +499,11 @@ bool MemberRun::run(const RunControl& control) {
         finish();
       }
     }
-    // Jam: the outlet is open and nothing has come through it for time.jam_after.
-    if (open && k > 0 && !res_.drained) {
+    // Clogs: recorded and broken by the protocol; or a jam, which ends the member: the outlet is
+    // open and nothing has come through it for time.jam_after.
+    if (phase_ == Phase::Avalanches && k > 0) {
+      check_for_clog();
+    } else if (open && k > 0 && !res_.drained) {
       if (silo_.events->discharged > discharged_seen_) {
         discharged_seen_ = silo_.events->discharged;
         last_discharge_step_ = b.steps_done();

@@ -10,7 +10,10 @@
 //  - the outlet opens: time.transient, then sampling every time.sample_every steps for
 //    time.duration, into kTimeBlocks blocks;
 //  - jam: once the outlet is open, no grain through it for time.jam_after ends the member,
-//    recorded as jammed with the time of the last discharge.
+//    recorded as jammed with the time of the last discharge;
+//  - with clogging.avalanches > 0 the outlet opens onto the clogging protocol instead of the
+//    transient and the sampling (phase Avalanches, src/sim/clogging.h): each clog is recorded
+//    with its arch and broken by a pulse, until that many avalanches or clogging.max_time.
 // With RunControl::settled_dir, the state at the end of settling is saved there and a member of
 // another configuration with the same settled fingerprint starts from it (silo sweep); since the
 // soft-sphere state saves and loads bit for bit, the result is the one it would compute itself.
@@ -24,6 +27,7 @@
 #include <vector>
 
 #include "src/core/backend.h"
+#include "src/sim/clogging.h"
 #include "src/sim/coarse_graining.h"
 #include "src/sim/outlet_profile.h"
 #include "src/sim/scenario.h"
@@ -61,6 +65,10 @@ struct MemberResult {
   // outlet's opening: the data that decides whether the sampling window is in steady state.
   long transient_series_every = 0;
   std::vector<double> transient_centre_vy, transient_discharged;
+  // The clogging protocol's record: every avalanche a clog ended, and the grains of the one
+  // clogging.max_time cut short (-1: none was cut).
+  std::vector<Avalanche> avalanches;
+  long avalanche_censored = -1;
 
   long total_steps() const { return relax_steps + settle_steps + transient_steps + sampling_steps; }
   long computed_steps() const { return settled_shared ? transient_steps + sampling_steps : total_steps(); }
@@ -122,7 +130,8 @@ struct RunControl {
 
 class MemberRun {
  public:
-  enum class Phase : int { Relaxing = 0, Settling, Transient, Sampling, Done };
+  // Numbered as checkpoints store them: a new phase goes at the end.
+  enum class Phase : int { Relaxing = 0, Settling, Transient, Sampling, Done, Avalanches };
 
   MemberRun(const Scenario& s, const std::string& backend, int member);
 
@@ -146,12 +155,14 @@ class MemberRun {
   void dump_snapshot();
   void dump_walls();
   void open_outlet();
+  void check_for_clog();  // the clogging protocol, between chunks
+  bool outlet_is_open() const;
   bool load_settled(const std::string& path);  // false: no usable file (it is then computed)
   void save_settled(const std::string& path) const;
   void end_relaxation_if_relaxed();
   void finish();
 
-  const Scenario& s_;
+  const Scenario s_;  // a copy: a run may outlive the scenario it was made from
   std::string backend_name_;
   SiloSetup silo_;
   OutletProfile profile_;
@@ -162,6 +173,9 @@ class MemberRun {
   long snapshots_ = 0, snapshots_total_ = 0;
   long outlet_open_step_ = 0, last_discharge_step_ = 0, discharged_seen_ = 0;
   long steps_since_check_ = 0;
+  // The clogging protocol: where the running avalanche began, and the pulses since the last clog.
+  long avalanche_start_step_ = 0, discharged_at_start_ = 0;
+  int pulses_ = 0;
   std::unique_ptr<VtkDump> dump_;
   long dump_every_ = 0;
   std::string settled_path_;  // where the settled state is shared ("" : not shared)

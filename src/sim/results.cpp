@@ -260,7 +260,52 @@ nlohmann::json make_summary(const Scenario& s, const std::string& backend, const
       {"grains_reinserted", reinserted},
       {"grains_lost", lost},
       {"per_member", members},
+      {"clogging", clogging_summary(s, e)},
   };
+}
+
+std::string avalanches_csv(const Scenario& s, const EnsembleResult& e) {
+  if (!s.clogging.on()) return "";
+  std::ostringstream out;
+  out.precision(10);
+  out << "member,avalanche,start,duration,grains,pulses,arch_grains,arch_span,arch_apex\n";
+  for (const auto& m : e.members)
+    for (std::size_t k = 0; k < m.avalanches.size(); ++k) {
+      const Avalanche& a = m.avalanches[k];
+      out << m.member << ',' << k << ',' << a.start << ',' << a.duration << ',' << a.grains << ',' << a.pulses << ','
+          << a.arch.grains.size() << ',' << a.arch.span << ',' << a.arch.apex << '\n';
+    }
+  return out.str();
+}
+
+nlohmann::json clogging_summary(const Scenario& s, const EnsembleResult& e) {
+  if (!s.clogging.on()) return nullptr;
+  std::vector<double> sizes, durations, arches;
+  long censored = 0, arches_not_found = 0;
+  for (const auto& m : e.members) {
+    for (std::size_t k = 1; k < m.avalanches.size(); ++k) {
+      sizes.push_back(static_cast<double>(m.avalanches[k].grains));
+      durations.push_back(m.avalanches[k].duration);
+    }
+    for (const Avalanche& a : m.avalanches) {
+      if (a.arch.found()) arches.push_back(static_cast<double>(a.arch.grains.size()));
+      else ++arches_not_found;
+    }
+    censored += m.avalanche_censored >= 0;
+  }
+  auto stat = [](const std::vector<double>& v) {
+    const MeanAndError m = mean_and_error(v);
+    return nlohmann::json{{"value", std::isfinite(m.mean) ? nlohmann::json(m.mean) : nlohmann::json(nullptr)},
+                          {"stderr", std::isfinite(m.stderr_) ? nlohmann::json(m.stderr_) : nlohmann::json(nullptr)}};
+  };
+  return {{"avalanches_counted", sizes.size()},
+          {"mean_avalanche_grains", stat(sizes)},
+          {"mean_avalanche_duration", stat(durations)},
+          {"mean_arch_grains", stat(arches)},
+          {"arches_not_found", arches_not_found},
+          {"members_cut_by_max_time", censored},
+          {"rule", "each member's first avalanche (it starts from the filling) is left out; errors: standard error "
+                   "over the avalanches, taken as independent"}};
 }
 
 std::string profile_csv(const std::vector<ProfileRow>& rows) {

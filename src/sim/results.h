@@ -73,4 +73,10 @@ std::string profile_csv(const std::vector<ProfileRow>& rows);
 // the members; "" when the scenario samples no field.
 std::string field_csv(const Scenario& s, const EnsembleResult& e);
 
+// The clogging protocol's avalanches, one row each (member, its index, start, duration, grains,
+// pulses, the arch's size, span and apex); "" when the scenario runs no protocol.
+std::string avalanches_csv(const Scenario& s, const EnsembleResult& e);
+// Their counts and means, each member's first avalanche (set by the filling) left out.
+nlohmann::json clogging_summary(const Scenario& s, const EnsembleResult& e);
+
 }  // namespace silo

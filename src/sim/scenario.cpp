@@ -124,6 +124,7 @@ void parse_scene(const json& user, const json& r, Scenario& s, const std::string
   for (const auto& k : schema()) {
     const bool silo_only = k.path.rfind("silo.", 0) == 0 || k.path.rfind("filling.", 0) == 0 ||
                            k.path.rfind("reinsertion.", 0) == 0 || k.path.rfind("sampling.", 0) == 0 ||
+                           k.path.rfind("clogging.", 0) == 0 ||
                            k.path == "grains.count" || k.path == "grains.polydispersity" || k.path == "time.transient" ||
                            k.path == "time.sample_every" || k.path == "time.jam_after" || k.path == "ensemble.members" ||
                            k.path == "ensemble.seed";
@@ -231,6 +232,9 @@ void check_silo_makes_sense(Scenario& s, const std::string& origin) {
             "= " + num(s.silo.outlet.width) + " is narrower than the smallest grain (d(1 - p) = " + num(d_min) +
                 "): no grain can pass");
   }
+  if (s.clogging.on())
+    require(s.effects.outlet && s.effects.reinsertion, origin, "clogging.avalanches",
+            "needs an open outlet and reinsertion (effects.outlet, effects.reinsertion): the avalanches would drain the silo");
   if (s.effects.sampling) {
     require(s.time.duration >= s.time.dt * s.time.sample_every, origin, "time.duration",
             "= " + num(s.time.duration) + " is shorter than one snapshot (time.sample_every = " + std::to_string(s.time.sample_every) +
@@ -408,6 +412,12 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   }
   r["silo"]["outlet"]["center"] = out.center;
   r["silo"]["outlet"]["gap_to_right_wall"] = out.gap_to_right_wall;
+  if (given("silo.hopper.angle")) {
+    const double degrees = number_at(r, "silo.hopper.angle");
+    require(degrees > 0 && degrees <= 90, origin, "silo.hopper.angle",
+            "must be in (0, 90] degrees from the vertical (90: the flat base), got " + num(degrees));
+    if (degrees < 90) s.silo.hopper_angle = degrees * std::numbers::pi / 180;
+  }
 
   s.grains.diameter = number_at(r, "grains.diameter");
   require(s.grains.diameter > 0, origin, "grains.diameter", "must be > 0, got " + num(s.grains.diameter));
@@ -426,10 +436,13 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
                         shape + "'");
   parse_species_sizes(user, r, s, origin);
   const double mean_disc_area = s.mean_disc_area();
+  const double hopper_area = silo_geometry(s).hopper_missing_area();  // 0 on a flat base: the same bits
   if (given("silo.fill_height")) {
     s.silo.fill_height = number_at(r, "silo.fill_height");
     require(s.silo.fill_height > 0, origin, "silo.fill_height", "must be > 0, got " + num(s.silo.fill_height));
-    const double count = std::round(kSettledSolidFraction * s.silo.width * s.silo.fill_height / mean_disc_area);
+    // (The flat silo's expressions as they were: the same bits, so the same fingerprints.)
+    const double count = std::round(hopper_area == 0 ? kSettledSolidFraction * s.silo.width * s.silo.fill_height / mean_disc_area
+                                                     : kSettledSolidFraction * (s.silo.width * s.silo.fill_height - hopper_area) / mean_disc_area);
     require(count >= 1, origin, "silo.fill_height", "is too low to hold a single grain");
     require(count <= kMaxGrains, origin, "silo.fill_height", "holds " + num(count) + " grains; at most 1e9 are allowed");
     s.grains.count = static_cast<int>(count);
@@ -437,7 +450,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     const double count = number_at(r, "grains.count");
     require(count >= 1 && count <= kMaxGrains, origin, "grains.count", "must be in [1, 1e9], got " + num(count));
     s.grains.count = static_cast<int>(count);
-    s.silo.fill_height = s.grains.count * mean_disc_area / (kSettledSolidFraction * s.silo.width);
+    s.silo.fill_height = hopper_area == 0 ? s.grains.count * mean_disc_area / (kSettledSolidFraction * s.silo.width)
+                                          : (s.grains.count * mean_disc_area / kSettledSolidFraction + hopper_area) / s.silo.width;
   }
   r["grains"]["count"] = s.grains.count;
   r["silo"]["fill_height"] = s.silo.fill_height;
@@ -483,10 +497,26 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
 
   s.time.jam_after = number_at(r, "time.jam_after");
   require(s.time.jam_after > 0, origin, "time.jam_after", "must be > 0, got " + num(s.time.jam_after));
+  const double avalanches = number_at(r, "clogging.avalanches");
+  require(avalanches >= 0 && avalanches <= 1e6, origin, "clogging.avalanches", "must be in [0, 1e6] (0: off), got " + num(avalanches));
+  s.clogging.avalanches = static_cast<int>(avalanches);
+  for (const auto& [key, field] : {std::pair{"clogging.detect_time", &Scenario::Clogging::detect_time},
+                                   {"clogging.rest_speed", &Scenario::Clogging::rest_speed},
+                                   {"clogging.max_time", &Scenario::Clogging::max_time},
+                                   {"clogging.pulse.speed", &Scenario::Clogging::pulse_speed}}) {
+    s.clogging.*field = number_at(r, key);
+    require(s.clogging.*field > 0, origin, key, "must be > 0, got " + num(s.clogging.*field));
+  }
+  s.clogging.pulse_height = s.silo.outlet.width;
+  if (given("clogging.pulse.height")) {
+    s.clogging.pulse_height = number_at(r, "clogging.pulse.height");
+    require(s.clogging.pulse_height > 0, origin, "clogging.pulse.height", "must be > 0, got " + num(s.clogging.pulse_height));
+  }
   // Every time is a whole number of steps: at most kMaxSteps of them, which no run reaches and
   // which a step counter holds exactly.
   for (const auto& [key, time] : {std::pair{"time.transient", s.time.transient}, {"time.duration", s.time.duration},
-                                  {"time.jam_after", s.time.jam_after}, {"filling.max_settle_time", s.filling.max_settle_time}})
+                                  {"time.jam_after", s.time.jam_after}, {"filling.max_settle_time", s.filling.max_settle_time},
+                                  {"clogging.max_time", s.clogging.max_time}})
     require(time / s.time.dt <= kMaxSteps, origin, key,
             "= " + num(time) + " is " + num(time / s.time.dt) + " steps of time.dt = " + num(s.time.dt) + "; at most " +
                 num(kMaxSteps) + " steps are allowed");
@@ -518,6 +548,22 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     s.silo.obstacles.push_back(o);
   }
 
+  if (s.silo.hopper_angle > 0) {
+    const SiloGeometry g = silo_geometry(s);
+    const double top = std::max(g.hopper_top_left(), g.hopper_top_right());
+    require(s.silo.base_grain_diameter == 0, origin, "silo.base.grain_diameter",
+            "must be 0 with a hopper (silo.hopper.angle): the hopper has no flat base to roughen");
+    require(s.silo.fill_height > top + 2 * s.largest_diameter(), origin, "silo.hopper.angle",
+            "= " + num(number_at(r, "silo.hopper.angle")) + " raises the hopper walls to y = " + num(top) +
+                ", above the settled fill H = " + num(s.silo.fill_height) +
+                " less two diameters (reinserted grains land on top): add grains or widen the angle");
+    for (std::size_t k = 0; k < s.silo.obstacles.size(); ++k) {
+      const auto& o = s.silo.obstacles[k];
+      require(!g.outside_hopper(o.x, o.y, o.radius), origin, "silo.obstacles[" + std::to_string(k) + "]",
+              "reaches a hopper wall (silo.hopper.angle)");
+    }
+  }
+
   s.reinsertion.below = number_at(r, "reinsertion.below");
   require(s.reinsertion.below > 0, origin, "reinsertion.below", "must be > 0 (h_e, a depth below the outlet), got " + num(s.reinsertion.below));
 
@@ -547,7 +593,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
 
   if (s.scene.given) {
     parse_scene(user, r, s, origin);
-    for (const char* silo_only : {"silo", "filling", "reinsertion", "sampling"}) r.erase(silo_only);
+    for (const char* silo_only : {"silo", "filling", "reinsertion", "sampling", "clogging"}) r.erase(silo_only);
     r["grains"].erase("count"), r["grains"].erase("polydispersity"), r["grains"].erase("size_distribution");
     for (const char* k : {"transient", "sample_every", "jam_after"}) r["time"].erase(k);
     r.erase("ensemble");
@@ -581,6 +627,7 @@ SiloGeometry silo_geometry(const Scenario& s) {
   g.wall_top = std::max(1e4, 100 * s.silo.fill_height);
   g.base_grain_diameter = s.silo.base_grain_diameter;
   g.obstacles = s.silo.obstacles;
+  g.hopper_angle = s.silo.hopper_angle;
   return g;
 }
 

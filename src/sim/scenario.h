@@ -58,6 +58,7 @@ struct Scenario {
     double fill_height = 305;  // H, estimated from the grain count (or given instead of it)
     double base_grain_diameter = 0;  // 0: flat base; > 0: a row of fixed discs on it (rough base)
     std::vector<SiloGeometry::Obstacle> obstacles;  // silo.obstacles: fixed discs (x, y, radius)
+    double hopper_angle = 0;  // silo.hopper.angle in radians from the vertical; 0: a flat base
   } silo;
 
   struct Grains {
@@ -107,6 +108,14 @@ struct Scenario {
     int sample_every = 100;  // steps between snapshots
     double jam_after = 5;    // no grain through the open outlet for this long: jammed, the member ends
   } time;
+
+  // The clogging protocol (src/sim/clogging.h); off at avalanches = 0.
+  struct Clogging {
+    int avalanches = 0;
+    double detect_time = 2, rest_speed = 0.05, max_time = 1000;
+    double pulse_speed = 2, pulse_height = 0;  // pulse_height resolved to D when not given
+    bool on() const { return avalanches > 0; }
+  } clogging;
 
   struct Filling {
     double max_settle_time = 60;           // settling with the outlet closed stops here at the latest

@@ -49,7 +49,7 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents* events, long s
 
   const double e = kinetic_energy(s) + gravitational_energy(s, gravity_) + backend.elastic_energy();
   if (have_reference_ && !relaxing_ && !was_relaxing_) {
-    const double input = events ? events->reinsertion_energy - reinsertion_energy_ : 0.0;
+    const double input = events ? events->energy_added - energy_added_ : 0.0;
     double mean_mass = 0;
     for (double m : s.mass) mean_mass += m;
     mean_mass /= static_cast<double>(std::max<std::size_t>(1, s.size()));
@@ -71,7 +71,7 @@ void StabilityMonitor::check(Backend& backend, const SceneEvents* events, long s
   was_relaxing_ = relaxing_;
   energy_ = e;
   kinetic_ = kinetic_energy(s);
-  reinsertion_energy_ = events ? events->reinsertion_energy : 0.0;
+  energy_added_ = events ? events->energy_added : 0.0;
   have_reference_ = true;
   lost_seen_ = events ? events->lost : 0;
   last_good_ = s;

@@ -55,7 +55,7 @@ class StabilityMonitor {
   double gravity_;
   bool relaxing_ = false, was_relaxing_ = false;
   bool have_reference_ = false;
-  double energy_ = 0, reinsertion_energy_ = 0, kinetic_ = 0;
+  double energy_ = 0, energy_added_ = 0, kinetic_ = 0;
   long lost_seen_ = 0;
   double last_deepest_ = 0;
   GrainState last_good_;

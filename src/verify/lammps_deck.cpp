@@ -117,6 +117,7 @@ void check_lammps_scenario(const Scenario& s) {
   if (!s.effects.sampling) refuse("effects.sampling", "off");
   if (s.silo.base_grain_diameter > 0) refuse("silo.base.grain_diameter", "a rough base of fixed discs");
   if (!s.silo.obstacles.empty()) refuse("silo.obstacles", "fixed discs in the silo");
+  if (s.silo.hopper_angle > 0) refuse("silo.hopper.angle", "a hopper's inclined walls");
   if (s.several_species()) refuse("grains.species", "several species (the decks have one atom type)");
   if (s.filling.lattice_spacing < 1) refuse("filling.lattice_spacing", "below 1: an overlapping filling relaxed at a capped speed");
   const long transient = steps_of(s.time.transient, s.time.dt);
