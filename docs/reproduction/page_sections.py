@@ -222,6 +222,32 @@ def sensitivity(silo):
         print(line)
     print("\nThe published values, for the same columns: " + ", ".join(
         f"{p} {PUBLISHED[p][0]:.3g}" for p, _ in PARAMETERS) + " (C(1) and xi(1) from Eqs. 13 and 14 at s = 1).")
+    # The page's verdict rule: within 3 of our errors of the published value's rounding interval.
+    def agreeing(fits):
+        names = []
+        for p, path in PARAMETERS:
+            v, e = value_of(fits, path)
+            half = PUBLISHED[p][1] or 0
+            if v is not None and all(map(math.isfinite, (v, e))) and max(0.0, abs(v - PUBLISHED[p][0]) - half) <= 3 * e:
+                names.append(p)
+        return names
+    base = next((r[5] for r in rows if r[5] is not None), None)
+    if base is not None:
+        study = agreeing(base)
+        print(f"\nWithin 3 of our errors of the published value's rounding interval (the page's rule), of the "
+              f"{len(PARAMETERS)} parameters:\n")
+        print(f"- the study on the same configurations: {len(study)} ({', '.join(study) or 'none'})")
+        complete = []
+        for what, done, planned, _, fits, _ in rows:
+            if fits is None:
+                continue
+            a = agreeing(fits)
+            print(f"- {what}: {len(a)} ({', '.join(a) or 'none'})")
+            if len(a) == len(PARAMETERS) and done == planned:
+                complete.append(what)
+        print("\n" + (f"Every parameter within error with: {'; '.join(complete)}." if complete else
+                      "No variant brings every parameter within error.") +
+              " Each variant is reported; none is adopted for the study.")
     unfinished = [what for what, done, planned, *_ in rows if done < planned]
     if unfinished:
         print("\nStill running (the sweeps continue from their finished members, across sessions): " + "; ".join(unfinished) +
