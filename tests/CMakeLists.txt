@@ -89,6 +89,9 @@ set_tests_properties(crosscheck_native_agrees_with_lammps_and_sees_friction_remo
 add_test(NAME crosscheck_lammps_agrees_on_hertz_mindlin_rolling_and_the_spring
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_material_laws_with_lammps.sh $<TARGET_FILE:silo>)
 set_tests_properties(crosscheck_lammps_agrees_on_hertz_mindlin_rolling_and_the_spring PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME crosscheck_lammps_agrees_on_a_hopper_and_an_obstacle
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_hopper_and_obstacle_with_lammps.sh $<TARGET_FILE:silo>)
+set_tests_properties(crosscheck_lammps_agrees_on_a_hopper_and_an_obstacle PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 add_test(NAME cli_interrupt_checkpoints_and_resume_gives_the_same_profile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt_and_resume.sh $<TARGET_FILE:silo>)
 add_test(NAME cli_explicit_scenes_trajectories_and_verify
@@ -139,6 +142,7 @@ set_tests_properties(fuzz_smoke_scenario_loader_never_crashes
                      cli_crosscheck_agrees_across_backends_and_catches_a_physics_change
                      crosscheck_native_agrees_with_lammps_and_sees_friction_removed
                      crosscheck_lammps_agrees_on_hertz_mindlin_rolling_and_the_spring
+                     crosscheck_lammps_agrees_on_a_hopper_and_an_obstacle
                      readme_crosscheck_example_gives_a_verdict
                      PROPERTIES LABELS slow)
 set_tests_properties(cli_rejects_bad_input cli_interrupt_checkpoints_and_resume_gives_the_same_profile

@@ -55,12 +55,30 @@ std::string model(const Scenario& s, bool outlet_closed) {
   d += "pair_style granular\npair_coeff * * " + law(s.contact, "contact") + "\n";
   std::vector<std::string> walls = {"left_wall", "right_wall"};
   d += block("left_wall", -half - 1, -half, 0, top) + block("right_wall", half, half + 1, 0, top);
+  if (g.has_hopper()) {
+    // Each hopper wall, the inclined face of a parallelogram (a prism tilted in x) standing on
+    // y = 0 beside the outlet: its corner is the outlet's, its top meets the side wall.
+    auto prism = [&](const std::string& name, double x0, double x1, double height, double tilt) {
+      return "region " + name + " prism " + exact_text(x0) + " " + exact_text(x1) + " 0 " + exact_text(height) +
+             " -10 10 " + exact_text(tilt) + " 0 0 side out units box\n";
+    };
+    const double hl = g.hopper_top_left(), hr = g.hopper_top_right();
+    if (hl > 0) d += prism("hopper_left", -half - 1, g.outlet_left, hl, -half - g.outlet_left), walls.push_back("hopper_left");
+    if (hr > 0) d += prism("hopper_right", g.outlet_right, half + 1, hr, half - g.outlet_right), walls.push_back("hopper_right");
+  }
   if (outlet_closed) {
     d += block("lid", -half - 1, half + 1, -t, 0);
     walls.push_back("lid");
-  } else {
+  } else if (!g.has_hopper()) {
     if (g.outlet_left > -half) d += block("base_left", -half - 1, g.outlet_left, -t, 0), walls.push_back("base_left");
     if (g.outlet_right < half) d += block("base_right", g.outlet_right, half + 1, -t, 0), walls.push_back("base_right");
+  }
+  for (std::size_t k = 0; k < g.obstacles.size(); ++k) {  // fixed discs: cylinders along z
+    const auto& o = g.obstacles[k];
+    const std::string name = "obstacle_" + std::to_string(k);
+    d += "region " + name + " cylinder z " + exact_text(o.x) + " " + exact_text(o.y) + " " + exact_text(o.radius) +
+         " -10 10 side out units box\n";
+    walls.push_back(name);
   }
   const std::string wall_law = law(s.walls, "walls");
   for (const auto& w : walls) d += "fix " + w + " all wall/gran/region granular " + wall_law + " region " + w + "\n";
@@ -116,8 +134,6 @@ void check_lammps_scenario(const Scenario& s) {
   if (!s.effects.reinsertion) refuse("effects.reinsertion", "off: grains removed instead of reinserted");
   if (!s.effects.sampling) refuse("effects.sampling", "off");
   if (s.silo.base_grain_diameter > 0) refuse("silo.base.grain_diameter", "a rough base of fixed discs");
-  if (!s.silo.obstacles.empty()) refuse("silo.obstacles", "fixed discs in the silo");
-  if (s.silo.hopper_angle > 0) refuse("silo.hopper.angle", "a hopper's inclined walls");
   if (s.several_species()) refuse("grains.species", "several species (the decks have one atom type)");
   if (s.filling.lattice_spacing < 1) refuse("filling.lattice_spacing", "below 1: an overlapping filling relaxed at a capped speed");
   const long transient = steps_of(s.time.transient, s.time.dt);
