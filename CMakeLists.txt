@@ -76,7 +76,7 @@ target_link_libraries(silo_sim PUBLIC silo_native silo_box2d nlohmann_json::nloh
 add_dependencies(silo_sim silo_version)
 
 # src/analysis/: the paper's fits and the collapse of the profiles.
-silo_layer(silo_analysis src/analysis/fit.cpp src/analysis/paper_fits.cpp src/analysis/collapse.cpp src/analysis/analysis.cpp
+silo_layer(silo_analysis src/analysis/fit.cpp src/analysis/clogging_analysis.cpp src/analysis/paper_fits.cpp src/analysis/collapse.cpp src/analysis/analysis.cpp
   src/analysis/conventions.cpp src/analysis/member_profile.cpp src/analysis/stationarity.cpp)
 target_link_libraries(silo_analysis PUBLIC silo_sim Eigen3::Eigen)
 

@@ -44,6 +44,7 @@ add_executable(silo_tests
   test_obstacles.cpp
   test_hopper.cpp
   test_clogging.cpp
+  test_clogging_analysis.cpp
   test_filling_variants.cpp
   test_streamlines.cpp
   test_disc_overlap.cpp

@@ -175,6 +175,23 @@ TEST_CASE("a_sweep_group_adds_its_own_overrides_after_the_sweeps") {
   CHECK_THROWS_WITH_AS(load_sweep(dir + "/bad.sweep.json"), doctest::Contains("groups[0]: key 'set' must be an array"), ScenarioError);
 }
 
+TEST_CASE("groups_that_differ_in_their_overrides_alone_are_told_apart_by_their_label") {
+  const std::string dir = test::scratch_path("labels");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/base.json") << R"({"silo": {"width": 12, "outlet": {"width": 4}}, "grains": {"count": 120}})";
+  std::ofstream(dir + "/l.sweep.json") << R"({"name": "l", "base": "base.json", "groups": [
+    {"outlet_widths": [4], "e": [0], "set": ["silo.obstacles=[{\"x\": 0, \"y\": 4, \"diameter\": 2}]"], "label": "obstacle4"},
+    {"outlet_widths": [4], "e": [0], "set": ["silo.obstacles=[{\"x\": 0, \"y\": 6, \"diameter\": 2}]"], "label": "obstacle6"},
+    {"outlet_widths": [4], "e": [0]}]})";
+  const Sweep sw = load_sweep(dir + "/l.sweep.json");
+  REQUIRE(sw.configs.size() == 3);
+  CHECK(sw.configs[0].folder == "D4_e0_obstacle4");
+  CHECK(sw.configs[1].folder == "D4_e0_obstacle6");
+  CHECK(sw.configs[2].folder == "D4_e0");
+  std::ofstream(dir + "/bad.sweep.json") << R"({"name": "b", "base": "base.json", "groups": [{"outlet_widths": [3], "s": [0], "label": "a/b"}]})";
+  CHECK_THROWS_WITH_AS(load_sweep(dir + "/bad.sweep.json"), doctest::Contains("groups[0]: key 'label' must be a plain name"), ScenarioError);
+}
+
 TEST_CASE("a_sweep_runs_an_identical_scenario_once_and_shows_it_under_both_names") {
   // In a silo 12 wide an outlet 4 wide at e = 4 is the outlet at s = 0: one scenario, two names.
   const std::string dir = test::scratch_path("same");

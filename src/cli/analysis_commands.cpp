@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "src/analysis/analysis.h"
+#include "src/analysis/clogging_analysis.h"
 #include "src/cli/common.h"
 #include "src/cli/output_folder.h"
 #include "src/core/atomic_file.h"
@@ -106,6 +107,15 @@ nlohmann::json analyze_folder(const std::string& dir, const Conventions& conv, s
 int analyze_command(const AnalyzeOptions& o) {
   const std::string& dir = o.dir;
   require_results_folder(dir, {"sweep.json", "summary.json"}, "a sweep's or a run's results");
+  if (is_clogging_results(dir)) {  // the clogging protocol's avalanches, not the outlet profiles
+    const nlohmann::json a = analyze_clogging(dir);
+    write_file_atomically(dir + "/fits.json", a.dump(2) + "\n");
+    const std::string report = clogging_report(a);
+    write_file_atomically(dir + "/report.md", report);
+    if (o.print_report) console::out("%s\n", report.c_str());
+    console::out("fits: %s/fits.json\nreport: %s/report.md\n", dir.c_str(), dir.c_str());
+    return 0;
+  }
   std::vector<std::string> missing;
   nlohmann::json fits = analyze_folder(dir, o.conventions, missing);
   // --compare: every alternative convention, and from the readings the paper leaves open each

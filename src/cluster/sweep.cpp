@@ -84,20 +84,30 @@ Sweep load_sweep(const std::string& path) {
   struct Group {
     std::vector<double> widths, es, ss;
     std::vector<std::string> sets;
+    std::string label;  // appended to the group's folder names: groups that differ in 'set' alone
   };
   std::vector<Group> groups;
   auto read_group = [&](const json& g, const std::string& where) {
     for (const auto& [k, v] : g.items())
-      if (k != "outlet_widths" && k != "e" && k != "s" && k != "set")
-        throw ScenarioError(path + ": " + where + "unknown key '" + k + "'; a group has outlet_widths, e, s, set");
+      if (k != "outlet_widths" && k != "e" && k != "s" && k != "set" && k != "label")
+        throw ScenarioError(path + ": " + where + "unknown key '" + k + "'; a group has outlet_widths, e, s, set, label");
     const std::string at = where.empty() ? path : path + ": " + where.substr(0, where.size() - 2);  // "f.json: groups[1]"
-    Group gr{numbers_at(g, "outlet_widths", at), numbers_at(g, "e", at), numbers_at(g, "s", at), sw.sets};
+    Group gr{numbers_at(g, "outlet_widths", at), numbers_at(g, "e", at), numbers_at(g, "s", at), sw.sets, ""};
     if (g.contains("set")) {
       if (!g["set"].is_array()) throw ScenarioError(path + ": " + where + "key 'set' must be an array of \"key=value\" strings");
       for (const auto& s : g["set"]) {
         if (!s.is_string()) throw ScenarioError(path + ": " + where + "key 'set' must hold \"key=value\" strings, got " + s.dump());
         gr.sets.push_back(s.get<std::string>());
       }
+    }
+    if (g.contains("label")) {
+      const bool plain = g["label"].is_string() && !g["label"].get<std::string>().empty() &&
+                         g["label"].get<std::string>().find_first_not_of(
+                             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") == std::string::npos;
+      if (!plain)
+        throw ScenarioError(path + ": " + where + "key 'label' must be a plain name (letters, digits, '.', '_', '-'): it ends folder names, got " +
+                            g["label"].dump());
+      gr.label = g["label"].get<std::string>();
     }
     if (gr.widths.empty()) throw ScenarioError(path + ": " + where + "key 'outlet_widths' (D values) is required");
     // The grid sets the outlet: a "set" of its keys would be silently overridden.
@@ -149,7 +159,7 @@ Sweep load_sweep(const std::string& path) {
           SweepConfig c;
           c.outlet_width = D, c.by = by, c.value = v, c.sets = g.sets;
           std::ostringstream folder;  // (not string +: g++ 12 warns falsely, -Wrestrict, on that chain)
-          folder << 'D' << D << '_' << by << v;
+          folder << 'D' << D << '_' << by << v << (g.label.empty() ? "" : "_") << g.label;
           c.folder = folder.str();
           if (!seen.insert(c.folder).second) continue;  // listed by two groups: run once
           json scenario = base;
