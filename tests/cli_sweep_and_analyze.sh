@@ -83,4 +83,18 @@ echo '{"name": "g", "base": "small.json", "backend": "box2d", "set": ["ensemble.
 grep -q '"backend": "box2d"' g/D5_s1/summary.json || fail "the sweep's backend did not reach its runs"
 "$silo" analyze g > /dev/null 2>&1 || fail "analyze of the box2d sweep"
 grep -q '"alpha1"' g/fits.json || fail "box2d sweep: no Eq. (7) fit"
+# Hopper angles as labelled groups: analyze fits Eqs. (7) and (11) per angle, the paper's
+# families from the flat base alone.
+echo '{"silo": {"width": 24, "outlet": {"width": 5}}, "grains": {"count": 400}, "filling": {"max_settle_time": 2},
+       "time": {"transient": 0.5, "duration": 2}, "ensemble": {"members": 1}}' > hopper_base.json
+echo '{"name": "h", "base": "hopper_base.json", "groups": [{"outlet_widths": [5, 6], "e": [0]},
+       {"outlet_widths": [5, 6], "e": [0], "set": ["silo.hopper.angle=60"], "label": "hopper60"}]}' > hoppers.json
+"$silo" sweep hoppers.json --out h --threads 2 --quiet > h.log 2>&1 || fail "hopper sweep: $(tail -3 h.log)"
+[[ -s h/D6_e0_hopper60/profile.csv && -s h/D6_e0/profile.csv ]] || fail "hopper sweep: folders $(ls h)"
+"$silo" analyze h > /dev/null 2>&1 || fail "analyze of the hopper sweep"
+/usr/bin/python3 -c "import json, sys; f = json.load(open('h/fits.json'))
+angles = [r['angle'] for r in f['hopper']]
+sys.exit(0 if angles == [90, 60] and f['configurations'] == 2 and all('eq7' in r and 'eq11' in r for r in f['hopper']) else 1)" ||
+  fail "fits.json's hopper family: $(head -c 300 h/fits.json)"
+grep -q "^| 60 | 5, 6 |" h/report.md || fail "report.md lacks the hopper table"
 echo ok

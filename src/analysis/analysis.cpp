@@ -130,6 +130,8 @@ ConfigResult read_config_result_or_throw(const std::string& folder, const std::s
                    k.value("tangential_damping_ratio", 0.0) == 1 && c.gravity == 1 && c.dt == 1e-4 &&
                    fingerprint_form(sc).value("silo", json::object()).value("base", json::object()).empty();
   }
+  if (const json hopper = sc.at("silo").value("hopper", json::object()); hopper.value("angle", json()).is_number())
+    c.hopper_angle = hopper["angle"].get<double>() < 90 ? hopper["angle"].get<double>() : 0;  // 90: the flat base
   c.rate.mean = number(summary.at("discharge_rate").at("value"));  // null: nothing flowed (a jam)
   c.rate.stderr_ = number(summary.at("discharge_rate").value("stderr", json()));
   c.profile = read_profile_csv(folder + "/profile.csv");
@@ -169,7 +171,34 @@ std::vector<FamilyMember> read_results(const std::string& dir, std::vector<std::
   return out;
 }
 
-json analyze(const std::vector<FamilyMember>& members) {
+namespace {
+
+// Hoppers: Eqs. (7) and (11) over the centric outlets of each hopper angle, the exponents against
+// the angle (the flat base as 90 degrees, where the sweep has it).
+json hopper_family(const std::vector<FamilyMember>& members) {
+  std::map<double, std::vector<const ConfigResult*>> by_angle;
+  for (const auto& m : members)
+    if (m.by == 'e' && m.value == 0 && std::isfinite(m.result.rate.mean)) by_angle[m.result.hopper_angle].push_back(&m.result);
+  json rows = json::array();
+  for (const auto& [angle, centric] : by_angle) {
+    const FitResult f7 = fit_eq7(centric), f11 = fit_eq11(centric);
+    json widths = json::array();
+    for (const ConfigResult* c : centric) widths.push_back(c->D);
+    rows.push_back({{"angle", angle == 0 ? 90.0 : angle}, {"flat_base", angle == 0}, {"outlet_widths", widths},
+                    {"eq7", f7.to_json()}, {"eq11", f11.to_json()}});
+  }
+  return rows;
+}
+
+}  // namespace
+
+json analyze(const std::vector<FamilyMember>& all) {
+  // A sweep over hopper angles: each angle's exponents, and the paper's families from the flat
+  // base's configurations alone (the paper's silo has no hopper).
+  const bool hoppers = std::any_of(all.begin(), all.end(), [](const FamilyMember& m) { return m.result.hopper_angle > 0; });
+  std::vector<FamilyMember> members;
+  for (const auto& m : all)
+    if (m.result.hopper_angle == 0) members.push_back(m);
   const Conventions conv = members.empty() ? Conventions{} : members.front().result.conventions;
   bool papers_law = !members.empty(), papers_size = !members.empty();
   for (const auto& m : members) papers_law = papers_law && m.result.papers_law, papers_size = papers_size && m.result.grains == 13200;
@@ -196,6 +225,7 @@ json analyze(const std::vector<FamilyMember>& members) {
     per_config[m.result.label]["stationarity"] = st;
   }
   out["per_configuration"] = per_config;
+  if (hoppers) out["hopper"] = hopper_family(all);
   out["stationarity"] = {{"members_tested", tested}, {"not_stationary", flagged},
                          {"test", "MSER-5 steady-state start within the transient, and Geweke |z| <= 3 (first 10% of the "
                                   "window against its last 50%), for the outlet velocity and the discharge"}};
@@ -626,6 +656,24 @@ std::string analysis_report(const json& fits) {
     r << "Conventions: " << fits["conventions_text"].get<std::string>() << " (`silo analyze --help`; `--compare` for the others).\n\n";
   const bool law = !fits.contains("papers_silo") || fits["papers_silo"].value("law", true);
   const bool size = !fits.contains("papers_silo") || fits["papers_silo"].value("size", true);
+  if (fits.contains("hopper")) {
+    r << "## Hoppers: the profiles' exponents against the angle\n\n"
+      << "Eqs. (7) and (11) fitted over the centric outlets of each hopper angle (from the vertical; 90: the flat "
+         "base). The parameters below it come from the flat base's configurations alone.\n\n"
+      << "| angle | outlet widths | alpha1 | alpha2 | nu | chi2/dof of Eq. (7) | eta |\n|---|---|---|---|---|---|---|\n";
+    auto cell = [&](const json& f, const char* name) {
+      if (!f.value("converged", false) || !f["parameters"].contains(name)) return std::string("-");
+      return value_cell(f["parameters"][name]["value"].get<double>(), f["parameters"][name]["error"].get<double>());
+    };
+    for (const auto& h : fits["hopper"]) {
+      std::string widths;
+      for (const auto& w : h["outlet_widths"]) widths += (widths.empty() ? "" : ", ") + digits(w.get<double>(), 3);
+      r << "| " << digits(h["angle"].get<double>(), 3) << (h["flat_base"].get<bool>() ? " (flat)" : "") << " | " << widths
+        << " | " << cell(h["eq7"], "alpha1") << " | " << cell(h["eq7"], "alpha2") << " | " << cell(h["eq7"], "nu") << " | "
+        << digits(h["eq7"].value("chi2_per_dof", NAN), 3) << " | " << cell(h["eq11"], "eta") << " |\n";
+    }
+    r << "\n";
+  }
   r << "## Parameters against the published values\n\n";
   if (!law)
     r << "**Not the paper's silo** (its width, grains, contact law, gravity or time step differ): the published values "

@@ -32,6 +32,7 @@ struct ConfigResult {
   double dt = 1e-4;
   int grains = 0;             // grains.count
   bool papers_law = false;    // W = 40, d = 1 +- 10%, the paper's k_n, e_n, mu, gamma_t and dt
+  double hopper_angle = 0;    // silo.hopper.angle in degrees (0: a flat base)
 
   std::vector<MemberStationarity> stationarity;  // per member, when its series are known
   std::vector<int> jammed;  // members that jammed: left out of the profile and the fits
