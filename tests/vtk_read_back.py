@@ -8,6 +8,7 @@ import xml.etree.ElementTree as ET
 import vtk
 
 results, grains, every, dt = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
+circles_expected = int(sys.argv[5]) if len(sys.argv) > 5 else 0  # disc walls (obstacles) drawn as circles
 dump = os.path.join(results, "dump")
 
 
@@ -76,6 +77,19 @@ walls = read(vtk.vtkXMLPolyDataReader, os.path.join(dump, "walls.vtp"))
 kinds = [int(walls.GetCellData().GetArray("kind").GetValue(i)) for i in range(walls.GetNumberOfLines())]
 if kinds.count(1) != 1 or kinds.count(0) < 3:
     fail(f"walls.vtp: kinds {kinds} (want walls and one outlet opening)")
+circles = 0
+for c in range(walls.GetNumberOfLines()):
+    ids = walls.GetCell(c).GetPointIds()
+    p = [walls.GetPoint(ids.GetId(k)) for k in range(ids.GetNumberOfIds())]
+    if len(p) <= 2:
+        continue
+    circles += 1
+    cx, cy = sum(q[0] for q in p[:-1]) / (len(p) - 1), sum(q[1] for q in p[:-1]) / (len(p) - 1)
+    radii = [((q[0] - cx) ** 2 + (q[1] - cy) ** 2) ** 0.5 for q in p]
+    if p[0] != p[-1] or max(radii) - min(radii) > 1e-9 * max(radii):
+        fail(f"walls.vtp: line {c} is neither a segment nor a closed circle")
+if circles != circles_expected:
+    fail(f"walls.vtp: {circles} disc walls drawn as circles, expected {circles_expected}")
 summary = json.load(open(os.path.join(results, "summary.json")))
 if len(sets) != summary["steps"] // every + 1:
     fail(f"{len(sets)} snapshots for {summary['steps']} steps every {every}")

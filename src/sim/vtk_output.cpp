@@ -80,10 +80,21 @@ void VtkDump::write_walls(const std::vector<WallSegment>& walls, const std::vect
   std::vector<std::int64_t> conn, offsets;
   std::vector<std::int32_t> kind;
   x0_ = 1e300, x1_ = -1e300;
+  // A segment is a line; a disc (a rough base's grain, an obstacle) its circle, a closed polyline.
   auto add = [&](const WallSegment& s, int k) {
-    for (const Vec2& p : {s.a, s.b}) pts.insert(pts.end(), {p.x, std::min(p.y, top), 0.0});
-    conn.push_back(static_cast<std::int64_t>(conn.size()));
-    conn.push_back(static_cast<std::int64_t>(conn.size()));
+    std::vector<Vec2> line = {s.a, s.b};
+    if (s.radius > 0 && s.a.x == s.b.x && s.a.y == s.b.y) {
+      constexpr int kSides = 32;
+      line.clear();
+      for (int j = 0; j <= kSides; ++j) {
+        const double phi = 2 * std::numbers::pi * (j % kSides) / kSides;
+        line.push_back({s.a.x + s.radius * std::cos(phi), s.a.y + s.radius * std::sin(phi)});
+      }
+    }
+    for (const Vec2& p : line) {
+      pts.insert(pts.end(), {p.x, std::min(p.y, top), 0.0});
+      conn.push_back(static_cast<std::int64_t>(conn.size()));
+    }
     offsets.push_back(static_cast<std::int64_t>(conn.size()));
     kind.push_back(k);
   };
@@ -255,9 +266,12 @@ std::vector<WallSegment> read_dump_walls(const std::string& dir) {
   const std::string text = read_all(path);
   const auto pts = appended_array<double>(text, "points", path);
   const auto kind = appended_array<std::int32_t>(text, "kind", path);
+  const auto offsets = appended_array<std::int64_t>(text, "offsets", path);
+  // Each line's points run from the previous line's end offset to its own (a circle: many).
   std::vector<WallSegment> walls;
-  for (std::size_t k = 0; k < kind.size(); ++k)
-    if (kind[k] == 0) walls.push_back({{pts[6 * k], pts[6 * k + 1]}, {pts[6 * k + 3], pts[6 * k + 4]}});
+  for (std::size_t k = 0, begin = 0; k < kind.size() && k < offsets.size(); begin = static_cast<std::size_t>(offsets[k]), ++k)
+    for (std::size_t p = begin; kind[k] == 0 && p + 1 < static_cast<std::size_t>(offsets[k]); ++p)
+      walls.push_back({{pts[3 * p], pts[3 * p + 1]}, {pts[3 * p + 3], pts[3 * p + 4]}});
   return walls;
 }
 
