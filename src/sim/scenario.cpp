@@ -507,7 +507,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     s.clogging.*field = number_at(r, key);
     require(s.clogging.*field > 0, origin, key, "must be > 0, got " + num(s.clogging.*field));
   }
-  s.clogging.pulse_height = s.silo.outlet.width;
+  s.clogging.pulse_height = 3 * s.silo.outlet.width;
   if (given("clogging.pulse.height")) {
     s.clogging.pulse_height = number_at(r, "clogging.pulse.height");
     require(s.clogging.pulse_height > 0, origin, "clogging.pulse.height", "must be > 0, got " + num(s.clogging.pulse_height));

@@ -113,7 +113,7 @@ struct Scenario {
   struct Clogging {
     int avalanches = 0;
     double detect_time = 2, rest_speed = 0.05, max_time = 1000;
-    double pulse_speed = 2, pulse_height = 0;  // pulse_height resolved to D when not given
+    double pulse_speed = 2, pulse_height = 0;  // pulse_height resolved to 3 D when not given
     bool on() const { return avalanches > 0; }
   } clogging;
 

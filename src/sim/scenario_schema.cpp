@@ -83,7 +83,7 @@ const std::vector<Key>& schema() {
       {"clogging.rest_speed", Kind::Number, 0.05, "at rest: every grain within D of the outlet's centre, below y = D, slower than this", false},
       {"clogging.max_time", Kind::Number, 1000.0, "the protocol ends here (time after the outlet opened) if the avalanches have not", false},
       {"clogging.pulse.speed", Kind::Number, 2.0, "the unclog: this upward speed added to every grain over the outlet (its corners' grains too: centres within a diameter beyond them), below clogging.pulse.height", false},
-      {"clogging.pulse.height", Kind::OptionalNumber, nullptr, "the unclog's region reaches this high above the outlet (default D)", false},
+      {"clogging.pulse.height", Kind::OptionalNumber, nullptr, "the unclog's region reaches this high above the outlet (default 3 D: a shorter one often leaves the arch to re-form)", false},
       {"filling.max_settle_time", Kind::Number, 60.0, "longest settling with the outlet closed"},
       {"filling.settled_kinetic_energy", Kind::Number, 1e-3, "settling ends when mean kinetic energy per grain is below this"},
       {"filling.lattice_spacing", Kind::Number, 1.02, "initial triangular lattice spacing / largest diameter; < 1 overlaps (relaxed first)"},
