@@ -130,6 +130,9 @@ set_tests_properties(${silo_cli_tests} PROPERTIES ENVIRONMENT "${SILO_TEST_ENVIR
 add_test(NAME materials_paper_silo_table_regenerates_from_its_data
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/materials_paper_silo_table_regenerates.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
 set_tests_properties(materials_paper_silo_table_regenerates_from_its_data PROPERTIES LABELS fast)
+add_test(NAME clogging_page_regenerates_from_its_data
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clogging_page_regenerates.sh $<TARGET_FILE:silo> ${CMAKE_SOURCE_DIR})
+set_tests_properties(clogging_page_regenerates_from_its_data PROPERTIES LABELS fast)
 add_test(NAME engine_files_stay_short
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine_files_stay_short.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(engine_files_stay_short PROPERTIES LABELS fast)
