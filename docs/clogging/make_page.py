@@ -27,13 +27,22 @@ def fmt(v, e=None, n=3):
     return f"{v:.{n}g} +- {e:.2g}"
 
 
+def planned_members(name):
+    """Members the sweep file asks for: configurations (widths x e and s values) x the base's members."""
+    sweep = json.load(open(f"scenarios/clogging/{name}.sweep.json"))
+    base = json.load(open(os.path.join("scenarios/clogging", sweep["base"])))
+    groups = sweep.get("groups", [sweep])
+    configs = sum(len(g["outlet_widths"]) * (len(g.get("e", [])) + len(g.get("s", []))) for g in groups)
+    return configs * base.get("ensemble", {}).get("members", 50)
+
+
 def analysed(silo, name):
     """The sweep's fits.json (analysed in a scratch copy), its planned and finished members."""
     out = os.path.join("docs/clogging", name)
+    planned = planned_members(name)
     if not os.path.exists(os.path.join(out, "sweep.json")):
-        return None, 0, 0
+        return None, 0, planned
     record = json.load(open(os.path.join(out, "sweep.json")))
-    planned = len(record["configurations"])
     done = sum(len(glob.glob(os.path.join(out, c["folder"], "members", "member_*.json"))) for c in record["configurations"])
     if not any(os.path.exists(os.path.join(out, c["folder"], "avalanches.csv")) for c in record["configurations"]):
         return None, done, planned
