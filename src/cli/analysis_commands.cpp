@@ -48,7 +48,8 @@ std::string choice_names(const std::map<std::string, E>& names) {
 
 CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o) {
   auto* c = app.add_subcommand("analyze", "fit the paper's equations (7)-(14) and the Beverloo law, measure the "
-                                          "collapse; writes DIR/fits.json and DIR/report.md");
+                                          "collapse (per hopper angle too); of a clogging run, the avalanche statistics; "
+                                          "writes DIR/fits.json and DIR/report.md");
   c->add_option("results", o.dir, "a sweep's folder (or one run's)")->required();
   const std::map<std::string, Conventions::WallRule> walls{{"up_to_1d", Conventions::WallRule::up_to_1d},
                                                            {"nearer_than_1d", Conventions::WallRule::nearer_than_1d}};
