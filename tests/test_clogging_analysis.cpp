@@ -4,6 +4,7 @@
 // preferred to a power law, and sizes that diverge as (D_c - D)^-gamma give back D_c and gamma
 // and are preferred to the exponential.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -11,6 +12,7 @@
 #include <doctest/doctest.h>
 
 #include "src/analysis/clogging_analysis.h"
+#include "src/report/figures.h"
 #include "tests/helpers.h"
 
 TEST_SUITE_BEGIN("fast");
@@ -100,6 +102,14 @@ TEST_CASE("a_clogging_sweeps_folder_is_read_each_members_first_avalanche_left_ou
   CHECK(a["configurations"][1]["arch_span"]["value"].get<double>() == doctest::Approx(3.5));
   CHECK(a["mean_size_against_width"]["none"]["preferred"] == "");  // two widths: no law
   CHECK(clogging_report(a).find("| D4_e0 | 4 | none | 4 | 48 +-") != std::string::npos);
+  // silo plot draws the size distributions and <s> against D from fits.json.
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    std::ofstream(dir + "/fits.json") << a.dump();
+    const PlotResult r = plot_results(dir);
+    CHECK(r.drawn.size() == 2);
+    CHECK(fs::file_size(dir + "/figures/avalanche_sizes.png") > 1000);
+    CHECK(fs::file_size(dir + "/figures/mean_size.png") > 1000);
+  }
 }
 
 TEST_SUITE_END();

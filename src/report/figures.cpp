@@ -1,6 +1,7 @@
 #include "src/report/figures.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -231,10 +232,70 @@ PlotResult plot_run(const std::string& dir, const std::string& out) {
 
 }  // namespace
 
+namespace {
+
+// A clogging sweep's figures from its fits.json: each configuration's avalanche sizes as
+// P(S >= s) on a log scale (an exponential law is a straight line), and <s> against D with the
+// two laws fitted to it.
+PlotResult plot_clogging(const json& fits, const std::string& out) {
+  PlotResult r;
+  fs::create_directories(out);
+  std::string plots;
+  for (const auto& c : fits.at("configurations")) {
+    std::vector<double> s = c.at("sizes").get<std::vector<double>>();
+    if (s.empty()) continue;
+    std::sort(s.begin(), s.end());
+    std::ostringstream csv;
+    csv << "size,ccdf\n";
+    for (std::size_t k = 0; k < s.size(); ++k) csv << s[k] << ',' << static_cast<double>(s.size() - k) / static_cast<double>(s.size()) << '\n';
+    const std::string file = out + "/avalanches_" + c.at("folder").get<std::string>() + ".csv";
+    write_file_atomically(file, csv.str());
+    plots += (plots.empty() ? "plot " : ", ") + std::string("'") + file + "' using 1:2 with linespoints pt 7 ps 0.5 title 'D = " +
+             num(c.at("outlet_width").get<double>()) + (c.at("obstacle") == "none" ? "" : ", obstacle " + c.at("obstacle").get<std::string>()) + "'";
+  }
+  if (plots.empty()) {
+    r.skipped.push_back("avalanche_sizes: no avalanches yet");
+    return r;
+  }
+  draw(out + "/avalanche_sizes", std::string(kCommon) + "set key top right\nset logscale y\nset xlabel 'avalanche size s (grains)'\n"
+       "set ylabel 'P(S >= s)'\n" + plots + "\n", "640,460");
+  r.drawn.push_back(out + "/avalanche_sizes");
+  std::string mean_plots;
+  for (const auto& [obstacle, law] : fits.at("mean_size_against_width").items()) {
+    std::ostringstream csv;
+    csv << "D,mean,error\n";
+    for (const auto& c : fits.at("configurations"))
+      if (c.at("obstacle") == obstacle && c["mean_size"]["value"].is_number() && c["mean_size"]["error"].is_number())
+        csv << c["outlet_width"].get<double>() << ',' << c["mean_size"]["value"].get<double>() << ',' << c["mean_size"]["error"].get<double>() << '\n';
+    std::string tag = obstacle;
+    for (char& ch : tag)
+      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    const std::string file = out + "/mean_size_" + tag + ".csv";
+    write_file_atomically(file, csv.str());
+    mean_plots += (mean_plots.empty() ? "plot " : ", ") + std::string("'") + file + "' using 1:2:3 with yerrorbars pt 7 title 'obstacle " + obstacle + "'";
+    auto p = [](const json& f, const char* name) { return f["parameters"][name]["value"].get<double>(); };
+    if (law["exponential"].is_object() && law["exponential"].value("converged", false))
+      mean_plots += ", exp(" + num(p(law["exponential"], "lnA")) + " + " + num(p(law["exponential"], "C")) + "*x**2) with lines dt 2 title 'A exp(C D^2)'";
+    if (law["power_law"].is_object() && law["power_law"].value("converged", false))
+      mean_plots += ", (x < " + num(p(law["power_law"], "D_c")) + " ? exp(" + num(p(law["power_law"], "lnA")) + ")*(" +
+                    num(p(law["power_law"], "D_c")) + " - x)**(-" + num(p(law["power_law"], "gamma")) + ") : 1/0) with lines dt 3 title 'A (D_c - D)^{-gamma}'";
+  }
+  draw(out + "/mean_size", std::string(kCommon) + "set key top left\nset logscale y\nset xlabel 'D'\nset ylabel '<s>'\n" + mean_plots + "\n",
+       "640,460");
+  r.drawn.push_back(out + "/mean_size");
+  return r;
+}
+
+}  // namespace
+
 PlotResult plot_results(const std::string& dir) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
     throw std::runtime_error("silo plot needs gnuplot (apt-get install gnuplot-nox)");
   const std::string out = dir + "/figures";
+  if (fs::exists(dir + "/fits.json")) {
+    const json fits = read_json_file(dir + "/fits.json");
+    if (fits.value("kind", "") == "clogging") return plot_clogging(fits, out);
+  }
   if (!fs::exists(dir + "/sweep.json") && fs::exists(dir + "/profile.csv")) return plot_run(dir, out);
   const json sweep = fs::exists(dir + "/sweep.json") ? read_json_file(dir + "/sweep.json") : json{{"configurations", json::array()}};
   const json fits = read_json_file(dir + "/fits.json");
