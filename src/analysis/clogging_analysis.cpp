@@ -150,7 +150,10 @@ nlohmann::json analyze_clogging(const std::string& dir) {
       if (f[6] > 0) spans.push_back(f[7]);
     }
     const SizeStatistics st = size_statistics(sizes, spans);
-    configs.push_back({{"folder", folder},
+    fs::path run = fs::absolute(dir).lexically_normal();  // a single run is named by its folder
+    if (run.filename().empty()) run = run.parent_path();
+    const std::string label = folder == "." ? run.filename().string() : folder;
+    configs.push_back({{"folder", label},
                        {"outlet_width", D},
                        {"obstacle", obstacle},
                        {"avalanches", st.avalanches},
