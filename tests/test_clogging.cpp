@@ -48,6 +48,9 @@ TEST_CASE("the_arch_finder_finds_the_lowest_bridge_over_the_outlet_and_nothing_e
   const Arch a = find_arch(st, c, g, 6);
   REQUIRE(a.found());
   CHECK(a.grains == std::vector<std::uint32_t>{0, 1, 2, 3});
+  REQUIRE(a.xyr.size() == 12);  // x, y, r of each, in the chain's order
+  CHECK(a.xyr[0] == -1.6);
+  CHECK(a.xyr[10] == 0.35);
   CHECK(a.span == doctest::Approx((1.4 - 0.1 * r) - (-1.6 + 0.2 * r)));
   CHECK(a.apex == doctest::Approx(0.75));
   // Without the middle contact, the way round over grain 4 is the bridge.
@@ -149,6 +152,16 @@ TEST_CASE("a_narrow_outlet_clogs_and_each_clog_is_recorded_with_its_arch_and_bro
     CHECK(a.arch.apex > 0);
   }
   CHECK(m.lost == 0);
+  // The picture of the last clog: its arch's grains are among those near the outlet.
+  REQUIRE_FALSE(m.last_clog_grains.empty());
+  const std::vector<double>& arch = m.avalanches.back().arch.xyr;
+  REQUIRE(arch.size() == 3 * m.avalanches.back().arch.grains.size());
+  for (std::size_t k = 0; k < arch.size(); k += 3) {
+    bool pictured = false;
+    for (std::size_t j = 0; j + 2 < m.last_clog_grains.size(); j += 3)
+      pictured = pictured || (m.last_clog_grains[j] == arch[k] && m.last_clog_grains[j + 1] == arch[k + 1]);
+    CHECK(pictured);
+  }
 }
 
 TEST_CASE("a_clogging_member_stopped_mid_avalanche_resumes_bit_for_bit") {

@@ -129,6 +129,7 @@ nlohmann::json analyze_clogging(const std::string& dir) {
     const nlohmann::json summary = read_json_file(base + "/summary.json");
     const auto& silo = summary.at("scenario").at("silo");
     const double D = silo.at("outlet").at("width").get<double>();
+    const double e = silo.at("outlet").value("center", 0.0);
     std::string obstacle = "none";
     if (silo.contains("obstacles") && silo["obstacles"].is_array() && !silo["obstacles"].empty()) {
       std::ostringstream o;
@@ -150,11 +151,24 @@ nlohmann::json analyze_clogging(const std::string& dir) {
       if (f[6] > 0) spans.push_back(f[7]);
     }
     const SizeStatistics st = size_statistics(sizes, spans);
+    // A picture of a clog: the first member's last one, its grains near the outlet and its arch.
+    nlohmann::json example = nullptr;
+    for (const auto& f : fs::exists(base + "/members") ? fs::directory_iterator(base + "/members") : fs::directory_iterator()) {
+      if (f.path().extension() != ".json") continue;
+      const nlohmann::json m = read_json_file(f.path().string()).value("result", nlohmann::json::object());
+      const auto grains = m.value("last_clog_grains", std::vector<double>{});
+      const auto& list = m.value("avalanches", nlohmann::json::array());
+      if (grains.empty() || list.empty()) continue;
+      example = {{"member", f.path().stem().string()}, {"grains", grains},
+                 {"arch", list.back().at("arch").value("xyr", std::vector<double>{})}};
+      break;
+    }
     fs::path run = fs::absolute(dir).lexically_normal();  // a single run is named by its folder
     if (run.filename().empty()) run = run.parent_path();
     const std::string label = folder == "." ? run.filename().string() : folder;
     configs.push_back({{"folder", label},
                        {"outlet_width", D},
+                       {"outlet_center", e},
                        {"obstacle", obstacle},
                        {"avalanches", st.avalanches},
                        {"mean_size", {{"value", number(st.mean)}, {"error", number(st.mean_error)}}},
@@ -163,6 +177,7 @@ nlohmann::json analyze_clogging(const std::string& dir) {
                        {"clog_probability_per_grain", {{"value", number(st.clog_probability)}, {"error", number(st.clog_probability_error)}}},
                        {"arch_span", {{"value", number(st.mean_span)}, {"error", number(st.span_error)}}},
                        {"mean_duration", number(mean_of(durations))},
+                       {"clog_picture", example},
                        {"sizes", sizes}});
     if (st.avalanches >= 2) by_obstacle[obstacle].push_back({D, st.mean, st.mean_error});
   }

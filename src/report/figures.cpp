@@ -280,6 +280,27 @@ PlotResult plot_clogging(const json& fits, const std::string& out) {
       mean_plots += ", (x < " + num(p(law["power_law"], "D_c")) + " ? exp(" + num(p(law["power_law"], "lnA")) + ")*(" +
                     num(p(law["power_law"], "D_c")) + " - x)**(-" + num(p(law["power_law"], "gamma")) + ") : 1/0) with lines dt 3 title 'A (D_c - D)^{-gamma}'";
   }
+  // An arch over the grains: each configuration's pictured clog, the arch's grains in red.
+  for (const auto& c : fits.at("configurations")) {
+    const json& pic = c.value("clog_picture", json());
+    if (!pic.is_object()) continue;
+    const std::string name = out + "/arch_" + c.at("folder").get<std::string>();
+    for (const char* part : {"grains", "arch"}) {
+      std::ostringstream csv;
+      const std::vector<double> v = pic.at(part).get<std::vector<double>>();
+      csv << "x,y,r\n";
+      for (std::size_t k = 0; k + 2 < v.size(); k += 3) csv << v[k] << ',' << v[k + 1] << ',' << v[k + 2] << '\n';
+      write_file_atomically(name + "_" + part + ".csv", csv.str());
+    }
+    const double D = c.at("outlet_width").get<double>(), e = c.value("outlet_center", 0.0);
+    draw(name, std::string(kCommon) + "unset grid\nset size ratio -1\nset key off\nset xlabel 'x'\nset ylabel 'y'\n"
+         "set title 'D = " + num(D) + ": the arch of the last clog of " + pic.at("member").get<std::string>() + "' noenhanced\n"
+         "set arrow from " + num(e - 3 * D) + ", 0 to " + num(e - D / 2) + ", 0 nohead lw 3\nset arrow from " + num(e + D / 2) +
+         ", 0 to " + num(e + 3 * D) + ", 0 nohead lw 3\nplot '" + name + "_grains.csv' using 1:2:3 with circles fc rgb '#bbbbbb' "
+         "fs solid border lc rgb '#555555', '" + name + "_arch.csv' using 1:2:3 with circles fc rgb '#d62728' fs solid\n",
+         "560,420");
+    r.drawn.push_back(name);
+  }
   draw(out + "/mean_size", std::string(kCommon) + "set key top left\nset logscale y\nset xlabel 'D'\nset ylabel '<s>'\n" + mean_plots + "\n",
        "640,460");
   r.drawn.push_back(out + "/mean_size");

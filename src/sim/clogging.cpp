@@ -9,7 +9,7 @@ namespace silo {
 
 nlohmann::json to_json(const Avalanche& a) {
   return {{"start", a.start}, {"duration", a.duration}, {"grains", a.grains}, {"pulses", a.pulses},
-          {"arch", {{"grains", a.arch.grains}, {"span", a.arch.span}, {"apex", a.arch.apex}}}};
+          {"arch", {{"grains", a.arch.grains}, {"span", a.arch.span}, {"apex", a.arch.apex}, {"xyr", a.arch.xyr}}}};
 }
 
 Avalanche avalanche_from_json(const nlohmann::json& j) {
@@ -19,6 +19,7 @@ Avalanche avalanche_from_json(const nlohmann::json& j) {
   const auto& arch = j.at("arch");
   a.arch.grains = arch.at("grains").get<std::vector<std::uint32_t>>();
   a.arch.span = arch.at("span").get<double>(), a.arch.apex = arch.at("apex").get<double>();
+  a.arch.xyr = arch.value("xyr", std::vector<double>{});
   return a;
 }
 
@@ -88,11 +89,20 @@ Arch find_arch(const GrainState& st, const std::vector<ContactRecord>& contacts,
   for (std::size_t i = end; i != kNone; i = from[i]) {
     arch.grains.push_back(st.id[i]);
     arch.apex = std::max(arch.apex, st.y[i]);
+    arch.xyr.insert(arch.xyr.begin(), {st.x[i], st.y[i], st.radius[i]});
     start = i;
   }
   std::reverse(arch.grains.begin(), arch.grains.end());
   arch.span = right_anchor[end] - left_anchor[start];
   return arch;
+}
+
+std::vector<double> grains_near_outlet(const GrainState& st, const SiloGeometry& g) {
+  const double e = (g.outlet_left + g.outlet_right) / 2, D = g.outlet_right - g.outlet_left;
+  std::vector<double> out;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    if (std::fabs(st.x[i] - e) <= 3 * D && st.y[i] <= 3 * D && st.y[i] > -D) out.insert(out.end(), {st.x[i], st.y[i], st.radius[i]});
+  return out;
 }
 
 bool in_pulse_region(const SiloGeometry& g, double height, double x, double y, double r) {

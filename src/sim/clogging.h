@@ -25,6 +25,7 @@ struct Arch {
   std::vector<std::uint32_t> grains;  // ids, from the left anchor to the right one (empty: none found)
   double span = 0;                    // between the anchors' wall contacts, along x
   double apex = 0;                    // the highest centre of the chain, above y = 0
+  std::vector<double> xyr;            // x, y, radius of each of its grains, in the same order
   bool found() const { return !grains.empty(); }
 };
 
@@ -46,6 +47,10 @@ bool at_rest_near_outlet(const GrainState& st, const SiloGeometry& g, double res
 // The lowest chain bridging the outlet in the contacts `contacts` (one force evaluation's, the
 // backend's recorded list); chains run through grains below `height` only.
 Arch find_arch(const GrainState& st, const std::vector<ContactRecord>& contacts, const SiloGeometry& g, double height);
+
+// x, y, radius of the grains within 3 D of the outlet's centre and below y = 3 D: the picture of
+// a clog around its arch.
+std::vector<double> grains_near_outlet(const GrainState& st, const SiloGeometry& g);
 
 // The unclog's region: a disc of radius r at (x, y) with its centre over the outlet or within its
 // diameter beyond a corner, below `height`, and reaching above y = 0 (grains already out are

@@ -71,6 +71,7 @@ nlohmann::json to_json(const MemberResult& m) {
     for (const Avalanche& v : m.avalanches) a.push_back(to_json(v));
     j["avalanches"] = a;
     j["avalanche_censored"] = m.avalanche_censored;
+    j["last_clog_grains"] = m.last_clog_grains;
   }
   return j;
 }
@@ -108,6 +109,7 @@ MemberResult member_result_from_json(const nlohmann::json& j) {
   if (j.contains("avalanches"))
     for (const auto& a : j.at("avalanches")) m.avalanches.push_back(avalanche_from_json(a));
   m.avalanche_censored = j.value("avalanche_censored", -1L);
+  m.last_clog_grains = j.value("last_clog_grains", std::vector<double>{});
   return m;
 }
 
@@ -346,6 +348,7 @@ void MemberRun::check_for_clog() {
     if (grains > 0) {  // else the last pulse left the clog standing: the same avalanche goes on waiting
       res_.avalanches.push_back({static_cast<double>(avalanche_start_step_ - outlet_open_step_) * dt,
                                  static_cast<double>(last_discharge_step_ - avalanche_start_step_) * dt, grains, pulses_, arch});
+      res_.last_clog_grains = grains_near_outlet(b.state(), silo_.geometry);
       pulses_ = 0;
     }
     if (static_cast<long>(res_.avalanches.size()) >= c.avalanches) {

@@ -69,6 +69,7 @@ struct MemberResult {
   // clogging.max_time cut short (-1: none was cut).
   std::vector<Avalanche> avalanches;
   long avalanche_censored = -1;
+  std::vector<double> last_clog_grains;  // x, y, r near the outlet at the last recorded clog (a picture)
 
   long total_steps() const { return relax_steps + settle_steps + transient_steps + sampling_steps; }
   long computed_steps() const { return settled_shared ? transient_steps + sampling_steps : total_steps(); }
