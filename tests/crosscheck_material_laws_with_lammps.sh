@@ -7,27 +7,12 @@
 # (exit 4). The changed runs reuse the native members. Skips without lmp (77) unless
 # SILO_REQUIRE_LAMMPS=1 (CI).
 source "$(dirname "$0")/cli_preamble.sh" "$@" || exit 1
-if ! command -v lmp > /dev/null; then
-  [[ ${SILO_REQUIRE_LAMMPS:-0} == 1 ]] && fail "no lmp, and SILO_REQUIRE_LAMMPS=1 (CI) requires it"
-  echo "SKIP: no lmp (apt-get install lammps python3-lammps)"
-  exit 77
-fi
+source "$(dirname "$0")/lammps_crosscheck_preamble.sh"
 small='"silo": {"width": 12, "outlet": {"width": 5}}, "grains": {"count": 200}, "filling": {"max_settle_time": 1},
        "time": {"transient": 1, "duration": 4}, "ensemble": {"members": 8}'
 echo "{$small, \"contact\": {\"normal\": \"hertz\", \"tangential\": \"mindlin\", \"tangential_stiffness\": 8e5,
        \"rolling\": \"sds\", \"rolling_stiffness\": 1e3, \"rolling_damping\": 0.5, \"rolling_friction\": 0.05}}" > "$tmp/hertz_mindlin_rolling.json"
 echo "{$small, \"contact\": {\"tangential\": \"spring\"}}" > "$tmp/spring.json"
-
-# crosscheck NAME OUT EXPECTED_EXIT [--second-set ...]: the report's verdict and p, one line.
-crosscheck() {
-  local name=$1 out=$2 expected=$3; shift 3
-  local text rc
-  text=$("$silo" crosscheck "$tmp/$name.json" --backends native,lammps --out "$tmp/$out" --threads 2 "$@" 2>&1); rc=$?
-  [[ $rc -eq $expected ]] || fail "$name $*: exit $rc, expected $expected: $text"
-  /usr/bin/python3 -c "import json, sys; r = json.load(open(sys.argv[1])); t = r['member_test']
-print(f\"{sys.argv[2]}: {r['verdict']}, p = {t['p_value']:.3g}, Q {r['comparison']['discharge_rate_relative_difference']:+.3f}\")" \
-    "$tmp/$out/crosscheck.json" "$out" || fail "$out: the report"
-}
 
 crosscheck hertz_mindlin_rolling hmr 0
 grep -q "^pair_coeff \* \* hertz .* tangential mindlin 800000 .* rolling sds 1000 0.5 0.05[0-9]* damping tsuji" \
