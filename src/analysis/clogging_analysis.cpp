@@ -9,25 +9,13 @@
 #include <sstream>
 
 #include "src/analysis/analysis.h"
+#include "src/sim/results.h"
 
 namespace silo {
 
 namespace {
 
-double mean_of(const std::vector<double>& v) {
-  double s = 0;
-  for (const double x : v) s += x;
-  return v.empty() ? NAN : s / static_cast<double>(v.size());
-}
-
-// Standard error of the mean, the values taken as independent.
-double stderr_of(const std::vector<double>& v) {
-  if (v.size() < 2) return NAN;
-  const double m = mean_of(v);
-  double ss = 0;
-  for (const double x : v) ss += (x - m) * (x - m);
-  return std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
-}
+double mean_of(const std::vector<double>& v) { return mean_and_error(v).mean; }
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -37,7 +25,8 @@ SizeStatistics size_statistics(const std::vector<double>& sizes, const std::vect
   SizeStatistics r;
   r.avalanches = static_cast<long>(sizes.size());
   if (sizes.empty()) return r;
-  r.mean = mean_of(sizes), r.mean_error = stderr_of(sizes);
+  const MeanAndError m = mean_and_error(sizes);
+  r.mean = m.mean, r.mean_error = m.stderr_;
   // The tail above the median: the excess over it is exponential with the scale s0 for an
   // exponential (or geometric) law, whose maximum-likelihood estimate is the mean excess.
   std::vector<double> sorted = sizes;
@@ -52,7 +41,10 @@ SizeStatistics size_statistics(const std::vector<double>& sizes, const std::vect
   // The geometric law P(s) = (1 - p)^s p has <s> = (1 - p) / p: p = 1 / (<s> + 1).
   r.clog_probability = 1 / (r.mean + 1);
   r.clog_probability_error = r.mean_error / ((r.mean + 1) * (r.mean + 1));
-  if (!spans.empty()) r.mean_span = mean_of(spans), r.span_error = stderr_of(spans);
+  if (!spans.empty()) {
+    const MeanAndError s = mean_and_error(spans);
+    r.mean_span = s.mean, r.span_error = s.stderr_;
+  }
   return r;
 }
 
