@@ -33,6 +33,13 @@ void catch_stop_signals() {
 
 const std::atomic<bool>& stop_flag() { return g_stop; }
 
+void reset_stop() {
+  g_stop.store(false);
+  g_signal = 0;
+}
+
+void request_stop() { g_stop.store(true); }
+
 int stop_exit_code(int rc) { return rc == 130 && g_signal == SIGTERM ? 143 : rc; }
 
 CLI::Validator in_range(double lo, double hi) {

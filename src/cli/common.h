@@ -14,6 +14,10 @@ namespace silo::cli {
 // 143 when the signal was SIGTERM (stop_exit_code).
 void catch_stop_signals();
 const std::atomic<bool>& stop_flag();
+// For a caller embedding the commands (the Python module): clear the flag before a command, and
+// set it as a signal would.
+void reset_stop();
+void request_stop();
 int stop_exit_code(int rc);
 
 // Option checks with short messages: a number in [lo, hi] ("must be in [1, 1024], got 0"), and a

@@ -146,7 +146,7 @@ int crosscheck_command(const CrosscheckOptions& o) {
   }
   const std::string dir = o.out.empty() ? "results/crosscheck_" + a.name : o.out;
   require_output_folder(dir);
-  lock_output_folder(dir, "crosscheck");
+  const FolderLock lock = lock_output_folder(dir, "crosscheck");
   catch_stop_signals();
   // One folder, one comparison: a rerun with the same inputs continues it, other inputs are refused.
   nlohmann::json detect = nlohmann::json::object();

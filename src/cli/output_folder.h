@@ -27,8 +27,24 @@ inline void require_output_folder(const std::string& dir) {
 
 // One writer per results folder: a second `silo run` (or crosscheck) into a folder another one is
 // writing is refused, naming it, instead of computing everything twice. The lock is the kernel's
-// (flock on DIR/.lock), so it goes with the process however that ends.
-inline void lock_output_folder(const std::string& dir, const std::string& what) {
+// (flock on DIR/.lock): held while the returned FolderLock lives, the command's scope (the Python
+// module runs commands one after another in one process), and gone with the process however that ends.
+class FolderLock {
+ public:
+  explicit FolderLock(int fd) : fd_(fd) {}
+  FolderLock(FolderLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  FolderLock& operator=(FolderLock&&) = delete;
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+ private:
+  int fd_;
+};
+
+[[nodiscard]] inline FolderLock lock_output_folder(const std::string& dir, const std::string& what) {
   const std::string path = (std::filesystem::path(dir) / ".lock").string();
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw ScenarioError("--out " + dir + ": cannot create " + path);
@@ -44,7 +60,7 @@ inline void lock_output_folder(const std::string& dir, const std::string& what) 
   const std::string me = "silo " + what + " (pid " + std::to_string(::getpid()) + ")\n";
   if (::ftruncate(fd, 0) == 0 && ::pwrite(fd, me.data(), me.size(), 0) < 0) {
   }  // the holder's name is a courtesy; the lock is what counts
-  // fd stays open, and so the lock held, until the process exits.
+  return FolderLock(fd);
 }
 
 // A results folder a command reads (analyze, plot, movie, export): it must hold one of `markers`;

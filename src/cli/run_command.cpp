@@ -95,7 +95,7 @@ int run_command(RunOptions o) {
   if (o.out_dir.empty()) o.out_dir = "results/" + s.name;
   if (o.threads <= 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   require_output_folder(o.out_dir);
-  lock_output_folder(o.out_dir, "run");
+  const FolderLock lock = lock_output_folder(o.out_dir, "run");
   console::open_log(o.out_dir + "/run.log");
 
   // One folder, one run: a folder holding another run's results is never mixed or overwritten.
@@ -123,6 +123,7 @@ int run_command(RunOptions o) {
   opt.stop = &stop_flag();
   opt.dump_every = o.dump_every;
   opt.settled_dir = o.settled_dir;
+  opt.on_progress = o.on_progress;
   if (!o.settled_dir.empty()) std::filesystem::create_directories(o.settled_dir);
   const EnsembleResult e = run_ensemble(s, record.backend, opt);
   if (e.interrupted) {

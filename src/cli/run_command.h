@@ -2,10 +2,12 @@
 // silo run SCENARIO [--out DIR] [--resume DIR] [--backend B] [--set k=v ...]: a silo's ensemble
 // (profile.csv, field.csv, summary.json, run.json), or an explicit scene (summary.json,
 // final_state.csv, --trajectory). Interrupted runs checkpoint and continue with --resume.
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include "src/sim/ensemble.h"  // EnsembleProgress
 
 namespace silo::cli {
 
@@ -21,6 +23,7 @@ struct RunOptions {
   long dump_every = 0;
   std::string scenario_text;  // silo sweep: the configuration's scenario (else read from `file`)
   std::string settled_dir;    // silo sweep: members share their settled silo there
+  std::function<void(const EnsembleProgress&)> on_progress;  // the Python module's progress
 };
 
 CLI::App* add_run_command(CLI::App& app, RunOptions& o);

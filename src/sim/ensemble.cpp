@@ -129,7 +129,13 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
   const double flowing = s.clogging.on() ? s.clogging.max_time : s.time.transient + s.time.duration;
   const double steps_per_member = (s.filling.max_settle_time + flowing) / dt;
   const double total = steps_per_member * s.grains.count * (m - out.reused);
-  auto last = t0;
+  auto last = t0, last_report = t0;
+  auto report = [&](std::chrono::steady_clock::time_point now) {
+    if (!opt.on_progress) return;
+    last_report = now;
+    opt.on_progress({members_done.load(), m, static_cast<double>(particle_steps.load()) / s.grains.count * dt,
+                     std::chrono::duration<double>(now - t0).count()});
+  };
   while (members_done.load() < m) {
     if (stopping()) {
       member_stop = true;
@@ -137,6 +143,7 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const auto now = std::chrono::steady_clock::now();
+    if (now - last_report > std::chrono::milliseconds(200)) report(now);
     if (opt.verbose && now - last > std::chrono::seconds(3)) {
       last = now;
       const double elapsed = std::chrono::duration<double>(now - t0).count();
@@ -150,6 +157,7 @@ EnsembleResult run_ensemble(const Scenario& s, const std::string& backend, const
   }
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  report(std::chrono::steady_clock::now());
   for (auto& r : done)
     if (r) out.members.push_back(std::move(*r));
   out.resumed = resumed.load();

@@ -8,6 +8,7 @@
 // computed, and the result is the one an uninterrupted run gives.
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,13 @@
 #include "src/sim/scenario.h"
 
 namespace silo {
+
+// Where a running ensemble stands, for a caller's progress display (the Python module's).
+struct EnsembleProgress {
+  int members_done = 0, members = 0;  // reused members count as done
+  double simulated_time = 0;          // summed over the members computed here
+  double elapsed_seconds = 0;
+};
 
 struct EnsembleOptions {
   int threads = 1;  // members run in parallel; threads left over go inside the members (fewer members than threads)
@@ -26,6 +34,8 @@ struct EnsembleOptions {
   const std::atomic<bool>* stop = nullptr;  // SIGINT/SIGTERM: checkpoint running members, start no more
   long dump_every = 0;             // member 0 writes VTK snapshots to DIR/dump every this many steps
   std::string settled_dir;         // "" : off; else members share their settled silo there (silo sweep)
+  // Called about every 0.2 s from the thread that called run_ensemble, and once at the end.
+  std::function<void(const EnsembleProgress&)> on_progress;
 };
 
 struct EnsembleResult {

@@ -488,7 +488,7 @@ bool MemberRun::run(const RunControl& control) {
   }
 
   while (phase_ != Phase::Done && !(control.until_settled && settled()) &&
-         !(control.until_flowing && phase_ == Phase::Sampling)) {
+         !(control.until_flowing && phase_ == Phase::Sampling) && !(control.until_outlet_open && settled())) {
     const long k = advance_chunk();
     if (control.particle_steps) *control.particle_steps += k * n;
     steps_since_check_ += k, steps_since_checkpoint += k;
@@ -549,6 +549,7 @@ bool MemberRun::run(const RunControl& control) {
       steps_since_checkpoint = 0;
     }
     if (stop) return false;
+    if (control.stop_at_step >= 0 && b.steps_done() >= control.stop_at_step) break;
   }
   res_.wall_seconds = wall_before + elapsed();
   return true;

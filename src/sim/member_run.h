@@ -124,6 +124,8 @@ struct RunControl {
   std::string settled_dir;               // "" : off; else the settled silo is shared through this folder
   bool until_settled = false;            // stop once the settled silo is in settled_dir (a sweep's settle task)
   bool until_flowing = false;            // stop when the transient is over and sampling would begin (silo bench)
+  bool until_outlet_open = false;        // stop when the outlet has just opened (stepping from Python)
+  long stop_at_step = -1;                // stop at the first chunk boundary at or past this step (-1: off)
   std::string dump_dir;                  // "" : no VTK snapshots (src/sim/vtk_output.h)
   long dump_every = 0;                   // steps between snapshots
   int threads = 1;                       // threads inside the member; the results are the same bits for any count
@@ -140,13 +142,15 @@ class MemberRun {
   void load_checkpoint(const std::string& path);
   void save_checkpoint(const std::string& path) const;
 
-  // Runs to the end (true) or until control.stop is set (false, after a checkpoint).
+  // Runs to the end, or to where control says (until_*, stop_at_step) (true), or until
+  // control.stop is set (false, after a checkpoint).
   // Throws InstabilityError after writing the last good state to control.failure_path.
   bool run(const RunControl& control);
 
   Phase phase() const { return phase_; }
   const MemberResult& result() const { return res_; }
   Backend& backend() { return *silo_.backend; }
+  const SiloGeometry& geometry() const { return silo_.geometry; }
 
   std::string fingerprint() const { return member_fingerprint(s_, backend_name_, res_.member); }
 
