@@ -43,6 +43,7 @@ set(SILO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conve
 #   contact <- core <- engine <- native, box2d <- sim <- analysis <- report, verify, cluster <- silo
 function(silo_layer name)
   add_library(${name} STATIC ${ARGN})
+  set_property(GLOBAL APPEND PROPERTY SILO_LAYER_SOURCES ${ARGN})  # the Python module compiles them again, as PIC
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
   target_compile_options(${name} PRIVATE ${SILO_WARNINGS})
 endfunction()
@@ -94,11 +95,18 @@ add_dependencies(silo_cluster silo_version)
 add_dependencies(silo_report silo_version)
 
 # src/cli/ and src/main.cpp: the command line.
-add_executable(silo src/main.cpp src/cli/common.cpp src/cli/run_command.cpp src/cli/validate_commands.cpp
+set(SILO_CLI_SOURCES src/cli/common.cpp src/cli/run_command.cpp src/cli/validate_commands.cpp
   src/cli/crosscheck_command.cpp src/cli/verify_command.cpp src/cli/analysis_commands.cpp src/cli/sweep_commands.cpp
   src/cli/bench_command.cpp src/cli/study_command.cpp)
+add_executable(silo src/main.cpp ${SILO_CLI_SOURCES})
 target_link_libraries(silo PRIVATE silo_report silo_verify silo_cluster CLI11::CLI11)
 target_compile_options(silo PRIVATE ${SILO_WARNINGS})
+
+# python/: the silo_dem module (pybind11), the same sources and the CLI's commands.
+option(SILO_PYTHON "build the Python module silo_dem (needs pybind11-dev)" ON)
+if(SILO_PYTHON)
+  add_subdirectory(python)
+endif()
 
 enable_testing()
 add_subdirectory(tests)
@@ -135,7 +143,8 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "soft-sphere DEM of granular discharge fro
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3 (>= 3.11), python3 (<< 3.12), python3-numpy")  # the silo_dem module
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # libbox2d2, libgomp1, libstdc++ from the binary's own links
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, ffmpeg, python3-numpy, python3-matplotlib")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, ffmpeg, python3-matplotlib, python3-pandas")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "lammps, python3-lammps")  # silo crosscheck --backends native,lammps
 include(CPack)

@@ -11,6 +11,7 @@ packages=(build-essential cmake git libbox2d-dev libeigen3-dev libcli11-dev doct
           gnuplot-nox               # figures (silo verify)
           python3-vtk9 ffmpeg       # the VTK read-back test and silo movie
           python3-numpy python3-matplotlib  # examples/
+          pybind11-dev python3-dev python3-pytest  # the Python module silo_dem and its tests
           lammps python3-lammps     # the external reference (silo crosscheck --backends native,lammps; tests/lammps_*.sh)
           slurm-wlm munge           # the cluster test: a single-node Slurm (tests/slurm/)
           man-db)                   # man silo, in the .deb's test (packaging/test_deb.sh)

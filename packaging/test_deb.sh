@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the Debian package from a configured build folder, installs it with apt (as root) and
-# runs the installed silo: its version and a tiny scenario, from a folder outside the tree. The
+# runs the installed silo: its version and a tiny scenario, from a folder outside the tree, and the
+# installed Python module with Debian's python3. The
 # package is removed again at the end. CI runs it after the tests.
 #   packaging/test_deb.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
@@ -31,3 +32,14 @@ silo run demo.json --set grains.count=200 --set silo.width=12 --set silo.outlet.
   --set time.duration=0.5 --set ensemble.members=1 --set filling.max_settle_time=1 --out tiny --quiet
 [[ -s tiny/profile.csv ]] || { echo "test_deb: the installed silo wrote no profile" >&2; exit 1; }
 echo "[test_deb] installed silo ran scenarios/demo.json from /usr/share/silo-dem: $(wc -l < tiny/profile.csv) profile rows"
+version=$(/usr/bin/python3 -c "import silo_dem; print(silo_dem.__version__)") || { echo "test_deb: python3 cannot import silo_dem" >&2; exit 1; }
+where=$(/usr/bin/python3 -c "import silo_dem, os; print(os.path.dirname(silo_dem.__file__))")
+[[ $where == /usr/lib/python3/dist-packages/silo_dem ]] || { echo "test_deb: silo_dem imported from $where" >&2; exit 1; }
+/usr/bin/python3 -c "
+import silo_dem
+r = silo_dem.load('tiny')
+assert len(r.profile['vy']) > 0
+s = silo_dem.Scenario.load('/usr/share/silo-dem/scenarios/demo.json')
+assert s.to_dict()['grains']['count'] == 2000
+" || { echo "test_deb: the installed silo_dem cannot read the installed silo's results" >&2; exit 1; }
+echo "[test_deb] python3 imports silo_dem $version from $where and reads the run above"

@@ -174,3 +174,15 @@ add_test(NAME man_page_matches_every_subcommands_help
          COMMAND bash ${CMAKE_SOURCE_DIR}/docs/make_man_page.sh $<TARGET_FILE:silo> --check ${CMAKE_SOURCE_DIR}/packaging/silo.1)
 set_tests_properties(docs_scenario_keys_page_matches_the_schema docs_cli_page_matches_every_subcommands_help
                      man_page_matches_every_subcommands_help docs_state_the_figures_the_program_gives PROPERTIES LABELS fast)
+
+# The Python module: each file of tests/python/ a ctest (pytest), against the package as built
+# in build/python and the silo binary it is compared with.
+if(SILO_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(f ${python_tests})
+    get_filename_component(name ${f} NAME_WE)
+    add_test(NAME python_${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${f})
+    set_tests_properties(python_${name} PROPERTIES LABELS fast
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SILO=$<TARGET_FILE:silo>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -67,7 +67,7 @@ done < <(block sh)
 
 # The Python and gnuplot snippets, on the demo's results.
 block python > snippet.py
-MPLBACKEND=Agg run_ok /usr/bin/python3 snippet.py
+PYTHONPATH="$(dirname "$(readlink -f "$silo")")/python" MPLBACKEND=Agg run_ok /usr/bin/python3 snippet.py  # silo_dem as built beside silo
 { echo "set terminal dumb"; block gnuplot; } > snippet.gp
 run_ok gnuplot snippet.gp
 grep -q "v_y" <<<"$out" || fail "the gnuplot snippet drew nothing: $out"

@@ -1,0 +1,102 @@
+"""The commands: silo run, sweep, crosscheck and analyze, called in this process.
+
+Each releases the GIL while it computes. Ctrl-C (SIGINT) or SIGTERM during a call checkpoints
+the running members, as in the CLI, then raises KeyboardInterrupt; the same call with
+resume=True (run) or again (sweep) continues where it stopped."""
+import os
+import tempfile
+
+from . import _core
+from .results import load
+from .scenario import Scenario
+
+
+def _scenario(s):
+    return s if isinstance(s, Scenario) else Scenario.load(s)
+
+
+def _progress_callable(progress):
+    """None; a callable taking a dict (members_done, members, simulated_time, elapsed_seconds); or
+    True: a tqdm bar over the members when tqdm is installed, else lines on stderr."""
+    if progress is None or progress is False:
+        return None
+    if callable(progress):
+        return progress
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        import sys
+        last = [-1]
+
+        def lines(p):
+            if p["members_done"] != last[0]:
+                last[0] = p["members_done"]
+                print(f"[silo_dem] members {p['members_done']}/{p['members']} done, "
+                      f"{p['elapsed_seconds']:.0f} s", file=sys.stderr)
+        return lines
+    bar = [None]
+
+    def update(p):
+        if bar[0] is None:
+            bar[0] = tqdm(total=p["members"], unit="member")
+        bar[0].n = p["members_done"]
+        bar[0].set_postfix(time=f"{p['simulated_time']:.1f}")
+        bar[0].refresh()
+        if p["members_done"] == p["members"]:
+            bar[0].close()
+    return update
+
+
+def run(scenario, out=None, threads=0, backend="native", resume=False, progress=None, quiet=True,
+        checkpoint_minutes=10):
+    """Runs the scenario's ensemble (or explicit scene) exactly as `silo run` does, into `out`
+    (default results/<name>), and returns load(out). resume=True continues the interrupted run
+    in `out` (its scenario and backend come from the folder). threads=0: every core."""
+    if resume:
+        if out is None:
+            raise _core.ScenarioError("run(resume=True) needs out=, the folder of the interrupted run")
+        core = Scenario.from_dict({})._core  # unused: the folder holds the scenario
+    else:
+        core = _scenario(scenario)._core
+        if out is None:
+            out = os.path.join("results", core.name)
+    out = os.fspath(out)
+    _core.run(core, out, resume, threads, backend, checkpoint_minutes, quiet, _progress_callable(progress))
+    return load(out)
+
+
+def sweep(sweep_file, out, threads=0, quiet=True):
+    """Runs every task of a sweep file as `silo sweep` does (finished tasks are reused), and
+    returns load(out)."""
+    out = os.fspath(out)
+    _core.sweep(os.fspath(sweep_file), out, threads, quiet)
+    return load(out)
+
+
+def analyze(folder, quiet=True):
+    """`silo analyze`: the paper's fits of a sweep (or a run) into folder/fits.json and report.md;
+    returns load(folder)."""
+    folder = os.fspath(folder)
+    _core.analyze(folder, quiet)
+    return load(folder)
+
+
+def crosscheck(scenario, out, backends="native,box2d", threads=0, paired=False, detect=(), second_sets=(), quiet=True):
+    """`silo crosscheck`: the scenario on two backends (or one with second_sets), compared member
+    by member. Returns load(out), whose .verdict is AGREE, DISAGREE or TOO WEAK (never raises on
+    a disagreement)."""
+    s = _scenario(scenario)
+    out = os.fspath(out)
+    path = s.origin
+    tmp = None
+    if not os.path.isfile(path):  # built from a dict: the command reads files
+        tmp = tempfile.NamedTemporaryFile("w", suffix=".json", prefix=f"{s.name}_", delete=False)
+        tmp.write(s._core.text)
+        tmp.close()
+        path = tmp.name
+    try:
+        _core.crosscheck(path, s.overrides, list(second_sets), out, backends, threads, paired, list(detect), quiet)
+    finally:
+        if tmp is not None:
+            os.unlink(tmp.name)
+    return load(out)
