@@ -1,5 +1,6 @@
 // The extension silo_dem._core: the CLI's commands (run, sweep, crosscheck, analyze) called with
 // the GIL released, so that silo_dem.run is silo run (the same files, the same bits).
+#include <mutex>
 #include <optional>
 
 #include <pybind11/functional.h>
@@ -54,11 +55,15 @@ void check_exit(int rc, const std::string& command, const std::string& dir) {
 template <class F>
 int without_gil(F&& command, std::optional<py::error_already_set>& callback_error) {
   int rc = 0;
-  {
+  try {
     StopSignals signals;
     py::gil_scoped_release release;
     rc = command();
+  } catch (...) {
+    console::close_log();
+    throw;
   }
+  console::close_log();  // the next command's messages go to its own folder's log
   if (callback_error) throw std::move(*callback_error);
   return rc;
 }
@@ -97,13 +102,29 @@ int run(const PyScenario& p, const std::string& out, bool resume, int threads, c
   return rc;
 }
 
-int sweep(const std::string& file, const std::string& out, int threads, bool quiet) {
+int sweep(const std::string& file, const std::string& out, int threads, bool quiet,
+          const std::function<void(py::dict)>& progress) {
   console::set_quiet(quiet);
   name_call("sweep(" + file + ")");
   cli::SweepCommandOptions o;
   o.file = file, o.out = out, o.threads = threads;
-  std::optional<py::error_already_set> none;
-  const int rc = without_gil([&] { return cli::sweep_command(o, cli::stop_flag()); }, none);
+  std::optional<py::error_already_set> callback_error;
+  std::mutex once;  // tasks end on several threads
+  if (progress)
+    o.on_task_done = [&](int done, int tasks) {
+      std::lock_guard lock(once);
+      py::gil_scoped_acquire gil;
+      if (callback_error) return;
+      try {
+        py::dict d;
+        d["tasks_done"] = done, d["tasks"] = tasks;
+        progress(d);
+      } catch (py::error_already_set& err) {
+        callback_error = std::move(err);
+        cli::request_stop();
+      }
+    };
+  const int rc = without_gil([&] { return cli::sweep_command(o, cli::stop_flag()); }, callback_error);
   check_exit(rc, "silo sweep", out);
   return rc;
 }
@@ -162,7 +183,7 @@ PYBIND11_MODULE(_core, m) {
   bind_simulation(m);
   m.def("run", &run, py::arg("scenario"), py::arg("out"), py::arg("resume"), py::arg("threads"), py::arg("backend"),
         py::arg("checkpoint_minutes"), py::arg("quiet"), py::arg("progress"));
-  m.def("sweep", &sweep, py::arg("file"), py::arg("out"), py::arg("threads"), py::arg("quiet"));
+  m.def("sweep", &sweep, py::arg("file"), py::arg("out"), py::arg("threads"), py::arg("quiet"), py::arg("progress"));
   m.def("crosscheck", &crosscheck, py::arg("file"), py::arg("sets"), py::arg("second_sets"), py::arg("out"),
         py::arg("backends"), py::arg("threads"), py::arg("paired"), py::arg("detect"), py::arg("quiet"));
   m.def("analyze", &analyze, py::arg("dir"), py::arg("quiet"));

@@ -15,13 +15,14 @@ def _scenario(s):
     return s if isinstance(s, Scenario) else Scenario.load(s)
 
 
-def _progress_callable(progress):
-    """None; a callable taking a dict (members_done, members, simulated_time, elapsed_seconds); or
-    True: a tqdm bar over the members when tqdm is installed, else lines on stderr."""
+def _progress_callable(progress, unit):
+    """None; a callable taking a dict ({unit}s_done, {unit}s and, for runs, simulated_time and
+    elapsed_seconds); or True: a tqdm bar when tqdm is installed, else lines on stderr."""
     if progress is None or progress is False:
         return None
     if callable(progress):
         return progress
+    done_key, total_key = unit + "s_done", unit + "s"
     try:
         from tqdm import tqdm
     except ImportError:
@@ -29,20 +30,18 @@ def _progress_callable(progress):
         last = [-1]
 
         def lines(p):
-            if p["members_done"] != last[0]:
-                last[0] = p["members_done"]
-                print(f"[silo_dem] members {p['members_done']}/{p['members']} done, "
-                      f"{p['elapsed_seconds']:.0f} s", file=sys.stderr)
+            if p[done_key] != last[0]:
+                last[0] = p[done_key]
+                print(f"[silo_dem] {unit}s {p[done_key]}/{p[total_key]} done", file=sys.stderr)
         return lines
     bar = [None]
 
     def update(p):
         if bar[0] is None:
-            bar[0] = tqdm(total=p["members"], unit="member")
-        bar[0].n = p["members_done"]
-        bar[0].set_postfix(time=f"{p['simulated_time']:.1f}")
+            bar[0] = tqdm(total=p[total_key], unit=unit)
+        bar[0].n = p[done_key]
         bar[0].refresh()
-        if p["members_done"] == p["members"]:
+        if p[done_key] == p[total_key]:
             bar[0].close()
     return update
 
@@ -61,15 +60,15 @@ def run(scenario, out=None, threads=0, backend="native", resume=False, progress=
         if out is None:
             out = os.path.join("results", core.name)
     out = os.fspath(out)
-    _core.run(core, out, resume, threads, backend, checkpoint_minutes, quiet, _progress_callable(progress))
+    _core.run(core, out, resume, threads, backend, checkpoint_minutes, quiet, _progress_callable(progress, "member"))
     return load(out)
 
 
-def sweep(sweep_file, out, threads=0, quiet=True):
+def sweep(sweep_file, out, threads=0, progress=None, quiet=True):
     """Runs every task of a sweep file as `silo sweep` does (finished tasks are reused), and
-    returns load(out)."""
+    returns load(out). progress: a callable given {tasks_done, tasks} after each task, or True."""
     out = os.fspath(out)
-    _core.sweep(os.fspath(sweep_file), out, threads, quiet)
+    _core.sweep(os.fspath(sweep_file), out, threads, quiet, _progress_callable(progress, "task"))
     return load(out)
 
 

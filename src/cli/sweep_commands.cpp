@@ -149,6 +149,7 @@ int sweep_command(const SweepCommandOptions& o, const std::atomic<bool>& stop) {
   TaskControl c;
   c.stop = &stop;
   c.checkpoint_minutes = o.checkpoint_minutes;
+  c.on_task_done = o.on_task_done;
   console::progress("sweep %s: %zu tasks (%zu configurations) on %d thread(s) into %s\n", sw.name.c_str(),
                  tasks.size(), sw.configs.size(), threads, out.c_str());
   const LocalSweep local = run_sweep_locally(sw, out, threads, c, true);

@@ -6,6 +6,7 @@
 // Exit codes: 0 done; 2 bad input; 3 numerical failure; 5 reduce: tasks missing;
 // 130 (SIGINT) / 143 (SIGTERM) stopped, with checkpoints.
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ struct SweepCommandOptions {
   double checkpoint_minutes = 10;
   long index = -1;   // silo task
   SlurmOptions slurm_options;
+  std::function<void(int, int)> on_task_done;  // the Python module's progress (TaskControl)
 };
 
 // Registers sweep, task and reduce on `app`; the returned commands are checked with parsed().

@@ -176,6 +176,7 @@ LocalSweep run_sweep_locally(const Sweep& sw, const std::string& out, int thread
                          t.describe(sw).c_str(), o == TaskOutcome::AlreadyDone ? "was done" : "done",
                          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), finished,
                          tasks.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          if (control.on_task_done) control.on_task_done(finished, static_cast<int>(tasks.size()));
         } catch (...) {
           std::lock_guard lock(mutex);
           if (!failure) failure = std::current_exception();

@@ -14,6 +14,7 @@
 // an economy, not a requirement. reduce_sweep turns whatever has finished into the results each
 // configuration's folder holds for silo analyze, and says what is missing.
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,8 @@ struct TaskControl {
   double checkpoint_minutes = 10;               // wall-clock cadence of checkpoints (0: only on stop)
   const std::atomic<bool>* stop = nullptr;      // set: checkpoint and return Stopped
   std::atomic<long>* particle_steps = nullptr;  // progress counter
+  // run_sweep_locally: after each task, (tasks finished, tasks), from the task's thread.
+  std::function<void(int, int)> on_task_done;
 };
 
 enum class TaskOutcome {

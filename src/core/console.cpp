@@ -85,6 +85,14 @@ void open_log(const std::string& path) {
   s.before_log.clear();
 }
 
+void close_log() {
+  State& s = state();
+  std::lock_guard<std::mutex> g(s.lock);
+  if (s.log) std::fclose(s.log);
+  s.log = nullptr;
+  s.log_path.clear();
+}
+
 void out(const char* format, ...) {
   std::va_list args;
   va_start(args, format);

@@ -17,6 +17,8 @@ bool quiet();
 void set_command_line(int argc, char** argv);
 // Appends to the file from now on (a results folder's run.log); the folder must exist.
 void open_log(const std::string& path);
+// Stops appending to it: a command that ends in a process that goes on (the Python module's).
+void close_log();
 
 void out(const char* format, ...) __attribute__((format(printf, 1, 2)));
 void progress(const char* format, ...) __attribute__((format(printf, 1, 2)));

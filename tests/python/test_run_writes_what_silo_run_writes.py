@@ -3,6 +3,7 @@ import filecmp
 import json
 
 import numpy as np
+import pytest
 
 import silo_dem
 from conftest import SMALL, silo, write_json
@@ -22,6 +23,20 @@ def test_run_gives_the_profile_of_silo_run_byte_for_byte(small):
     assert isinstance(r, silo_dem.RunResults)
     assert r.summary["backend"] == "native"
     assert r.run_record["overrides"] == []
+    log = open("py/run.log").read()
+    assert "python: silo_dem.run(small)" in log and "cli" not in log  # each folder keeps its own log
+
+
+def test_profile_frame_is_a_dataframe_or_says_what_to_install(small):
+    r = silo_dem.run(small, out="df", threads=2)
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="python3-pandas"):
+            r.profile_frame()
+    else:
+        frame = r.profile_frame()
+        assert list(frame.columns) == list(r.profile) and len(frame) == len(r.profile["x"])
 
 
 def test_load_gives_the_profile_and_members_as_arrays(small):

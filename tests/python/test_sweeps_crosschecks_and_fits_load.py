@@ -9,7 +9,9 @@ def test_a_sweep_runs_reduces_and_loads_by_configuration():
     write_json("small.json", dict(SMALL, ensemble={"members": 1}))
     write_json("widths.sweep.json", {"name": "widths", "base": "small.json",
                                      "groups": [{"outlet_widths": [4, 5], "e": [0]}]})
-    r = silo_dem.sweep("widths.sweep.json", "sw", threads=2)
+    seen = []
+    r = silo_dem.sweep("widths.sweep.json", "sw", threads=2, progress=seen.append)
+    assert seen[-1] == {"tasks_done": seen[-1]["tasks"], "tasks": seen[-1]["tasks"]} and len(seen) == seen[-1]["tasks"]
     assert isinstance(r, silo_dem.SweepResults)
     assert sorted(r.configurations) == ["D4_e0", "D5_e0"]
     for name, c in r:
