@@ -39,7 +39,7 @@ where=$(/usr/bin/python3 -c "import silo_dem, os; print(os.path.dirname(silo_dem
 import silo_dem
 r = silo_dem.load('tiny')
 assert len(r.profile['vy']) > 0
-s = silo_dem.Scenario.load('/usr/share/silo-dem/scenarios/demo.json')
-assert s.to_dict()['grains']['count'] == 2000
+s = silo_dem.Scenario.load('demo.json')  # the installed one, found by name
+assert s.origin == '/usr/share/silo-dem/scenarios/demo.json' and s.to_dict()['grains']['count'] == 2000
 " || { echo "test_deb: the installed silo_dem cannot read the installed silo's results" >&2; exit 1; }
 echo "[test_deb] python3 imports silo_dem $version from $where and reads the run above"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# cmake --install puts silo in bin/ and the scenarios, docs and examples under share/silo-dem/;
+# cmake --install puts silo in bin/, the Python module in lib/python3/dist-packages/ and the
+# scenarios, docs and examples under share/silo-dem/;
 # the installed silo, run from any folder, finds the installed scenarios by their names.
 source "$(dirname "$0")/cli_preamble.sh" "$@"
 build=$3
@@ -22,6 +23,14 @@ grep -q "of $share/scenarios/paper/centric_D10.json" plan.log || fail "the sweep
   --set time.duration=0.5 --set ensemble.members=1 --set filling.max_settle_time=1 --out tiny --quiet || fail "a tiny run"
 [[ -s tiny/profile.csv && -s tiny/run.log ]] || fail "the tiny run wrote no profile"
 grep -q "\"scenario_file\": \"$share/scenarios/demo.json\"" tiny/run.json || fail "run.json does not name the installed file"
+# The Python module under the prefix, and the installed scenarios found by name from it.
+PYTHONPATH=$tmp/prefix/lib/python3/dist-packages /usr/bin/python3 -c "
+import silo_dem, os
+assert silo_dem.__file__.startswith('$tmp/prefix/lib/python3/dist-packages/silo_dem/'), silo_dem.__file__
+s = silo_dem.Scenario.load('demo.json')
+assert s.origin == '$share/scenarios/demo.json', s.origin
+assert len(silo_dem.load('tiny').profile['vy']) > 0
+" || fail "the installed silo_dem does not import, find demo.json or read a run"
 # A file here wins over the installed one; a file found nowhere is named in the error.
 echo '{"grains": {"count": 321}}' > demo.json
 "$installed" validate demo.json | grep -q "grains: 321" || fail "the local demo.json lost to the installed one"

@@ -15,8 +15,9 @@ class Scenario:
 
     @staticmethod
     def load(path):
-        """The scenario in a JSON file."""
-        path = os.fspath(path)
+        """The scenario in a JSON file. A relative path found nowhere here is looked for where an
+        installed silo keeps its scenarios (as `silo run demo.json` does)."""
+        path = _installed(os.fspath(path))
         try:
             with open(path, encoding="utf-8") as f:
                 text = f.read()
@@ -73,6 +74,19 @@ class Scenario:
     def __repr__(self):
         sets = "".join(f" --set {o}" for o in self._core.overrides)
         return f"<silo_dem.Scenario {self.name!r} from {self.origin}{sets}>"
+
+
+def _installed(path):
+    """An installed module (<prefix>/lib/python3/dist-packages/silo_dem) finds the scenarios in
+    <prefix>/share/silo-dem and its scenarios/, like the installed silo."""
+    if os.path.isabs(path) or os.path.exists(path):
+        return path
+    prefix = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), *[os.pardir] * 4))
+    share = os.path.join(prefix, "share", "silo-dem")
+    for candidate in (os.path.join(share, path), os.path.join(share, "scenarios", path)):
+        if os.path.isfile(candidate):
+            return candidate
+    return path
 
 
 def scene(x, y, diameter, vx=None, vy=None, omega=None, ids=None, walls=(), duration=1.0, dt=None, **sections):
