@@ -124,6 +124,82 @@ def main(silo):
               "and below it: a ratio above 1 that peaks at one height.\n")
         if done_o < planned_o:
             print(f"Still running: {done_o} of {planned_o} members.\n")
+    comparison(flat, obstacle)
+
+
+def within(ratio, err, target, k=2):
+    return ratio is not None and err is not None and abs(ratio - target) <= k * err
+
+
+def comparison(flat, obstacle):
+    """What the finished data say of each published trend, read from the numbers above."""
+    print("## Compared with the published trends\n")
+    if flat is None:
+        print("Nothing to compare yet.\n")
+        return
+    rows = [c for c in flat["configurations"] if c["mean_size"]["value"]]
+    # The tail: exponential in shape, its scale against the mean.
+    tails = []
+    for c in rows:
+        m, t = c["mean_size"], c["exponential_tail"]
+        if t["scale"] and t["error"] and m["error"]:
+            r = t["scale"] / m["value"]
+            tails.append((c["outlet_width"], r, r * math.hypot(t["error"] / t["scale"], m["error"] / m["value"])))
+    if tails:
+        below = [w for w, r, e in tails if r + 2 * e < 1]
+        lo, hi = min(r for _, r, _ in tails), max(r for _, r, _ in tails)
+        print(f"- **Exponential tail** (To, Lai & Pak 2001; Janda et al. 2008; in a 2D simulation of polydisperse discs, "
+              f"Pérez 2008): above its median each distribution falls exponentially (the figure `avalanche_sizes.png` of "
+              f"`silo plot docs/clogging/flat`), with a scale s0 of {fmt(lo, None, 2)} to {fmt(hi, None, 2)} times the "
+              f"mean. A pure exponential has 1; "
+              + (f"at D = {', '.join(fmt(w) for w in below)} the ratio is more than two errors below it: fewer of the "
+                 f"smallest avalanches than an exponential of the same mean (a body like a gamma distribution's), as the "
+                 f"published distributions also deviate at small sizes." if below else
+                 "every ratio is within two errors of it.") + "\n")
+    # The growth of the mean with D.
+    if len(rows) >= 2:
+        steps = [(a["outlet_width"], b["outlet_width"], b["mean_size"]["value"] / a["mean_size"]["value"])
+                 for a, b in zip(rows, rows[1:])]
+        law = flat["mean_size_against_width"].get("none", {})
+        exp_fit = law.get("exponential")
+        preferred = law.get("preferred")
+        text = (f"- **Mean size growing steeply with D**: <s> grows by a factor "
+                + ", ".join(f"{fmt(f, None, 2)} from D = {fmt(a)} to {fmt(b)}" for a, b, f in steps) + ". ")
+        if exp_fit and exp_fit.get("converged"):
+            C = exp_fit["parameters"]["C"]
+            text += (f"As exp(C D^2), C = {fmt(C['value'], C['error'])}; the clogging probability per grain, "
+                     f"1/(<s> + 1), then falls as exp(-C D^2), the form Thomas & Durian (2015) found in 2D. ")
+        if preferred == "exponential":
+            text += ("Akaike's criterion prefers the exponential form over a divergence at a critical width over these "
+                     "widths, as the 2D experiments do (Janda et al. 2008); Pérez's 2D simulation preferred a divergence.")
+        elif preferred == "power_law":
+            text += ("Akaike's criterion prefers a divergence at a critical width over these widths, as Pérez's 2D "
+                     "simulation and the 3D experiments (Zuriguel et al. 2005) did; the 2D experiments preferred "
+                     "exp(C D^2) (Janda et al. 2008).")
+        else:
+            text += "With these widths the two forms cannot yet be told apart."
+        print(text + "\n")
+    spans = [(c["outlet_width"], c["arch_span"]["value"]) for c in rows if c["arch_span"]["value"]]
+    if spans:
+        print("- **Arches**: the arch's span, between the centres of its end grains, is "
+              + ", ".join(f"{fmt(s / w, None, 2)} D at D = {fmt(w)}" for w, s in spans)
+              + f": wider than the outlet by {fmt(sum(s - w for w, s in spans) / len(spans), None, 2)} on average, "
+              "about a grain: each end grain stands on the base beyond a corner, its centre about a radius outside it.\n")
+    if obstacle is None:
+        print("- **The obstacle**: not run yet.\n")
+        return
+    base = {c["outlet_width"]: c["mean_size"] for c in rows}
+    best = {}
+    for c in obstacle["configurations"]:
+        b, m = base.get(c["outlet_width"]), c["mean_size"]
+        if b and m["value"] and b["value"]:
+            r = m["value"] / b["value"]
+            if c["outlet_width"] not in best or r > best[c["outlet_width"]][1]:
+                best[c["outlet_width"]] = (c["obstacle"], r)
+    if best:
+        print("- **The obstacle** (Zuriguel et al. 2011: avalanches up to a hundredfold larger at a best height): the "
+              "largest ratio to the flat silo is " + ", ".join(f"{fmt(r, None, 2)} with the obstacle at {h} (D = {fmt(w)})"
+                                                              for w, (h, r) in sorted(best.items())) + ".\n")
 
 
 if __name__ == "__main__":
