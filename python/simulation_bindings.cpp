@@ -205,6 +205,7 @@ class PySimulation {
 
   void drive(RunControl c) {
     c.threads = threads_;
+    c.record_contacts = record_contacts_;
     c.stop = &cli::stop_flag();
     {
       StopSignals signals;

@@ -272,7 +272,7 @@ void MemberRun::advance_steps(long k) {
     if (to_next > 1) b.advance(to_next - 1);
     b.set_contact_recording(true);
     b.advance(1);
-    b.set_contact_recording(false);
+    b.set_contact_recording(keep_recording_);
     dump_snapshot();
     k -= to_next;
   }
@@ -342,7 +342,7 @@ void MemberRun::check_for_clog() {
     // A clog. Its arch from one force evaluation's contacts (the same forces, now recorded).
     b.set_contact_recording(true);
     b.state_changed();
-    b.set_contact_recording(false);
+    b.set_contact_recording(keep_recording_);
     const Arch arch = find_arch(b.state(), b.recorded_contacts(), silo_.geometry, 2 * s_.silo.outlet.width);
     const long grains = discharged_seen_ - discharged_at_start_;
     if (grains > 0) {  // else the last pulse left the clog standing: the same avalanche goes on waiting
@@ -463,6 +463,8 @@ bool MemberRun::run(const RunControl& control) {
   const auto n = static_cast<long>(silo_.backend->state().size());
   Backend& b = *silo_.backend;
   b.set_threads(control.threads);
+  keep_recording_ = control.record_contacts;
+  b.set_contact_recording(keep_recording_);
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   if (control.until_settled && control.settled_dir.empty())
     throw std::logic_error("RunControl::until_settled needs a settled_dir to save the settled silo in");
@@ -480,7 +482,7 @@ bool MemberRun::run(const RunControl& control) {
     if (b.steps_done() == 0) {
       b.set_contact_recording(true);
       b.state_changed();  // the same forces as at construction, now recorded
-      b.set_contact_recording(false);
+      b.set_contact_recording(keep_recording_);
       dump_snapshot();
     } else {
       dump_->adopt_existing(b.steps_done());  // a resumed run continues the series

@@ -126,6 +126,7 @@ struct RunControl {
   bool until_flowing = false;            // stop when the transient is over and sampling would begin (silo bench)
   bool until_outlet_open = false;        // stop when the outlet has just opened (stepping from Python)
   long stop_at_step = -1;                // stop at the first chunk boundary at or past this step (-1: off)
+  bool record_contacts = false;          // every force evaluation records its contacts (the same bits)
   std::string dump_dir;                  // "" : no VTK snapshots (src/sim/vtk_output.h)
   long dump_every = 0;                   // steps between snapshots
   int threads = 1;                       // threads inside the member; the results are the same bits for any count
@@ -185,6 +186,7 @@ class MemberRun {
   long dump_every_ = 0;
   std::string settled_path_;  // where the settled state is shared ("" : not shared)
   bool from_settled_ = false;
+  bool keep_recording_ = false;  // RunControl::record_contacts: what recording returns to after a snapshot or a clog
 };
 
 }  // namespace silo
