@@ -513,8 +513,11 @@ std::string value_cell(double value, double error) {
 
 std::string slope_text(const json& f) {
   const json& q = f["parameters"]["slope"];
-  return (number(q["value"]) >= 0 ? "+" : "") + with_error(number(q["value"]), number(q["error"])) + " per unit s (chi2/dof " +
-         digits(number(f["chi2_per_dof"]), 2) + ")";
+  // Appended, not "literal" + string: g++ 12 warns falsely (-Wrestrict) on that form.
+  std::string text = number(q["value"]) >= 0 ? "+" : "";
+  text += with_error(number(q["value"]), number(q["error"]));
+  text += " per unit s (chi2/dof " + digits(number(f["chi2_per_dof"]), 2) + ")";
+  return text;
 }
 
 // The numbers the page's sentences about mu(s), xi(s), B and the s = 1 asymmetry rest on.
