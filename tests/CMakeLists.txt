@@ -139,7 +139,7 @@ set_tests_properties(engine_files_stay_short PROPERTIES LABELS fast)
 add_test(NAME layers_include_only_downward
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_include_only_downward.sh ${CMAKE_SOURCE_DIR})
 
-# Labels: the quick set (ctest -L fast, under a minute on 2 cores) and the rest.
+# Labels: the quick set (ctest -L fast, about a minute on 2 cores) and the rest.
 set_tests_properties(fuzz_smoke_scenario_loader_never_crashes
                      cli_slurm_sweep_cancelled_and_requeued_task_gives_the_local_results
                      cli_sweep_analyze_and_plot_a_tiny_sweep

@@ -9,15 +9,16 @@ import silo_dem
 from conftest import SMALL, silo, write_json
 
 
-def cli_member(member=0):
-    silo("run", write_json("small.json", SMALL), "--out", "cli", "--threads", "1", "--quiet")
+def cli_member(member=0, backend="native"):
+    silo("run", write_json("small.json", SMALL), "--out", "cli", "--threads", "1", "--backend", backend, "--quiet")
     r = json.load(open(f"cli/members/member_000{member}.json"))["result"]
     r.pop("wall_seconds")
     return r
 
 
-def test_stepping_then_running_on_gives_the_member_of_silo_run(small):
-    sim = silo_dem.Simulation(small, member=1, record_contacts=True)
+@pytest.mark.parametrize("backend", ["native", "box2d"])
+def test_stepping_then_running_on_gives_the_member_of_silo_run(small, backend):
+    sim = silo_dem.Simulation(small, member=1, backend=backend, record_contacts=True)
     assert sim.phase == "empty" and len(sim.x) == 0
     sim.fill()
     assert sim.phase == "settling" and len(sim.x) == 300
@@ -32,7 +33,7 @@ def test_stepping_then_running_on_gives_the_member_of_silo_run(small):
     assert sim.phase == "done"
     mine = sim.result()
     mine.pop("wall_seconds")
-    assert mine == cli_member(1)
+    assert mine == cli_member(1, backend)
 
 
 def test_views_are_read_only_and_follow_the_grains(small):
