@@ -34,7 +34,7 @@ def test_sigint_checkpoints_raises_keyboard_interrupt_and_resumes():
         if os.path.exists("interrupted/run.json"):
             break
         time.sleep(0.05)
-    time.sleep(1.0)
+    time.sleep(0.5)  # the members take seconds: stopped well inside them
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=120)
     assert "KeyboardInterrupt raised" in out, out + err
