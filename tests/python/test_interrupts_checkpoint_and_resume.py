@@ -51,7 +51,9 @@ def test_sigint_checkpoints_raises_keyboard_interrupt_and_resumes():
         time.sleep(1)
 
 
-def test_an_exception_in_the_progress_callback_stops_the_run(small):
+def test_an_exception_in_the_progress_callback_stops_the_run():
+    longer = silo_dem.Scenario.from_dict(LONGER, name="longer")  # still running at the first callback, 0.2 s in
+
     class Enough(Exception):
         pass
 
@@ -59,7 +61,7 @@ def test_an_exception_in_the_progress_callback_stops_the_run(small):
         raise Enough()
 
     with pytest.raises(Enough):
-        silo_dem.run(small, out="cb", threads=2, progress=progress, checkpoint_minutes=0)
+        silo_dem.run(longer, out="cb", threads=2, progress=progress, checkpoint_minutes=0)
     assert not os.path.exists("cb/profile.csv")
     r = silo_dem.run(None, out="cb", resume=True, threads=2)
     assert r.profile is not None
