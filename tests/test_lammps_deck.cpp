@@ -58,6 +58,8 @@ TEST_CASE("what_the_decks_cannot_express_is_refused_naming_the_key") {
   CHECK(contains(refused("effects.reinsertion=false"), "effects.reinsertion"));
   CHECK(contains(refused("filling.lattice_spacing=0.95"), "filling.lattice_spacing"));
   CHECK(contains(refused("time.transient=0.555"), "time.transient"));  // 5550 steps, not whole intervals of 100
+  CHECK(contains(refused(R"(silo.obstacles=[{"from": [-2, 3], "to": [2, 3]}])"), "silo.obstacles[0]: a plate"));
+  CHECK(refused(R"(silo.obstacles=[{"x": 0, "y": 3, "diameter": 1}])") == "");  // a disc is a cylinder
   CHECK(refused("contact.friction=0") == "");  // and with it the spins off: fix nve
   CHECK(contains(lammps_decks(parse_scenario(kSmall, "small", {"contact.friction=0", "walls.friction=0"}), 0, GrainState{}, 1).flow,
                  "fix move all nve\n"));

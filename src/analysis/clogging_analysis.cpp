@@ -125,7 +125,9 @@ nlohmann::json analyze_clogging(const std::string& dir) {
     std::string obstacle = "none";
     if (silo.contains("obstacles") && silo["obstacles"].is_array() && !silo["obstacles"].empty()) {
       std::ostringstream o;
-      o << "y = " << silo["obstacles"][0].at("y").get<double>();
+      const auto& first = silo["obstacles"][0];
+      if (first.contains("y")) o << "y = " << first.at("y").get<double>();
+      else o << "a plate from y = " << first.at("from").at(1).get<double>() << " to " << first.at("to").at(1).get<double>();
       obstacle = o.str();
     }
     // Rows: member,avalanche,start,duration,grains,pulses,arch_grains,arch_span,arch_apex.

@@ -36,8 +36,8 @@ std::vector<WallSegment> SiloGeometry::walls(bool outlet_closed) const {
     for (double x = L + rb; x + rb <= R + 1e-9; x += db)
       if (outlet_closed || x + rb <= outlet_left + 1e-9 || x - rb >= outlet_right - 1e-9) w.push_back({{x, 0}, {x, 0}, rb});
   }
-  // Obstacles last: discs as segments of zero length, as the rough base's.
-  for (const Obstacle& o : obstacles) w.push_back({{o.x, o.y}, {o.x, o.y}, o.radius});
+  // Obstacles last: discs as segments of zero length, as the rough base's; plates as capsules.
+  for (const Obstacle& o : obstacles) w.push_back({o.a, o.b, o.radius});
   return w;
 }
 

@@ -7,6 +7,7 @@
 // from the outlet's corners up to the side walls, which then begin where they meet them.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "contact/vec2.h"
@@ -26,10 +27,16 @@ struct SiloGeometry {
   double outlet_right = 5;   // x of the outlet's right corner, e + D/2
   double wall_top = 1e6;     // side walls reach this high (far above any grain)
   double base_grain_diameter = 0;  // > 0: fixed discs along the base, centred on y = 0 (a rough base)
+  // Fixed in the silo: a disc (a == b, its centre) or a plate, the segment a-b thickened by
+  // `radius` on each side (a capsule; 0: a thin plate).
   struct Obstacle {
-    double x = 0, y = 0, radius = 0;
+    Vec2 a, b;
+    double radius = 0;
+    bool is_disc() const { return a.x == b.x && a.y == b.y; }
+    double length() const { return std::hypot(b.x - a.x, b.y - a.y); }
+    double area() const { return 2 * radius * length() + std::numbers::pi * radius * radius; }
   };
-  std::vector<Obstacle> obstacles;  // fixed discs inside the silo (an insert above the outlet)
+  std::vector<Obstacle> obstacles;  // inserts, above the outlet say
   double hopper_angle = 0;  // the hopper walls' angle from the vertical, radians in (0, pi/2); 0: a flat base
 
   bool has_hopper() const { return hopper_angle > 0; }
@@ -49,8 +56,15 @@ struct SiloGeometry {
 
   // Whether a disc of radius r at (x, y) would overlap an obstacle.
   bool hits_obstacle(double x, double y, double r) const {
-    for (const Obstacle& o : obstacles)
-      if ((x - o.x) * (x - o.x) + (y - o.y) * (y - o.y) < (r + o.radius) * (r + o.radius)) return true;
+    for (const Obstacle& o : obstacles) {
+      Vec2 c = o.a;  // the obstacle's point nearest the disc
+      if (!o.is_disc()) {
+        const Vec2 ab{o.b.x - o.a.x, o.b.y - o.a.y};
+        const double t = std::clamp(((x - o.a.x) * ab.x + (y - o.a.y) * ab.y) / (ab.x * ab.x + ab.y * ab.y), 0.0, 1.0);
+        c = {o.a.x + t * ab.x, o.a.y + t * ab.y};
+      }
+      if ((x - c.x) * (x - c.x) + (y - c.y) * (y - c.y) < (r + o.radius) * (r + o.radius)) return true;
+    }
     return false;
   }
 

@@ -28,7 +28,7 @@ namespace {
 // The obstacles' area and the hopper's missing corners, which the poured column must rise around.
 double blocked_area(const Scenario& s) {
   double area = silo_geometry(s).hopper_missing_area();
-  for (const auto& o : s.silo.obstacles) area += std::numbers::pi * o.radius * o.radius;
+  for (const auto& o : s.silo.obstacles) area += o.area();
   return area;
 }
 
@@ -51,7 +51,7 @@ struct SpeciesDraw {
       order.insert(order.end(), static_cast<std::size_t>(s.species[a].count), static_cast<std::uint8_t>(a));
       next_id.push_back(s.species[a].first_id);
     }
-    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[static_cast<std::size_t>(rng.uniform() * k) % k]);
+    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k)) % k]);
   }
   const Scenario::Species& of(std::size_t k) const { return s.species[order.empty() ? 0 : order[k]]; }
   std::uint32_t id(std::size_t k) { return order.empty() ? static_cast<std::uint32_t>(k) : next_id[order[k]]++; }

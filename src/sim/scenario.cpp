@@ -539,12 +539,26 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   const json& obstacles = r.at(pointer_of("silo.obstacles"));
   for (std::size_t k = 0; !obstacles.is_null() && k < obstacles.size(); ++k) {
     const std::string at = "silo.obstacles[" + std::to_string(k) + "]";
-    const SiloGeometry::Obstacle o{obstacles[k]["x"].get<double>(), obstacles[k]["y"].get<double>(),
-                                   obstacles[k]["diameter"].get<double>() / 2};
-    require(o.radius > 0, origin, at + ".diameter", "must be > 0, got " + num(2 * o.radius));
-    require(std::fabs(o.x) + o.radius < s.silo.width / 2, origin, at, "reaches the side walls (|x| + diameter/2 must be < W/2 = " +
-            num(s.silo.width / 2) + ")");
-    require(o.y - o.radius > 0, origin, at, "reaches the base (y - diameter/2 must be > 0)");
+    const json& e = obstacles[k];
+    SiloGeometry::Obstacle o;
+    std::string half = "diameter/2";
+    if (e.contains("from")) {  // a plate
+      o.a = {e["from"][0].get<double>(), e["from"][1].get<double>()};
+      o.b = {e["to"][0].get<double>(), e["to"][1].get<double>()};
+      o.radius = e.value("thickness", 0.0) / 2;
+      half = "thickness/2";
+      require(o.radius >= 0, origin, at + ".thickness", "must be >= 0, got " + num(2 * o.radius));
+      require(!o.is_disc(), origin, at, "has zero length (from and to are the same point): a disc is {x, y, diameter}");
+    } else {
+      o.a = o.b = {e["x"].get<double>(), e["y"].get<double>()};
+      o.radius = e["diameter"].get<double>() / 2;
+      require(o.radius > 0, origin, at + ".diameter", "must be > 0, got " + num(2 * o.radius));
+    }
+    for (const Vec2& p : {o.a, o.b}) {
+      require(std::fabs(p.x) + o.radius < s.silo.width / 2, origin, at, "reaches the side walls (|x| + " + half +
+              " must be < W/2 = " + num(s.silo.width / 2) + ")");
+      require(p.y - o.radius > 0, origin, at, "reaches the base (y - " + half + " must be > 0)");
+    }
     s.silo.obstacles.push_back(o);
   }
 
@@ -559,8 +573,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
                 " less two diameters (reinserted grains land on top): add grains or widen the angle");
     for (std::size_t k = 0; k < s.silo.obstacles.size(); ++k) {
       const auto& o = s.silo.obstacles[k];
-      require(!g.outside_hopper(o.x, o.y, o.radius), origin, "silo.obstacles[" + std::to_string(k) + "]",
-              "reaches a hopper wall (silo.hopper.angle)");
+      require(!g.outside_hopper(o.a.x, o.a.y, o.radius) && !g.outside_hopper(o.b.x, o.b.y, o.radius), origin,
+              "silo.obstacles[" + std::to_string(k) + "]", "reaches a hopper wall (silo.hopper.angle)");
     }
   }
 

@@ -57,7 +57,7 @@ struct Scenario {
     Outlet outlet;
     double fill_height = 305;  // H, estimated from the grain count (or given instead of it)
     double base_grain_diameter = 0;  // 0: flat base; > 0: a row of fixed discs on it (rough base)
-    std::vector<SiloGeometry::Obstacle> obstacles;  // silo.obstacles: fixed discs (x, y, radius)
+    std::vector<SiloGeometry::Obstacle> obstacles;  // silo.obstacles: fixed discs and plates
     double hopper_angle = 0;  // silo.hopper.angle in radians from the vertical; 0: a flat base
   } silo;
 

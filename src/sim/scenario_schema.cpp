@@ -18,7 +18,7 @@ const std::vector<Key>& schema() {
       {"silo.base.grain_diameter", Kind::Number, 0.0,
        "0: a flat base; > 0: a rough base, a row of fixed discs of this diameter centred on y = 0, touching, from the left wall; the open outlet cuts out those reaching into it", false},
       {"silo.obstacles", Kind::ObstacleList, nullptr,
-       "fixed discs in the silo, [{\"x\", \"y\", \"diameter\"}, ...] (x from the base centre, y above the base): an insert above the outlet", false},
+       "fixed obstacles in the silo (x from the base centre, y above the base): discs {\"x\", \"y\", \"diameter\"} and plates {\"from\": [x, y], \"to\": [x, y], \"thickness\" (default 0)}, any number: inserts above the outlet", false},
       {"silo.hopper.angle", Kind::OptionalNumber, nullptr,
        "a hopper: its walls' angle from the vertical in degrees, (0, 90]; they rise from the outlet's corners to the side walls, which begin there (90: the flat base)", false},
       {"silo.fill_height", Kind::OptionalNumber, nullptr, "H, settled fill height; sets grains.count (give one of the two)"},
@@ -251,14 +251,21 @@ void check_type(const Key& key, const json& v, const std::string& origin) {
       for (std::size_t k = 0; k < v.size(); ++k) {
         const std::string at = key.path + "[" + std::to_string(k) + "]";
         if (!v[k].is_object()) throw ScenarioError(origin + ": '" + at + "' must be an object, got " + type_name(v[k]));
+        // A plate names from, to or thickness; any other entry is a disc {x, y, diameter}.
+        const bool plate = v[k].contains("from") || v[k].contains("to") || v[k].contains("thickness");
+        const std::vector<std::string> fields = plate ? std::vector<std::string>{"from", "to", "thickness"}
+                                                      : std::vector<std::string>{"x", "y", "diameter"};
+        auto finite = [](const json& x) { return x.is_number() && std::isfinite(x.get<double>()); };
         for (auto f = v[k].begin(); f != v[k].end(); ++f) {
-          if (f.key() != "x" && f.key() != "y" && f.key() != "diameter") refuse_unknown_field(origin, at, f.key(), {"x", "y", "diameter"});
-          if (!f.value().is_number() || !std::isfinite(f.value().get<double>()))
-            throw ScenarioError(origin + ": '" + at + "." + f.key() + "' must be a finite number, got " +
-                                f.value().dump(-1, ' ', false, json::error_handler_t::replace));
+          if (std::find(fields.begin(), fields.end(), f.key()) == fields.end()) refuse_unknown_field(origin, at, f.key(), fields);
+          const bool point = f.key() == "from" || f.key() == "to";
+          if (point ? !(f.value().is_array() && f.value().size() == 2 && finite(f.value()[0]) && finite(f.value()[1]))
+                    : !finite(f.value()))
+            throw ScenarioError(origin + ": '" + at + "." + f.key() + "' must be " + (point ? "[x, y], two finite numbers" : "a finite number") +
+                                ", got " + f.value().dump(-1, ' ', false, json::error_handler_t::replace));
         }
-        for (const char* req : {"x", "y", "diameter"})
-          if (!v[k].contains(req)) throw ScenarioError(origin + ": '" + at + "' needs '" + req + "'");
+        for (const std::string& req : fields)
+          if (req != "thickness" && !v[k].contains(req)) throw ScenarioError(origin + ": '" + at + "' needs '" + req + "'");
       }
       break;
     case Kind::SpeciesList:

@@ -80,16 +80,26 @@ void VtkDump::write_walls(const std::vector<WallSegment>& walls, const std::vect
   std::vector<std::int64_t> conn, offsets;
   std::vector<std::int32_t> kind;
   x0_ = 1e300, x1_ = -1e300;
-  // A segment is a line; a disc (a rough base's grain, an obstacle) its circle, a closed polyline.
+  // A segment is a line; a disc (a rough base's grain, an obstacle) its circle, a closed polyline;
+  // a thick plate its outline, two half circles joined.
   auto add = [&](const WallSegment& s, int k) {
     std::vector<Vec2> line = {s.a, s.b};
+    constexpr int kSides = 32;
     if (s.radius > 0 && s.a.x == s.b.x && s.a.y == s.b.y) {
-      constexpr int kSides = 32;
       line.clear();
       for (int j = 0; j <= kSides; ++j) {
         const double phi = 2 * std::numbers::pi * (j % kSides) / kSides;
         line.push_back({s.a.x + s.radius * std::cos(phi), s.a.y + s.radius * std::sin(phi)});
       }
+    } else if (s.radius > 0) {
+      line.clear();
+      const double along = std::atan2(s.b.y - s.a.y, s.b.x - s.a.x);
+      for (const auto& [end, start] : {std::pair{s.b, along - std::numbers::pi / 2}, std::pair{s.a, along + std::numbers::pi / 2}})
+        for (int j = 0; j <= kSides / 2; ++j) {
+          const double phi = start + std::numbers::pi * j / (kSides / 2);
+          line.push_back({end.x + s.radius * std::cos(phi), end.y + s.radius * std::sin(phi)});
+        }
+      line.push_back(line.front());
     }
     for (const Vec2& p : line) {
       pts.insert(pts.end(), {p.x, std::min(p.y, top), 0.0});

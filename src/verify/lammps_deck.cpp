@@ -76,7 +76,7 @@ std::string model(const Scenario& s, bool outlet_closed) {
   for (std::size_t k = 0; k < g.obstacles.size(); ++k) {  // fixed discs: cylinders along z
     const auto& o = g.obstacles[k];
     const std::string name = "obstacle_" + std::to_string(k);
-    d += "region " + name + " cylinder z " + exact_text(o.x) + " " + exact_text(o.y) + " " + exact_text(o.radius) +
+    d += "region " + name + " cylinder z " + exact_text(o.a.x) + " " + exact_text(o.a.y) + " " + exact_text(o.radius) +
          " -10 10 side out units box\n";
     walls.push_back(name);
   }
@@ -134,6 +134,9 @@ void check_lammps_scenario(const Scenario& s) {
   if (!s.effects.reinsertion) refuse("effects.reinsertion", "off: grains removed instead of reinserted");
   if (!s.effects.sampling) refuse("effects.sampling", "off");
   if (s.silo.base_grain_diameter > 0) refuse("silo.base.grain_diameter", "a rough base of fixed discs");
+  for (std::size_t k = 0; k < s.silo.obstacles.size(); ++k)
+    if (!s.silo.obstacles[k].is_disc())
+      refuse("silo.obstacles[" + std::to_string(k) + "]", "a plate (a capsule: no region of LAMMPS' 2021 set has its round ends; discs are cylinders)");
   if (s.several_species()) refuse("grains.species", "several species (the decks have one atom type)");
   if (s.filling.lattice_spacing < 1) refuse("filling.lattice_spacing", "below 1: an overlapping filling relaxed at a capped speed");
   const long transient = steps_of(s.time.transient, s.time.dt);
