@@ -68,16 +68,17 @@ int without_gil(F&& command, std::optional<py::error_already_set>& callback_erro
   return rc;
 }
 
-int run(const PyScenario& p, const std::string& out, bool resume, int threads, const std::string& backend,
+int run(const PyScenario* p, const std::string& out, bool resume, int threads, const std::string& backend,
         double checkpoint_minutes, bool quiet, const std::function<void(py::dict)>& progress) {
   console::set_quiet(quiet);
-  name_call("run(" + p.origin + ")");
+  name_call("run(" + (resume ? "resume=" + out : p ? p->origin : std::string("None")) + ")");
   cli::RunOptions o;
   o.out_dir = out;
-  if (resume) {
+  if (resume) {  // the folder holds the scenario and the backend
     o.resume_dir = out;
   } else {
-    o.file = p.origin, o.scenario_text = p.text, o.sets = p.overrides;
+    if (!p) throw ScenarioError("run: give a scenario, or resume=True with out= an interrupted run's folder");
+    o.file = p->origin, o.scenario_text = p->text, o.sets = p->overrides;
     o.backend = backend, o.backend_given = true;
   }
   o.threads = threads;

@@ -54,7 +54,7 @@ def run(scenario, out=None, threads=0, backend="native", resume=False, progress=
     if resume:
         if out is None:
             raise _core.ScenarioError("run(resume=True) needs out=, the folder of the interrupted run")
-        core = Scenario.from_dict({})._core  # unused: the folder holds the scenario
+        core = None  # the folder holds the scenario
     else:
         core = _scenario(scenario)._core
         if out is None:
