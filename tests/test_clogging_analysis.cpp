@@ -91,7 +91,7 @@ TEST_CASE("a_clogging_sweeps_folder_is_read_each_members_first_avalanche_left_ou
     std::ofstream csv(dir + "/" + folder + "/avalanches.csv");
     csv << "member,avalanche,start,duration,grains,pulses,arch_grains,arch_span,arch_apex\n";
     for (int m = 0; m < 2; ++m)
-      for (int k = 0; k < 3; ++k) csv << m << ',' << k << ",0,1," << (k == 0 ? 1000 : D * (10 + m + k)) << ",1,5,3.5,2\n";
+      for (int k = 0; k < 3; ++k) csv << m << ',' << k << ",0,1," << (k == 0 ? 1000 : D * (10 + m + k)) << ',' << 1 + k * m << ",5,3.5,2\n";
   }
   std::ofstream(dir + "/sweep.json") << sweep.dump();
   REQUIRE(is_clogging_results(dir));
@@ -100,6 +100,7 @@ TEST_CASE("a_clogging_sweeps_folder_is_read_each_members_first_avalanche_left_ou
   CHECK(a["configurations"][0]["avalanches"] == 4);
   CHECK(a["configurations"][0]["mean_size"]["value"].get<double>() == doctest::Approx(3 * 12.0));  // 3 x (11, 12, 12, 13)
   CHECK(a["configurations"][1]["arch_span"]["value"].get<double>() == doctest::Approx(3.5));
+  CHECK(a["configurations"][1]["pulses_per_avalanche"].get<double>() == doctest::Approx(1.75));  // 1, 1, 2, 3
   CHECK(a["mean_size_against_width"]["none"]["preferred"] == "");  // two widths: no law
   CHECK(clogging_report(a).find("| D4_e0 | 4 | none | 4 | 48 +-") != std::string::npos);
   // silo plot draws the size distributions and <s> against D from fits.json.

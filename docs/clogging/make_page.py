@@ -85,7 +85,7 @@ def main(silo):
         print(f"Not run yet ({done} of {planned} members).\n")
     else:
         print("| D | avalanches | mean size <s> | tail scale s0 | s0 / <s> | clogging probability per grain | arch span | "
-              "mean duration |\n|---|---|---|---|---|---|---|---|")
+              "mean duration | pulses per avalanche |\n|---|---|---|---|---|---|---|---|---|")
         for c in flat["configurations"]:
             m, t = c["mean_size"], c["exponential_tail"]
             ratio = t["scale"] / m["value"] if t["scale"] and m["value"] else None
@@ -93,7 +93,8 @@ def main(silo):
             print(f"| {fmt(c['outlet_width'])} | {c['avalanches']} | {fmt(m['value'], m['error'])} | "
                   f"{fmt(t['scale'], t['error'])} | {fmt(ratio, ratio_err, 2)} | "
                   f"{fmt(c['clog_probability_per_grain']['value'], c['clog_probability_per_grain']['error'])} | "
-                  f"{fmt(c['arch_span']['value'], c['arch_span']['error'])} | {fmt(c['mean_duration'])} |")
+                  f"{fmt(c['arch_span']['value'], c['arch_span']['error'])} | {fmt(c['mean_duration'])} | "
+                  f"{fmt(c.get('pulses_per_avalanche'), None, 2)} |")
         print("\nAn exponential size distribution has s0 = <s> (its tail above the median has the scale of the whole); "
               "the published distributions in 2D and 3D silos have exponential tails (To, Lai & Pak 2001; Janda et al. "
               "2008).\n")
@@ -112,13 +113,20 @@ def main(silo):
         print(f"Not run yet ({done_o} of {planned_o} members).\n")
     else:
         base = {c["outlet_width"]: c["mean_size"] for c in (flat or {}).get("configurations", [])}
-        print("| D | obstacle centre | avalanches | <s> | <s> / flat |\n|---|---|---|---|---|")
+        print("| D | obstacle centre | avalanches | <s> | <s> / flat | pulses per avalanche |\n|---|---|---|---|---|---|")
         for c in obstacle["configurations"]:
             m, b = c["mean_size"], base.get(c["outlet_width"])
             ratio = m["value"] / b["value"] if b and m["value"] and b["value"] else None
             err = ratio * math.hypot(m["error"] / m["value"], b["error"] / b["value"]) if ratio and m["error"] and b["error"] else None
             print(f"| {fmt(c['outlet_width'])} | {c['obstacle']} | {c['avalanches']} | {fmt(m['value'], m['error'])} | "
-                  f"{fmt(ratio, err, 2)} |")
+                  f"{fmt(ratio, err, 2)} | {fmt(c.get('pulses_per_avalanche'), None, 2)} |")
+        stubborn = [c for c in obstacle["configurations"] if (c.get("pulses_per_avalanche") or 0) > 2]
+        if stubborn:
+            print("\nWhere a clog takes more than two pulses on average (" +
+                  ", ".join(f"D = {fmt(c['outlet_width'])} with the obstacle at {c['obstacle']}: "
+                            f"{fmt(c['pulses_per_avalanche'], None, 2)}" for c in stubborn) +
+                  "), the obstacle narrows the way to the outlet, and the grains wedged under it are pushed by the pulse "
+                  "against it rather than out of the way.")
         print("\nZuriguel et al. (PRL 107, 278001, 2011) found that an obstacle above the outlet of a 2D silo makes "
               "avalanches much larger (clogging up to a hundredfold less likely) at a best height, and less so above "
               "and below it: a ratio above 1 that peaks at one height.\n")

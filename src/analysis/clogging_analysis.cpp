@@ -134,14 +134,14 @@ nlohmann::json analyze_clogging(const std::string& dir) {
     std::ifstream in(base + "/avalanches.csv");
     std::string line;
     std::getline(in, line);
-    std::vector<double> sizes, spans, durations;
+    std::vector<double> sizes, spans, durations, pulses;
     while (std::getline(in, line)) {
       std::vector<double> f;
       std::stringstream ss(line);
       for (std::string cell; std::getline(ss, cell, ',');) f.push_back(std::stod(cell));
       if (f.size() < 9) throw std::runtime_error(base + "/avalanches.csv: a row with " + std::to_string(f.size()) + " fields, not 9");
       if (f[1] == 0) continue;  // each member's first avalanche starts from the filling
-      sizes.push_back(f[4]), durations.push_back(f[3]);
+      sizes.push_back(f[4]), durations.push_back(f[3]), pulses.push_back(f[5]);
       if (f[6] > 0) spans.push_back(f[7]);
     }
     const SizeStatistics st = size_statistics(sizes, spans);
@@ -171,6 +171,8 @@ nlohmann::json analyze_clogging(const std::string& dir) {
                        {"clog_probability_per_grain", {{"value", number(st.clog_probability)}, {"error", number(st.clog_probability_error)}}},
                        {"arch_span", {{"value", number(st.mean_span)}, {"error", number(st.span_error)}}},
                        {"mean_duration", number(mean_of(durations))},
+                       // Pulses it took to start each avalanche: 1 when every pulse breaks its clog.
+                       {"pulses_per_avalanche", number(mean_of(pulses))},
                        {"clog_picture", example},
                        {"sizes", sizes}});
     if (st.avalanches >= 2) by_obstacle[obstacle].push_back({D, st.mean, st.mean_error});
@@ -207,14 +209,16 @@ std::string clogging_report(const nlohmann::json& a) {
     return std::string(buf);
   };
   out << "# Clogging\n\n" << a.at("rules").get<std::string>() << ".\n\n";
-  out << "| configuration | D | obstacle | avalanches | <s> | tail scale s0 | p per grain | arch span |\n|---|---|---|---|---|---|---|---|\n";
+  out << "| configuration | D | obstacle | avalanches | <s> | tail scale s0 | p per grain | arch span | pulses per avalanche |\n"
+         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : a.at("configurations"))
     out << "| " << c.at("folder").get<std::string>() << " | " << c.at("outlet_width").get<double>() << " | "
         << c.at("obstacle").get<std::string>() << " | " << c.at("avalanches").get<long>() << " | "
         << with_error(c["mean_size"]["value"], c["mean_size"]["error"]) << " | "
         << with_error(c["exponential_tail"]["scale"], c["exponential_tail"]["error"]) << " | "
         << with_error(c["clog_probability_per_grain"]["value"], c["clog_probability_per_grain"]["error"]) << " | "
-        << with_error(c["arch_span"]["value"], c["arch_span"]["error"]) << " |\n";
+        << with_error(c["arch_span"]["value"], c["arch_span"]["error"]) << " | "
+        << with_error(c["pulses_per_avalanche"], nullptr) << " |\n";
   for (const auto& [obstacle, law] : a.at("mean_size_against_width").items()) {
     out << "\n<s> against D (obstacle " << obstacle << "):";
     for (const char* form : {"exponential", "power_law"}) {
