@@ -1,6 +1,6 @@
 // The clogging protocol (clogging.*, src/sim/clogging.h): the arch finder on constructed arches
 // (the lowest bridge is found, grains beside it are not in it, a chain that reaches one side only
-// is no arch); the pulse moves nothing outside its region; a flowing outlet is no clog; a narrow
+// is no arch; over an obstacle, the chains from each corner to it); the pulse moves nothing outside its region; a flowing outlet is no clog; a narrow
 // outlet clogs, each clog is recorded with an arch and broken, and a member stopped and resumed
 // mid-avalanche records the same avalanches, bit for bit.
 #include <cmath>
@@ -62,6 +62,31 @@ TEST_CASE("the_arch_finder_finds_the_lowest_bridge_over_the_outlet_and_nothing_e
   CHECK_FALSE(find_arch(st, c, g, 1.5).found());
   // A chain that reaches the left side only is no arch.
   c.erase(c.begin() + 5);  // grain 3's wall contact
+  CHECK_FALSE(find_arch(st, c, g, 6).found());
+}
+
+TEST_CASE("over_an_obstacle_the_arch_is_the_two_chains_from_the_base_to_it") {
+  // An obstacle over an outlet of width 3: one grain on each corner, each leaning on a grain that
+  // leans on the obstacle; nothing bridges the outlet beneath it.
+  const double r = 0.5;
+  GrainState st = grains({{-1.8, 0.45, 0, 0, 0, r}, {-0.95, 0.95, 0, 0, 0, r}, {0.95, 0.95, 0, 0, 0, r}, {1.8, 0.45, 0, 0, 0, r}});
+  SiloGeometry g = outlet_of_width(3);
+  g.obstacles.push_back({{0, 1.7}, {0, 1.7}, 0.6});
+  const long obstacle = static_cast<long>(g.walls(false).size()) - 1;
+  auto on_obstacle = [&](std::size_t a) {
+    ContactRecord c = on_wall(st, a, -st.x[a] / std::hypot(st.x[a], 1.7 - st.y[a]), (1.7 - st.y[a]) / std::hypot(st.x[a], 1.7 - st.y[a]));
+    c.wall = obstacle;
+    return c;
+  };
+  std::vector<ContactRecord> c = {touching(st, 0, 1), touching(st, 2, 3), on_obstacle(1), on_obstacle(2),
+                                  on_wall(st, 0, 0.3, -0.95), on_wall(st, 3, -0.3, -0.95)};
+  const Arch a = find_arch(st, c, g, 6);
+  REQUIRE(a.found());
+  CHECK(a.grains == std::vector<std::uint32_t>{0, 1, 2, 3});
+  CHECK(a.span == doctest::Approx((1.8 - 0.3 * r) - (-1.8 + 0.3 * r)));
+  CHECK(a.apex == doctest::Approx(0.95));
+  // One side open: the grains flow past the obstacle there, no clog's arch.
+  c.erase(c.begin() + 3);
   CHECK_FALSE(find_arch(st, c, g, 6).found());
 }
 

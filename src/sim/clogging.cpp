@@ -44,15 +44,20 @@ Arch find_arch(const GrainState& st, const std::vector<ContactRecord>& contacts,
   for (std::size_t i = 0; i < st.size(); ++i) index[st.id[i]] = i, r_max = std::max(r_max, st.radius[i]);
   const std::size_t n = st.size();
   auto low = [&](std::size_t i) { return st.y[i] < height; };
-  // Each grain's wall contacts nearest the outlet on either side (x of the contact point), and
-  // its neighbours through grain contacts.
+  // The obstacles are the last walls of the open silo (SiloGeometry::walls).
+  const long first_obstacle = static_cast<long>(g.walls(false).size() - g.obstacles.size());
+  // Each grain's wall contacts nearest the outlet on either side (x of the contact point), whether
+  // it leans on an obstacle, and its neighbours through grain contacts.
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> left_anchor(n, -inf), right_anchor(n, inf);
+  std::vector<char> on_obstacle(n, 0);
   std::vector<std::vector<std::size_t>> neighbours(n);
   for (const ContactRecord& c : contacts) {
     const std::size_t i = c.grain <= max_id ? index[c.grain] : kNone;
     if (i == kNone || !low(i)) continue;
-    if (c.wall >= 0) {
+    if (c.wall >= first_obstacle && !g.obstacles.empty()) {
+      on_obstacle[i] = 1;
+    } else if (c.wall >= 0) {
       const double x = st.x[i] + c.nx * st.radius[i];
       if (x < e) left_anchor[i] = std::max(left_anchor[i], x);
       else right_anchor[i] = std::min(right_anchor[i], x);
@@ -62,38 +67,51 @@ Arch find_arch(const GrainState& st, const std::vector<ContactRecord>& contacts,
       neighbours[i].push_back(j), neighbours[j].push_back(i);
     }
   }
-  // Dijkstra from every left-anchored grain, a grain costing its height (shifted positive): the
-  // chain reaching a right-anchored grain at the least summed height is the lowest bridge.
-  std::vector<double> dist(n, inf);
-  std::vector<std::size_t> from(n, kNone);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  // Dijkstra from every source grain, a grain costing its height (shifted positive): the chain
+  // reaching a target grain at the least summed height is the lowest; from its end to its start.
   auto cost = [&](std::size_t i) { return st.y[i] + r_max + 1; };
-  for (std::size_t i = 0; i < n; ++i)
-    if (left_anchor[i] > -inf) dist[i] = cost(i), queue.push({dist[i], i});
-  std::size_t end = kNone;
-  while (!queue.empty()) {
-    const auto [d, i] = queue.top();
-    queue.pop();
-    if (d > dist[i]) continue;
-    if (right_anchor[i] < inf) {
-      end = i;
-      break;
+  auto lowest_chain = [&](auto is_source, auto is_target) {
+    std::vector<double> dist(n, inf);
+    std::vector<std::size_t> from(n, kNone);
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    for (std::size_t i = 0; i < n; ++i)
+      if (is_source(i)) dist[i] = cost(i), queue.push({dist[i], i});
+    std::vector<std::size_t> chain;
+    while (!queue.empty()) {
+      const auto [d, i] = queue.top();
+      queue.pop();
+      if (d > dist[i]) continue;
+      if (is_target(i)) {
+        for (std::size_t k = i; k != kNone; k = from[k]) chain.push_back(k);
+        break;
+      }
+      for (const std::size_t j : neighbours[i])
+        if (d + cost(j) < dist[j]) dist[j] = d + cost(j), from[j] = i, queue.push({dist[j], j});
     }
-    for (const std::size_t j : neighbours[i])
-      if (d + cost(j) < dist[j]) dist[j] = d + cost(j), from[j] = i, queue.push({dist[j], j});
+    return chain;
+  };
+  auto left = [&](std::size_t i) { return left_anchor[i] > -inf; };
+  auto right = [&](std::size_t i) { return right_anchor[i] < inf; };
+  auto obstacle = [&](std::size_t i) { return on_obstacle[i] != 0; };
+  // One arch from side to side; or, over an obstacle, one on each side of it, corner to obstacle.
+  std::vector<std::size_t> chain = lowest_chain(left, right);  // right end first
+  if (chain.empty() && !g.obstacles.empty()) {
+    const std::vector<std::size_t> to_obstacle = lowest_chain(left, obstacle), from_obstacle = lowest_chain(obstacle, right);
+    if (!to_obstacle.empty() && !from_obstacle.empty()) {
+      chain = from_obstacle;
+      chain.insert(chain.end(), to_obstacle.begin(), to_obstacle.end());
+    }
   }
   Arch arch;
-  if (end == kNone) return arch;
-  std::size_t start = end;
-  for (std::size_t i = end; i != kNone; i = from[i]) {
+  if (chain.empty()) return arch;
+  for (const std::size_t i : chain) {
     arch.grains.push_back(st.id[i]);
     arch.apex = std::max(arch.apex, st.y[i]);
     arch.xyr.insert(arch.xyr.begin(), {st.x[i], st.y[i], st.radius[i]});
-    start = i;
   }
   std::reverse(arch.grains.begin(), arch.grains.end());
-  arch.span = right_anchor[end] - left_anchor[start];
+  arch.span = right_anchor[chain.front()] - left_anchor[chain.back()];
   return arch;
 }
 

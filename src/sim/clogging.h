@@ -45,7 +45,9 @@ Avalanche avalanche_from_json(const nlohmann::json& j);
 bool at_rest_near_outlet(const GrainState& st, const SiloGeometry& g, double rest_speed);
 
 // The lowest chain bridging the outlet in the contacts `contacts` (one force evaluation's, the
-// backend's recorded list); chains run through grains below `height` only.
+// backend's recorded list); chains run through grains below `height` only. Where no chain runs
+// from side to side and an obstacle stands over the outlet, the clog's arch is the lowest chain on
+// each side of it, from the base to the obstacle, joined (its span from corner to corner).
 Arch find_arch(const GrainState& st, const std::vector<ContactRecord>& contacts, const SiloGeometry& g, double height);
 
 // x, y, radius of the grains within 3 D of the outlet's centre and below y = 3 D: the picture of
