@@ -177,7 +177,14 @@ def comparison(flat, obstacle):
             C = exp_fit["parameters"]["C"]
             text += (f"As exp(C D^2), C = {fmt(C['value'], C['error'])}; the clogging probability per grain, "
                      f"1/(<s> + 1), then falls as exp(-C D^2), the form Thomas & Durian (2015) found in 2D. ")
-        if preferred == "exponential":
+        power = law.get("power_law")
+        if power and not power.get("converged"):
+            Dc = power["parameters"].get("D_c", {})
+            text += (f"A divergence A (D_c - D)^-gamma finds no critical width in these data: its fit runs D_c off to "
+                     f"{fmt(Dc.get('value'), Dc.get('error'), 2)} and does not converge, so exp(C D^2) is the form that "
+                     "describes them, as in the 2D experiments (Janda et al. 2008); Pérez's 2D simulation preferred a "
+                     "divergence.")
+        elif preferred == "exponential":
             text += ("Akaike's criterion prefers the exponential form over a divergence at a critical width over these "
                      "widths, as the 2D experiments do (Janda et al. 2008); Pérez's 2D simulation preferred a divergence.")
         elif preferred == "power_law":
