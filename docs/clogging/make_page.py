@@ -157,7 +157,7 @@ def comparison(flat, obstacle):
         below = [w for w, r, e in tails if r + 2 * e < 1]
         lo, hi = min(r for _, r, _ in tails), max(r for _, r, _ in tails)
         print(f"- **Exponential tail** (To, Lai & Pak 2001; Janda et al. 2008; in a 2D simulation of polydisperse discs, "
-              f"Pérez 2008): above its median each distribution falls exponentially (the figure `avalanche_sizes.png` of "
+              f"Pérez, arXiv:0705.1744): above its median each distribution falls exponentially (the figure `avalanche_sizes.png` of "
               f"`silo plot docs/clogging/flat`), with a scale s0 of {fmt(lo, None, 2)} to {fmt(hi, None, 2)} times the "
               f"mean. A pure exponential has 1; "
               + (f"at D = {', '.join(fmt(w) for w in below)} the ratio is more than two errors below it: fewer of the "
