@@ -15,7 +15,7 @@ namespace py = pybind11;
 
 // A scenario as the CLI sees one: its text, where it came from and the --set overrides, parsed.
 struct PyScenario {
-  std::string origin;  // the file, or "<dict>"
+  std::string origin;  // the file, or the name a dict was given (Scenario.from_dict)
   std::string text;
   std::vector<std::string> overrides;  // "key=<JSON>", in order, one per key
   Scenario parsed;

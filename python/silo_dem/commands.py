@@ -4,6 +4,7 @@ Each releases the GIL while it computes. Ctrl-C (SIGINT) or SIGTERM during a cal
 the running members, as in the CLI, then raises KeyboardInterrupt; the same call with
 resume=True (run) or again (sweep) continues where it stopped."""
 import os
+import re
 import tempfile
 
 from . import _core
@@ -89,7 +90,8 @@ def crosscheck(scenario, out, backends="native,box2d", threads=0, paired=False, 
     path = s.origin
     tmp = None
     if not os.path.isfile(path):  # built from a dict: the command reads files
-        tmp = tempfile.NamedTemporaryFile("w", suffix=".json", prefix=f"{s.name}_", delete=False)
+        stem = re.sub(r"[^A-Za-z0-9_.-]", "_", s.name) or "scenario"  # a name need not be a file name
+        tmp = tempfile.NamedTemporaryFile("w", suffix=".json", prefix=f"{stem}_", delete=False)
         tmp.write(s._core.text)
         tmp.close()
         path = tmp.name

@@ -26,8 +26,9 @@ class Scenario:
         return Scenario(_core.ScenarioCore.from_text(text, path))
 
     @staticmethod
-    def from_dict(d, name="<dict>"):
-        """A scenario from a dict of the file's form (nested sections, or none for the defaults)."""
+    def from_dict(d, name="scenario"):
+        """A scenario from a dict of the file's form (nested sections, or none for the defaults);
+        `name` names it in messages and, unless the dict has a "name", in results (results/<name>)."""
         return Scenario(_core.ScenarioCore.from_text(json.dumps(d), name))
 
     def set(self, key, value):
@@ -58,7 +59,7 @@ class Scenario:
 
     @property
     def origin(self):
-        """The file it was read from, or "<dict>"."""
+        """The file it was read from, or the name given to from_dict."""
         return self._core.origin
 
     @property
