@@ -50,6 +50,26 @@ void check_exit(int rc, const std::string& command, const std::string& dir) {
   if (rc != 0) throw std::runtime_error(command + " ended with exit code " + std::to_string(rc) + "; see " + dir + "/run.log");
 }
 
+// A Python progress callable called by a command: with the GIL taken; an exception it raises is
+// kept, to be raised once the command returns, and stops the command (its members checkpoint).
+struct PythonProgress {
+  const std::function<void(py::dict)>& callable;
+  std::optional<py::error_already_set> error;
+  template <class Fill>
+  void operator()(Fill fill) {
+    py::gil_scoped_acquire gil;
+    if (error) return;
+    try {
+      py::dict d;
+      fill(d);
+      callable(d);
+    } catch (py::error_already_set& e) {
+      error = std::move(e);
+      cli::request_stop();
+    }
+  }
+};
+
 // Runs `command` with the GIL released and the stop signals caught; errors from a Python callback
 // it invoked come back here.
 template <class F>
@@ -83,22 +103,15 @@ int run(const PyScenario* p, const std::string& out, bool resume, int threads, c
   }
   o.threads = threads;
   o.checkpoint_minutes = checkpoint_minutes;
-  std::optional<py::error_already_set> callback_error;
+  PythonProgress report{progress};
   if (progress)
     o.on_progress = [&](const EnsembleProgress& e) {
-      py::gil_scoped_acquire gil;
-      if (callback_error) return;
-      try {
-        py::dict d;
+      report([&](py::dict& d) {
         d["members_done"] = e.members_done, d["members"] = e.members;
         d["simulated_time"] = e.simulated_time, d["elapsed_seconds"] = e.elapsed_seconds;
-        progress(d);
-      } catch (py::error_already_set& err) {
-        callback_error = std::move(err);
-        cli::request_stop();  // the running members checkpoint; the callback's exception is raised
-      }
+      });
     };
-  const int rc = without_gil([&] { return cli::run_command(o); }, callback_error);
+  const int rc = without_gil([&] { return cli::run_command(o); }, report.error);
   check_exit(rc, "silo run", out);
   return rc;
 }
@@ -109,23 +122,14 @@ int sweep(const std::string& file, const std::string& out, int threads, bool qui
   name_call("sweep(" + file + ")");
   cli::SweepCommandOptions o;
   o.file = file, o.out = out, o.threads = threads;
-  std::optional<py::error_already_set> callback_error;
+  PythonProgress report{progress};
   std::mutex once;  // tasks end on several threads
   if (progress)
     o.on_task_done = [&](int done, int tasks) {
       std::lock_guard lock(once);
-      py::gil_scoped_acquire gil;
-      if (callback_error) return;
-      try {
-        py::dict d;
-        d["tasks_done"] = done, d["tasks"] = tasks;
-        progress(d);
-      } catch (py::error_already_set& err) {
-        callback_error = std::move(err);
-        cli::request_stop();
-      }
+      report([&](py::dict& d) { d["tasks_done"] = done, d["tasks"] = tasks; });
     };
-  const int rc = without_gil([&] { return cli::sweep_command(o, cli::stop_flag()); }, callback_error);
+  const int rc = without_gil([&] { return cli::sweep_command(o, cli::stop_flag()); }, report.error);
   check_exit(rc, "silo sweep", out);
   return rc;
 }
