@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
 
 #include "src/sim/member_run.h"
 #include "src/sim/scenario.h"
@@ -125,6 +126,32 @@ TEST_CASE("another_sweep_in_the_same_folder_is_refused") {
   Sweep other = sw;
   other.sets.push_back("contact.friction=0.2");
   CHECK_THROWS_WITH_AS(claim_sweep_folder(other, out), doctest::Contains("holds another sweep (set differs)"), ScenarioError);
+}
+
+TEST_CASE("a_sweep_may_gain_configurations_and_drop_those_that_never_ran") {
+  const Sweep sw = tiny_sweep("grow");
+  const std::string dir = test::scratch_path("grow"), out = dir + "/out";
+  claim_sweep_folder(sw, out);
+  const auto sweep_with = [&](const std::string& groups) {
+    std::ofstream(dir + "/tiny.sweep.json") << R"({"name": "tiny", "base": "base.json", "groups": [)" + groups + "]}";
+    return load_sweep(dir + "/tiny.sweep.json");
+  };
+  const auto recorded = [&] {
+    const auto record = nlohmann::json::parse(text_of(out + "/sweep.json"));
+    std::vector<std::string> folders;
+    for (const auto& c : record["configurations"]) folders.push_back(c["folder"]);
+    return folders;
+  };
+  claim_sweep_folder(sweep_with(R"({"outlet_widths": [3, 4, 5], "e": [0]})"), out);
+  CHECK(recorded() == std::vector<std::string>{"D3_e0", "D4_e0", "D5_e0"});
+  claim_sweep_folder(sweep_with(R"({"outlet_widths": [3, 5], "e": [0]})"), out);  // D4 never ran
+  CHECK(recorded() == std::vector<std::string>{"D3_e0", "D5_e0"});
+  fs::create_directories(out + "/D3_e0/members");
+  CHECK_THROWS_WITH_AS(claim_sweep_folder(sweep_with(R"({"outlet_widths": [5], "e": [0]})"), out),
+                       doctest::Contains("configuration D3_e0 is gone from the sweep file but its folder holds results"), ScenarioError);
+  CHECK_THROWS_WITH_AS(claim_sweep_folder(sweep_with(R"({"outlet_widths": [3, 5], "e": [0], "set": ["contact.friction=0.2"]})"), out),
+                       doctest::Contains("configuration D3_e0 differs"), ScenarioError);
+  CHECK(recorded() == std::vector<std::string>{"D3_e0", "D5_e0"});  // a refusal leaves the record
 }
 
 TEST_CASE("slurm_array_and_time_formats") {

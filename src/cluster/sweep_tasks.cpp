@@ -40,6 +40,26 @@ std::string settling_checkpoint(const std::string& settled_path) {
   return settled_path.substr(0, settled_path.size() - std::string(".ckpt").size()) + ".settling.ckpt";
 }
 
+// A study grows or shrinks between sessions (a width added, one never started dropped): a
+// configuration in both records must be the same, and one dropped must have left no folder.
+// Returns what forbids the change, or "" when the new list may replace the old.
+std::string configurations_conflict(const nlohmann::json& old, const nlohmann::json& mine, const std::string& out) {
+  if (!old.is_array()) return "configurations differs";
+  std::map<std::string, nlohmann::json> kept;
+  for (const auto& c : mine) kept[c.value("folder", "")] = c;
+  for (const auto& c : old) {
+    const std::string folder = c.value("folder", "");
+    const auto it = kept.find(folder);
+    if (it == kept.end()) {
+      if (fs::exists(fs::path(out) / folder))
+        return "configuration " + folder + " is gone from the sweep file but its folder holds results";
+    } else if (it->second != c) {
+      return "configuration " + folder + " differs";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string SweepTask::describe(const Sweep& sw) const {
@@ -75,12 +95,18 @@ void claim_sweep_folder(const Sweep& sw, const std::string& out) {
     // repository). Older records compare the canonical path, or the path as given.
     const char* base = old.is_discarded() ? "base" : old.contains("base_hash") ? "base_hash"
                                                    : old.contains("base_path") ? "base_path" : "base";
-    for (const char* k : {"configurations", base, "set", "backend"})
+    for (const char* k : {base, "set", "backend"})
       if (old.is_discarded() || !old.contains(k) || old[k] != mine[k])
         throw ScenarioError("--out " + out + " holds another sweep (" + std::string(k) +
                             " differs); choose another folder or remove that one");
-    if (old.value("same_scenario", nlohmann::json::object()) != mine["same_scenario"]) {
-      nlohmann::json updated = old;  // a record from before the pairs were listed: they are added
+    const std::string conflict = configurations_conflict(old.value("configurations", nlohmann::json()), mine["configurations"], out);
+    if (!conflict.empty())
+      throw ScenarioError("--out " + out + " holds another sweep (" + conflict + "); choose another folder or remove that one");
+    // Configurations added or dropped, or a record from before the pairs were listed: rewritten.
+    if (old["configurations"] != mine["configurations"] ||
+        old.value("same_scenario", nlohmann::json::object()) != mine["same_scenario"]) {
+      nlohmann::json updated = old;
+      updated["configurations"] = mine["configurations"];
       updated["same_scenario"] = mine["same_scenario"];
       write_file_atomically(record, updated.dump(2) + "\n");
     }

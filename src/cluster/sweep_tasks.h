@@ -34,7 +34,8 @@ struct SweepTask {
 std::vector<SweepTask> sweep_tasks(const Sweep& sw);
 
 // OUT/sweep.json: written on first use; a folder that holds another sweep is refused
-// (ScenarioError naming what differs).
+// (ScenarioError naming what differs). The same sweep with configurations added, or dropped
+// before they wrote anything, is the same study: the record takes the new list.
 void claim_sweep_folder(const Sweep& sw, const std::string& out);
 
 struct TaskControl {
