@@ -209,6 +209,11 @@ TEST_CASE("a_clogging_member_stopped_mid_avalanche_resumes_bit_for_bit") {
     if (first.result().avalanches.size() == 1 && first.phase() == MemberRun::Phase::Avalanches) break;
   }
   REQUIRE(first.phase() == MemberRun::Phase::Avalanches);
+  // What silo sweep --plan reports of it, read from the file alone.
+  const MemberResult saved = checkpointed_result(s, "native", 0, ckpt);
+  CHECK(saved.avalanches.size() == 1);
+  CHECK(saved.transient_steps + saved.sampling_steps == first.result().transient_steps + first.result().sampling_steps);
+  CHECK_THROWS_AS(checkpointed_result(s, "native", 1, ckpt), std::runtime_error);  // another member's file
   MemberRun resumed(s, "native", 0);
   resumed.load_checkpoint(ckpt);
   REQUIRE(resumed.run(RunControl{}));

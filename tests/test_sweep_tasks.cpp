@@ -86,6 +86,8 @@ TEST_CASE("a_stopped_task_continues_from_its_checkpoint_to_the_uninterrupted_res
   stopping.stop = &stop;
   CHECK(run_sweep_task(sw, a, tasks[3], stopping) == TaskOutcome::Stopped);
   CHECK(fs::exists(a + "/D3_e0/checkpoints/member_0001.ckpt"));
+  CHECK(task_checkpoint_status(sw, a, tasks[3]) == "checkpointed before the outlet opened");  // silo sweep --plan
+  CHECK(task_checkpoint_status(sw, a, tasks[2]).empty());
   CHECK(run_sweep_task(sw, a, tasks[3], {}) == TaskOutcome::Continued);
   CHECK(run_sweep_task(sw, b, tasks[3], {}) == TaskOutcome::Done);
   CHECK(!fs::exists(a + "/D3_e0/checkpoints/member_0001.ckpt"));

@@ -1,5 +1,6 @@
 #include "src/cli/sweep_commands.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -32,7 +33,9 @@ int print_plan(const Sweep& sw, const std::string& out, const std::vector<SweepT
   console::out("sweep %s: %zu configurations of %s, backend %s\n", sw.name.c_str(), sw.configs.size(), sw.base_file.c_str(),
               sw.backend.c_str());
   console::out("speed: %.3g particle-steps/s per core (%s)\n", speed.particle_steps_per_second, speed.how.c_str());
-  console::out("%6s  %-22s %14s %12s  %s\n", "index", "task", "particle-steps", "core-hours", "status");
+  int width = 22;  // the task column fits the longest name
+  for (const SweepTask& t : tasks) width = std::max(width, static_cast<int>(t.describe(sw).size()));
+  console::out("%6s  %-*s %14s %12s  %s\n", "index", width, "task", "particle-steps", "core-hours", "status");
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     const SweepTask& t = tasks[i];
     const bool done = fs::exists(out) && task_finished(sw, out, t);
@@ -41,13 +44,15 @@ int print_plan(const Sweep& sw, const std::string& out, const std::vector<SweepT
     finished += !needed;
     total += t.particle_steps;
     if (needed) left += t.particle_steps;
-    console::out("%6zu  %-22s %14.3g %12.3g  %s\n", i, t.describe(sw).c_str(), t.particle_steps,
+    const std::string checkpoint = done || !needed ? "" : task_checkpoint_status(sw, out, t);
+    console::out("%6zu  %-*s %14.3g %12.3g  %s\n", i, width, t.describe(sw).c_str(), t.particle_steps,
                 t.particle_steps / speed.particle_steps_per_second / 3600,
-                done ? "done" : needed ? "to do" : "not needed (every member it settles for is done)");
+                done ? "done" : !needed ? "not needed (every member it settles for is done)"
+                              : checkpoint.empty() ? "to do" : checkpoint.c_str());
   }
   for (const auto& c : sw.configs)
     if (c.same_as >= 0)
-      console::out("%6s  %-22s same scenario as %s: run once, shown under both names\n", "-", c.folder.c_str(),
+      console::out("%6s  %-*s same scenario as %s: run once, shown under both names\n", "-", width, c.folder.c_str(),
                   sw.configs[static_cast<std::size_t>(c.same_as)].folder.c_str());
   console::out("tasks: %zu (%d settle, %zu flow), %d done or not needed in %s\n", tasks.size(), settle, tasks.size() - settle,
               finished, out.c_str());
@@ -87,7 +92,7 @@ SweepCommands add_sweep_commands(CLI::App& app, SweepCommandOptions& o) {
   c.sweep->add_option("sweep", o.file, "sweep JSON file, e.g. scenarios/paper/quick.sweep.json")->required();
   c.sweep->add_option("--out", o.out, "folder (default results/<sweep name>)");
   c.sweep->add_option("--threads", o.threads, "tasks in parallel (default: all cores)")->check(thread_count());
-  c.sweep->add_flag("--plan", o.plan, "list the tasks, their cost in core-hours and what is done; run nothing");
+  c.sweep->add_flag("--plan", o.plan, "list the tasks, their cost in core-hours, what is done and how far checkpoints got; run nothing");
   c.sweep->add_option("--speed", o.speed, "particle-steps per second per core for the estimates (default: measured here)");
   c.sweep->add_flag("--slurm", o.slurm, "write Slurm job arrays over the unfinished tasks into OUT/slurm/");
   c.sweep->add_flag("--submit", o.submit, "with --slurm: submit them (OUT/slurm/submit.sh)");

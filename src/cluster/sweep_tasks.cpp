@@ -164,6 +164,25 @@ bool task_needed(const Sweep& sw, const std::string& out, const SweepTask& task)
   return false;
 }
 
+std::string task_checkpoint_status(const Sweep& sw, const std::string& out, const SweepTask& task) {
+  if (task.kind != SweepTask::Kind::Flow) return "";
+  const std::string path = checkpoint_file(config_dir(out, sw.configs.at(static_cast<std::size_t>(task.config))), task.member);
+  if (!fs::exists(path)) return "";
+  const Scenario s = config_scenario(sw, task.config);
+  try {
+    const MemberResult m = checkpointed_result(s, sw.backend, task.member, path);
+    const long flowing = m.transient_steps + m.sampling_steps;
+    if (flowing == 0) return "checkpointed before the outlet opened";
+    char text[160];
+    std::snprintf(text, sizeof text, "checkpointed at t = %.1f after the outlet opened", static_cast<double>(flowing) * s.time.dt);
+    std::string status = text;
+    if (s.clogging.on()) status += ", " + std::to_string(m.avalanches.size()) + " avalanches";
+    return status;
+  } catch (const std::exception& e) {
+    return std::string("its checkpoint is not usable: ") + e.what();
+  }
+}
+
 LocalSweep run_sweep_locally(const Sweep& sw, const std::string& out, int threads, const TaskControl& control, bool verbose) {
   LocalSweep result;
   const std::vector<SweepTask> tasks = sweep_tasks(sw);

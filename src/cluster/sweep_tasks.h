@@ -63,6 +63,10 @@ bool task_finished(const Sweep& sw, const std::string& out, const SweepTask& tas
 // settled silo is missing while a flow task it serves (that member, that filling) is not done.
 bool task_needed(const Sweep& sw, const std::string& out, const SweepTask& task);
 
+// A flow task's checkpoint as a status line ("checkpointed at t = 812.4 after the outlet
+// opened, 37 avalanches"); "" when it has none.
+std::string task_checkpoint_status(const Sweep& sw, const std::string& out, const SweepTask& task);
+
 struct LocalSweep {
   bool complete = false;   // false: stopped (control.stop) before every task finished
   int ran = 0;             // tasks computed (or continued from a checkpoint) by this call

@@ -232,6 +232,12 @@ void MemberRun::save_checkpoint(const std::string& path) const {
   w.write_file(path, fingerprint());
 }
 
+MemberResult checkpointed_result(const Scenario& s, const std::string& backend, int member, const std::string& path) {
+  CheckpointReader r(path, member_fingerprint(s, backend, member));
+  r.i64();  // the phase; the result follows (MemberRun::save_checkpoint)
+  return member_result_from_json(nlohmann::json::parse(r.text()));
+}
+
 void MemberRun::load_checkpoint(const std::string& path) {
   CheckpointReader r(path, fingerprint());
   phase_ = static_cast<Phase>(r.i64());

@@ -104,6 +104,10 @@ double outlet_centre_vy(const Scenario& s, const GrainState& st);
 // physics and sampling versions (src/core/physics_version.h), not the program's commit.
 std::string member_fingerprint(const Scenario& s, const std::string& backend, int member);
 
+// A member's result as its checkpoint at `path` holds it (what it had done when it was saved),
+// read without building the silo; std::runtime_error when the file is not this member's.
+MemberResult checkpointed_result(const Scenario& s, const std::string& backend, int member, const std::string& path);
+
 // What a shared settled silo must match: the scenario without what only matters once the outlet
 // opens (the outlet, the transient, the sampling), backend, member, physics version. The closed silo is
 // the same for every outlet, so the configurations of a sweep settle each member once.
