@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -28,11 +29,12 @@ constexpr std::uint64_t kGoldenHash = 0xe0ff2a382edbc9f3;  // of kPhysicsVersion
 
 // Softer grains and a longer step (the same steps per contact), so that it runs in seconds; large
 // enough for the two threads to split the pairs.
-Scenario golden_silo() {
-  return parse_scenario("{}", "golden.json",
-                        {"silo.width=30", "silo.outlet.width=8", "grains.count=3200", "reinsertion.below=1",
-                         "contact.stiffness=1e5", "time.dt=3e-4", "filling.max_settle_time=3", "time.transient=1",
-                         "time.duration=2", "ensemble.members=1", "ensemble.seed=7"});
+Scenario golden_silo(const std::vector<std::string>& more = {}) {
+  std::vector<std::string> sets = {"silo.width=30", "silo.outlet.width=8", "grains.count=3200", "reinsertion.below=1",
+                                   "contact.stiffness=1e5", "time.dt=3e-4", "filling.max_settle_time=3", "time.transient=1",
+                                   "time.duration=2", "ensemble.members=1", "ensemble.seed=7"};
+  sets.insert(sets.end(), more.begin(), more.end());
+  return parse_scenario("{}", "golden.json", sets);
 }
 
 template <class T>
@@ -40,9 +42,9 @@ void append(std::string& bytes, const std::vector<T>& v) {
   bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
 }
 
-std::uint64_t run_hash(int threads) {
-  const Scenario s = golden_silo();
-  MemberRun run(s, "native", 0);
+std::uint64_t run_hash(int threads, const std::vector<std::string>& more = {}, const std::string& backend = "native") {
+  const Scenario s = golden_silo(more);
+  MemberRun run(s, backend, 0);
   RunControl c;
   c.checkpoint_minutes = 0;
   c.threads = threads;
@@ -74,6 +76,35 @@ TEST_CASE("a_short_native_run_has_the_golden_bits_of_its_physics_version_on_one_
        "hash here; otherwise it broke bit-identity.");
   CHECK(one == two);
   CHECK(one == kGoldenHash);
+}
+
+// The laws beyond the paper's run on their own force path (engine/material_forces.h), with the
+// contacts' memory: their bits are fixed too, each composition's on one thread and on two. A
+// shorter run of the same silo.
+TEST_CASE("short_runs_of_the_other_contact_laws_have_their_golden_bits_on_one_and_two_threads") {
+  const std::vector<std::string> shorter = {"filling.max_settle_time=2", "time.transient=0.5", "time.duration=1"};
+  struct Law {
+    std::vector<std::string> sets;
+    std::uint64_t golden;
+    std::string backend = "native";
+  };
+  const Law laws[] = {
+      {{"contact.tangential=spring"}, 0x327b2c833e7ed34e},
+      {{"contact.tangential=spring"}, 0xba67b3a0667a3990, "box2d"},  // Box2D's pairs: the memory realigned at every step
+      {{"contact.normal=hertz", "contact.stiffness=2e6", "contact.tangential=mindlin", "contact.tangential_stiffness=2e6",
+        "contact.rolling=sds", "contact.rolling_stiffness=1e3", "contact.rolling_friction=0.1"}, 0x9b5da248a7ab1e1b},
+      {{"contact.normal=dmt", "contact.stiffness=1e6", "contact.surface_energy=0.1", "contact.restitution=0.7"}, 0x0be67b503eda5b57},
+  };
+  for (const Law& law : laws) {
+    std::vector<std::string> sets = shorter;
+    sets.insert(sets.end(), law.sets.begin(), law.sets.end());
+    // Box2D's pairs on one thread: the native cases check the team.
+    const std::uint64_t one = run_hash(1, sets, law.backend), two = law.backend == "box2d" ? one : run_hash(2, sets, law.backend);
+    INFO(law.backend, " ", law.sets.front(), std::string(law.sets.size() > 1 ? " ..." : ""), ": golden ", hex(law.golden), ", one thread ", hex(one),
+         ", two threads ", hex(two), ". A change meant to move the bits bumps kPhysicsVersion and records the new hash.");
+    CHECK(one == two);
+    CHECK(one == law.golden);
+  }
 }
 
 // The eccentric study's shipped members (docs/reproduction/study) are reused only while their
