@@ -59,37 +59,52 @@ class MaterialLaw {
 
   // The forces of one contact; `memory` is advanced by one step where `advance` is set.
   MaterialForce evaluate(const PairState& s, ContactMemory& memory, bool advance) const {
+    return dispatch<MaterialForce>([&]<NormalModel N, TangentialModel T, RollingModel R>() { return evaluate_as<N, T, R>(s, memory, advance); });
+  }
+  // The elastic energy stored in one contact: the normal spring's (and DMT's pull work), the
+  // tangential and the rolling springs'.
+  double energy(double overlap, double effective_radius, const ContactMemory& m) const {
+    return dispatch<double>([&]<NormalModel N, TangentialModel T, RollingModel R>() { return energy_as<N, T, R>(overlap, effective_radius, m); });
+  }
+
+  // The same with the composition known at compile time (params() must be it): branch-free, so
+  // that the engine's batches vectorise it (engine/material_batch.h), with the same bits.
+  template <NormalModel N, TangentialModel T, RollingModel R>
+  [[gnu::always_inline]] MaterialForce evaluate_as(const PairState& s, ContactMemory& memory, bool advance) const {
     // Normal: elastic part and the stiffness the dashpot scales with.
     double elastic, k, a = 0;
-    if (p_.normal == NormalModel::linear) {
+    if constexpr (N == NormalModel::linear) {
       elastic = p_.stiffness * s.overlap, k = p_.stiffness;
     } else {
       const HertzForce h = hertz_force(p_.stiffness, s.effective_radius, s.overlap);
       elastic = h.elastic, k = h.stiffness, a = h.radius;
-      if (p_.normal == NormalModel::dmt) elastic -= dmt_pull_off(p_.surface_energy, s.effective_radius);
+      if constexpr (N == NormalModel::dmt) elastic -= dmt_pull_off(p_.surface_energy, s.effective_radius);
     }
     const double gamma_n = alpha_ * std::sqrt(s.effective_mass * k);
     const double u_n = dot(s.u, s.n);
     const double fn = elastic + gamma_n * u_n;  // repulsive positive: u_n > 0 approaches
     // The load the Coulomb limits scale with: |F_n| with its dashpot; for DMT the elastic force
     // measured from the pull-off point, |F_el + 2 F_pull| (F_el holding -F_pull), as LAMMPS has it.
-    const double normal_load = p_.normal == NormalModel::dmt ? std::fabs(elastic + 2 * dmt_pull_off(p_.surface_energy, s.effective_radius))
-                                                              : std::fabs(fn);
+    double normal_load;
+    if constexpr (N == NormalModel::dmt) normal_load = std::fabs(elastic + 2 * dmt_pull_off(p_.surface_energy, s.effective_radius));
+    else normal_load = std::fabs(fn);
     const Vec2 u_t = s.u - u_n * s.n;
     const double gamma_t = p_.tangential_damping_ratio * gamma_n;
     const double coulomb = p_.friction * normal_load;
-    Vec2 ft{0, 0};
-    if (p_.tangential == TangentialModel::dashpot) {
+    Vec2 ft;
+    if constexpr (T == TangentialModel::dashpot) {
       const double ut = norm(u_t);  // Eq. (3)
-      if (ut > 0) ft = (-std::min(coulomb, gamma_t * ut) / ut) * u_t;
+      const double scale = -std::min(coulomb, gamma_t * ut) / (ut > 0 ? ut : 1.0);
+      ft = select(ut > 0, scale * u_t, Vec2{0, 0});
     } else {
-      const double kt = p_.tangential == TangentialModel::mindlin ? mindlin_stiffness(p_.tangential_stiffness, a)
-                                                                  : p_.tangential_stiffness;
+      double kt;
+      if constexpr (T == TangentialModel::mindlin) kt = mindlin_stiffness(p_.tangential_stiffness, a);
+      else kt = p_.tangential_stiffness;
       const TangentialSpringResult t = tangential_spring(memory.slip, s.n, u_t, kt, gamma_t, coulomb, dt_, advance);
       ft = t.force, memory.slip = t.displacement;
     }
     double rolling_torque = 0;
-    if (p_.rolling == RollingModel::sds) {
+    if constexpr (R == RollingModel::sds) {
       const RollingResult r = rolling_resistance(memory.roll, s.n, s.roll_rate, s.effective_radius, p_.rolling_stiffness,
                                                  p_.rolling_damping, p_.rolling_friction * normal_load, dt_, advance);
       rolling_torque = r.torque, memory.roll = r.displacement;
@@ -97,18 +112,42 @@ class MaterialLaw {
     return {-fn * s.n + ft, fn, ft, rolling_torque};
   }
 
-  // The elastic energy stored in one contact: the normal spring's (and DMT's pull work), the
-  // tangential and the rolling springs'.
-  double energy(double overlap, double effective_radius, const ContactMemory& m) const {
-    double e = p_.normal == NormalModel::linear ? 0.5 * p_.stiffness * overlap * overlap
-                                                : hertz_energy(p_.stiffness, effective_radius, overlap);
-    if (p_.normal == NormalModel::dmt) e -= dmt_pull_off(p_.surface_energy, effective_radius) * overlap;
-    if (p_.tangential == TangentialModel::spring) e += 0.5 * p_.tangential_stiffness * dot(m.slip, m.slip);
-    if (p_.rolling == RollingModel::sds) e += 0.5 * p_.rolling_stiffness * dot(m.roll, m.roll);
+  template <NormalModel N, TangentialModel T, RollingModel R>
+  [[gnu::always_inline]] double energy_as(double overlap, double effective_radius, const ContactMemory& m) const {
+    double e;
+    if constexpr (N == NormalModel::linear) e = 0.5 * p_.stiffness * overlap * overlap;
+    else e = hertz_energy(p_.stiffness, effective_radius, overlap);
+    if constexpr (N == NormalModel::dmt) e -= dmt_pull_off(p_.surface_energy, effective_radius) * overlap;
+    if constexpr (T == TangentialModel::spring) e += 0.5 * p_.tangential_stiffness * dot(m.slip, m.slip);
+    if constexpr (R == RollingModel::sds) e += 0.5 * p_.rolling_stiffness * dot(m.roll, m.roll);
     return e;
   }
 
+  // f.template operator()<N, T, R>() for this law's composition: one instantiation of each.
+  template <class Result, class F>
+  Result dispatch(F&& f) const {
+    switch (p_.normal) {
+      case NormalModel::linear: return with_normal<Result, NormalModel::linear>(f);
+      case NormalModel::hertz: return with_normal<Result, NormalModel::hertz>(f);
+      default: return with_normal<Result, NormalModel::dmt>(f);
+    }
+  }
+
  private:
+  template <class Result, NormalModel N, class F>
+  Result with_normal(F& f) const {
+    switch (p_.tangential) {
+      case TangentialModel::dashpot: return with_tangential<Result, N, TangentialModel::dashpot>(f);
+      case TangentialModel::spring: return with_tangential<Result, N, TangentialModel::spring>(f);
+      default: return with_tangential<Result, N, TangentialModel::mindlin>(f);
+    }
+  }
+  template <class Result, NormalModel N, TangentialModel T, class F>
+  Result with_tangential(F& f) const {
+    if (p_.rolling == RollingModel::sds) return f.template operator()<N, T, RollingModel::sds>();
+    return f.template operator()<N, T, RollingModel::none>();
+  }
+
   ContactParams p_;
   double dt_ = 0;
   double alpha_ = 0;

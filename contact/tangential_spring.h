@@ -22,32 +22,33 @@ struct TangentialSpringResult {
 
 // xi kept in the tangent plane of n (step 1): the projection, rescaled to the old length. Below
 // a relative tilt of 1e-10 of the Coulomb force the frame is left as it is (LAMMPS' EPSILON).
+// Branch-free (selects; no division by zero even where its result is not taken), so that the
+// engine's batches vectorise it: the same bits as the branches would give.
 inline Vec2 turn_into_tangent_plane(Vec2 xi, Vec2 n, double stiffness, double coulomb) {
   const double along_n = dot(xi, n);
-  if (!(std::fabs(along_n) * stiffness > 1e-10 * coulomb)) return xi;
+  const bool tilted = std::fabs(along_n) * stiffness > 1e-10 * coulomb;
   const double length = norm(xi);
   const Vec2 projected = xi - along_n * n;
   const double projected_length = norm(projected);
-  return projected_length > 0 ? (length / projected_length) * projected : Vec2{0, 0};
+  const bool kept = projected_length > 0;
+  const double scale = length / (kept ? projected_length : 1.0);
+  const Vec2 turned = select(kept, scale * projected, Vec2{0, 0});
+  return select(tilted, turned, xi);
 }
 
 inline TangentialSpringResult tangential_spring(Vec2 xi, Vec2 n, Vec2 u_t, double stiffness, double damping, double coulomb,
                                                 double dt, bool advance) {
-  if (advance) {
-    xi = turn_into_tangent_plane(xi, n, stiffness, coulomb);
-    xi = xi + dt * u_t;
-  }
-  Vec2 f = -stiffness * xi - damping * u_t;
+  const Vec2 stepped = turn_into_tangent_plane(xi, n, stiffness, coulomb) + dt * u_t;
+  xi = select(advance, stepped, xi);
+  const Vec2 f = -stiffness * xi - damping * u_t;
   const double magnitude = norm(f);
-  if (magnitude > coulomb) {
-    if (dot(xi, xi) > 0) {
-      f = (coulomb / magnitude) * f;
-      if (advance) xi = (-1 / stiffness) * (f + damping * u_t);
-    } else {
-      f = Vec2{0, 0};
-    }
-  }
-  return {f, xi};
+  const bool slides = magnitude > coulomb;  // then magnitude > 0
+  const bool stretched = dot(xi, xi) > 0;
+  const double scale = coulomb / (slides ? magnitude : 1.0);
+  const Vec2 capped = select(stretched, scale * f, Vec2{0, 0});
+  const Vec2 slid = (-1 / stiffness) * (capped + damping * u_t);
+  const bool resets = slides && stretched && advance;
+  return {select(slides, capped, f), select(resets, slid, xi)};
 }
 
 // Mindlin's no-slip tangential stiffness k_t = 8 G_eff a (Mindlin 1949; LAMMPS' `mindlin`): the

@@ -7,6 +7,8 @@
 //   1. each listed contact, on any thread: the law on the pair state and the contact's memory
 //      (slot p of the history, engine/contact_history.h), its forces written to slot p;
 //   2. the forces added to the grains in list order, on one thread: the same sums for any team.
+// One material's pairs go in batches at each step (engine/material_batch.h: the law vectorised);
+// species, whose law is looked up per pair, and the walls go pair by pair: the same arithmetic.
 // No fused step, no second wave: those serve the paper's law, whose speed is this engine's
 // benchmark. What this path costs on the paper silo: docs/PERFORMANCE.md.
 #include "engine/soft_sphere_backend.h"
@@ -14,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/material_batch.h"
 #include "src/core/parallel_for.h"
 
 namespace silo {
@@ -63,12 +66,14 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
 
   ContactMemory* pair_memory = pair_history_.slots();
   ContactMemory* wall_memory = wall_history_.slots();
-  const MaterialLaw& grain_law = grain_law_;
-  const MaterialLaw& wall_law = wall_law_;
   const std::size_t species = species_count_;  // 0: one material
   const std::uint8_t* kind = species_of_id_.data();
+  // The sub-models are the same for every species (they differ in parameters): the loops below
+  // are compiled for the composition, which these laws name.
+  const MaterialLaw& pair_shape = species == 0 ? grain_law_ : species_laws_.front();
+  const MaterialLaw& wall_shape = species == 0 ? wall_law_ : species_wall_laws_.front();
   // Listed pair p's contact into o (o.overlap 0: none).
-  auto pair_contact = [&](std::size_t p, ContactOut& o) {
+  auto pair_contact = [&]<NormalModel N, TangentialModel T, RollingModel R>(std::size_t p, ContactOut& o) {
     const auto [i, j] = pairs[p];
     const PairGap g = pair_gap(x, y, i, j, r[i] + r[j]);
     if (g.d2 >= g.reach * g.reach || g.d2 == 0) {
@@ -84,14 +89,14 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
     const bool flip = ids[i] > ids[j];
     ContactMemory mem = pair_memory[p];
     if (flip) mem.slip = -mem.slip;
-    const MaterialLaw& law = species == 0 ? grain_law : species_laws_[kind[ids[i]] * species + kind[ids[j]]];
-    const MaterialForce f = law.evaluate(st, mem, advance);
-    o = ContactOut::of(f, nrm, st.overlap, law.energy(st.overlap, st.effective_radius, mem));
+    const MaterialLaw& law = species == 0 ? grain_law_ : species_laws_[kind[ids[i]] * species + kind[ids[j]]];
+    const MaterialForce f = law.evaluate_as<N, T, R>(st, mem, advance);
+    o = ContactOut::of(f, nrm, st.overlap, law.energy_as<N, T, R>(st.overlap, st.effective_radius, mem));
     if (flip) mem.slip = -mem.slip;
     pair_memory[p] = mem;
   };
   // Wall candidate c's contact into o.
-  auto wall_contact = [&](std::size_t c, ContactOut& o) {
+  auto wall_contact = [&]<NormalModel N, TangentialModel T, RollingModel R>(std::size_t c, ContactOut& o) {
     const std::uint32_t i = wall_grain_[c];
     const WallSegment& wall = walls_[wall_index_[c]];
     const WallGap g = wall_gap(wall, Vec2{x[i], y[i]});
@@ -106,10 +111,67 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
     if (rotation) u = u + perp(r[i] * w[i], nrm);
     const double radius = wall.radius > 0 ? r[i] * wall.radius / (r[i] + wall.radius) : r[i];
     const PairState st{reach - dist, nrm, u, rotation ? w[i] : 0.0, m[i], radius};
-    const MaterialLaw& law = species == 0 ? wall_law : species_wall_laws_[kind[ids[i]]];
-    const MaterialForce f = law.evaluate(st, wall_memory[c], advance);
-    o = ContactOut::of(f, nrm, st.overlap, law.energy(st.overlap, radius, wall_memory[c]));
+    const MaterialLaw& law = species == 0 ? wall_law_ : species_wall_laws_[kind[ids[i]]];
+    const MaterialForce f = law.evaluate_as<N, T, R>(st, wall_memory[c], advance);
+    o = ContactOut::of(f, nrm, st.overlap, law.energy_as<N, T, R>(st.overlap, radius, wall_memory[c]));
   };
+  // pair_contact (wall_contact) on the listed pairs [p0, p1) (wall candidates), each into
+  // slot(p), then handed to then(p, slot(p)).
+  auto each_pair = [&](std::size_t p0, std::size_t p1, auto&& slot, auto&& then) {
+    pair_shape.dispatch<void>([&]<NormalModel N, TangentialModel T, RollingModel R>() {
+      for (std::size_t p = p0; p < p1; ++p) pair_contact.template operator()<N, T, R>(p, slot(p)), then(p, slot(p));
+    });
+  };
+  auto each_wall = [&](std::size_t c0, std::size_t c1, auto&& slot, auto&& then) {
+    wall_shape.dispatch<void>([&]<NormalModel N, TangentialModel T, RollingModel R>() {
+      for (std::size_t c = c0; c < c1; ++c) wall_contact.template operator()<N, T, R>(c, slot(c)), then(c, slot(c));
+    });
+  };
+  const auto nothing = [](std::size_t, const ContactOut&) {};
+
+  // The listed pairs [p0, p1) of one material, a batch at a time: found, gathered, the law over
+  // the batch, the memory handed back (a listed pair that does not touch forgets its own), and
+  // then emit(q0, q1, batch) for the batch of listed pairs [q0, q1).
+  const bool batched = species == 0 && advance && rotation;
+  const StepVectors vectors = step_vectors();
+  auto pair_batches = [&](std::size_t p0, std::size_t p1, auto&& emit) {
+    grain_law_.dispatch<void>([&]<NormalModel N, TangentialModel T, RollingModel R>() {
+      MaterialBatch b;
+      for (std::size_t q0 = p0; q0 < p1; q0 += MaterialBatch::kSize) {
+        const std::size_t q1 = std::min(p1, q0 + MaterialBatch::kSize);
+        std::size_t k = 0;
+        for (std::size_t p = q0; p < q1; ++p) {  // every pair is written, only a touching one is kept
+          const auto [i, j] = pairs[p];
+          const PairGap g = pair_gap(x, y, i, j, r[i] + r[j]);
+          b.pair[k] = static_cast<std::uint32_t>(p), b.dx[k] = g.dx, b.dy[k] = g.dy, b.d2[k] = g.d2, b.reach[k] = g.reach;
+          k += (g.d2 < g.reach * g.reach) & (g.d2 != 0);
+        }
+        b.count = k;
+        for (k = 0; k < b.count; ++k) {
+          const auto [i, j] = pairs[b.pair[k]];
+          b.ux[k] = vx[i] - vx[j], b.uy[k] = vy[i] - vy[j];
+          b.rw[k] = r[i] * w[i] + r[j] * w[j], b.roll_rate[k] = w[i] - w[j];
+          b.mass[k] = m[i] * m[j] / (m[i] + m[j]), b.radius[k] = r[i] * r[j] / (r[i] + r[j]);
+          const ContactMemory& mem = pair_memory[b.pair[k]];
+          const bool flip = ids[i] > ids[j];  // as pair_contact: the memory as seen from i
+          b.slip_x[k] = flip ? -mem.slip.x : mem.slip.x, b.slip_y[k] = flip ? -mem.slip.y : mem.slip.y;
+          b.roll_x[k] = mem.roll.x, b.roll_y[k] = mem.roll.y;
+        }
+        std::fill(pair_memory + q0, pair_memory + q1, ContactMemory{});
+        evaluate_material_contacts<N, T, R>(grain_law_, b, vectors);
+        for (k = 0; k < b.count; ++k) {
+          const auto [i, j] = pairs[b.pair[k]];
+          const bool flip = ids[i] > ids[j];
+          pair_memory[b.pair[k]] = {{flip ? -b.slip_x[k] : b.slip_x[k], flip ? -b.slip_y[k] : b.slip_y[k]}, {b.roll_x[k], b.roll_y[k]}};
+        }
+        emit(q0, q1, b);
+      }
+    });
+  };
+  auto out_of = [](const MaterialBatch& b, std::size_t k) {
+    return ContactOut{b.fx[k], b.fy[k], b.arm[k], b.roll[k], b.overlap[k], b.normal[k], b.tangential[k], b.nx[k], b.ny[k], b.energy[k]};
+  };
+
   // On one thread each contact is added as soon as it is found, in list order: the same numbers
   // added in the same order as the two passes of a team, without the slots' memory traffic.
   const bool team = worth_threads(threads_, np) || worth_threads(threads_, nw);
@@ -117,10 +179,14 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
     contact_out_.resize(np + nw);
     ContactOut* slots = contact_out_.data();
     parallel_for(threads_, np, [&](std::size_t p0, std::size_t p1) {
-      for (std::size_t p = p0; p < p1; ++p) pair_contact(p, slots[p]);
+      if (!batched) return each_pair(p0, p1, [&](std::size_t p) -> ContactOut& { return slots[p]; }, nothing);
+      pair_batches(p0, p1, [&](std::size_t q0, std::size_t q1, const MaterialBatch& b) {
+        for (std::size_t p = q0; p < q1; ++p) slots[p].overlap = 0;
+        for (std::size_t k = 0; k < b.count; ++k) slots[b.pair[k]] = out_of(b, k);
+      });
     });
     parallel_for(threads_, nw, [&](std::size_t c0, std::size_t c1) {
-      for (std::size_t c = c0; c < c1; ++c) wall_contact(c, slots[np + c]);
+      each_wall(c0, c1, [&](std::size_t c) -> ContactOut& { return slots[np + c]; }, nothing);
     });
     lap(times_.pair_forces);
   }
@@ -136,27 +202,40 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
   OverlapRecord deepest = deepest_;
   double energy = 0;
   long pair_contacts = 0, wall_contacts = 0;
-  ContactOut one;
-  for (std::size_t p = 0; p < np; ++p) {
-    const ContactOut& o = team ? contact_out_[p] : (pair_contact(p, one), one);
-    if (o.overlap == 0) continue;
+  auto add_pair = [&](std::size_t p, const ContactOut& o) {
+    if (o.overlap == 0) return;
     const auto [i, j] = pairs[p];
     ++pair_contacts, energy += o.energy;
     if (o.overlap >= deepest.overlap) deepest = deeper(deepest, {o.overlap, ids[i], static_cast<long>(ids[j])});
     fx[i] += o.fx, fy[i] += o.fy, fx[j] -= o.fx, fy[j] -= o.fy;
     if (rotation) tq[i] += r[i] * o.arm + o.roll, tq[j] += r[j] * o.arm - o.roll;
     if (record_) contacts_.push_back({ids[i], static_cast<long>(ids[j]), -1, o.overlap, o.normal, o.tangential, o.nx, o.ny});
-  }
-  if (!team) lap(times_.pair_forces);
-  for (std::size_t c = 0; c < nw; ++c) {
-    const ContactOut& o = team ? contact_out_[np + c] : (wall_contact(c, one), one);
-    if (o.overlap == 0) continue;
+  };
+  auto add_wall = [&](std::size_t c, const ContactOut& o) {
+    if (o.overlap == 0) return;
     const std::uint32_t i = wall_grain_[c];
     ++wall_contacts, energy += o.energy;
     if (o.overlap >= deepest.overlap) deepest = deeper(deepest, {o.overlap, ids[i], -1});
     fx[i] += o.fx, fy[i] += o.fy;
     if (rotation) tq[i] += r[i] * o.arm + o.roll;
     if (record_) contacts_.push_back({ids[i], -1, static_cast<long>(wall_index_[c]), o.overlap, o.normal, o.tangential, o.nx, o.ny});
+  };
+  ContactOut one;
+  const auto into_one = [&](std::size_t) -> ContactOut& { return one; };
+  if (team) {
+    for (std::size_t p = 0; p < np; ++p) add_pair(p, contact_out_[p]);
+  } else if (batched) {
+    pair_batches(0, np, [&](std::size_t, std::size_t, const MaterialBatch& b) {
+      for (std::size_t k = 0; k < b.count; ++k) add_pair(b.pair[k], out_of(b, k));
+    });
+  } else {
+    each_pair(0, np, into_one, add_pair);
+  }
+  if (!team) lap(times_.pair_forces);
+  if (team) {
+    for (std::size_t c = 0; c < nw; ++c) add_wall(c, contact_out_[np + c]);
+  } else {
+    each_wall(0, nw, into_one, add_wall);
   }
   deepest_ = deepest;
   elastic_energy_ = energy;

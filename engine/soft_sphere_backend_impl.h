@@ -33,6 +33,14 @@ SoftSphereBackend<P>::SoftSphereBackend(GrainState initial, const BackendConfig&
     material_law_ = true, species_count_ = sl.first_id.size();
     for (const ContactParams& p : sl.pair) species_laws_.emplace_back(p, cfg_.dt);
     for (const ContactParams& p : sl.wall) species_wall_laws_.emplace_back(p, cfg_.dt);
+    // Species differ in parameters, not in sub-models: the force loop is compiled for one composition.
+    const auto same_models = [](const std::vector<ContactParams>& laws) {
+      return std::all_of(laws.begin(), laws.end(), [&](const ContactParams& p) {
+        return p.normal == laws.front().normal && p.tangential == laws.front().tangential && p.rolling == laws.front().rolling;
+      });
+    };
+    if (sl.pair.empty() || sl.wall.empty() || !same_models(sl.pair) || !same_models(sl.wall))
+      throw std::invalid_argument("species: every pair's law (and every wall's) must have the same sub-models");
     std::uint32_t ids_end = 0;
     for (const std::uint32_t id : s_.id) ids_end = std::max(ids_end, id + 1);
     species_of_id_.assign(ids_end, 0);
