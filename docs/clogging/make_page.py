@@ -106,7 +106,7 @@ def main(silo):
               "measured here the criterion above says which describes these data better; it cannot exclude the other "
               "beyond them.\n")
         if done < planned:
-            print(f"Still running: {done} of {planned} members; the table holds the finished ones.\n")
+            print(f"Still computing: {done} of {planned} members done; the table holds the finished ones.\n")
     obstacle, done_o, planned_o = analysed(silo, "obstacle")
     print("## An obstacle above the outlet\n")
     if obstacle is None:
@@ -131,7 +131,7 @@ def main(silo):
               "avalanches much larger (clogging up to a hundredfold less likely) at a best height, and less so above "
               "and below it: a ratio above 1 that peaks at one height.\n")
         if done_o < planned_o:
-            print(f"Still running: {done_o} of {planned_o} members.\n")
+            print(f"Still computing: {done_o} of {planned_o} members done; the table holds the finished ones.\n")
     comparison(flat, obstacle)
 
 
