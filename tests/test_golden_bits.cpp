@@ -14,6 +14,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/step_vectors.h"
 #include "src/core/checkpoint.h"
 #include "src/sim/member_run.h"
 #include "src/core/physics_version.h"
@@ -81,7 +82,7 @@ TEST_CASE("a_short_native_run_has_the_golden_bits_of_its_physics_version_on_one_
 // The laws beyond the paper's run on their own force path (engine/material_forces.h), with the
 // contacts' memory: their bits are fixed too, each composition's on one thread and on two. A
 // shorter run of the same silo.
-TEST_CASE("short_runs_of_the_other_contact_laws_have_their_golden_bits_on_one_and_two_threads") {
+TEST_CASE("short_runs_of_the_other_contact_laws_have_their_golden_bits_on_one_and_two_threads" * doctest::test_suite("slow")) {
   const std::vector<std::string> shorter = {"filling.max_settle_time=2", "time.transient=0.5", "time.duration=1"};
   struct Law {
     std::vector<std::string> sets;
@@ -98,11 +99,19 @@ TEST_CASE("short_runs_of_the_other_contact_laws_have_their_golden_bits_on_one_an
   for (const Law& law : laws) {
     std::vector<std::string> sets = shorter;
     sets.insert(sets.end(), law.sets.begin(), law.sets.end());
-    // Box2D's pairs on one thread: the native cases check the team.
-    const std::uint64_t one = run_hash(1, sets, law.backend), two = law.backend == "box2d" ? one : run_hash(2, sets, law.backend);
-    INFO(law.backend, " ", law.sets.front(), std::string(law.sets.size() > 1 ? " ..." : ""), ": golden ", hex(law.golden), ", one thread ", hex(one),
-         ", two threads ", hex(two), ". A change meant to move the bits bumps kPhysicsVersion and records the new hash.");
+    // Box2D's pairs on one thread: the native cases check the team, and the first the batches'
+    // law compiled for SSE2 as well as for the CPU's default (engine/material_batch.h).
+    const bool native = law.backend == "native";
+    const std::uint64_t one = run_hash(1, sets, law.backend), two = native ? run_hash(2, sets, law.backend) : one;
+    const StepVectors vectors = step_vectors();
+    set_step_vectors(StepVectors::sse2);
+    const std::uint64_t sse2 = &law == laws ? run_hash(1, sets, law.backend) : one;
+    set_step_vectors(vectors);
+    INFO(law.backend, " ", law.sets.front(), std::string(law.sets.size() > 1 ? " ..." : ""), ": golden ", hex(law.golden),
+         ", one thread ", hex(one), ", two threads ", hex(two), ", SSE2 ", hex(sse2),
+         ". A change meant to move the bits bumps kPhysicsVersion and records the new hash.");
     CHECK(one == two);
+    CHECK(one == sse2);
     CHECK(one == law.golden);
   }
 }
