@@ -91,10 +91,10 @@ TEST_CASE("short_runs_of_the_other_contact_laws_have_their_golden_bits_on_one_an
   };
   const Law laws[] = {
       {{"contact.tangential=spring"}, 0x327b2c833e7ed34e},
-      {{"contact.tangential=spring"}, 0xba67b3a0667a3990, "box2d"},
+      {{"contact.tangential=spring"}, 0xba67b3a0667a3990, "box2d"},  // Box2D's pairs: the memory realigned every step
       // Species: each pair's law looked up (the glass and rubber of scenarios/materials/binary_mixture.json).
       {{"contact.tangential=spring", R"(grains.species=[{"name": "glass", "fraction": 0.7},
-          {"name": "rubber", "fraction": 0.3, "diameter": 1.5, "density": 0.5, "restitution": 0.5, "friction": 0.8}])"}, 0x16b7d6c46f93eb25},  // Box2D's pairs: the memory realigned at every step
+          {"name": "rubber", "fraction": 0.3, "diameter": 1.5, "density": 0.5, "restitution": 0.5, "friction": 0.8}])"}, 0x16b7d6c46f93eb25},
       {{"contact.normal=hertz", "contact.stiffness=2e6", "contact.tangential=mindlin", "contact.tangential_stiffness=2e6",
         "contact.rolling=sds", "contact.rolling_stiffness=1e3", "contact.rolling_friction=0.1"}, 0x9b5da248a7ab1e1b},
       {{"contact.normal=dmt", "contact.stiffness=1e6", "contact.surface_energy=0.1", "contact.restitution=0.7"}, 0x0be67b503eda5b57},
