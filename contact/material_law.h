@@ -56,6 +56,7 @@ class MaterialLaw {
 
   const ContactParams& params() const { return p_; }
   double damping_factor() const { return alpha_; }
+  double time_step() const { return dt_; }
 
   // The forces of one contact; `memory` is advanced by one step where `advance` is set.
   MaterialForce evaluate(const PairState& s, ContactMemory& memory, bool advance) const {
@@ -71,26 +72,38 @@ class MaterialLaw {
   // that the engine's batches vectorise it (engine/material_batch.h), with the same bits.
   template <NormalModel N, TangentialModel T, RollingModel R>
   [[gnu::always_inline]] MaterialForce evaluate_as(const PairState& s, ContactMemory& memory, bool advance) const {
+    return force_of<N, T, R>(p_, alpha_, dt_, s, memory, advance);
+  }
+  template <NormalModel N, TangentialModel T, RollingModel R>
+  [[gnu::always_inline]] double energy_as(double overlap, double effective_radius, const ContactMemory& m) const {
+    return energy_of<N, T, R>(p_, overlap, effective_radius, m);
+  }
+
+  // The law as a function of its numbers: p has ContactParams' parameters (the engine's batches
+  // hand each contact its own, where species differ), alpha is damping_factor(), dt the step.
+  template <NormalModel N, TangentialModel T, RollingModel R, class P>
+  [[gnu::always_inline]] static MaterialForce force_of(const P& p, double alpha, double dt, const PairState& s,
+                                                       ContactMemory& memory, bool advance) {
     // Normal: elastic part and the stiffness the dashpot scales with.
     double elastic, k, a = 0;
     if constexpr (N == NormalModel::linear) {
-      elastic = p_.stiffness * s.overlap, k = p_.stiffness;
+      elastic = p.stiffness * s.overlap, k = p.stiffness;
     } else {
-      const HertzForce h = hertz_force(p_.stiffness, s.effective_radius, s.overlap);
+      const HertzForce h = hertz_force(p.stiffness, s.effective_radius, s.overlap);
       elastic = h.elastic, k = h.stiffness, a = h.radius;
-      if constexpr (N == NormalModel::dmt) elastic -= dmt_pull_off(p_.surface_energy, s.effective_radius);
+      if constexpr (N == NormalModel::dmt) elastic -= dmt_pull_off(p.surface_energy, s.effective_radius);
     }
-    const double gamma_n = alpha_ * std::sqrt(s.effective_mass * k);
+    const double gamma_n = alpha * std::sqrt(s.effective_mass * k);
     const double u_n = dot(s.u, s.n);
     const double fn = elastic + gamma_n * u_n;  // repulsive positive: u_n > 0 approaches
     // The load the Coulomb limits scale with: |F_n| with its dashpot; for DMT the elastic force
     // measured from the pull-off point, |F_el + 2 F_pull| (F_el holding -F_pull), as LAMMPS has it.
     double normal_load;
-    if constexpr (N == NormalModel::dmt) normal_load = std::fabs(elastic + 2 * dmt_pull_off(p_.surface_energy, s.effective_radius));
+    if constexpr (N == NormalModel::dmt) normal_load = std::fabs(elastic + 2 * dmt_pull_off(p.surface_energy, s.effective_radius));
     else normal_load = std::fabs(fn);
     const Vec2 u_t = s.u - u_n * s.n;
-    const double gamma_t = p_.tangential_damping_ratio * gamma_n;
-    const double coulomb = p_.friction * normal_load;
+    const double gamma_t = p.tangential_damping_ratio * gamma_n;
+    const double coulomb = p.friction * normal_load;
     Vec2 ft;
     if constexpr (T == TangentialModel::dashpot) {
       const double ut = norm(u_t);  // Eq. (3)
@@ -98,28 +111,28 @@ class MaterialLaw {
       ft = select(ut > 0, scale * u_t, Vec2{0, 0});
     } else {
       double kt;
-      if constexpr (T == TangentialModel::mindlin) kt = mindlin_stiffness(p_.tangential_stiffness, a);
-      else kt = p_.tangential_stiffness;
-      const TangentialSpringResult t = tangential_spring(memory.slip, s.n, u_t, kt, gamma_t, coulomb, dt_, advance);
+      if constexpr (T == TangentialModel::mindlin) kt = mindlin_stiffness(p.tangential_stiffness, a);
+      else kt = p.tangential_stiffness;
+      const TangentialSpringResult t = tangential_spring(memory.slip, s.n, u_t, kt, gamma_t, coulomb, dt, advance);
       ft = t.force, memory.slip = t.displacement;
     }
     double rolling_torque = 0;
     if constexpr (R == RollingModel::sds) {
-      const RollingResult r = rolling_resistance(memory.roll, s.n, s.roll_rate, s.effective_radius, p_.rolling_stiffness,
-                                                 p_.rolling_damping, p_.rolling_friction * normal_load, dt_, advance);
+      const RollingResult r = rolling_resistance(memory.roll, s.n, s.roll_rate, s.effective_radius, p.rolling_stiffness,
+                                                 p.rolling_damping, p.rolling_friction * normal_load, dt, advance);
       rolling_torque = r.torque, memory.roll = r.displacement;
     }
     return {-fn * s.n + ft, fn, ft, rolling_torque};
   }
 
-  template <NormalModel N, TangentialModel T, RollingModel R>
-  [[gnu::always_inline]] double energy_as(double overlap, double effective_radius, const ContactMemory& m) const {
+  template <NormalModel N, TangentialModel T, RollingModel R, class P>
+  [[gnu::always_inline]] static double energy_of(const P& p, double overlap, double effective_radius, const ContactMemory& m) {
     double e;
-    if constexpr (N == NormalModel::linear) e = 0.5 * p_.stiffness * overlap * overlap;
-    else e = hertz_energy(p_.stiffness, effective_radius, overlap);
-    if constexpr (N == NormalModel::dmt) e -= dmt_pull_off(p_.surface_energy, effective_radius) * overlap;
-    if constexpr (T == TangentialModel::spring) e += 0.5 * p_.tangential_stiffness * dot(m.slip, m.slip);
-    if constexpr (R == RollingModel::sds) e += 0.5 * p_.rolling_stiffness * dot(m.roll, m.roll);
+    if constexpr (N == NormalModel::linear) e = 0.5 * p.stiffness * overlap * overlap;
+    else e = hertz_energy(p.stiffness, effective_radius, overlap);
+    if constexpr (N == NormalModel::dmt) e -= dmt_pull_off(p.surface_energy, effective_radius) * overlap;
+    if constexpr (T == TangentialModel::spring) e += 0.5 * p.tangential_stiffness * dot(m.slip, m.slip);
+    if constexpr (R == RollingModel::sds) e += 0.5 * p.rolling_stiffness * dot(m.roll, m.roll);
     return e;
   }
 

@@ -7,8 +7,8 @@
 //   1. each listed contact, on any thread: the law on the pair state and the contact's memory
 //      (slot p of the history, engine/contact_history.h), its forces written to slot p;
 //   2. the forces added to the grains in list order, on one thread: the same sums for any team.
-// One material's pairs go in batches at each step (engine/material_batch.h: the law vectorised);
-// species, whose law is looked up per pair, and the walls go pair by pair: the same arithmetic.
+// The pairs go in batches at each step (engine/material_batch.h: the law vectorised; species with
+// each pair's parameters gathered); the walls go pair by pair: the same arithmetic.
 // No fused step, no second wave: those serve the paper's law, whose speed is this engine's
 // benchmark. What this path costs on the paper silo: docs/PERFORMANCE.md.
 #include "engine/soft_sphere_backend.h"
@@ -132,10 +132,10 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
   // The listed pairs [p0, p1) of one material, a batch at a time: found, gathered, the law over
   // the batch, the memory handed back (a listed pair that does not touch forgets its own), and
   // then emit(q0, q1, batch) for the batch of listed pairs [q0, q1).
-  const bool batched = species == 0 && advance && rotation;
+  const bool batched = advance && rotation;
   const StepVectors vectors = step_vectors();
   auto pair_batches = [&](std::size_t p0, std::size_t p1, auto&& emit) {
-    grain_law_.dispatch<void>([&]<NormalModel N, TangentialModel T, RollingModel R>() {
+    pair_shape.dispatch<void>([&]<NormalModel N, TangentialModel T, RollingModel R>() {
       MaterialBatch b;
       for (std::size_t q0 = p0; q0 < p1; q0 += MaterialBatch::kSize) {
         const std::size_t q1 = std::min(p1, q0 + MaterialBatch::kSize);
@@ -156,9 +156,17 @@ void SoftSphereBackend<P>::compute_material_forces(bool advance) {
           const bool flip = ids[i] > ids[j];  // as pair_contact: the memory as seen from i
           b.slip_x[k] = flip ? -mem.slip.x : mem.slip.x, b.slip_y[k] = flip ? -mem.slip.y : mem.slip.y;
           b.roll_x[k] = mem.roll.x, b.roll_y[k] = mem.roll.y;
+          if (species == 0) continue;
+          const MaterialLaw& law = species_laws_[kind[ids[i]] * species + kind[ids[j]]];
+          const ContactParams& q = law.params();
+          b.stiffness[k] = q.stiffness, b.friction[k] = q.friction, b.tangential_damping_ratio[k] = q.tangential_damping_ratio;
+          b.surface_energy[k] = q.surface_energy, b.tangential_stiffness[k] = q.tangential_stiffness;
+          b.rolling_stiffness[k] = q.rolling_stiffness, b.rolling_damping[k] = q.rolling_damping;
+          b.rolling_friction[k] = q.rolling_friction, b.alpha[k] = law.damping_factor();
         }
         std::fill(pair_memory + q0, pair_memory + q1, ContactMemory{});
-        evaluate_material_contacts<N, T, R>(grain_law_, b, vectors);
+        if (species == 0) evaluate_material_contacts<N, T, R, false>(grain_law_, b, vectors);
+        else evaluate_material_contacts<N, T, R, true>(pair_shape, b, vectors);
         for (k = 0; k < b.count; ++k) {
           const auto [i, j] = pairs[b.pair[k]];
           const bool flip = ids[i] > ids[j];
