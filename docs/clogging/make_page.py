@@ -132,11 +132,50 @@ def main(silo):
               "and below it: a ratio above 1 that peaks at one height.\n")
         if done_o < planned_o:
             print(f"Still computing: {done_o} of {planned_o} members done; the table holds the finished ones.\n")
+    cost_and_range(flat)
     comparison(flat, obstacle)
 
 
 def within(ratio, err, target, k=2):
     return ratio is not None and err is not None and abs(ratio - target) <= k * err
+
+
+def member_hours(name):
+    """Core-hours of each configuration's finished members (their wall_seconds), by folder."""
+    hours = {}
+    for f in sorted(glob.glob(os.path.join("docs/clogging", name, "*", "members", "member_*.json"))):
+        folder = f.split(os.sep)[-3]
+        hours[folder] = hours.get(folder, 0) + json.load(open(f))["result"]["wall_seconds"] / 3600
+    return hours
+
+
+def cost_and_range(flat):
+    """What the finished members cost, and why the widths stop where they do."""
+    print("## What it cost, and the widths it spans\n")
+    flat_h, obstacle_h = member_hours("flat"), member_hours("obstacle")
+    print("Each member ran on one core (its wall time, summed over the sessions it was resumed in; the material "
+          "path became about twice as fast while the study ran, docs/PERFORMANCE.md, so later members cost less): "
+          "the flat silo " + ", ".join(f"{fmt(v, None, 2)} at D = {k.split('_')[0][1:]}"
+                                       for k, v in sorted(flat_h.items(), key=lambda kv: float(kv[0].split('_')[0][1:])))
+          + f" core-hours; the obstacle {fmt(sum(obstacle_h.values()), None, 2)} over {len(obstacle_h)} "
+          f"configurations; {fmt(sum(flat_h.values()) + sum(obstacle_h.values()), None, 3)} core-hours in all.\n")
+    if flat is None:
+        return
+    rows = [c for c in flat["configurations"] if c["mean_size"]["value"]]
+    exp_fit = flat["mean_size_against_width"].get("none", {}).get("exponential")
+    if rows and exp_fit and exp_fit.get("converged"):
+        last = rows[-1]
+        C = exp_fit["parameters"]["C"]["value"]
+        D = last["outlet_width"]
+        growth = math.exp(C * (6 ** 2 - D ** 2))
+        folder = next((k for k in flat_h if k.startswith(f"D{fmt(D)}_")), None)
+        hours = flat_h.get(folder) if folder else None
+        print(f"Below D = 3 an avalanche is a handful of grains ({fmt(rows[0]['mean_size']['value'], None, 2)} at "
+              f"D = {fmt(rows[0]['outlet_width'])}): the outlet arches almost at once. Above the widest width measured, "
+              f"D = {fmt(D)}, the fitted exp(C D^2) makes the mean avalanche at D = 6 (the width below which the paper "
+              f"expected jams) {fmt(growth, None, 2)} times as large, and 120 of them as many times as long to compute"
+              + (f": about {fmt(growth * hours, None, 2)} core-hours, against {fmt(hours, None, 2)} at D = {fmt(D)}"
+                 if hours else "") + ". The study's widths are those whose 120 avalanches fit a few core-hours each.\n")
 
 
 def comparison(flat, obstacle):
