@@ -156,6 +156,29 @@ TEST_CASE("a_sweep_may_gain_configurations_and_drop_those_that_never_ran") {
   CHECK(recorded() == std::vector<std::string>{"D3_e0", "D5_e0"});  // a refusal leaves the record
 }
 
+TEST_CASE("a_reduction_that_finds_nothing_new_leaves_the_files_as_they_are") {
+  const Sweep sw = tiny_sweep("unchanged");
+  const std::string out = test::scratch_path("unchanged/out");
+  claim_sweep_folder(sw, out);
+  REQUIRE(run_sweep_locally(sw, out, 2, TaskControl{}, false).complete);
+  reduce_sweep(sw, out);
+  // Written by another commit of the program, the same numbers: a committed study's files stay.
+  const std::string summary = out + "/D3_e0/summary.json", record = out + "/D3_e0/run.json";
+  for (const std::string& path : {summary, record}) {
+    nlohmann::json j = nlohmann::json::parse(text_of(path));
+    j["git"] = "0000000";
+    std::ofstream(path) << j.dump(2) << "\n";
+  }
+  reduce_sweep(sw, out);
+  CHECK(nlohmann::json::parse(text_of(summary))["git"] == "0000000");
+  CHECK(nlohmann::json::parse(text_of(record))["git"] == "0000000");
+  // A member gone: the summary says so, written anew.
+  fs::remove(out + "/D3_e0/members/member_0001.json");
+  reduce_sweep(sw, out);
+  CHECK(nlohmann::json::parse(text_of(summary))["git"] != "0000000");
+  CHECK(nlohmann::json::parse(text_of(summary))["complete"] == false);
+}
+
 TEST_CASE("slurm_array_and_time_formats") {
   CHECK(array_spec({0, 1, 2, 5, 7, 8}) == "0-2,5,7-8");
   CHECK(array_spec({4}) == "4");

@@ -60,6 +60,18 @@ std::string configurations_conflict(const nlohmann::json& old, const nlohmann::j
   return "";
 }
 
+// Whether the JSON file at `path` says `j` but for the commit of the program that wrote it: a
+// reduction that finds nothing new then leaves a configuration's files (a committed study's) as
+// they are.
+bool same_but_commit(const std::string& path, const nlohmann::json& j) {
+  std::ifstream in(path);
+  if (!in) return false;
+  nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+  if (old.is_discarded() || !old.is_object()) return false;
+  old["git"] = j.value("git", "");
+  return old == j;
+}
+
 }  // namespace
 
 std::string SweepTask::describe(const Sweep& sw) const {
@@ -271,11 +283,11 @@ std::vector<ConfigReduction> reduce_sweep(const Sweep& sw, const std::string& ou
       summary.erase("members_reused");  // of one silo run's process; a reduction reads every member from its file
       summary.erase("members_resumed_from_checkpoint");
       if (source != ci) summary["same_scenario_as"] = sw.configs[static_cast<std::size_t>(source)].folder;
-      run_record(sw, config).write(dir);
+      if (const RunRecord record = run_record(sw, config); !same_but_commit(dir + "/run.json", record.to_json())) record.write(dir);
       if (s.effects.sampling && !s.clogging.on()) write_file_atomically(dir + "/profile.csv", profile_csv(ensemble_profile(s, e)));
       if (const std::string a = avalanches_csv(s, e); !a.empty()) write_file_atomically(dir + "/avalanches.csv", a);
       if (const std::string field = field_csv(s, e); !field.empty()) write_file_atomically(dir + "/field.csv", field);
-      write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+      if (!same_but_commit(dir + "/summary.json", summary)) write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
       r.written = true;
     }
     report.push_back(std::move(r));
