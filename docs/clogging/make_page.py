@@ -232,6 +232,12 @@ def comparison(flat, obstacle):
                      "exp(C D^2) (Janda et al. 2008).")
         else:
             text += "With these widths the two forms cannot yet be told apart."
+        fits = [f for f in (exp_fit, power) if f and f.get("converged")]
+        if len(fits) == 2 and all(f["chi2_per_dof"] > 2 for f in fits):
+            a, b, f = max(steps, key=lambda t: t[2])
+            text += (f" Neither form fits the means within their errors (chi2/dof {fmt(exp_fit['chi2_per_dof'], None, 2)} "
+                     f"and {fmt(power['chi2_per_dof'], None, 2)}): the step from D = {fmt(a)} to {fmt(b)}, a factor "
+                     f"{fmt(f, None, 2)}, is steeper than either allows with the others, so the preference is a weak one.")
         print(text + "\n")
     spans = [(c["outlet_width"], c["arch_span"]["value"]) for c in rows if c["arch_span"]["value"]]
     if spans:
