@@ -90,6 +90,23 @@ TEST_CASE("over_an_obstacle_the_arch_is_the_two_chains_from_the_base_to_it") {
   CHECK_FALSE(find_arch(st, c, g, 6).found());
 }
 
+TEST_CASE("grains_at_rest_are_a_clog_even_with_nothing_just_over_the_outlet") {
+  const double r = 0.5;
+  const SiloGeometry g = outlet_of_width(3);
+  // Grains resting beside the outlet and up on an obstacle: none within D of the outlet below D.
+  GrainState st = grains({{-4.2, 0.5, 0, 0, 0, r}, {-3.6, 3.5, 0.01, 0, 0, r}, {3.6, 3.5, 0, -0.01, 0, r}, {4.2, 0.5, 0, 0, 0, r}});
+  CHECK(at_rest_near_outlet(st, g, 0.05));
+  st.vy[1] = -0.2;  // one of them still falling: not yet
+  CHECK_FALSE(at_rest_near_outlet(st, g, 0.05));
+  // A grain over the outlet decides alone: a fast one far away does not matter.
+  GrainState over = grains({{0.2, 1.0, 0, 0.01, 0, r}, {-8, 10, 0, -1, 0, r}});
+  CHECK(at_rest_near_outlet(over, g, 0.05));
+  over.vx[0] = 0.1;
+  CHECK_FALSE(at_rest_near_outlet(over, g, 0.05));
+  // An empty silo (every grain gone below the base) is no clog.
+  CHECK_FALSE(at_rest_near_outlet(grains({{0, -2, 0, 0, 0, r}}), g, 0.05));
+}
+
 TEST_CASE("the_pulse_moves_no_grain_outside_its_region") {
   const double r = 0.5;
   GrainState st = grains({{0, 0.6, 0, 0, 0, r}, {1.9, 0.6, 0, 0, 0, r}, {3.2, 0.6, 0, 0, 0, r}, {0, 3.5, 0, 0, 0, r},

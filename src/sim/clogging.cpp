@@ -31,7 +31,10 @@ bool at_rest_near_outlet(const GrainState& st, const SiloGeometry& g, double res
     ++near;
     if (st.vx[i] * st.vx[i] + st.vy[i] * st.vy[i] >= rest_speed * rest_speed) return false;
   }
-  return near > 0;
+  if (near > 0) return true;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    if (st.y[i] > 0 && st.vx[i] * st.vx[i] + st.vy[i] * st.vy[i] >= rest_speed * rest_speed) return false;
+  return std::any_of(st.y.begin(), st.y.end(), [](double y) { return y > 0; });
 }
 
 Arch find_arch(const GrainState& st, const std::vector<ContactRecord>& contacts, const SiloGeometry& g, double height) {

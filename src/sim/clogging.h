@@ -41,7 +41,8 @@ nlohmann::json to_json(const Avalanche& a);
 Avalanche avalanche_from_json(const nlohmann::json& j);
 
 // Whether every grain within D of the outlet's centre and below y = D moves slower than
-// `rest_speed` (and there is at least one).
+// `rest_speed` (and there is at least one); where there is none (an arch held by an obstacle
+// above an empty space over the outlet), whether every grain in the silo does.
 bool at_rest_near_outlet(const GrainState& st, const SiloGeometry& g, double rest_speed);
 
 // The lowest chain bridging the outlet in the contacts `contacts` (one force evaluation's, the

@@ -80,7 +80,7 @@ const std::vector<Key>& schema() {
       {"clogging.avalanches", Kind::Integer, 0,
        "0: a clog ends the member (time.jam_after); > 0: the clogging protocol, which replaces the transient and the sampling: each clog is recorded with its arch and broken by a pulse, until this many avalanches (or clogging.max_time)", false},
       {"clogging.detect_time", Kind::Number, 2.0, "a clog: no grain through the outlet for this long, with the grains near it at rest", false},
-      {"clogging.rest_speed", Kind::Number, 0.05, "at rest: every grain within D of the outlet's centre, below y = D, slower than this", false},
+      {"clogging.rest_speed", Kind::Number, 0.05, "at rest: every grain within D of the outlet's centre, below y = D, slower than this (where there is none, every grain in the silo)", false},
       {"clogging.max_time", Kind::Number, 1000.0, "the protocol ends here (time after the outlet opened) if the avalanches have not", false},
       {"clogging.pulse.speed", Kind::Number, 2.0, "the unclog: this upward speed added to every grain over the outlet (its corners' grains too: centres within a diameter beyond them), below clogging.pulse.height", false},
       {"clogging.pulse.height", Kind::OptionalNumber, nullptr, "the unclog's region reaches this high above the outlet (default 3 D: a shorter one often leaves the arch to re-form)", false},
